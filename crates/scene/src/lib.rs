@@ -1,0 +1,15 @@
+//! # illume-scene
+//!
+//! What illume draws: object-space [`Mesh`]es (built-in generators and loaders), vertex
+//! normals ([`normals`]), object transforms with their normal matrix, the camera, and the
+//! scene that ties objects, materials, lights and camera together.
+//! All validation of user input happens here; what leaves this crate is valid.
+
+pub mod builtin;
+pub mod error;
+pub mod mesh;
+pub mod normals;
+pub mod obj;
+
+pub use error::{InputError, Location};
+pub use mesh::{Aabb, Mesh, MeshError};

@@ -1,0 +1,228 @@
+//! Indexed triangle meshes in object space.
+//!
+//! A [`Mesh`] is what every loader and every built-in generator produces and what the
+//! rasterizer consumes: positions, optional per-vertex normals and texture coordinates, and
+//! counter-clockwise (front-facing) triangles as index triples. A mesh that passed
+//! [`Mesh::validate`] has only finite coordinates and in-range indices; the renderer relies
+//! on that and does not check again.
+
+use glam::{Vec2, Vec3};
+
+/// An indexed triangle mesh in object space.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Mesh {
+    /// Vertex positions, object space.
+    pub positions: Vec<Vec3>,
+    /// Per-vertex normals (same length as `positions`), unit length, or `None` when the
+    /// source had none; [`crate::normals`] computes them.
+    pub normals: Option<Vec<Vec3>>,
+    /// Per-vertex texture coordinates (same length as `positions`), if the source had them.
+    pub uvs: Option<Vec<Vec2>>,
+    /// Triangles as indices into the vertex arrays, counter-clockwise seen from the front.
+    pub indices: Vec<[u32; 3]>,
+}
+
+/// An axis-aligned bounding box.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Aabb {
+    /// Smallest corner.
+    pub min: Vec3,
+    /// Largest corner.
+    pub max: Vec3,
+}
+
+impl Aabb {
+    /// The empty box: `min` is +inf and `max` is -inf, so any point grows it.
+    pub const EMPTY: Aabb = Aabb { min: Vec3::INFINITY, max: Vec3::NEG_INFINITY };
+
+    /// Grows the box to contain `p`.
+    #[inline]
+    pub fn include(&mut self, p: Vec3) {
+        self.min = self.min.min(p);
+        self.max = self.max.max(p);
+    }
+
+    /// Whether no point was ever added.
+    pub fn is_empty(&self) -> bool {
+        self.min.x > self.max.x
+    }
+
+    /// Centre of the box.
+    pub fn center(&self) -> Vec3 {
+        (self.min + self.max) * 0.5
+    }
+
+    /// Half the length of the box's diagonal: the radius of a sphere around [`Aabb::center`]
+    /// that contains the box.
+    pub fn radius(&self) -> f32 {
+        (self.max - self.min).length() * 0.5
+    }
+
+    /// The union of two boxes.
+    pub fn union(&self, other: &Aabb) -> Aabb {
+        Aabb { min: self.min.min(other.min), max: self.max.max(other.max) }
+    }
+}
+
+/// What is wrong with a mesh; see [`Mesh::validate`].
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum MeshError {
+    /// The mesh has no triangles.
+    #[error("the mesh has no triangles")]
+    Empty,
+    /// A coordinate is NaN or infinite.
+    #[error("vertex {vertex} has a non-finite {what} ({value:?})")]
+    NonFinite {
+        /// Index of the vertex.
+        vertex: usize,
+        /// `"position"`, `"normal"` or `"texture coordinate"`.
+        what: &'static str,
+        /// The offending value, for the message.
+        value: [f32; 3],
+    },
+    /// A triangle refers to a vertex that does not exist.
+    #[error("triangle {triangle} refers to vertex {index}, but the mesh has {vertex_count} vertices")]
+    IndexOutOfRange {
+        /// Index of the triangle.
+        triangle: usize,
+        /// The out-of-range vertex index.
+        index: u32,
+        /// Number of vertices.
+        vertex_count: usize,
+    },
+    /// A per-vertex array does not have one entry per position.
+    #[error("the mesh has {positions} positions but {count} {what}")]
+    LengthMismatch {
+        /// `"normals"` or `"texture coordinates"`.
+        what: &'static str,
+        /// Length of that array.
+        count: usize,
+        /// Number of positions.
+        positions: usize,
+    },
+}
+
+impl Mesh {
+    /// Number of triangles.
+    pub fn triangle_count(&self) -> usize {
+        self.indices.len()
+    }
+
+    /// Number of vertices.
+    pub fn vertex_count(&self) -> usize {
+        self.positions.len()
+    }
+
+    /// The bounding box of the positions.
+    pub fn bounds(&self) -> Aabb {
+        let mut b = Aabb::EMPTY;
+        for &p in &self.positions {
+            b.include(p);
+        }
+        b
+    }
+
+    /// The three corner positions of triangle `t`.
+    #[inline]
+    pub fn triangle(&self, t: usize) -> [Vec3; 3] {
+        let [a, b, c] = self.indices[t];
+        [self.positions[a as usize], self.positions[b as usize], self.positions[c as usize]]
+    }
+
+    /// Checks what the renderer assumes: at least one triangle, finite coordinates, in-range
+    /// indices and per-vertex arrays of the right length. Degenerate triangles and zero
+    /// normals are allowed: the renderer skips the former and never divides by the latter.
+    pub fn validate(&self) -> Result<(), MeshError> {
+        if self.indices.is_empty() {
+            return Err(MeshError::Empty);
+        }
+        for (i, p) in self.positions.iter().enumerate() {
+            if !p.is_finite() {
+                return Err(MeshError::NonFinite { vertex: i, what: "position", value: p.to_array() });
+            }
+        }
+        if let Some(normals) = &self.normals {
+            if normals.len() != self.positions.len() {
+                return Err(MeshError::LengthMismatch {
+                    what: "normals",
+                    count: normals.len(),
+                    positions: self.positions.len(),
+                });
+            }
+            for (i, n) in normals.iter().enumerate() {
+                if !n.is_finite() {
+                    return Err(MeshError::NonFinite { vertex: i, what: "normal", value: n.to_array() });
+                }
+            }
+        }
+        if let Some(uvs) = &self.uvs {
+            if uvs.len() != self.positions.len() {
+                return Err(MeshError::LengthMismatch {
+                    what: "texture coordinates",
+                    count: uvs.len(),
+                    positions: self.positions.len(),
+                });
+            }
+            for (i, uv) in uvs.iter().enumerate() {
+                if !uv.is_finite() {
+                    return Err(MeshError::NonFinite {
+                        vertex: i,
+                        what: "texture coordinate",
+                        value: [uv.x, uv.y, 0.0],
+                    });
+                }
+            }
+        }
+        let n = self.positions.len();
+        for (t, tri) in self.indices.iter().enumerate() {
+            for &index in tri {
+                if index as usize >= n {
+                    return Err(MeshError::IndexOutOfRange { triangle: t, index, vertex_count: n });
+                }
+            }
+        }
+        Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn tri() -> Mesh {
+        Mesh {
+            positions: vec![Vec3::ZERO, Vec3::X, Vec3::Y],
+            normals: None,
+            uvs: None,
+            indices: vec![[0, 1, 2]],
+        }
+    }
+
+    #[test]
+    fn valid_triangle_passes() {
+        assert_eq!(tri().validate(), Ok(()));
+    }
+
+    #[test]
+    fn rejects_nan_out_of_range_and_empty() {
+        let mut m = tri();
+        m.positions[1].y = f32::NAN;
+        assert!(matches!(m.validate(), Err(MeshError::NonFinite { vertex: 1, .. })));
+        let mut m = tri();
+        m.indices[0][2] = 3;
+        assert!(matches!(m.validate(), Err(MeshError::IndexOutOfRange { index: 3, .. })));
+        let mut m = tri();
+        m.indices.clear();
+        assert_eq!(m.validate(), Err(MeshError::Empty));
+        let mut m = tri();
+        m.normals = Some(vec![Vec3::Z]);
+        assert!(matches!(m.validate(), Err(MeshError::LengthMismatch { .. })));
+    }
+
+    #[test]
+    fn bounds_cover_positions() {
+        let b = tri().bounds();
+        assert_eq!(b.min, Vec3::ZERO);
+        assert_eq!(b.max, Vec3::new(1.0, 1.0, 0.0));
+    }
+}

@@ -1,0 +1,1 @@
+//! Vertex normals (to be written).

@@ -1,0 +1,1 @@
+//! OBJ loading (to be written).
