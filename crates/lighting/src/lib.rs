@@ -1,1 +1,35 @@
-//! placeholder
+//! # illume-lighting
+//!
+//! The lighting lecture's math as pure functions, with no I/O and no allocation, so the same
+//! formulas run per pixel on the CPU, can be mirrored in a shader language, and are tested
+//! analytically:
+//!
+//! - [`Rgb`]: linear colour with the lecture's channel-wise `*` ([`color`]);
+//! - [`light`]: directional, point and spot lights, each answering with an [`Incident`]
+//!   (direction to the light l and light colour S at a point);
+//! - [`reflection`]: reflection models, starting with the Phong illumination model
+//!   (ambient + Lambert diffuse + Phong or Blinn-Phong specular).
+//!
+//! ```
+//! use illume_lighting::{Directional, Light, Material, PhongIllumination, ReflectionModel, Rgb, Surface};
+//! use glam::Vec3;
+//!
+//! let lights = [Light::from(Directional::new(Vec3::NEG_Z, Rgb::WHITE))];
+//! let surface = Surface::new(Vec3::ZERO, Vec3::Z, Vec3::new(0.0, 0.0, 5.0));
+//! let m = Material::new(Rgb::new(0.8, 0.2, 0.2));
+//! let c = PhongIllumination::default().shade(&m, &surface, &lights, Rgb::splat(0.1));
+//! // ambient + diffuse + specular, head on: M_a*S_a + M_d*S + M_s*S
+//! assert!((c.r - (0.08 + 0.8 + 0.5)).abs() < 1e-5);
+//! ```
+
+pub mod color;
+pub mod light;
+pub mod material;
+pub mod reflection;
+pub mod surface;
+
+pub use color::Rgb;
+pub use light::{Attenuation, Directional, Incident, Light, Point, Spot};
+pub use material::Material;
+pub use reflection::{PhongIllumination, Reflection, ReflectionModel, Specular, Terms};
+pub use surface::Surface;

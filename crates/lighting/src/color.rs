@@ -1,0 +1,174 @@
+//! Linear RGB colour and the lecture's colour multiplication.
+//!
+//! The lecture's `*` operator multiplies channels independently:
+//!
+//! ```text
+//! (S_R, S_G, S_B) * (M_R, M_G, M_B) := (S_R·M_R, S_G·M_G, S_B·M_B)
+//! ```
+//!
+//! with S a light colour and M a material colour. [`Rgb`] implements it as `Mul<Rgb>`,
+//! beside scaling by a scalar (`Mul<f32>`) and addition. Values are linear (not sRGB) and
+//! unbounded: lighting sums may exceed 1, and clamping happens only when an image is
+//! written.
+
+use std::ops::{Add, AddAssign, Mul, MulAssign, Sub};
+
+/// A linear RGB colour (or light colour), one `f32` per channel, unbounded.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[repr(C)]
+pub struct Rgb {
+    /// Red.
+    pub r: f32,
+    /// Green.
+    pub g: f32,
+    /// Blue.
+    pub b: f32,
+}
+
+impl Rgb {
+    /// (0, 0, 0).
+    pub const BLACK: Rgb = Rgb::new(0.0, 0.0, 0.0);
+    /// (1, 1, 1).
+    pub const WHITE: Rgb = Rgb::new(1.0, 1.0, 1.0);
+
+    /// A colour from its three channels.
+    #[inline]
+    pub const fn new(r: f32, g: f32, b: f32) -> Rgb {
+        Rgb { r, g, b }
+    }
+
+    /// The grey `(v, v, v)`.
+    #[inline]
+    pub const fn splat(v: f32) -> Rgb {
+        Rgb { r: v, g: v, b: v }
+    }
+
+    /// The channels as an array.
+    #[inline]
+    pub const fn to_array(self) -> [f32; 3] {
+        [self.r, self.g, self.b]
+    }
+
+    /// A colour from an array of channels.
+    #[inline]
+    pub const fn from_array(a: [f32; 3]) -> Rgb {
+        Rgb { r: a[0], g: a[1], b: a[2] }
+    }
+
+    /// Each channel clamped to `[0, 1]`: what an 8-bit output can show.
+    #[inline]
+    pub fn clamp01(self) -> Rgb {
+        Rgb::new(self.r.clamp(0.0, 1.0), self.g.clamp(0.0, 1.0), self.b.clamp(0.0, 1.0))
+    }
+
+    /// `self·(1 - t) + other·t`.
+    #[inline]
+    pub fn lerp(self, other: Rgb, t: f32) -> Rgb {
+        self + (other - self) * t
+    }
+
+    /// The largest channel.
+    #[inline]
+    pub fn max_channel(self) -> f32 {
+        self.r.max(self.g).max(self.b)
+    }
+
+    /// Whether all channels are finite.
+    #[inline]
+    pub fn is_finite(self) -> bool {
+        self.r.is_finite() && self.g.is_finite() && self.b.is_finite()
+    }
+
+    /// Rec. 709 relative luminance, `0.2126 R + 0.7152 G + 0.0722 B`.
+    #[inline]
+    pub fn luminance(self) -> f32 {
+        0.2126 * self.r + 0.7152 * self.g + 0.0722 * self.b
+    }
+}
+
+/// The lecture's colour multiplication `S * M`, channel by channel.
+impl Mul<Rgb> for Rgb {
+    type Output = Rgb;
+    #[inline]
+    fn mul(self, m: Rgb) -> Rgb {
+        Rgb::new(self.r * m.r, self.g * m.g, self.b * m.b)
+    }
+}
+
+impl MulAssign<Rgb> for Rgb {
+    #[inline]
+    fn mul_assign(&mut self, m: Rgb) {
+        *self = *self * m;
+    }
+}
+
+/// Scaling by a scalar, e.g. `M * S · max(0, n·l)`.
+impl Mul<f32> for Rgb {
+    type Output = Rgb;
+    #[inline]
+    fn mul(self, s: f32) -> Rgb {
+        Rgb::new(self.r * s, self.g * s, self.b * s)
+    }
+}
+
+impl Mul<Rgb> for f32 {
+    type Output = Rgb;
+    #[inline]
+    fn mul(self, c: Rgb) -> Rgb {
+        c * self
+    }
+}
+
+impl MulAssign<f32> for Rgb {
+    #[inline]
+    fn mul_assign(&mut self, s: f32) {
+        *self = *self * s;
+    }
+}
+
+impl Add for Rgb {
+    type Output = Rgb;
+    #[inline]
+    fn add(self, o: Rgb) -> Rgb {
+        Rgb::new(self.r + o.r, self.g + o.g, self.b + o.b)
+    }
+}
+
+impl AddAssign for Rgb {
+    #[inline]
+    fn add_assign(&mut self, o: Rgb) {
+        *self = *self + o;
+    }
+}
+
+impl Sub for Rgb {
+    type Output = Rgb;
+    #[inline]
+    fn sub(self, o: Rgb) -> Rgb {
+        Rgb::new(self.r - o.r, self.g - o.g, self.b - o.b)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn star_operator_is_channel_wise() {
+        let s = Rgb::new(1.0, 0.5, 0.25);
+        let m = Rgb::new(0.2, 0.4, 0.8);
+        assert_eq!(s * m, Rgb::new(0.2, 0.2, 0.2));
+        // Commutative, and white is the identity.
+        assert_eq!(m * s, s * m);
+        assert_eq!(Rgb::WHITE * m, m);
+        // A red light on a green material reflects nothing.
+        assert_eq!(Rgb::new(1.0, 0.0, 0.0) * Rgb::new(0.0, 1.0, 0.0), Rgb::BLACK);
+    }
+
+    #[test]
+    fn no_clamping_until_asked() {
+        let c = Rgb::splat(0.75) + Rgb::splat(0.75);
+        assert_eq!(c, Rgb::splat(1.5));
+        assert_eq!(c.clamp01(), Rgb::WHITE);
+    }
+}

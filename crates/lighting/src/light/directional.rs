@@ -1,0 +1,47 @@
+//! Directional light: infinitely far away, parallel rays, like the sun.
+//!
+//! `l = -dir`, where `dir` is the direction in which the light travels. No falloff.
+
+use super::Incident;
+use crate::Rgb;
+use glam::Vec3;
+
+/// A light infinitely far away whose rays travel along `direction`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Directional {
+    /// Unit vector in which the light travels (world space). The lecture's `dir`.
+    direction: Vec3,
+    /// The light colour S (linear RGB, ≥ 0).
+    pub color: Rgb,
+}
+
+impl Directional {
+    /// A directional light travelling along `direction` (normalized here; a zero vector
+    /// becomes straight down, -y).
+    pub fn new(direction: Vec3, color: Rgb) -> Directional {
+        Directional { direction: direction.try_normalize().unwrap_or(Vec3::NEG_Y), color }
+    }
+
+    /// Unit vector in which the light travels.
+    pub fn direction(&self) -> Vec3 {
+        self.direction
+    }
+
+    /// The same for every point: `l = -dir`.
+    #[inline]
+    pub fn incident(&self) -> Incident {
+        Incident { to_light: -self.direction, color: self.color, distance: f32::INFINITY }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn l_is_minus_dir_normalized() {
+        let l = Directional::new(Vec3::new(0.0, -2.0, 0.0), Rgb::WHITE).incident();
+        assert_eq!(l.to_light, Vec3::Y);
+        assert_eq!(l.color, Rgb::WHITE);
+    }
+}

@@ -1,0 +1,51 @@
+//! Point light: a position in space radiating equally in all directions.
+//!
+//! `l = normalize(light_pos - pos)`; `S = colour · attenuation(|light_pos - pos|)`, where the
+//! attenuation is 1 by default (the lecture's model) and optionally one of [`Attenuation`]'s.
+
+use super::{direction_and_distance, Attenuation, Incident};
+use crate::Rgb;
+use glam::Vec3;
+
+/// A light at a position, radiating in all directions.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Point {
+    /// World-space position.
+    pub position: Vec3,
+    /// The light colour S (linear RGB, ≥ 0).
+    pub color: Rgb,
+    /// Falloff with distance; none by default.
+    pub attenuation: Attenuation,
+}
+
+impl Point {
+    /// A point light with no attenuation.
+    pub fn new(position: Vec3, color: Rgb) -> Point {
+        Point { position, color, attenuation: Attenuation::None }
+    }
+
+    /// The light at `pos`; `None` at the light's own position or beyond its range.
+    #[inline]
+    pub fn incident(&self, pos: Vec3) -> Option<Incident> {
+        let (to_light, distance) = direction_and_distance(pos, self.position)?;
+        if self.attenuation.beyond_range(distance) {
+            return None;
+        }
+        Some(Incident { to_light, color: self.color * self.attenuation.factor(distance), distance })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn l_points_to_the_light() {
+        let p = Point::new(Vec3::new(0.0, 3.0, 4.0), Rgb::WHITE);
+        let i = p.incident(Vec3::ZERO).unwrap();
+        assert!((i.to_light - Vec3::new(0.0, 0.6, 0.8)).length() < 1e-6);
+        assert_eq!(i.distance, 5.0);
+        assert_eq!(i.color, Rgb::WHITE, "no attenuation by default");
+        assert!(p.incident(p.position).is_none());
+    }
+}

@@ -1,0 +1,61 @@
+//! Reflection models: how is light reflected by a surface, and what colour results?
+//!
+//! A reflection model turns a [`Surface`], its [`Material`], the light set and the ambient
+//! light colour into one colour. The loop over lights lives here, once
+//! ([`ReflectionModel::shade`]'s default); a model only says what one light contributes
+//! ([`ReflectionModel::direct`]) and what the ambient term is ([`ReflectionModel::ambient`]).
+//!
+//! The set of models is closed, so the configuration is the enum [`Reflection`], matched once
+//! per draw; the renderer's loops are generic over [`ReflectionModel`] and monomorphized for
+//! each model, with no dynamic dispatch per pixel.
+
+mod phong;
+
+pub use phong::{PhongIllumination, Specular, Terms};
+
+use crate::{Incident, Light, Material, Rgb, Surface};
+
+/// A reflection model: the colour of one surface point.
+pub trait ReflectionModel: Send + Sync {
+    /// The ambient term for the global ambient light colour `s_ambient`.
+    fn ambient(&self, material: &Material, s_ambient: Rgb) -> Rgb;
+
+    /// What one light contributes at the surface point.
+    fn direct(&self, material: &Material, surface: &Surface, light: &Incident) -> Rgb;
+
+    /// The colour at `surface` under `lights` and ambient light `s_ambient`:
+    /// `ambient + Σ_lights direct`.
+    #[inline]
+    fn shade(&self, material: &Material, surface: &Surface, lights: &[Light], s_ambient: Rgb) -> Rgb {
+        let mut color = self.ambient(material, s_ambient);
+        for light in lights {
+            if let Some(incident) = light.incident(surface.position) {
+                color += self.direct(material, surface, &incident);
+            }
+        }
+        color
+    }
+}
+
+/// The reflection model of an object, as configured. Later variants add the stylised and
+/// environment-mapped models.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Reflection {
+    /// The Phong illumination model: ambient + diffuse + specular (Phong or Blinn-Phong lobe).
+    Phong(PhongIllumination),
+}
+
+impl Default for Reflection {
+    fn default() -> Reflection {
+        Reflection::Phong(PhongIllumination::default())
+    }
+}
+
+impl Reflection {
+    /// The model's name as the command line spells it.
+    pub fn name(&self) -> &'static str {
+        match self {
+            Reflection::Phong(_) => "phong",
+        }
+    }
+}

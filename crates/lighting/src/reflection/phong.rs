@@ -1,0 +1,208 @@
+//! The Phong illumination model.
+//!
+//! ```text
+//! Color    = ambient + Σ_lights (diffuse + specular)
+//! ambient  = M_a * S_ambient
+//! diffuse  = M_d * S · max(0, n·l)                  (Lambert; light from behind is ignored)
+//! specular = M_s * S · max(0, v·r)^p,  r = 2(n·l)n − l          (Phong)
+//!          = M_s * S · max(0, n·h)^p,  h = (l + v) / |l + v|      (Blinn-Phong)
+//! ```
+//!
+//! with n the unit normal, l the unit direction to the light, v the unit direction to the
+//! eye, S the light colour, M_* the material colours and p the specular exponent. Where
+//! n·l ≤ 0 the surface faces away from the light and gets neither diffuse nor specular: a
+//! highlight never appears on a surface turned away from the light (both lobes can be
+//! positive there otherwise). Each term can be switched off ([`Terms`]), so the lecture's
+//! ambient-only, diffuse-only and specular-only images can be made.
+
+use super::ReflectionModel;
+use crate::{Incident, Material, Rgb, Surface};
+
+/// Which specular lobe the model uses.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Specular {
+    /// Phong's `(v·r)^p` with the mirrored light direction r.
+    #[default]
+    Phong,
+    /// Blinn-Phong's `(n·h)^p` with the halfway vector h.
+    BlinnPhong,
+}
+
+/// Which terms of the model are evaluated.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Terms {
+    /// Include `M_a * S_ambient`.
+    pub ambient: bool,
+    /// Include the Lambert term.
+    pub diffuse: bool,
+    /// Include the specular term.
+    pub specular: bool,
+}
+
+impl Terms {
+    /// All three terms.
+    pub const ALL: Terms = Terms { ambient: true, diffuse: true, specular: true };
+}
+
+impl Default for Terms {
+    fn default() -> Terms {
+        Terms::ALL
+    }
+}
+
+/// The Phong illumination model with a choice of specular lobe and of terms.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct PhongIllumination {
+    /// The specular lobe.
+    pub specular: Specular,
+    /// Which terms are summed.
+    pub terms: Terms,
+}
+
+/// Lambert's cosine `max(0, n·l)`.
+#[inline]
+pub fn lambert(n_dot_l: f32) -> f32 {
+    n_dot_l.max(0.0)
+}
+
+/// Phong's lobe `max(0, v·r)^p` with `r = 2(n·l)n − l`.
+#[inline]
+pub fn phong_lobe(surface: &Surface, to_light: glam::Vec3, n_dot_l: f32, p: f32) -> f32 {
+    let r = 2.0 * n_dot_l * surface.normal - to_light;
+    surface.to_eye.dot(r).max(0.0).powf(p)
+}
+
+/// Blinn-Phong's lobe `max(0, n·h)^p` with `h = (l + v) / |l + v|`; zero when l = −v.
+#[inline]
+pub fn blinn_phong_lobe(surface: &Surface, to_light: glam::Vec3, p: f32) -> f32 {
+    match (to_light + surface.to_eye).try_normalize() {
+        Some(h) => surface.normal.dot(h).max(0.0).powf(p),
+        None => 0.0,
+    }
+}
+
+impl ReflectionModel for PhongIllumination {
+    #[inline]
+    fn ambient(&self, material: &Material, s_ambient: Rgb) -> Rgb {
+        if self.terms.ambient {
+            material.ambient * s_ambient
+        } else {
+            Rgb::BLACK
+        }
+    }
+
+    #[inline]
+    fn direct(&self, material: &Material, surface: &Surface, light: &Incident) -> Rgb {
+        let n_dot_l = surface.normal.dot(light.to_light);
+        if n_dot_l <= 0.0 {
+            return Rgb::BLACK;
+        }
+        let mut c = Rgb::BLACK;
+        if self.terms.diffuse {
+            c += material.diffuse * light.color * lambert(n_dot_l);
+        }
+        if self.terms.specular {
+            let lobe = match self.specular {
+                Specular::Phong => phong_lobe(surface, light.to_light, n_dot_l, material.shininess),
+                Specular::BlinnPhong => blinn_phong_lobe(surface, light.to_light, material.shininess),
+            };
+            c += material.specular * light.color * lobe;
+        }
+        c
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::{Directional, Light, Point};
+    use glam::Vec3;
+
+    fn mat() -> Material {
+        Material {
+            ambient: Rgb::new(0.1, 0.2, 0.3),
+            diffuse: Rgb::new(0.5, 0.4, 0.3),
+            specular: Rgb::new(0.3, 0.3, 0.3),
+            shininess: 20.0,
+        }
+    }
+
+    fn facing(n: Vec3, eye_dir: Vec3) -> Surface {
+        Surface { position: Vec3::ZERO, normal: n, to_eye: eye_dir.normalize() }
+    }
+
+    #[test]
+    fn head_on_light_gives_ka_sa_plus_kd_s_plus_ks_s() {
+        let m = mat();
+        let s = Rgb::new(1.0, 0.9, 0.8);
+        let sa = Rgb::splat(0.2);
+        let lights = [Light::from(Directional::new(-Vec3::Z, s))];
+        let surf = facing(Vec3::Z, Vec3::Z);
+        for spec in [Specular::Phong, Specular::BlinnPhong] {
+            let model = PhongIllumination { specular: spec, terms: Terms::ALL };
+            let c = model.shade(&m, &surf, &lights, sa);
+            let expect = m.ambient * sa + m.diffuse * s + m.specular * s;
+            assert!((c - expect).max_channel().abs() < 1e-6, "{spec:?}: {c:?} vs {expect:?}");
+        }
+    }
+
+    #[test]
+    fn lambert_follows_cosine_and_ignores_light_from_behind() {
+        let m = mat();
+        let model = PhongIllumination { terms: Terms { ambient: false, diffuse: true, specular: false }, ..Default::default() };
+        let surf = facing(Vec3::Y, Vec3::Y);
+        let at = |deg: f32| {
+            let l = Vec3::new(deg.to_radians().sin(), deg.to_radians().cos(), 0.0);
+            let light = Light::from(Directional::new(-l, Rgb::WHITE));
+            model.shade(&m, &surf, &[light], Rgb::BLACK)
+        };
+        let c60 = at(60.0);
+        assert!((c60.r - 0.5 * 0.5).abs() < 1e-6);
+        assert_eq!(at(120.0), Rgb::BLACK);
+    }
+
+    #[test]
+    fn no_specular_on_a_face_turned_away() {
+        let m = mat();
+        // Light just below the horizon, eye at the mirror direction: r·v would be positive
+        // without the n·l test.
+        let l = Vec3::new(1.0, -0.05, 0.0).normalize();
+        let surf = facing(Vec3::Y, Vec3::new(-1.0, 0.05, 0.0));
+        let light = Incident { to_light: l, color: Rgb::WHITE, distance: 1.0 };
+        for spec in [Specular::Phong, Specular::BlinnPhong] {
+            let model = PhongIllumination { specular: spec, terms: Terms::ALL };
+            assert_eq!(model.direct(&m, &surf, &light), Rgb::BLACK);
+        }
+    }
+
+    #[test]
+    fn phong_lobe_is_cos_power_of_angle_to_mirror() {
+        // l at 30° from n, v at 30° on the other side rotated 10° further: σ = 10°.
+        let n = Vec3::Y;
+        let l = Vec3::new(30f32.to_radians().sin(), 30f32.to_radians().cos(), 0.0);
+        let v = Vec3::new(-(40f32.to_radians().sin()), 40f32.to_radians().cos(), 0.0);
+        let surf = facing(n, v);
+        let got = phong_lobe(&surf, l, n.dot(l), 20.0);
+        let expect = 10f32.to_radians().cos().powf(20.0);
+        assert!((got - expect).abs() < 1e-5);
+        // Blinn-Phong: h bisects l and v, at -5° from n.
+        let got_b = blinn_phong_lobe(&surf, l, 20.0);
+        assert!((got_b - 5f32.to_radians().cos().powf(20.0)).abs() < 1e-5);
+    }
+
+    #[test]
+    fn terms_switch_off_independently() {
+        let m = mat();
+        let sa = Rgb::splat(0.5);
+        let lights = [Light::from(Point::new(Vec3::new(0.0, 0.0, 5.0), Rgb::WHITE))];
+        let surf = facing(Vec3::Z, Vec3::Z);
+        let only = |a, d, s| {
+            PhongIllumination { specular: Specular::Phong, terms: Terms { ambient: a, diffuse: d, specular: s } }
+                .shade(&m, &surf, &lights, sa)
+        };
+        let sum = only(true, false, false) + only(false, true, false) + only(false, false, true);
+        assert!((sum - only(true, true, true)).max_channel().abs() < 1e-6);
+        assert_eq!(only(true, false, false), m.ambient * sa);
+        assert_eq!(only(false, false, false), Rgb::BLACK);
+    }
+}
