@@ -1,1 +1,44 @@
-fn main() {}
+//! `illume`: render the lighting lecture from the command line.
+//!
+//! Exit codes: 0 success; 2 bad input or usage (a flag, a value out of range, a file that is
+//! missing or malformed); 1 any other failure (e.g. the output cannot be written).
+
+mod args;
+mod progress;
+mod render;
+
+use clap::Parser;
+use std::process::ExitCode;
+
+/// A failure, with the exit code it maps to.
+#[derive(Debug)]
+pub enum Failure {
+    /// Bad input or usage: exit code 2.
+    Input(illume_scene::InputError),
+    /// Anything else: exit code 1.
+    Other(String),
+}
+
+impl From<illume_scene::InputError> for Failure {
+    fn from(e: illume_scene::InputError) -> Failure {
+        Failure::Input(e)
+    }
+}
+
+fn main() -> ExitCode {
+    let cli = args::Cli::parse();
+    let result = match cli.command {
+        args::Command::Render(a) => render::run(&a),
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(Failure::Input(e)) => {
+            eprintln!("illume: error: {e}");
+            ExitCode::from(2)
+        }
+        Err(Failure::Other(e)) => {
+            eprintln!("illume: error: {e}");
+            ExitCode::from(1)
+        }
+    }
+}

@@ -6,10 +6,16 @@
 //! All validation of user input happens here; what leaves this crate is valid.
 
 pub mod builtin;
+pub mod camera;
 pub mod error;
 pub mod mesh;
 pub mod normals;
 pub mod obj;
+pub mod scene;
+pub mod transform;
 
+pub use camera::Camera;
 pub use error::{InputError, Location};
 pub use mesh::{Aabb, Mesh, MeshError};
+pub use scene::{Object, Scene, ShadingModel};
+pub use transform::Transform;

@@ -1,1 +1,516 @@
-//! OBJ loading (to be written).
+//! Wavefront OBJ meshes, read with the `tobj` crate.
+//!
+//! What is kept: positions (`v x y z [w]`, divided by w), texture coordinates (`vt u v`, as in
+//! the file: v points up), normals (`vn`, normalized) and faces (`f`, polygons fanned into
+//! triangles around their first vertex, in the file's winding). Every object and group (`o`,
+//! `g`) goes into one [`Mesh`]; a vertex used with different `vt`/`vn` becomes several
+//! vertices. Normals are kept only if every face vertex in the file has one (and all can be
+//! normalized), texture coordinates only if every face vertex has one; otherwise they are
+//! `None`, and normals get computed later ([`crate::normals::ensure_normals`]). Materials
+//! (`mtllib`, `usemtl`), vertex colours, lines (`l`) and everything else are ignored here.
+//!
+//! `tobj` reports no line numbers, so the text is first scanned once for what can be checked
+//! per line: the numbers of `v`, `vt` and `vn` (present, parseable and finite, also after the
+//! division by w) and the references of `f` (at least three, each `v`, `v/vt`, `v//vn` or
+//! `v/vt/vn`, not 0, and in range: 1..=count over the whole file, or -count-so-far..=-1 for
+//! relative references). Those problems are reported as `path:line: message`; what only
+//! shows after loading (an empty mesh, say) as `path: message`. No input makes this panic.
+
+use std::borrow::Cow;
+use std::path::Path;
+
+use glam::{Vec2, Vec3};
+
+use crate::error::InputError;
+use crate::mesh::Mesh;
+
+/// Reads and parses the OBJ file at `path`; see the module docs. Errors name the file and,
+/// where the problem is on one line, the line.
+pub fn load_obj(path: &Path) -> Result<Mesh, InputError> {
+    let bytes = std::fs::read(path).map_err(|e| InputError::in_file(path, format!("cannot read: {e}")))?;
+    parse_obj_bytes(&bytes, path)
+}
+
+/// [`parse_obj`] for raw file contents, which must be UTF-8.
+fn parse_obj_bytes(bytes: &[u8], path: &Path) -> Result<Mesh, InputError> {
+    let text = std::str::from_utf8(bytes).map_err(|e| {
+        let line = bytes[..e.valid_up_to()].iter().filter(|&&b| b == b'\n').count() + 1;
+        InputError::at_line(path, line, "this is not text (invalid UTF-8); is it really an OBJ file?")
+    })?;
+    parse_obj(text, path)
+}
+
+/// Parses OBJ `text` as if read from `path` (used in error messages only; material libraries
+/// are not loaded); see the module docs.
+pub fn parse_obj(text: &str, path: &Path) -> Result<Mesh, InputError> {
+    let source = prescan(text, path)?;
+    let options = tobj::LoadOptions {
+        single_index: true,
+        triangulate: true,
+        ignore_points: true,
+        ignore_lines: true,
+        ..Default::default()
+    };
+    let mut reader = source.as_bytes();
+    let (models, _materials) =
+        tobj::load_obj_buf(&mut reader, &options, |_| Err(tobj::LoadError::OpenFileFailed))
+            .map_err(|e| InputError::in_file(path, describe(e)))?;
+    let mesh = merge(&models, path)?;
+    mesh.validate().map_err(|e| InputError::in_file(path, e.to_string()))?;
+    Ok(mesh)
+}
+
+/// Readable words for what `tobj` reports; the pre-scan catches most of these with a line.
+fn describe(e: tobj::LoadError) -> String {
+    use tobj::LoadError as E;
+    match e {
+        E::ReadError => "cannot read the text".into(),
+        E::PositionParseError => "a vertex ('v') is not three numbers".into(),
+        E::ScalingByZeroError => "a vertex ('v') has w = 0".into(),
+        E::ColorParseError => "a vertex ('v') has a malformed colour".into(),
+        E::NormalParseError => "a normal ('vn') is not three numbers".into(),
+        E::TexcoordParseError => "a texture coordinate ('vt') is not two numbers".into(),
+        E::FaceParseError => "a face ('f') is malformed".into(),
+        E::InvalidPolygon => "a face ('f') has fewer than three vertices".into(),
+        E::FaceVertexOutOfBounds => "a face refers to a vertex the file does not define (yet)".into(),
+        E::FaceTexCoordOutOfBounds => {
+            "a face refers to a texture coordinate the file does not define (yet)".into()
+        }
+        E::FaceNormalOutOfBounds => "a face refers to a normal the file does not define (yet)".into(),
+        E::FaceColorOutOfBounds => "some vertices have a colour and others not".into(),
+        other => format!("cannot parse the OBJ data ({other})"),
+    }
+}
+
+/// Number of `v`, `vt` and `vn` elements.
+#[derive(Clone, Copy, Debug, Default)]
+struct Counts {
+    v: usize,
+    vt: usize,
+    vn: usize,
+}
+
+/// Checks every line `tobj` would trip over, with its line number, and returns the text to
+/// hand to `tobj`: the input, or a copy in which lines and statements that are ignored here
+/// anyway are blanked (lines, which `tobj` would turn into faces; malformed `usemtl`) or
+/// trimmed (vertex colours, which `tobj` rejects unless every vertex has one). Blank lines
+/// keep the line numbers.
+fn prescan<'a>(text: &'a str, path: &Path) -> Result<Cow<'a, str>, InputError> {
+    let mut total = Counts::default();
+    for line in text.lines() {
+        match line.split_whitespace().next() {
+            Some("v") => total.v += 1,
+            Some("vt") => total.vt += 1,
+            Some("vn") => total.vn += 1,
+            _ => {}
+        }
+    }
+
+    let mut seen = Counts::default();
+    let mut rewrite = false;
+    for (i, line) in text.lines().enumerate() {
+        let err = |message: String| InputError::at_line(path, i + 1, message);
+        let mut words = line.split_whitespace();
+        match words.next() {
+            Some("v") => {
+                let numbers: Vec<&str> = words.collect();
+                let xyz = numbers_at(&numbers, 3, "a vertex ('v') needs x y z").map_err(err)?;
+                match numbers.len() {
+                    3 => {}
+                    4 => {
+                        let w = number(numbers[3]).map_err(err)?;
+                        if w == 0.0 {
+                            return Err(err("a vertex ('v') has w = 0".into()));
+                        }
+                        if xyz.iter().any(|c| !(c / w).is_finite()) {
+                            return Err(err("a vertex ('v') is out of range after dividing by w".into()));
+                        }
+                    }
+                    6 => rewrite = true,
+                    n => {
+                        return Err(err(format!(
+                            "a vertex ('v') has x y z, optionally w or r g b; this one has {n} numbers"
+                        )))
+                    }
+                }
+                seen.v += 1;
+            }
+            Some("vt") => {
+                let numbers: Vec<&str> = words.take(2).collect();
+                numbers_at(&numbers, 2, "a texture coordinate ('vt') needs u v").map_err(err)?;
+                seen.vt += 1;
+            }
+            Some("vn") => {
+                let numbers: Vec<&str> = words.take(3).collect();
+                numbers_at(&numbers, 3, "a normal ('vn') needs x y z").map_err(err)?;
+                seen.vn += 1;
+            }
+            Some("f") => {
+                let mut corners = 0;
+                for reference in words {
+                    check_reference(reference, seen, total).map_err(err)?;
+                    corners += 1;
+                }
+                if corners < 3 {
+                    return Err(err(format!(
+                        "a face ('f') needs at least 3 vertices, this one has {corners}"
+                    )));
+                }
+            }
+            Some("l") => rewrite = true,
+            Some("usemtl") if usemtl_name_missing(line) => rewrite = true,
+            _ => {}
+        }
+    }
+    if !rewrite {
+        return Ok(Cow::Borrowed(text));
+    }
+
+    let mut copy = String::with_capacity(text.len());
+    for line in text.lines() {
+        let mut words = line.split_whitespace();
+        match words.next() {
+            Some("l") => {}
+            Some("usemtl") if usemtl_name_missing(line) => {}
+            Some("v") if line.split_whitespace().count() == 7 => {
+                copy.push('v');
+                for word in words.take(3) {
+                    copy.push(' ');
+                    copy.push_str(word);
+                }
+            }
+            _ => copy.push_str(line),
+        }
+        copy.push('\n');
+    }
+    Ok(Cow::Owned(copy))
+}
+
+/// `tobj` takes the material name after the first space and rejects an empty one.
+fn usemtl_name_missing(line: &str) -> bool {
+    match line.split_once(' ') {
+        Some((_, name)) => name.trim().is_empty(),
+        None => true,
+    }
+}
+
+/// Parses the first `n` of `words` as finite numbers.
+fn numbers_at(words: &[&str], n: usize, what: &str) -> Result<Vec<f32>, String> {
+    if words.len() < n {
+        return Err(format!("{what}, found {} number(s)", words.len()));
+    }
+    words[..n].iter().map(|w| number(w)).collect()
+}
+
+fn number(word: &str) -> Result<f32, String> {
+    match word.parse::<f32>() {
+        Ok(x) if x.is_finite() => Ok(x),
+        Ok(_) => Err(format!("'{word}' is not a finite number")),
+        Err(_) => Err(format!("'{word}' is not a number")),
+    }
+}
+
+/// Checks one face corner `v`, `v/vt`, `v//vn` or `v/vt/vn`.
+fn check_reference(reference: &str, seen: Counts, total: Counts) -> Result<(), String> {
+    let parts: Vec<&str> = reference.split('/').collect();
+    if parts.len() > 3 {
+        return Err(format!("'{reference}' is not a face vertex (v, v/vt, v//vn or v/vt/vn)"));
+    }
+    if parts[0].is_empty() {
+        return Err(format!("'{reference}' has no vertex index"));
+    }
+    let kinds = [
+        ("vertex", seen.v, total.v),
+        ("texture coordinate", seen.vt, total.vt),
+        ("normal", seen.vn, total.vn),
+    ];
+    for (part, (what, so_far, in_file)) in parts.iter().zip(kinds) {
+        if part.is_empty() {
+            continue;
+        }
+        let index: isize =
+            part.parse().map_err(|_| format!("'{part}' in '{reference}' is not a {what} index"))?;
+        if index == 0 {
+            return Err(format!("{what} index 0 in '{reference}': OBJ indices start at 1"));
+        }
+        if index > 0 && index.unsigned_abs() > in_file {
+            return Err(format!("{what} index {index} is out of range: the file has {in_file}"));
+        }
+        if index < 0 && index.unsigned_abs() > so_far {
+            return Err(format!("relative {what} index {index} is out of range: only {so_far} so far"));
+        }
+    }
+    Ok(())
+}
+
+/// Concatenates `tobj`'s models into one mesh, offsetting their indices.
+fn merge(models: &[tobj::Model], path: &Path) -> Result<Mesh, InputError> {
+    let models: Vec<&tobj::Mesh> = models.iter().map(|m| &m.mesh).filter(|m| !m.indices.is_empty()).collect();
+    if models.is_empty() {
+        return Err(InputError::in_file(
+            path,
+            "the file has no faces ('f' lines), so there is nothing to draw",
+        ));
+    }
+    let vertices: usize = models.iter().map(|m| m.positions.len() / 3).sum();
+    if vertices > u32::MAX as usize {
+        return Err(InputError::in_file(path, "too many vertices (more than 2^32)"));
+    }
+    let triangles: usize = models.iter().map(|m| m.indices.len() / 3).sum();
+    let with_normals = models.iter().all(|m| m.normals.len() == m.positions.len());
+    let with_uvs = models.iter().all(|m| m.texcoords.len() / 2 == m.positions.len() / 3);
+
+    let mut mesh = Mesh {
+        positions: Vec::with_capacity(vertices),
+        normals: with_normals.then(|| Vec::with_capacity(vertices)),
+        uvs: with_uvs.then(|| Vec::with_capacity(vertices)),
+        indices: Vec::with_capacity(triangles),
+    };
+    for m in models {
+        let base = mesh.positions.len() as u32;
+        let count = m.positions.len() / 3;
+        mesh.positions.extend(m.positions.chunks_exact(3).map(Vec3::from_slice));
+        if let Some(normals) = &mut mesh.normals {
+            normals.extend(m.normals.chunks_exact(3).take(count).map(Vec3::from_slice));
+        }
+        if let Some(uvs) = &mut mesh.uvs {
+            uvs.extend(m.texcoords.chunks_exact(2).take(count).map(Vec2::from_slice));
+        }
+        if m.indices.len() % 3 != 0 {
+            return Err(InputError::in_file(path, "the faces did not come out as triangles"));
+        }
+        for t in m.indices.chunks_exact(3) {
+            let tri = [t[0], t[1], t[2]];
+            if tri.iter().any(|&i| i as usize >= count) {
+                return Err(InputError::in_file(path, "a face refers to a vertex that does not exist"));
+            }
+            mesh.indices.push(tri.map(|i| base + i));
+        }
+    }
+    // Unit normals, as the mesh promises; one that cannot be normalized discards them all.
+    if let Some(normals) = &mut mesh.normals {
+        let unit: Option<Vec<Vec3>> = normals.iter().map(|n| crate::normals::normalize_robust(*n)).collect();
+        mesh.normals = unit;
+    }
+    Ok(mesh)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::error::Location;
+    use proptest::prelude::*;
+
+    fn parse(text: &str) -> Result<Mesh, InputError> {
+        parse_obj(text, Path::new("test.obj"))
+    }
+
+    fn line_of(e: &InputError) -> Option<usize> {
+        match e.location {
+            Some(Location::Line(l)) => Some(l),
+            _ => None,
+        }
+    }
+
+    const QUAD: &str = "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nf 1 2 3 4\n";
+
+    #[test]
+    fn quad_becomes_two_ccw_triangles() {
+        let m = parse(QUAD).unwrap();
+        assert_eq!(m.triangle_count(), 2);
+        assert_eq!(m.vertex_count(), 4);
+        assert_eq!(m.normals, None);
+        assert_eq!(m.uvs, None);
+        for t in 0..2 {
+            let [a, b, c] = m.triangle(t);
+            assert_eq!(crate::normals::face_normal(a, b, c), Some(Vec3::Z));
+        }
+    }
+
+    #[test]
+    fn negative_indices_are_relative() {
+        let text = "v 0 0 0\nv 1 0 0\nv 0 1 0\nf -3 -2 -1\nv 5 5 5\nf -4 -3 -1\n";
+        let m = parse(text).unwrap();
+        assert_eq!(m.triangle_count(), 2);
+        let [a, b, c] = m.triangle(1);
+        assert_eq!((a, b, c), (Vec3::ZERO, Vec3::X, Vec3::splat(5.0)));
+    }
+
+    #[test]
+    fn keeps_normals_and_uvs_when_every_vertex_has_them() {
+        let text = "v 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nvt 1 0\nvt 0 1\nvn 0 0 2\n\
+                    f 1/1/1 2/2/1 3/3/1\n";
+        let m = parse(text).unwrap();
+        assert_eq!(m.normals, Some(vec![Vec3::Z; 3]), "normalized");
+        assert_eq!(m.uvs.as_ref().unwrap()[2], Vec2::new(0.0, 1.0));
+        let missing = "v 0 0 0\nv 1 0 0\nv 0 1 0\nvn 0 0 1\nf 1//1 2//1 3\n";
+        assert_eq!(parse(missing).unwrap().normals, None);
+    }
+
+    #[test]
+    fn merges_objects_and_drops_attributes_one_lacks() {
+        let text = "o a\nv 0 0 0\nv 1 0 0\nv 0 1 0\nvn 0 0 1\nf 1//1 2//1 3//1\n\
+                    o b\nv 0 0 1\nv 1 0 1\nv 0 1 1\nf 4 5 6\n";
+        let m = parse(text).unwrap();
+        assert_eq!(m.triangle_count(), 2);
+        assert_eq!(m.vertex_count(), 6);
+        assert_eq!(m.normals, None);
+        assert_eq!(m.triangle(1), [Vec3::Z, Vec3::new(1.0, 0.0, 1.0), Vec3::new(0.0, 1.0, 1.0)]);
+    }
+
+    #[test]
+    fn w_divides_and_lines_colours_materials_are_ignored() {
+        let text = "mtllib x.mtl\nv 0 0 0 1\nv 2 0 0 2\nv 0 1 0 0.5 0.5 0.5\nv 0 0 1\nusemtl\n\
+                    usemtl red\nl 1 2 3\nf 1 2 3\n";
+        let m = parse(text).unwrap();
+        assert_eq!(m.triangle_count(), 1);
+        assert_eq!(m.positions[1], Vec3::X);
+    }
+
+    #[test]
+    fn missing_file_names_the_file() {
+        let path = Path::new("/nonexistent/illume/missing.obj");
+        let e = load_obj(path).unwrap_err();
+        assert_eq!(e.path.as_deref(), Some(path));
+        assert!(e.message.starts_with("cannot read: "), "{e}");
+        assert!(e.to_string().contains("missing.obj"), "{e}");
+    }
+
+    #[test]
+    fn loads_a_file() {
+        let path = std::env::temp_dir().join(format!("illume-obj-test-{}.obj", std::process::id()));
+        std::fs::write(&path, QUAD).unwrap();
+        let m = load_obj(&path);
+        std::fs::remove_file(&path).unwrap();
+        assert_eq!(m.unwrap().triangle_count(), 2);
+    }
+
+    #[test]
+    fn nan_vertex_names_its_line() {
+        let e = parse("v 0 0 0\nv 1 0 0\n# comment\nv nan 1 0\nf 1 2 3\n").unwrap_err();
+        assert_eq!(line_of(&e), Some(4), "{e}");
+        assert_eq!(e.path.as_deref(), Some(Path::new("test.obj")));
+        assert!(e.to_string().starts_with("test.obj:4: "), "{e}");
+        assert!(e.message.contains("nan"), "{e}");
+        let e = parse("v 0 0 0\nv 1e39 0 0\n").unwrap_err();
+        assert_eq!(line_of(&e), Some(2), "{e}");
+        let e = parse("v 0 0 0\nvn 0 inf 0\n").unwrap_err();
+        assert_eq!(line_of(&e), Some(2), "{e}");
+        let e = parse("v 0 0 0 0\n").unwrap_err();
+        assert_eq!(line_of(&e), Some(1), "{e}");
+    }
+
+    #[test]
+    fn index_out_of_range_names_its_line() {
+        let e = parse("v 0 0 0\nv 1 0 0\nv 0 1 0\n\nf 1 2 99\n").unwrap_err();
+        assert_eq!(line_of(&e), Some(5), "{e}");
+        assert!(e.message.contains("99"), "{e}");
+        for (text, line) in [
+            ("v 0 0 0\nv 1 0 0\nv 0 1 0\nf -4 -2 -1\n", 4),
+            ("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 0 1 2\n", 4),
+            ("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1/1 2/1 3/1\n", 4),
+            ("v 0 0 0\nv 1 0 0\nv 0 1 0\nvn 0 0 1\nf 1//2 2//1 3//1\n", 5),
+            ("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2\n", 4),
+            ("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 x\n", 4),
+            ("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1/1/1/1 2 3\n", 4),
+            ("v 0 0\n", 1),
+        ] {
+            let e = parse(text).unwrap_err();
+            assert_eq!(line_of(&e), Some(line), "{text:?}: {e}");
+        }
+    }
+
+    #[test]
+    fn garbage_and_empty_input_are_clear_errors() {
+        let e = parse("").unwrap_err();
+        assert!(e.message.contains("no faces"), "{e}");
+        let e = parse("hello world\nthis is not a mesh\n").unwrap_err();
+        assert!(e.message.contains("no faces"), "{e}");
+        let e = parse_obj_bytes(b"v 0 0 0\n\xff\xfe\x00binary", Path::new("b.obj")).unwrap_err();
+        assert_eq!(line_of(&e), Some(2), "{e}");
+        assert!(e.message.contains("UTF-8"), "{e}");
+    }
+
+    const VALID: &str = "# cube corner\nmtllib m.mtl\no one\nv 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0 1\n\
+                         vt 0 0\nvt 1 0\nvt 1 1\nvn 0 0 1\ng side\nusemtl m\ns 1\n\
+                         f 1/1/1 2/2/1 3/3/1 4/1/1\nf -4/-3/-1 -3/-2/-1 -2/-1/-1\nl 1 2\n\
+                         o two\nv 0 0 1 0.5 0.5 0.5\nf 1 2 5\nf 5//1 3//1 4//1\n";
+
+    const PIECES: [&str; 30] = [
+        "0",
+        "1",
+        "-1",
+        "-9",
+        "99",
+        "/",
+        "//",
+        " ",
+        "\n",
+        "v ",
+        "vt ",
+        "vn ",
+        "f ",
+        "l ",
+        "o ",
+        "g ",
+        "usemtl",
+        "nan",
+        "inf",
+        "-inf",
+        "1e39",
+        "1e-45",
+        ".",
+        "-",
+        "#",
+        "\t",
+        "\r\n",
+        "1/1/1",
+        "-2147483649",
+        "99999999999999999999999",
+    ];
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(256))]
+
+        #[test]
+        fn random_bytes_never_panic(bytes in proptest::collection::vec(any::<u8>(), 0..400)) {
+            if let Ok(m) = parse_obj_bytes(&bytes, Path::new("r.obj")) {
+                prop_assert_eq!(m.validate(), Ok(()));
+            }
+        }
+
+        #[test]
+        fn random_text_never_panics(text in "[vtnfl/0-9 .e+\\-\n#ogsu]{0,300}") {
+            if let Ok(m) = parse(&text) {
+                prop_assert_eq!(m.validate(), Ok(()));
+            }
+        }
+
+        #[test]
+        fn mutated_obj_never_panics(
+            edits in proptest::collection::vec((any::<usize>(), 0usize..3, 0..PIECES.len(), 0usize..8), 1..6)
+        ) {
+            let mut text = VALID.to_string();
+            for (at, op, piece, len) in edits {
+                let at = at % (text.len() + 1);
+                let end = (at + len).min(text.len());
+                match op {
+                    0 => text.insert_str(at, PIECES[piece]),
+                    1 => text.replace_range(at..end, ""),
+                    _ => text.replace_range(at..end, PIECES[piece]),
+                }
+            }
+            if let Ok(m) = parse(&text) {
+                prop_assert_eq!(m.validate(), Ok(()));
+                prop_assert!(m.normals.iter().flatten().all(|n| n.is_normalized()));
+            }
+        }
+    }
+
+    #[test]
+    fn valid_sample_parses() {
+        let m = parse(VALID).unwrap();
+        assert_eq!(m.triangle_count(), 5);
+        assert_eq!(m.normals, None, "the last face has a vertex without a normal");
+    }
+}

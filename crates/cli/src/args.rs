@@ -1,0 +1,156 @@
+//! Command-line arguments.
+
+use clap::{Args, Parser, Subcommand, ValueEnum};
+use std::path::PathBuf;
+
+const AFTER_HELP: &str = "\
+Exit codes:
+  0  success
+  1  failure other than bad input (e.g. the output file cannot be written)
+  2  bad input or usage: an unknown flag, a value out of range, a missing or malformed file
+
+Examples:
+  illume render                                   the showcase scene to render.png
+  illume render --mesh sphere --shading gouraud   a built-in mesh
+  illume render --mesh bunny.obj --out bunny.exr  an OBJ file, float OpenEXR output
+  illume render --terms specular --specular blinn-phong --shininess 80";
+
+/// illume renders the classic lighting lecture on the CPU: light sources (directional,
+/// point, spot), reflection models (Phong illumination with Phong or Blinn-Phong
+/// highlights) and shading models (flat, Gouraud, Phong).
+#[derive(Parser, Debug)]
+#[command(name = "illume", version, after_help = AFTER_HELP, propagate_version = true)]
+pub struct Cli {
+    #[command(subcommand)]
+    pub command: Command,
+}
+
+/// The subcommands.
+#[derive(Subcommand, Debug)]
+pub enum Command {
+    /// Render a scene to an image (PNG or OpenEXR). With no arguments, renders the built-in
+    /// showcase (the teapot on a plane under a directional, a point and a spot light) to
+    /// render.png.
+    #[command(after_help = AFTER_HELP)]
+    Render(RenderArgs),
+}
+
+/// Shading model: when the reflection model is evaluated.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum ShadingArg {
+    /// Once per triangle (face normal at the centroid).
+    Flat,
+    /// Once per vertex, colours interpolated.
+    Gouraud,
+    /// Once per pixel, normals interpolated.
+    Phong,
+}
+
+/// Reflection model.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum ReflectionArg {
+    /// The Phong illumination model: ambient + diffuse + specular.
+    Phong,
+}
+
+/// Specular lobe of the Phong illumination model.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum SpecularArg {
+    /// (v·r)^p, r the mirrored light direction.
+    Phong,
+    /// (n·h)^p, h the halfway vector.
+    BlinnPhong,
+}
+
+/// Output transfer function for PNG.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum EncodingArg {
+    /// The sRGB curve (what displays expect).
+    Srgb,
+    /// No transfer function (classic fixed-function OpenGL look).
+    Linear,
+}
+
+/// A term of the Phong illumination model.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum TermArg {
+    /// M_a * S_ambient.
+    Ambient,
+    /// M_d * S · max(0, n·l).
+    Diffuse,
+    /// M_s * S · (v·r)^p or (n·h)^p.
+    Specular,
+}
+
+/// Where vertex normals come from.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum NormalsArg {
+    /// The mesh's own normals, averaged face normals where it has none.
+    Auto,
+    /// Always average face normals: n_v = normalize(Σ n_k).
+    Average,
+}
+
+/// `illume render`.
+#[derive(Args, Debug)]
+pub struct RenderArgs {
+    /// Output file: .png (8- or 16-bit, see --bit-depth) or .exr (32-bit float, linear).
+    #[arg(long, short, default_value = "render.png", value_name = "FILE")]
+    pub out: PathBuf,
+    /// Image width in pixels (1 to 16384).
+    #[arg(long, default_value_t = 960)]
+    pub width: u32,
+    /// Image height in pixels (1 to 16384).
+    #[arg(long, default_value_t = 720)]
+    pub height: u32,
+    /// Render this mesh alone, with the default light rig and a camera that frames it:
+    /// a built-in name (sphere, icosphere, cube, plane, torus, teapot) or a Wavefront .obj file.
+    #[arg(long, value_name = "NAME|FILE.obj")]
+    pub mesh: Option<String>,
+    /// Level of detail for a built-in mesh (its subdivision parameter; see the README).
+    #[arg(long, value_name = "N")]
+    pub detail: Option<u32>,
+    /// Shading model for every object.
+    #[arg(long, value_enum)]
+    pub shading: Option<ShadingArg>,
+    /// Reflection model for every object.
+    #[arg(long, value_enum)]
+    pub reflection: Option<ReflectionArg>,
+    /// Specular lobe of the Phong illumination model.
+    #[arg(long, value_enum)]
+    pub specular: Option<SpecularArg>,
+    /// Specular exponent p for every object (≥ 0; large is shiny).
+    #[arg(long, value_name = "P")]
+    pub shininess: Option<f32>,
+    /// Which terms of the Phong illumination model to sum, comma-separated.
+    #[arg(long, value_enum, value_delimiter = ',', value_name = "TERMS")]
+    pub terms: Option<Vec<TermArg>>,
+    /// Vertex normals: the mesh's own, or averaged from face normals.
+    #[arg(long, value_enum, default_value_t = NormalsArg::Auto)]
+    pub normals: NormalsArg,
+    /// When averaging normals, weld vertices that share a position (smooth across seams).
+    #[arg(long)]
+    pub weld: bool,
+    /// When averaging normals, keep faces apart whose normals differ by more than this many
+    /// degrees (sharp creases stay sharp).
+    #[arg(long, value_name = "DEGREES")]
+    pub crease_angle: Option<f32>,
+    /// Supersampling anti-aliasing: samples per pixel, a square number (1, 4, 9, 16, ..., 64).
+    #[arg(long, default_value_t = 4, value_name = "N")]
+    pub samples: u32,
+    /// Skip triangles whose back faces the camera (default: draw them, lit two-sided).
+    #[arg(long)]
+    pub cull_back_faces: bool,
+    /// PNG transfer function; OpenEXR output is always linear.
+    #[arg(long, value_enum, default_value_t = EncodingArg::Srgb)]
+    pub encoding: EncodingArg,
+    /// PNG bits per channel: 8 or 16.
+    #[arg(long, default_value_t = 8, value_name = "BITS")]
+    pub bit_depth: u8,
+    /// Worker threads (default: one per core). The image is the same at any count.
+    #[arg(long, value_name = "N")]
+    pub threads: Option<usize>,
+    /// No progress bar.
+    #[arg(long, short)]
+    pub quiet: bool,
+}

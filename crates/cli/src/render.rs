@@ -1,0 +1,160 @@
+//! `illume render`: build the scene from the flags, render it, write the image.
+
+use crate::args::{EncodingArg, NormalsArg, ReflectionArg, RenderArgs, ShadingArg, SpecularArg, TermArg};
+use crate::progress::Bar;
+use crate::Failure;
+use illume_lighting::{PhongIllumination, Reflection, Specular, Terms};
+use illume_raster::{output, Encoding, Format, RenderSettings};
+use illume_scene::builtin::{self, Detail};
+use illume_scene::normals::{self, NormalOptions};
+use illume_scene::{InputError, Mesh, Scene, ShadingModel};
+use std::path::Path;
+use std::sync::Arc;
+
+/// Runs `illume render`.
+pub fn run(a: &RenderArgs) -> Result<(), Failure> {
+    let format = check_output(a)?;
+    let mut scene = match &a.mesh {
+        None => Scene::showcase(),
+        Some(m) => Scene::single(m, load_mesh(m, a.detail)?),
+    };
+    apply_overrides(&mut scene, a)?;
+    let settings = RenderSettings {
+        width: a.width,
+        height: a.height,
+        samples: a.samples,
+        ..RenderSettings::default()
+    };
+    settings.validate().map_err(flag_names)?;
+
+    let bar = Bar::new("rendering", a.quiet);
+    let report = |done: u64, total: u64| bar.update(done, total);
+    let image = with_threads(a.threads, || illume_raster::render_with_progress(&scene, &settings, Some(&report)))?
+        .map_err(flag_names)?;
+    bar.finish();
+    let encoding = match a.encoding {
+        EncodingArg::Srgb => Encoding::Srgb,
+        EncodingArg::Linear => Encoding::Linear,
+    };
+    output::write_image(&image, &a.out, format, encoding).map_err(|e| Failure::Other(e.to_string()))?;
+    if !a.quiet {
+        eprintln!("wrote {} ({}×{})", a.out.display(), image.width, image.height);
+    }
+    Ok(())
+}
+
+/// Runs `f` on a pool of `threads` workers, or on the global pool.
+pub fn with_threads<T: Send>(threads: Option<usize>, f: impl FnOnce() -> T + Send) -> Result<T, Failure> {
+    match threads {
+        None => Ok(f()),
+        Some(0) => Err(InputError::at_key("--threads", "must be at least 1").into()),
+        Some(n) => {
+            let pool = rayon::ThreadPoolBuilder::new()
+                .num_threads(n)
+                .build()
+                .map_err(|e| Failure::Other(format!("cannot start {n} threads: {e}")))?;
+            Ok(pool.install(f))
+        }
+    }
+}
+
+/// Renames settings keys to the flags that set them.
+fn flag_names(mut e: InputError) -> InputError {
+    if let Some(illume_scene::Location::Key(k)) = &e.location {
+        let flag = match k.as_str() {
+            "render.width" => Some("--width"),
+            "render.height" => Some("--height"),
+            "render.samples" => Some("--samples"),
+            _ => None,
+        };
+        if let Some(f) = flag {
+            e.location = Some(illume_scene::Location::Key(f.into()));
+        }
+    }
+    e
+}
+
+/// Checks the output flags before any work, so bad input never costs a render.
+fn check_output(a: &RenderArgs) -> Result<Format, InputError> {
+    if a.bit_depth != 8 && a.bit_depth != 16 {
+        return Err(InputError::at_key("--bit-depth", format!("must be 8 or 16, not {}", a.bit_depth)));
+    }
+    let format = Format::for_path(&a.out, a.bit_depth).ok_or_else(|| {
+        InputError::at_key("--out", format!("{}: the file name must end in .png or .exr", a.out.display()))
+    })?;
+    if let Some(dir) = a.out.parent() {
+        if !dir.as_os_str().is_empty() && !dir.is_dir() {
+            return Err(InputError::at_key("--out", format!("{}: no such directory", dir.display())));
+        }
+    }
+    if a.out.is_dir() {
+        return Err(InputError::at_key("--out", format!("{} is a directory", a.out.display())));
+    }
+    Ok(format)
+}
+
+/// A built-in mesh by name, or a mesh file.
+pub fn load_mesh(spec: &str, detail: Option<u32>) -> Result<Mesh, InputError> {
+    let detail = detail.map_or(Detail::Default, Detail::Level);
+    if let Some(mesh) = builtin::by_name(spec, detail) {
+        return Ok(mesh);
+    }
+    let path = Path::new(spec);
+    let ext = path.extension().and_then(|e| e.to_str()).map(|e| e.to_ascii_lowercase());
+    match ext.as_deref() {
+        Some("obj") => illume_scene::obj::load_obj(path),
+        _ => Err(InputError::at_key(
+            "--mesh",
+            format!("'{spec}' is neither a built-in mesh ({}) nor a .obj file", builtin::NAMES.join(", ")),
+        )),
+    }
+}
+
+/// Applies the flags that override the scene's objects.
+fn apply_overrides(scene: &mut Scene, a: &RenderArgs) -> Result<(), InputError> {
+    if let Some(p) = a.shininess {
+        if !(p.is_finite() && p >= 0.0) {
+            return Err(InputError::at_key("--shininess", format!("the exponent p must be finite and ≥ 0, not {p}")));
+        }
+    }
+    if let Some(c) = a.crease_angle {
+        if !(0.0..=180.0).contains(&c) {
+            return Err(InputError::at_key("--crease-angle", format!("must be between 0 and 180 degrees, not {c}")));
+        }
+    }
+    let recompute = a.normals == NormalsArg::Average || a.weld || a.crease_angle.is_some();
+    let opts = NormalOptions { weld: a.weld, crease_angle_deg: a.crease_angle };
+    for o in &mut scene.objects {
+        if recompute {
+            o.mesh = Arc::new(normals::compute_vertex_normals(&o.mesh, &opts));
+        }
+        if let Some(s) = a.shading {
+            o.shading = match s {
+                ShadingArg::Flat => ShadingModel::Flat,
+                ShadingArg::Gouraud => ShadingModel::Gouraud,
+                ShadingArg::Phong => ShadingModel::Phong,
+            };
+        }
+        if let Some(ReflectionArg::Phong) = a.reflection {
+            o.reflection = Reflection::Phong(PhongIllumination::default());
+        }
+        let Reflection::Phong(model) = &mut o.reflection;
+        if let Some(s) = a.specular {
+            model.specular = match s {
+                SpecularArg::Phong => Specular::Phong,
+                SpecularArg::BlinnPhong => Specular::BlinnPhong,
+            };
+        }
+        if let Some(terms) = &a.terms {
+            model.terms = Terms {
+                ambient: terms.contains(&TermArg::Ambient),
+                diffuse: terms.contains(&TermArg::Diffuse),
+                specular: terms.contains(&TermArg::Specular),
+            };
+        }
+        if let Some(p) = a.shininess {
+            o.material.shininess = p;
+        }
+    }
+    Ok(())
+}

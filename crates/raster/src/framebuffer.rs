@@ -1,0 +1,129 @@
+//! The framebuffer: colour and depth in square tiles, resolved to an [`Image`].
+//!
+//! The render target is cut into [`TILE`]×[`TILE`] tiles, each owning its colour and depth
+//! samples, so that tiles are rasterized in parallel with no sharing and no locks. With
+//! supersampling (`samples = s²`) the tiles hold `s×s` samples per output pixel on an
+//! ordered grid, and [`Framebuffer::resolve`] averages them in linear space.
+
+use illume_lighting::Rgb;
+use rayon::prelude::*;
+
+/// Tile edge length in samples.
+pub const TILE: i32 = 64;
+
+/// One tile's samples.
+pub struct Tile {
+    /// Left edge, in samples.
+    pub x0: i32,
+    /// Top edge, in samples.
+    pub y0: i32,
+    /// Width in samples (≤ TILE at the right border).
+    pub width: i32,
+    /// Height in samples.
+    pub height: i32,
+    /// Linear colour, row-major.
+    pub color: Vec<Rgb>,
+    /// Depth in [0, 1] (0 at the near plane); `+inf` where nothing was drawn.
+    pub depth: Vec<f32>,
+}
+
+/// A linear-light RGB image, row-major, top row first.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Image {
+    /// Width in pixels.
+    pub width: u32,
+    /// Height in pixels.
+    pub height: u32,
+    /// `width × height` linear colours, unclamped.
+    pub pixels: Vec<Rgb>,
+}
+
+impl Image {
+    /// The pixel at column `x`, row `y` (0 at the top).
+    #[inline]
+    pub fn get(&self, x: u32, y: u32) -> Rgb {
+        self.pixels[(y * self.width + x) as usize]
+    }
+}
+
+/// All tiles of the render target.
+pub struct Framebuffer {
+    /// Width in samples.
+    pub width: i32,
+    /// Height in samples.
+    pub height: i32,
+    /// Tiles per row.
+    pub tiles_x: i32,
+    /// Tiles per column.
+    pub tiles_y: i32,
+    /// Row-major tiles.
+    pub tiles: Vec<Tile>,
+}
+
+impl Framebuffer {
+    /// A `width × height`-sample target cleared to `background` and infinite depth.
+    pub fn new(width: i32, height: i32, background: Rgb) -> Framebuffer {
+        let tiles_x = (width + TILE - 1) / TILE;
+        let tiles_y = (height + TILE - 1) / TILE;
+        let mut tiles = Vec::with_capacity((tiles_x * tiles_y) as usize);
+        for ty in 0..tiles_y {
+            for tx in 0..tiles_x {
+                let (x0, y0) = (tx * TILE, ty * TILE);
+                let w = TILE.min(width - x0);
+                let h = TILE.min(height - y0);
+                let n = (w * h) as usize;
+                tiles.push(Tile {
+                    x0,
+                    y0,
+                    width: w,
+                    height: h,
+                    color: vec![background; n],
+                    depth: vec![f32::INFINITY; n],
+                });
+            }
+        }
+        Framebuffer { width, height, tiles_x, tiles_y, tiles }
+    }
+
+    /// The tile holding sample (x, y).
+    #[inline]
+    fn tile_at(&self, x: i32, y: i32) -> &Tile {
+        &self.tiles[((y / TILE) * self.tiles_x + x / TILE) as usize]
+    }
+
+    /// One sample's colour.
+    #[inline]
+    pub fn sample(&self, x: i32, y: i32) -> Rgb {
+        let t = self.tile_at(x, y);
+        t.color[((y - t.y0) * t.width + (x - t.x0)) as usize]
+    }
+
+    /// One sample's depth.
+    #[inline]
+    pub fn depth(&self, x: i32, y: i32) -> f32 {
+        let t = self.tile_at(x, y);
+        t.depth[((y - t.y0) * t.width + (x - t.x0)) as usize]
+    }
+
+    /// Averages each `s×s` block of samples into one pixel (a box filter in linear light).
+    pub fn resolve(&self, s: u32) -> Image {
+        let s = s as i32;
+        let (w, h) = (self.width / s, self.height / s);
+        let inv = 1.0 / (s * s) as f32;
+        let mut pixels = vec![Rgb::BLACK; (w * h) as usize];
+        pixels.par_chunks_mut(w as usize).enumerate().for_each(|(y, row)| {
+            let y = y as i32;
+            for (x, out) in row.iter_mut().enumerate() {
+                let x = x as i32;
+                let mut sum = Rgb::BLACK;
+                for j in 0..s {
+                    for i in 0..s {
+                        sum += self.sample(x * s + i, y * s + j);
+                    }
+                }
+                *out = if s == 1 { sum } else { sum * inv };
+            }
+        });
+        Image { width: w as u32, height: h as u32, pixels }
+    }
+}

@@ -1,0 +1,160 @@
+//! Triangle setup: fixed-point edge functions and the fill rule.
+//!
+//! Screen positions are snapped to 1/256 pixel ([`SUBPIXEL_BITS`]). For the triangle
+//! (v0, v1, v2), ordered so that its signed area is positive, the edge function of the
+//! edge opposite v_i is
+//!
+//! ```text
+//! E_i(p) = (x_k − x_j)(p_y − y_j) − (y_k − y_j)(p_x − x_j),   (j, k) = (i+1, i+2) mod 3
+//! ```
+//!
+//! exact in 64-bit integers. A pixel centre p is inside iff every `E_i(p) > 0`, or `= 0` on
+//! a top or left edge (the top-left rule, as Direct3D and OpenGL implementations use): two
+//! triangles that share an edge then cover every pixel along it exactly once, with no crack
+//! and no double hit. `E_i / (E_0 + E_1 + E_2)` are the screen-space barycentric coordinates.
+
+/// Bits of sub-pixel precision.
+pub const SUBPIXEL_BITS: u32 = 8;
+/// One pixel in fixed point.
+pub const ONE: i64 = 1 << SUBPIXEL_BITS;
+/// Half a pixel: pixel centres are at `x·ONE + HALF`.
+pub const HALF: i64 = ONE / 2;
+
+/// The screen-space geometry of one triangle, ready to rasterize.
+#[derive(Clone, Copy, Debug)]
+pub struct Edges {
+    /// ∂E_i/∂x for one pixel step (fixed point).
+    pub step_x: [i64; 3],
+    /// ∂E_i/∂y for one pixel step.
+    pub step_y: [i64; 3],
+    /// E_i at the centre of pixel (0, 0), with the fill-rule bias folded in: inside is
+    /// `E_i ≥ 0` for every i.
+    pub origin: [i64; 3],
+    /// `1 / (2·area)` in fixed-point units: turns E_i into barycentric coordinates.
+    pub inv_area2: f32,
+    /// Inclusive pixel bounding box, clamped to the viewport: (x0, y0, x1, y1).
+    pub bbox: [i32; 4],
+    /// Whether v1 and v2 were swapped to make the signed area positive.
+    pub swapped: bool,
+}
+
+/// Snaps a screen coordinate (pixels) to fixed point.
+#[inline]
+pub fn to_fixed(v: f32) -> i64 {
+    (v * ONE as f32).round() as i64
+}
+
+impl Edges {
+    /// Sets up the triangle with fixed-point screen corners `p` (x right, y down) in a
+    /// viewport of `width × height` pixels. `None` if it has zero area or covers no pixel
+    /// centre.
+    #[inline]
+    pub fn new(p: [[i64; 2]; 3], width: i32, height: i32) -> Option<Edges> {
+        let area2 = (p[1][0] - p[0][0]) * (p[2][1] - p[0][1]) - (p[2][0] - p[0][0]) * (p[1][1] - p[0][1]);
+        if area2 == 0 {
+            return None;
+        }
+        let swapped = area2 < 0;
+        let p = if swapped { [p[0], p[2], p[1]] } else { p };
+        let area2 = area2.abs();
+
+        let min_x = p[0][0].min(p[1][0]).min(p[2][0]);
+        let max_x = p[0][0].max(p[1][0]).max(p[2][0]);
+        let min_y = p[0][1].min(p[1][1]).min(p[2][1]);
+        let max_y = p[0][1].max(p[1][1]).max(p[2][1]);
+        // First and last pixel whose centre lies in [min, max].
+        let x0 = ((min_x - HALF + ONE - 1) >> SUBPIXEL_BITS).max(0);
+        let x1 = ((max_x - HALF) >> SUBPIXEL_BITS).min(width as i64 - 1);
+        let y0 = ((min_y - HALF + ONE - 1) >> SUBPIXEL_BITS).max(0);
+        let y1 = ((max_y - HALF) >> SUBPIXEL_BITS).min(height as i64 - 1);
+        if x0 > x1 || y0 > y1 {
+            return None;
+        }
+
+        let mut step_x = [0; 3];
+        let mut step_y = [0; 3];
+        let mut origin = [0; 3];
+        for i in 0..3 {
+            let (j, k) = ((i + 1) % 3, (i + 2) % 3);
+            let dx = p[k][0] - p[j][0];
+            let dy = p[k][1] - p[j][1];
+            // E(q) = dx·(q_y − y_j) − dy·(q_x − x_j), evaluated at the centre of pixel (0, 0).
+            let e0 = dx * (HALF - p[j][1]) - dy * (HALF - p[j][0]);
+            // Positive area with y down is clockwise on screen: a top edge runs right
+            // (dy = 0, dx > 0), a left edge runs up (dy < 0).
+            let top_left = (dy == 0 && dx > 0) || dy < 0;
+            origin[i] = if top_left { e0 } else { e0 - 1 };
+            step_x[i] = -dy * ONE;
+            step_y[i] = dx * ONE;
+        }
+        Some(Edges {
+            step_x,
+            step_y,
+            origin,
+            inv_area2: 1.0 / area2 as f32,
+            bbox: [x0 as i32, y0 as i32, x1 as i32, y1 as i32],
+            swapped,
+        })
+    }
+
+    /// The (biased) edge values at the centre of pixel (x, y).
+    #[inline]
+    pub fn at(&self, x: i32, y: i32) -> [i64; 3] {
+        let (x, y) = (x as i64, y as i64);
+        [
+            self.origin[0] + self.step_x[0] * x + self.step_y[0] * y,
+            self.origin[1] + self.step_x[1] * x + self.step_y[1] * y,
+            self.origin[2] + self.step_x[2] * x + self.step_y[2] * y,
+        ]
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn fixed(p: [[f32; 2]; 3]) -> [[i64; 2]; 3] {
+        p.map(|q| [to_fixed(q[0]), to_fixed(q[1])])
+    }
+
+    fn covered(e: &Edges) -> Vec<(i32, i32)> {
+        let mut v = vec![];
+        for y in e.bbox[1]..=e.bbox[3] {
+            for x in e.bbox[0]..=e.bbox[2] {
+                let ev = e.at(x, y);
+                if ev.iter().all(|&v| v >= 0) {
+                    v.push((x, y));
+                }
+            }
+        }
+        v
+    }
+
+    #[test]
+    fn shared_edge_through_pixel_centres_is_drawn_once() {
+        // A square split along its diagonal, which passes exactly through pixel centres.
+        let a = Edges::new(fixed([[0.5, 0.5], [8.5, 0.5], [8.5, 8.5]]), 16, 16).unwrap();
+        let b = Edges::new(fixed([[0.5, 0.5], [8.5, 8.5], [0.5, 8.5]]), 16, 16).unwrap();
+        let mut count = [[0u8; 16]; 16];
+        for (x, y) in covered(&a).into_iter().chain(covered(&b)) {
+            count[y as usize][x as usize] += 1;
+        }
+        for y in 0..16 {
+            for x in 0..16 {
+                let inside = (0..8).contains(&x) && (0..8).contains(&y);
+                assert_eq!(count[y][x], inside as u8, "pixel ({x},{y})");
+            }
+        }
+    }
+
+    #[test]
+    fn winding_does_not_matter_and_degenerates_vanish() {
+        let cw = Edges::new(fixed([[0.0, 0.0], [4.0, 0.0], [0.0, 4.0]]), 8, 8).unwrap();
+        let ccw = Edges::new(fixed([[0.0, 0.0], [0.0, 4.0], [4.0, 0.0]]), 8, 8).unwrap();
+        assert_eq!(covered(&cw), covered(&ccw));
+        assert!(ccw.swapped != cw.swapped);
+        assert!(Edges::new(fixed([[0.0, 0.0], [1.0, 1.0], [2.0, 2.0]]), 8, 8).is_none());
+        // Between pixel centres: no pixel.
+        assert!(Edges::new(fixed([[0.6, 0.6], [0.9, 0.6], [0.6, 0.9]]), 8, 8).is_none());
+    }
+}

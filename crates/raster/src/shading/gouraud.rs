@@ -1,0 +1,62 @@
+//! Gouraud shading: lighting per vertex, colours interpolated across the triangle.
+//!
+//! 1. the vertex normal n_v (from the mesh, or averaged from face normals);
+//! 2. the reflection model at each vertex with n_v;
+//! 3. the colours interpolated along the edges and scanlines (perspective-correct).
+//!
+//! With two-sided lighting each vertex is also lit with −n_v, for the triangles whose back
+//! the camera sees.
+
+use super::{blend_rgb, ShadeContext, Shader};
+use glam::Vec3;
+use illume_lighting::{ReflectionModel, Rgb};
+
+/// The Gouraud shading model.
+pub struct Gouraud<'a, R> {
+    /// The scene and object as the reflection model sees them.
+    pub ctx: ShadeContext<'a, R>,
+    /// Also light vertices with the flipped normal (needed unless back faces are culled).
+    pub two_sided: bool,
+}
+
+/// A vertex's colours for its front and back side.
+#[derive(Clone, Copy, Debug)]
+pub struct VertexColors {
+    front: Rgb,
+    back: Rgb,
+}
+
+impl<R: ReflectionModel> Shader for Gouraud<'_, R> {
+    type Vertex = VertexColors;
+    type Face = ();
+    type Varying = Rgb;
+
+    #[inline]
+    fn vertex(&self, world_position: Vec3, world_normal: Vec3) -> VertexColors {
+        let front = self.ctx.shade(world_position, world_normal);
+        let back = if self.two_sided { self.ctx.shade(world_position, -world_normal) } else { front };
+        VertexColors { front, back }
+    }
+
+    #[inline]
+    fn face(&self, _c: [&VertexColors; 3], _front: bool) {}
+
+    #[inline]
+    fn varying(&self, v: &VertexColors, front: bool) -> Rgb {
+        if front {
+            v.front
+        } else {
+            v.back
+        }
+    }
+
+    #[inline]
+    fn blend(v: &[Rgb; 3], w: [f32; 3]) -> Rgb {
+        blend_rgb(*v, w)
+    }
+
+    #[inline]
+    fn fragment(&self, _face: &(), c: &[Rgb; 3], b: [f32; 3]) -> Rgb {
+        blend_rgb(*c, b)
+    }
+}

@@ -1,0 +1,90 @@
+//! Shading models: when is the reflection model evaluated?
+//!
+//! | model | evaluated | interpolated across the triangle |
+//! |---|---|---|
+//! | [`Flat`] | once per triangle, face normal at the centroid | nothing (one colour) |
+//! | [`Gouraud`] | once per vertex, vertex normal | the vertex colours |
+//! | [`Phong`](PhongShading) | once per pixel | position and normal (renormalized) |
+//!
+//! Each is a [`Shader`]: a vertex stage, a per-triangle stage, and a fragment stage, with
+//! associated types for what flows between them. The rasterizer is generic over `Shader`,
+//! so each (shading model, reflection model) pair gets its own monomorphized pixel loop.
+//! Interpolation uses perspective-correct barycentric coordinates.
+//!
+//! Two-sided lighting: when the camera sees a triangle's back, the normal is flipped before
+//! lighting, so back faces are lit as the side they are.
+
+mod flat;
+mod gouraud;
+mod phong;
+
+pub use flat::Flat;
+pub use gouraud::Gouraud;
+pub use phong::PhongShading;
+
+use glam::Vec3;
+use illume_lighting::{Light, Material, ReflectionModel, Rgb, Surface};
+
+/// What a shader needs of the object and the scene: one per draw.
+#[derive(Clone, Copy)]
+pub struct ShadeContext<'a, R> {
+    /// The reflection model.
+    pub model: &'a R,
+    /// The object's material.
+    pub material: &'a Material,
+    /// World-space lights.
+    pub lights: &'a [Light],
+    /// S_ambient.
+    pub ambient: Rgb,
+    /// Eye position, world space.
+    pub eye: Vec3,
+    /// Whether the object's transform mirrors (its triangles' winding is reversed).
+    pub mirroring: bool,
+}
+
+impl<R: ReflectionModel> ShadeContext<'_, R> {
+    /// The reflection model at a world-space point with normal `normal` (any length).
+    #[inline]
+    pub fn shade(&self, position: Vec3, normal: Vec3) -> Rgb {
+        let surface = Surface::new(position, normal, self.eye);
+        self.model.shade(self.material, &surface, self.lights, self.ambient)
+    }
+}
+
+/// One shading model's stages.
+pub trait Shader: Sync {
+    /// The vertex stage's output for one mesh vertex (beside its clip position).
+    type Vertex: Copy + Send + Sync;
+    /// Constant over a triangle.
+    type Face: Copy + Send + Sync;
+    /// Interpolated across a triangle.
+    type Varying: Copy + Send + Sync;
+
+    /// The vertex stage, from the world-space position and unit (or zero) world normal.
+    fn vertex(&self, world_position: Vec3, world_normal: Vec3) -> Self::Vertex;
+
+    /// The per-triangle stage; `front` tells whether the camera sees the front side.
+    fn face(&self, corners: [&Self::Vertex; 3], front: bool) -> Self::Face;
+
+    /// What one corner contributes to the interpolation.
+    fn varying(&self, vertex: &Self::Vertex, front: bool) -> Self::Varying;
+
+    /// A weighted combination of three varyings (weights sum to 1); used for clipped corners
+    /// and for interpolation.
+    fn blend(v: &[Self::Varying; 3], w: [f32; 3]) -> Self::Varying;
+
+    /// The colour at a pixel with perspective-correct barycentric coordinates `b`.
+    fn fragment(&self, face: &Self::Face, corners: &[Self::Varying; 3], b: [f32; 3]) -> Rgb;
+}
+
+/// `Σ w_i v_i` for three vectors.
+#[inline]
+pub(crate) fn blend3(v: [Vec3; 3], w: [f32; 3]) -> Vec3 {
+    v[0] * w[0] + v[1] * w[1] + v[2] * w[2]
+}
+
+/// `Σ w_i c_i` for three colours.
+#[inline]
+pub(crate) fn blend_rgb(c: [Rgb; 3], w: [f32; 3]) -> Rgb {
+    c[0] * w[0] + c[1] * w[1] + c[2] * w[2]
+}

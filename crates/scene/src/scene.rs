@@ -1,0 +1,186 @@
+//! The scene: objects (mesh, transform, material, reflection and shading model), lights,
+//! the ambient light colour and an optional camera.
+
+use crate::builtin::{self, Detail};
+use crate::camera::Camera;
+use crate::mesh::{Aabb, Mesh};
+use crate::normals;
+use crate::transform::Transform;
+use glam::Vec3;
+use illume_lighting::{Directional, Light, Material, Point, Reflection, Rgb, Spot};
+use std::sync::Arc;
+
+/// When the reflection model is evaluated.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
+pub enum ShadingModel {
+    /// Once per triangle, with its face normal at its centroid.
+    Flat,
+    /// Once per vertex, with the vertex normal; colours interpolated across the triangle.
+    Gouraud,
+    /// Once per pixel, with the interpolated and renormalized normal.
+    #[default]
+    Phong,
+}
+
+impl ShadingModel {
+    /// All shading models, in the lecture's order.
+    pub const ALL: [ShadingModel; 3] = [ShadingModel::Flat, ShadingModel::Gouraud, ShadingModel::Phong];
+
+    /// The name as the command line spells it.
+    pub fn name(self) -> &'static str {
+        match self {
+            ShadingModel::Flat => "flat",
+            ShadingModel::Gouraud => "gouraud",
+            ShadingModel::Phong => "phong",
+        }
+    }
+}
+
+/// One thing to draw.
+#[derive(Clone, Debug)]
+pub struct Object {
+    /// A name for messages.
+    pub name: String,
+    /// The object-space mesh; it has normals (computed if the source had none) and passed
+    /// [`Mesh::validate`].
+    pub mesh: Arc<Mesh>,
+    /// Object to world.
+    pub transform: Transform,
+    /// Material colours and exponent.
+    pub material: Material,
+    /// How light is reflected.
+    pub reflection: Reflection,
+    /// When the reflection model is evaluated.
+    pub shading: ShadingModel,
+}
+
+impl Object {
+    /// An object with the default material, the Phong illumination model and Phong shading.
+    /// Computes vertex normals if the mesh has none.
+    pub fn new(name: impl Into<String>, mesh: Mesh, transform: Transform) -> Object {
+        Object {
+            name: name.into(),
+            mesh: Arc::new(normals::ensure_normals(mesh)),
+            transform,
+            material: Material::default(),
+            reflection: Reflection::default(),
+            shading: ShadingModel::default(),
+        }
+    }
+
+    /// The world-space bounding box.
+    pub fn world_bounds(&self) -> Aabb {
+        let mut b = Aabb::EMPTY;
+        for &p in &self.mesh.positions {
+            b.include(self.transform.point(p));
+        }
+        b
+    }
+}
+
+/// Everything that is rendered.
+#[derive(Clone, Debug, Default)]
+pub struct Scene {
+    /// The objects, drawn in this order.
+    pub objects: Vec<Object>,
+    /// Any number of lights of any kind.
+    pub lights: Vec<Light>,
+    /// S_ambient, the global ambient light colour.
+    pub ambient: Rgb,
+    /// The camera; `None` frames the scene's bounding box.
+    pub camera: Option<Camera>,
+}
+
+impl Scene {
+    /// The world-space bounding box of all objects.
+    pub fn bounds(&self) -> Aabb {
+        self.objects.iter().fold(Aabb::EMPTY, |b, o| b.union(&o.world_bounds()))
+    }
+
+    /// The scene's camera, or one that frames its bounding box from the front and slightly
+    /// above, with a 40° vertical field of view.
+    pub fn camera_or_framing(&self, aspect: f32) -> Camera {
+        self.camera.unwrap_or_else(|| Camera::framing(&self.bounds(), Vec3::new(0.0, 0.45, 1.0), 40.0, aspect))
+    }
+
+    /// `mesh` alone, scaled uniformly to a bounding radius of 1 around the origin, under
+    /// the default light rig (a key directional light, a point fill light and a spot from
+    /// above), with a camera that frames it.
+    pub fn single(name: &str, mesh: Mesh) -> Scene {
+        let b = mesh.bounds();
+        let scale = 1.0 / b.radius().max(1e-20);
+        let transform = Transform::new(
+            glam::Mat4::from_scale(Vec3::splat(scale)) * glam::Mat4::from_translation(-b.center()),
+        )
+        .unwrap_or(Transform::IDENTITY);
+        let mut object = Object::new(name, mesh, transform);
+        object.material = Material {
+            ambient: Rgb::new(0.75, 0.72, 0.65),
+            diffuse: Rgb::new(0.75, 0.72, 0.65),
+            specular: Rgb::splat(0.5),
+            shininess: 40.0,
+        };
+        Scene {
+            objects: vec![object],
+            lights: Scene::light_rig(),
+            ambient: Rgb::splat(0.1),
+            camera: None,
+        }
+    }
+
+    /// The default light rig for a subject of radius about 1 at the origin: a directional
+    /// key light from the upper left front, a point fill light on the right and a spot from
+    /// above.
+    pub fn light_rig() -> Vec<Light> {
+        vec![
+            Light::from(Directional::new(Vec3::new(0.5, -0.8, -0.6), Rgb::new(0.7, 0.68, 0.62))),
+            Light::from(Point::new(Vec3::new(3.0, 1.0, 2.5), Rgb::new(0.25, 0.3, 0.4))),
+            Light::from(Spot::new(Vec3::new(0.0, 4.0, 0.5), Vec3::new(0.0, -4.0, -0.5), 25.0_f32.to_radians(), Rgb::splat(0.3))),
+        ]
+    }
+
+    /// The built-in showcase: the teapot on a plane, lit by a directional, a point and a
+    /// spot light, seen from the front and above.
+    pub fn showcase() -> Scene {
+        let teapot_mesh = builtin::by_name("teapot", Detail::Default).expect("the teapot is built in");
+        let mut teapot = Object::new("teapot", teapot_mesh, Transform::IDENTITY);
+        teapot.material = Material {
+            ambient: Rgb::new(0.80, 0.18, 0.10),
+            diffuse: Rgb::new(0.80, 0.18, 0.10),
+            specular: Rgb::splat(0.6),
+            shininess: 48.0,
+        };
+        let floor_transform =
+            Transform::from_trs(Vec3::ZERO, Vec3::ZERO, Vec3::new(3.0, 1.0, 3.0)).expect("finite scale");
+        let mut floor = Object::new("floor", builtin::plane(8), floor_transform);
+        floor.material = Material {
+            ambient: Rgb::new(0.55, 0.58, 0.62),
+            diffuse: Rgb::new(0.55, 0.58, 0.62),
+            specular: Rgb::splat(0.15),
+            shininess: 16.0,
+        };
+        let lights = vec![
+            Light::from(Directional::new(Vec3::new(-0.4, -1.0, -0.6), Rgb::new(0.55, 0.55, 0.5))),
+            Light::from(Point::new(Vec3::new(2.5, 2.0, 2.0), Rgb::new(0.35, 0.4, 0.55))),
+            Light::from(Spot::new(
+                Vec3::new(-1.5, 3.0, 1.5),
+                Vec3::new(1.5, -3.0, -1.5),
+                22.0_f32.to_radians(),
+                Rgb::new(0.6, 0.55, 0.4),
+            )),
+        ];
+        Scene {
+            objects: vec![floor, teapot],
+            lights,
+            ambient: Rgb::splat(0.12),
+            camera: Some(Camera {
+                eye: Vec3::new(0.0, 1.9, 4.2),
+                target: Vec3::new(0.0, 0.55, 0.0),
+                up: Vec3::Y,
+                fov_y_deg: 40.0,
+                near: 0.1,
+                far: 50.0,
+            }),
+        }
+    }
+}
