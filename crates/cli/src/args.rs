@@ -120,7 +120,7 @@ pub struct RenderArgs {
     #[arg(long, value_enum)]
     pub specular: Option<SpecularArg>,
     /// Specular exponent p for every object (≥ 0; large is shiny).
-    #[arg(long, value_name = "P")]
+    #[arg(long, value_name = "P", allow_negative_numbers = true)]
     pub shininess: Option<f32>,
     /// Which terms of the Phong illumination model to sum, comma-separated.
     #[arg(long, value_enum, value_delimiter = ',', value_name = "TERMS")]
@@ -133,7 +133,7 @@ pub struct RenderArgs {
     pub weld: bool,
     /// When averaging normals, keep faces apart whose normals differ by more than this many
     /// degrees (sharp creases stay sharp).
-    #[arg(long, value_name = "DEGREES")]
+    #[arg(long, value_name = "DEGREES", allow_negative_numbers = true)]
     pub crease_angle: Option<f32>,
     /// Supersampling anti-aliasing: samples per pixel, a square number (1, 4, 9, 16, ..., 64).
     #[arg(long, default_value_t = 4, value_name = "N")]

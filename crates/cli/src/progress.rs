@@ -33,7 +33,10 @@ impl Bar {
         if self.quiet {
             return;
         }
-        if !self.shown.load(Ordering::Relaxed) && self.start.elapsed() >= SHOW_AFTER && !self.shown.swap(true, Ordering::AcqRel) {
+        if !self.shown.load(Ordering::Relaxed)
+            && self.start.elapsed() >= SHOW_AFTER
+            && !self.shown.swap(true, Ordering::AcqRel)
+        {
             self.bar.set_length(total);
             self.bar.set_draw_target(ProgressDrawTarget::stderr());
         }

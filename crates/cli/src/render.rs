@@ -19,18 +19,15 @@ pub fn run(a: &RenderArgs) -> Result<(), Failure> {
         Some(m) => Scene::single(m, load_mesh(m, a.detail)?),
     };
     apply_overrides(&mut scene, a)?;
-    let settings = RenderSettings {
-        width: a.width,
-        height: a.height,
-        samples: a.samples,
-        ..RenderSettings::default()
-    };
+    let settings =
+        RenderSettings { width: a.width, height: a.height, samples: a.samples, ..RenderSettings::default() };
     settings.validate().map_err(flag_names)?;
 
     let bar = Bar::new("rendering", a.quiet);
     let report = |done: u64, total: u64| bar.update(done, total);
-    let image = with_threads(a.threads, || illume_raster::render_with_progress(&scene, &settings, Some(&report)))?
-        .map_err(flag_names)?;
+    let image =
+        with_threads(a.threads, || illume_raster::render_with_progress(&scene, &settings, Some(&report)))?
+            .map_err(flag_names)?;
     bar.finish();
     let encoding = match a.encoding {
         EncodingArg::Srgb => Encoding::Srgb,
@@ -114,12 +111,18 @@ pub fn load_mesh(spec: &str, detail: Option<u32>) -> Result<Mesh, InputError> {
 fn apply_overrides(scene: &mut Scene, a: &RenderArgs) -> Result<(), InputError> {
     if let Some(p) = a.shininess {
         if !(p.is_finite() && p >= 0.0) {
-            return Err(InputError::at_key("--shininess", format!("the exponent p must be finite and ≥ 0, not {p}")));
+            return Err(InputError::at_key(
+                "--shininess",
+                format!("the exponent p must be finite and ≥ 0, not {p}"),
+            ));
         }
     }
     if let Some(c) = a.crease_angle {
         if !(0.0..=180.0).contains(&c) {
-            return Err(InputError::at_key("--crease-angle", format!("must be between 0 and 180 degrees, not {c}")));
+            return Err(InputError::at_key(
+                "--crease-angle",
+                format!("must be between 0 and 180 degrees, not {c}"),
+            ));
         }
     }
     let recompute = a.normals == NormalsArg::Average || a.weld || a.crease_angle.is_some();

@@ -131,7 +131,8 @@ mod tests {
     fn triangle_crossing_near_plane_keeps_front_part() {
         let planes = ClipPlanes::new(10.0, 10.0);
         // One vertex behind the eye (z < -w).
-        let v = [Vec4::new(0.0, 0.0, 0.5, 1.0), Vec4::new(1.0, 0.0, 0.5, 1.0), Vec4::new(0.0, 0.0, -3.0, 1.0)];
+        let v =
+            [Vec4::new(0.0, 0.0, 0.5, 1.0), Vec4::new(1.0, 0.0, 0.5, 1.0), Vec4::new(0.0, 0.0, -3.0, 1.0)];
         let codes = v.map(|p| planes.outcode(p));
         let poly = clip_triangle(&planes, v, codes);
         assert_eq!(poly.len, 4, "a quad remains");

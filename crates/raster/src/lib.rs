@@ -36,8 +36,8 @@ pub use output::{Encoding, Format};
 pub use settings::RenderSettings;
 
 use illume_lighting::{Reflection, ReflectionModel};
-use pipeline::{DrawParams, Progress};
 use illume_scene::{InputError, Object, Scene, ShadingModel};
+use pipeline::{DrawParams, Progress};
 use shading::{Flat, Gouraud, PhongShading, ShadeContext};
 
 /// Renders `scene` with `settings`; see [`render_with_progress`].
@@ -83,7 +83,9 @@ pub fn render_samples(
             cull_back_faces: settings.cull_back_faces,
         };
         match &object.reflection {
-            Reflection::Phong(model) => draw_object(&mut fb, scene, object, model, camera.eye, settings, &params, &progress),
+            Reflection::Phong(model) => {
+                draw_object(&mut fb, scene, object, model, camera.eye, settings, &params, &progress)
+            }
         }
     }
     Ok(fb)

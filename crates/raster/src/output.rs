@@ -125,7 +125,8 @@ pub enum WriteError {
 
 /// Writes `image` to `path` in `format`, through a temporary file renamed into place.
 pub fn write_image(image: &Image, path: &Path, format: Format, encoding: Encoding) -> Result<(), WriteError> {
-    let bytes = encode(image, format, encoding).map_err(|message| WriteError::Encode { path: path.into(), message })?;
+    let bytes = encode(image, format, encoding)
+        .map_err(|message| WriteError::Encode { path: path.into(), message })?;
     write_atomically(path, &bytes)
 }
 
@@ -192,7 +193,8 @@ mod tests {
 
     #[test]
     fn quantization_clamps_and_rounds() {
-        let img = Image { width: 3, height: 1, pixels: vec![Rgb::splat(-1.0), Rgb::splat(0.5), Rgb::splat(7.0)] };
+        let img =
+            Image { width: 3, height: 1, pixels: vec![Rgb::splat(-1.0), Rgb::splat(0.5), Rgb::splat(7.0)] };
         assert_eq!(to_rgb8(&img, Encoding::Linear), vec![0, 0, 0, 128, 128, 128, 255, 255, 255]);
         assert_eq!(to_rgb8(&img, Encoding::Srgb)[3], 188);
         assert_eq!(to_rgb16(&img, Encoding::Linear)[8], 65535);
@@ -202,7 +204,8 @@ mod tests {
     fn png_and_exr_round_trip() {
         let dir = std::env::temp_dir().join(format!("illume-out-{}", std::process::id()));
         fs::create_dir_all(&dir).unwrap();
-        let img = Image { width: 2, height: 1, pixels: vec![Rgb::new(0.25, 0.5, 1.0), Rgb::new(2.0, 0.0, 0.125)] };
+        let img =
+            Image { width: 2, height: 1, pixels: vec![Rgb::new(0.25, 0.5, 1.0), Rgb::new(2.0, 0.0, 0.125)] };
         let png = dir.join("a.png");
         write_image(&img, &png, Format::Png16, Encoding::Linear).unwrap();
         let back = image::open(&png).unwrap().into_rgb16();
@@ -212,7 +215,11 @@ mod tests {
         let back = image::open(&exr).unwrap().into_rgb32f();
         assert_eq!(back.get_pixel(1, 0).0, [2.0, 0.0, 0.125], "EXR keeps unclamped linear floats");
         // No temporary file left behind.
-        let leftovers: Vec<_> = fs::read_dir(&dir).unwrap().filter_map(|e| e.ok()).filter(|e| e.file_name().to_string_lossy().ends_with(".tmp")).collect();
+        let leftovers: Vec<_> = fs::read_dir(&dir)
+            .unwrap()
+            .filter_map(|e| e.ok())
+            .filter(|e| e.file_name().to_string_lossy().ends_with(".tmp"))
+            .collect();
         assert!(leftovers.is_empty());
         fs::remove_dir_all(&dir).unwrap();
     }

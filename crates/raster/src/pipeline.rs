@@ -19,8 +19,8 @@ use crate::framebuffer::{Framebuffer, Tile, TILE};
 use crate::setup::{to_fixed, Edges};
 use crate::shading::Shader;
 use glam::{Mat4, Vec4};
-use rayon::prelude::*;
 use illume_scene::{Mesh, Transform};
+use rayon::prelude::*;
 
 /// Triangles per batch: setup, binning and raster run batch after batch.
 pub const BATCH: usize = 1 << 16;
@@ -112,7 +112,8 @@ pub fn draw<S: Shader>(fb: &mut Framebuffer, shader: &S, p: &DrawParams, progres
         mirroring: t.is_mirroring(),
     };
     for batch in mesh.indices.chunks(BATCH) {
-        let chunks: Vec<Chunk<S>> = batch.par_chunks(CHUNK).map(|tris| setup_chunk(shader, &ctx, tris)).collect();
+        let chunks: Vec<Chunk<S>> =
+            batch.par_chunks(CHUNK).map(|tris| setup_chunk(shader, &ctx, tris)).collect();
         fb.tiles.par_iter_mut().enumerate().for_each(|(index, tile)| {
             raster_tile(shader, tile, index, &chunks);
             progress.tick();
@@ -185,7 +186,16 @@ fn setup_chunk<S: Shader>(shader: &S, ctx: &SetupContext<S::Vertex>, tris: &[[u3
                 pv[i] = S::blend(&vary, poly.weights[i]);
             }
             for i in 1..poly.len - 1 {
-                emit(shader, ctx, &mut chunk, &mut face, corners, front, [pr[0], pr[i], pr[i + 1]], [pv[0], pv[i], pv[i + 1]]);
+                emit(
+                    shader,
+                    ctx,
+                    &mut chunk,
+                    &mut face,
+                    corners,
+                    front,
+                    [pr[0], pr[i], pr[i + 1]],
+                    [pv[0], pv[i], pv[i + 1]],
+                );
             }
         }
     }
@@ -285,7 +295,13 @@ fn raster_tile<S: Shader>(shader: &S, tile: &mut Tile, index: usize, chunks: &[C
 /// triangles covered it: the rasterizer's fill rule made visible. A closed mesh seen from
 /// outside covers each pixel it hides twice (front and back); a mesh that tiles the screen
 /// once covers every pixel exactly once.
-pub fn coverage_counts(mesh: &Mesh, transform: &Transform, clip_from_world: Mat4, width: i32, height: i32) -> Vec<u32> {
+pub fn coverage_counts(
+    mesh: &Mesh,
+    transform: &Transform,
+    clip_from_world: Mat4,
+    width: i32,
+    height: i32,
+) -> Vec<u32> {
     struct Count;
     impl Shader for Count {
         type Vertex = ();

@@ -29,7 +29,13 @@ pub struct RenderSettings {
 
 impl Default for RenderSettings {
     fn default() -> RenderSettings {
-        RenderSettings { width: 960, height: 720, samples: 1, background: Rgb::splat(0.02), cull_back_faces: false }
+        RenderSettings {
+            width: 960,
+            height: 720,
+            samples: 1,
+            background: Rgb::splat(0.02),
+            cull_back_faces: false,
+        }
     }
 }
 
@@ -50,14 +56,20 @@ impl RenderSettings {
     pub fn validate(&self) -> Result<(), InputError> {
         for (key, v) in [("render.width", self.width), ("render.height", self.height)] {
             if v == 0 || v > MAX_SIZE {
-                return Err(InputError::at_key(key, format!("must be between 1 and {MAX_SIZE} pixels, not {v}")));
+                return Err(InputError::at_key(
+                    key,
+                    format!("must be between 1 and {MAX_SIZE} pixels, not {v}"),
+                ));
             }
         }
         let s = self.grid();
         if self.samples == 0 || s * s != self.samples || s > 8 {
             return Err(InputError::at_key(
                 "render.samples",
-                format!("must be a square number of samples per pixel (1, 4, 9, ..., 64), not {}", self.samples),
+                format!(
+                    "must be a square number of samples per pixel (1, 4, 9, ..., 64), not {}",
+                    self.samples
+                ),
             ));
         }
         if self.width * s > MAX_TARGET_SIZE || self.height * s > MAX_TARGET_SIZE {
@@ -102,7 +114,11 @@ mod tests {
     fn refuses_zero_huge_and_odd_samples() {
         let ok = RenderSettings::default();
         assert!(ok.validate().is_ok());
-        assert!(RenderSettings { width: 0, ..ok }.validate().unwrap_err().to_string().contains("render.width"));
+        assert!(RenderSettings { width: 0, ..ok }
+            .validate()
+            .unwrap_err()
+            .to_string()
+            .contains("render.width"));
         assert!(RenderSettings { samples: 2, ..ok }.validate().is_err());
         assert!(RenderSettings { samples: 16, ..ok }.validate().is_ok());
         let huge = RenderSettings { width: 16384, height: 16384, samples: 4, ..ok };

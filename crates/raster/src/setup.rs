@@ -139,10 +139,10 @@ mod tests {
         for (x, y) in covered(&a).into_iter().chain(covered(&b)) {
             count[y as usize][x as usize] += 1;
         }
-        for y in 0..16 {
-            for x in 0..16 {
-                let inside = (0..8).contains(&x) && (0..8).contains(&y);
-                assert_eq!(count[y][x], inside as u8, "pixel ({x},{y})");
+        for (y, row) in count.iter().enumerate() {
+            for (x, &c) in row.iter().enumerate() {
+                let inside = x < 8 && y < 8;
+                assert_eq!(c, inside as u8, "pixel ({x},{y})");
             }
         }
     }

@@ -7,7 +7,7 @@
 //! | `cube`      | the cube [-1, 1]³, flat faces                                | no levels                               | 12               | 12              |
 //! | `plane`     | the square [-1, 1]² in XZ at y = 0, facing +y                | n × n quads, n in 1..=4096              | 2n²              | n = 16: 512      |
 //! | `torus`     | in the XZ plane, major radius 1, minor radius 0.35           | `2n` around, `n` around the tube, n in 3..=4096 | 4n²      | n = 32: 4 096    |
-//! | `teapot`    | Newell's teapot, y up, on y = 0, height 1.575                | n × n steps per patch, n in 1..=1024    | 64n² - 8n        | n = 12: 9 120    |
+//! | `teapot`    | Newell's teapot, y up, on y = 0, height 1.575                | n × n steps per patch, n in 2..=1024    | 64n² - 8n        | n = 12: 9 120    |
 //!
 //! Levels outside the range are clamped. [`Detail::Triangles`] picks the level whose triangle
 //! count is closest to the request (the lower one on a tie), e.g. `Triangles(70_000)` gives a
@@ -94,7 +94,7 @@ const FAMILIES: [Family; 6] = [
     Family {
         name: "teapot",
         default: 12,
-        min: 1,
+        min: 2,
         max: 1024,
         triangles: |n| 64 * n as u64 * n as u64 - 8 * n as u64,
         build: teapot,
@@ -179,7 +179,7 @@ mod tests {
     #[test]
     fn triangle_counts_per_level_match_the_table() {
         for name in NAMES {
-            for level in [1, 2, 3, 5, 8] {
+            for level in [1, 2, 3, 5, 6, 8] {
                 let m = by_name(name, Detail::Level(level)).unwrap();
                 assert_eq!(m.validate(), Ok(()), "{name} {level}");
                 assert_eq!(
@@ -187,7 +187,11 @@ mod tests {
                     triangle_count(name, Detail::Level(level)).unwrap(),
                     "{name} level {level}"
                 );
-                assert_ccw_matches_normals(name, &m);
+                // Below 6 steps a triangle at the spout's rolled lip spans more of the curve
+                // than it can follow, so its face normal leaves the analytic ones.
+                if name != "teapot" || level >= 6 {
+                    assert_ccw_matches_normals(name, &m);
+                }
             }
         }
         assert_eq!(by_name("sphere", Detail::Default).unwrap().triangle_count(), 3968);

@@ -26,7 +26,14 @@ pub struct Camera {
 
 impl Default for Camera {
     fn default() -> Camera {
-        Camera { eye: Vec3::new(0.0, 0.0, 5.0), target: Vec3::ZERO, up: Vec3::Y, fov_y_deg: 45.0, near: 0.1, far: 100.0 }
+        Camera {
+            eye: Vec3::new(0.0, 0.0, 5.0),
+            target: Vec3::ZERO,
+            up: Vec3::Y,
+            fov_y_deg: 45.0,
+            near: 0.1,
+            far: 100.0,
+        }
     }
 }
 
@@ -56,7 +63,9 @@ impl Camera {
         if forward.length_squared() == 0.0 {
             return Err(InputError::at_key("camera.target", "must differ from camera.eye"));
         }
-        if forward.cross(self.up).length_squared() <= 1e-12 * forward.length_squared() * self.up.length_squared() {
+        if forward.cross(self.up).length_squared()
+            <= 1e-12 * forward.length_squared() * self.up.length_squared()
+        {
             return Err(InputError::at_key("camera.up", "must not be parallel to the view direction"));
         }
         Ok(())

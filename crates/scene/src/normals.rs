@@ -41,10 +41,15 @@ use crate::mesh::Mesh;
 /// The unit normal of the counter-clockwise triangle (a, b, c), `normalize((b - a) × (c - a))`,
 /// or `None` if the triangle is degenerate (zero area) or has non-finite coordinates.
 ///
-/// The cross product is scaled by its largest component before normalizing, so tiny but
-/// valid triangles (edges around 1e-20) still get a normal.
+/// Both edges are scaled to a largest component of 1 before the cross product, so neither
+/// tiny (edges around 1e-30) nor huge (around 1e38) triangles lose their normal to underflow
+/// or overflow.
 pub fn face_normal(a: Vec3, b: Vec3, c: Vec3) -> Option<Vec3> {
-    normalize_robust((b - a).cross(c - a))
+    let unit_max = |e: Vec3| {
+        let m = e.abs().max_element();
+        (m.is_finite() && m > 0.0).then(|| e / m)
+    };
+    normalize_robust(unit_max(b - a)?.cross(unit_max(c - a)?))
 }
 
 /// `v / |v|`, or `None` when `v` is zero or not finite. Dividing by the largest component
@@ -461,7 +466,8 @@ mod tests {
         let out = compute_vertex_normals(&m, &NormalOptions { weld: true, crease_angle_deg: None });
         let n = normals_of(&out);
         assert_eq!(n[0], n[3]);
-        let expected = (Vec3::Z + Vec3::NEG_Y).normalize();
+        // (0, X, Y) faces +z; (-0, Z, X) faces +y.
+        let expected = (Vec3::Z + Vec3::Y).normalize();
         assert!(n[0].abs_diff_eq(expected, EPS), "{}", n[0]);
     }
 }

@@ -44,6 +44,9 @@ fn parse_obj_bytes(bytes: &[u8], path: &Path) -> Result<Mesh, InputError> {
 /// are not loaded); see the module docs.
 pub fn parse_obj(text: &str, path: &Path) -> Result<Mesh, InputError> {
     let source = prescan(text, path)?;
+    // The update is needed when another crate turns on tobj's `merging` or `reordering`
+    // features, which add fields.
+    #[allow(clippy::needless_update)]
     let options = tobj::LoadOptions {
         single_index: true,
         triangulate: true,

@@ -100,7 +100,8 @@ impl Scene {
     /// The scene's camera, or one that frames its bounding box from the front and slightly
     /// above, with a 40° vertical field of view.
     pub fn camera_or_framing(&self, aspect: f32) -> Camera {
-        self.camera.unwrap_or_else(|| Camera::framing(&self.bounds(), Vec3::new(0.0, 0.45, 1.0), 40.0, aspect))
+        self.camera
+            .unwrap_or_else(|| Camera::framing(&self.bounds(), Vec3::new(0.0, 0.45, 1.0), 40.0, aspect))
     }
 
     /// `mesh` alone, scaled uniformly to a bounding radius of 1 around the origin, under
@@ -120,12 +121,7 @@ impl Scene {
             specular: Rgb::splat(0.5),
             shininess: 40.0,
         };
-        Scene {
-            objects: vec![object],
-            lights: Scene::light_rig(),
-            ambient: Rgb::splat(0.1),
-            camera: None,
-        }
+        Scene { objects: vec![object], lights: Scene::light_rig(), ambient: Rgb::splat(0.1), camera: None }
     }
 
     /// The default light rig for a subject of radius about 1 at the origin: a directional
@@ -135,7 +131,12 @@ impl Scene {
         vec![
             Light::from(Directional::new(Vec3::new(0.5, -0.8, -0.6), Rgb::new(0.7, 0.68, 0.62))),
             Light::from(Point::new(Vec3::new(3.0, 1.0, 2.5), Rgb::new(0.25, 0.3, 0.4))),
-            Light::from(Spot::new(Vec3::new(0.0, 4.0, 0.5), Vec3::new(0.0, -4.0, -0.5), 25.0_f32.to_radians(), Rgb::splat(0.3))),
+            Light::from(Spot::new(
+                Vec3::new(0.0, 4.0, 0.5),
+                Vec3::new(0.0, -4.0, -0.5),
+                25.0_f32.to_radians(),
+                Rgb::splat(0.3),
+            )),
         ]
     }
 
@@ -145,37 +146,37 @@ impl Scene {
         let teapot_mesh = builtin::by_name("teapot", Detail::Default).expect("the teapot is built in");
         let mut teapot = Object::new("teapot", teapot_mesh, Transform::IDENTITY);
         teapot.material = Material {
-            ambient: Rgb::new(0.80, 0.18, 0.10),
-            diffuse: Rgb::new(0.80, 0.18, 0.10),
-            specular: Rgb::splat(0.6),
-            shininess: 48.0,
+            ambient: Rgb::new(0.70, 0.14, 0.07),
+            diffuse: Rgb::new(0.70, 0.14, 0.07),
+            specular: Rgb::splat(1.0),
+            shininess: 60.0,
         };
         let floor_transform =
             Transform::from_trs(Vec3::ZERO, Vec3::ZERO, Vec3::new(3.0, 1.0, 3.0)).expect("finite scale");
         let mut floor = Object::new("floor", builtin::plane(8), floor_transform);
         floor.material = Material {
-            ambient: Rgb::new(0.55, 0.58, 0.62),
-            diffuse: Rgb::new(0.55, 0.58, 0.62),
-            specular: Rgb::splat(0.15),
-            shininess: 16.0,
+            ambient: Rgb::new(0.30, 0.32, 0.36),
+            diffuse: Rgb::new(0.30, 0.32, 0.36),
+            specular: Rgb::splat(0.2),
+            shininess: 24.0,
         };
         let lights = vec![
-            Light::from(Directional::new(Vec3::new(-0.4, -1.0, -0.6), Rgb::new(0.55, 0.55, 0.5))),
-            Light::from(Point::new(Vec3::new(2.5, 2.0, 2.0), Rgb::new(0.35, 0.4, 0.55))),
+            Light::from(Directional::new(Vec3::new(-0.5, -1.0, -0.7), Rgb::new(0.6, 0.6, 0.56))),
+            Light::from(Point::new(Vec3::new(2.5, 1.6, 1.8), Rgb::new(0.25, 0.32, 0.5))),
             Light::from(Spot::new(
-                Vec3::new(-1.5, 3.0, 1.5),
-                Vec3::new(1.5, -3.0, -1.5),
-                22.0_f32.to_radians(),
-                Rgb::new(0.6, 0.55, 0.4),
+                Vec3::new(-1.6, 3.2, 1.4),
+                Vec3::new(1.6, -3.2, -1.4),
+                18.0_f32.to_radians(),
+                Rgb::new(0.75, 0.62, 0.4),
             )),
         ];
         Scene {
             objects: vec![floor, teapot],
             lights,
-            ambient: Rgb::splat(0.12),
+            ambient: Rgb::splat(0.08),
             camera: Some(Camera {
-                eye: Vec3::new(0.0, 1.9, 4.2),
-                target: Vec3::new(0.0, 0.55, 0.0),
+                eye: Vec3::new(0.6, 2.1, 4.6),
+                target: Vec3::new(0.0, 0.5, 0.0),
                 up: Vec3::Y,
                 fov_y_deg: 40.0,
                 near: 0.1,

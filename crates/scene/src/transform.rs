@@ -134,7 +134,9 @@ mod tests {
 
     #[test]
     fn mirroring_and_singular() {
-        assert!(Transform::from_trs(Vec3::ZERO, Vec3::ZERO, Vec3::new(-1.0, 1.0, 1.0)).unwrap().is_mirroring());
+        assert!(Transform::from_trs(Vec3::ZERO, Vec3::ZERO, Vec3::new(-1.0, 1.0, 1.0))
+            .unwrap()
+            .is_mirroring());
         assert!(!Transform::IDENTITY.is_mirroring());
         assert!(Transform::from_trs(Vec3::ZERO, Vec3::ZERO, Vec3::new(0.0, 1.0, 1.0)).is_none());
         assert!(Transform::new(Mat4::from_cols_array(&[f32::NAN; 16])).is_none());
@@ -142,7 +144,8 @@ mod tests {
 
     #[test]
     fn trs_order_scale_then_rotate_then_translate() {
-        let t = Transform::from_trs(Vec3::new(1.0, 0.0, 0.0), Vec3::new(0.0, 90.0, 0.0), Vec3::splat(2.0)).unwrap();
+        let t = Transform::from_trs(Vec3::new(1.0, 0.0, 0.0), Vec3::new(0.0, 90.0, 0.0), Vec3::splat(2.0))
+            .unwrap();
         // x → scaled (2,0,0) → rotated 90° about y: (0,0,-2) → translated (1,0,-2).
         assert!((t.point(Vec3::X) - Vec3::new(1.0, 0.0, -2.0)).length() < 1e-5);
     }

@@ -113,11 +113,7 @@ impl Spot {
         if cone == 0.0 || self.attenuation.beyond_range(distance) {
             return None;
         }
-        Some(Incident {
-            to_light,
-            color: self.color * (cone * self.attenuation.factor(distance)),
-            distance,
-        })
+        Some(Incident { to_light, color: self.color * (cone * self.attenuation.factor(distance)), distance })
     }
 }
 

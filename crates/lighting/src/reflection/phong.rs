@@ -149,7 +149,10 @@ mod tests {
     #[test]
     fn lambert_follows_cosine_and_ignores_light_from_behind() {
         let m = mat();
-        let model = PhongIllumination { terms: Terms { ambient: false, diffuse: true, specular: false }, ..Default::default() };
+        let model = PhongIllumination {
+            terms: Terms { ambient: false, diffuse: true, specular: false },
+            ..Default::default()
+        };
         let surf = facing(Vec3::Y, Vec3::Y);
         let at = |deg: f32| {
             let l = Vec3::new(deg.to_radians().sin(), deg.to_radians().cos(), 0.0);
@@ -197,8 +200,11 @@ mod tests {
         let lights = [Light::from(Point::new(Vec3::new(0.0, 0.0, 5.0), Rgb::WHITE))];
         let surf = facing(Vec3::Z, Vec3::Z);
         let only = |a, d, s| {
-            PhongIllumination { specular: Specular::Phong, terms: Terms { ambient: a, diffuse: d, specular: s } }
-                .shade(&m, &surf, &lights, sa)
+            PhongIllumination {
+                specular: Specular::Phong,
+                terms: Terms { ambient: a, diffuse: d, specular: s },
+            }
+            .shade(&m, &surf, &lights, sa)
         };
         let sum = only(true, false, false) + only(false, true, false) + only(false, false, true);
         assert!((sum - only(true, true, true)).max_channel().abs() < 1e-6);

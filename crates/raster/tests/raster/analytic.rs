@@ -5,7 +5,12 @@ use illume_lighting::{Directional, Point, ReflectionModel, Spot, Surface};
 use illume_scene::builtin;
 
 fn mat() -> Material {
-    Material { ambient: Rgb::new(0.2, 0.1, 0.05), diffuse: Rgb::new(0.5, 0.4, 0.3), specular: Rgb::new(0.25, 0.25, 0.2), shininess: 30.0 }
+    Material {
+        ambient: Rgb::new(0.2, 0.1, 0.05),
+        diffuse: Rgb::new(0.5, 0.4, 0.3),
+        specular: Rgb::new(0.25, 0.25, 0.2),
+        shininess: 30.0,
+    }
 }
 
 /// The built-in plane turned to face +z (towards a camera on the +z axis).
@@ -14,7 +19,14 @@ fn wall(scale: f32) -> Transform {
 }
 
 fn front_camera(distance: f32) -> Camera {
-    Camera { eye: Vec3::new(0.0, 0.0, distance), target: Vec3::ZERO, up: Vec3::Y, fov_y_deg: 40.0, near: 0.1, far: 100.0 }
+    Camera {
+        eye: Vec3::new(0.0, 0.0, distance),
+        target: Vec3::ZERO,
+        up: Vec3::Y,
+        fov_y_deg: 40.0,
+        near: 0.1,
+        far: 100.0,
+    }
 }
 
 #[test]
@@ -32,12 +44,17 @@ fn head_on_plane_is_ka_sa_plus_kd_s_plus_ks_s() {
             let got = img.get(32, 32);
             match shading {
                 // Per pixel: exact at the centre.
-                ShadingModel::Phong => assert!(diff(got, expect) < 1.0 / 255.0, "{specular:?} {got:?} {expect:?}"),
+                ShadingModel::Phong => {
+                    assert!(diff(got, expect) < 1.0 / 255.0, "{specular:?} {got:?} {expect:?}")
+                }
                 // Flat evaluates at the centroid of each half of the quad, Gouraud at the
                 // corners: the diffuse and ambient parts are exact, the highlight is not.
                 _ => {
                     let no_spec = m.ambient * sa + m.diffuse * s;
-                    assert!(got.r >= no_spec.r - 1.0 / 255.0 && got.r <= expect.r + 1.0 / 255.0, "{shading:?} {got:?}");
+                    assert!(
+                        got.r >= no_spec.r - 1.0 / 255.0 && got.r <= expect.r + 1.0 / 255.0,
+                        "{shading:?} {got:?}"
+                    );
                 }
             }
         }
@@ -54,7 +71,14 @@ fn phong_shading_matches_the_formula_at_every_pixel() {
         Spot::new(Vec3::new(-0.5, 2.0, 0.0), Vec3::NEG_Y, 30f32.to_radians(), Rgb::new(0.3, 0.4, 0.5)).into(),
     ];
     let floor = Transform::from_trs(Vec3::ZERO, Vec3::ZERO, Vec3::splat(3.0)).unwrap();
-    let cam = Camera { eye: Vec3::new(0.0, 2.5, 3.0), target: Vec3::ZERO, up: Vec3::Y, fov_y_deg: 45.0, near: 0.1, far: 50.0 };
+    let cam = Camera {
+        eye: Vec3::new(0.0, 2.5, 3.0),
+        target: Vec3::ZERO,
+        up: Vec3::Y,
+        fov_y_deg: 45.0,
+        near: 0.1,
+        far: 50.0,
+    };
     let sa = Rgb::splat(0.1);
     let o = object(builtin::plane(4), floor, m, ShadingModel::Phong, Specular::Phong, Terms::ALL);
     let sc = scene(vec![o], lights.clone(), sa, cam);
@@ -93,9 +117,17 @@ fn spot_lit_region_ends_at_theta() {
     // Camera straight above a floor, spot straight down from height 1 with θ = 25°: the
     // lit disc has radius tan 25°.
     let theta = 25f32;
-    let m = Material { ambient: Rgb::splat(0.1), diffuse: Rgb::splat(0.8), specular: Rgb::BLACK, shininess: 1.0 };
+    let m =
+        Material { ambient: Rgb::splat(0.1), diffuse: Rgb::splat(0.8), specular: Rgb::BLACK, shininess: 1.0 };
     let floor = Transform::from_trs(Vec3::ZERO, Vec3::ZERO, Vec3::splat(2.0)).unwrap();
-    let cam = Camera { eye: Vec3::new(0.0, 3.0, 0.0), target: Vec3::ZERO, up: Vec3::NEG_Z, fov_y_deg: 30.0, near: 0.1, far: 10.0 };
+    let cam = Camera {
+        eye: Vec3::new(0.0, 3.0, 0.0),
+        target: Vec3::ZERO,
+        up: Vec3::NEG_Z,
+        fov_y_deg: 30.0,
+        near: 0.1,
+        far: 10.0,
+    };
     let spot = Spot::new(Vec3::new(0.0, 1.0, 0.0), Vec3::NEG_Y, theta.to_radians(), Rgb::WHITE);
     let sa = Rgb::WHITE;
     for shading in [ShadingModel::Phong] {
@@ -115,7 +147,10 @@ fn spot_lit_region_ends_at_theta() {
                     assert!(got.r > ambient_only.r + 0.1, "({x},{y}) at {angle}° should be lit: {got:?}");
                     inside += 1;
                 } else if angle > theta + 0.3 {
-                    assert!(diff(got, ambient_only) < 1e-6, "({x},{y}) at {angle}° should be ambient only: {got:?}");
+                    assert!(
+                        diff(got, ambient_only) < 1e-6,
+                        "({x},{y}) at {angle}° should be ambient only: {got:?}"
+                    );
                     outside += 1;
                 }
             }
@@ -145,7 +180,14 @@ fn highlights_peak_where_the_formulas_predict() {
     let (w, h) = (160, 160);
     let m = Material { ambient: Rgb::BLACK, diffuse: Rgb::BLACK, specular: Rgb::WHITE, shininess: 200.0 };
     for specular in [Specular::Phong, Specular::BlinnPhong] {
-        let o = object(builtin::uv_sphere(256, 128), Transform::IDENTITY, m, ShadingModel::Phong, specular, Terms::ALL);
+        let o = object(
+            builtin::uv_sphere(256, 128),
+            Transform::IDENTITY,
+            m,
+            ShadingModel::Phong,
+            specular,
+            Terms::ALL,
+        );
         let sc = scene(vec![o], vec![Point::new(light_pos, Rgb::WHITE).into()], Rgb::BLACK, cam);
         let img = draw(&sc, w, h);
         // Brute force over the unit sphere's visible pixels: intersect each pixel's ray with
@@ -196,7 +238,8 @@ fn flat_shading_is_one_colour_per_triangle_from_the_centroid() {
     let [a, b, c] = tri.triangle(0);
     let centroid = (a + b + c) / 3.0;
     let n = (b - a).cross(c - a);
-    let expect = PhongIllumination::default().shade(&m, &Surface::new(centroid, n, cam.eye), &[light.into()], sa);
+    let expect =
+        PhongIllumination::default().shade(&m, &Surface::new(centroid, n, cam.eye), &[light.into()], sa);
     let mut covered = 0;
     for p in &img.pixels {
         if *p != Rgb::BLACK {
@@ -212,7 +255,12 @@ fn gouraud_interpolates_vertex_colours_linearly() {
     // A triangle at constant depth, so perspective-correct and screen-linear agree.
     let normals = [Vec3::new(0.6, 0.0, 0.8), Vec3::new(-0.6, 0.0, 0.8), Vec3::new(0.0, 0.6, 0.8)];
     let pos = [Vec3::new(-1.0, -1.0, 0.0), Vec3::new(1.0, -1.0, 0.0), Vec3::new(0.0, 1.0, 0.0)];
-    let tri = Mesh { positions: pos.to_vec(), normals: Some(normals.to_vec()), uvs: None, indices: vec![[0, 1, 2]] };
+    let tri = Mesh {
+        positions: pos.to_vec(),
+        normals: Some(normals.to_vec()),
+        uvs: None,
+        indices: vec![[0, 1, 2]],
+    };
     let light = Directional::new(Vec3::new(-0.3, -0.2, -1.0), Rgb::WHITE);
     let m = mat();
     let sa = Rgb::splat(0.2);
@@ -222,7 +270,9 @@ fn gouraud_interpolates_vertex_colours_linearly() {
     let (w, h) = (90, 90);
     let img = draw(&sc, w, h);
     let model = PhongIllumination::default();
-    let vc: Vec<Rgb> = (0..3).map(|i| model.shade(&m, &Surface::new(pos[i], normals[i], cam.eye), &[light.into()], sa)).collect();
+    let vc: Vec<Rgb> = (0..3)
+        .map(|i| model.shade(&m, &Surface::new(pos[i], normals[i], cam.eye), &[light.into()], sa))
+        .collect();
     let mut checked = 0;
     for y in 0..h {
         for x in 0..w {
@@ -231,7 +281,11 @@ fn gouraud_interpolates_vertex_colours_linearly() {
             // Barycentric coordinates of p in the triangle.
             let area = |a: Vec3, b: Vec3, c: Vec3| (b - a).cross(c - a).z;
             let total = area(pos[0], pos[1], pos[2]);
-            let l = [area(p, pos[1], pos[2]) / total, area(pos[0], p, pos[2]) / total, area(pos[0], pos[1], p) / total];
+            let l = [
+                area(p, pos[1], pos[2]) / total,
+                area(pos[0], p, pos[2]) / total,
+                area(pos[0], pos[1], p) / total,
+            ];
             if l.iter().any(|&v| v < 0.02) {
                 continue;
             }
@@ -312,7 +366,13 @@ fn back_faces_are_lit_with_the_flipped_normal() {
         assert!(diff(img.get(16, 16), Rgb::WHITE) < 1e-5, "{shading:?}: {:?}", img.get(16, 16));
         let culled = illume_raster::render(
             &sc,
-            &RenderSettings { width: 33, height: 33, samples: 1, background: Rgb::BLACK, cull_back_faces: true },
+            &RenderSettings {
+                width: 33,
+                height: 33,
+                samples: 1,
+                background: Rgb::BLACK,
+                cull_back_faces: true,
+            },
         )
         .unwrap();
         assert!(culled.pixels.iter().all(|p| *p == Rgb::BLACK));
@@ -323,7 +383,8 @@ fn back_faces_are_lit_with_the_flipped_normal() {
 fn mirrored_objects_keep_their_front_faces() {
     let m = Material { ambient: Rgb::BLACK, diffuse: Rgb::WHITE, specular: Rgb::BLACK, shininess: 1.0 };
     let light = Directional::new(Vec3::NEG_Z, Rgb::WHITE);
-    let settings = RenderSettings { width: 40, height: 40, samples: 1, background: Rgb::BLACK, cull_back_faces: true };
+    let settings =
+        RenderSettings { width: 40, height: 40, samples: 1, background: Rgb::BLACK, cull_back_faces: true };
     for shading in ShadingModel::ALL {
         let mut images = vec![];
         for sx in [1.0, -1.0] {

@@ -12,7 +12,14 @@ use illume_raster::{render, Image, RenderSettings};
 use illume_scene::{Camera, Mesh, Object, Scene, ShadingModel, Transform};
 
 /// An object with the given mesh, transform, material and models.
-pub fn object(mesh: Mesh, transform: Transform, material: Material, shading: ShadingModel, specular: Specular, terms: Terms) -> Object {
+pub fn object(
+    mesh: Mesh,
+    transform: Transform,
+    material: Material,
+    shading: ShadingModel,
+    specular: Specular,
+    terms: Terms,
+) -> Object {
     let mut o = Object::new("test", mesh, transform);
     o.material = material;
     o.shading = shading;
@@ -27,7 +34,8 @@ pub fn scene(objects: Vec<Object>, lights: Vec<Light>, ambient: Rgb, camera: Cam
 
 /// Renders with one sample per pixel on a black background.
 pub fn draw(scene: &Scene, width: u32, height: u32) -> Image {
-    let settings = RenderSettings { width, height, samples: 1, background: Rgb::BLACK, cull_back_faces: false };
+    let settings =
+        RenderSettings { width, height, samples: 1, background: Rgb::BLACK, cull_back_faces: false };
     render(scene, &settings).unwrap()
 }
 

@@ -24,7 +24,14 @@ fn degenerate_triangles_and_zero_normals_give_finite_pixels() {
         Point::new(Vec3::new(0.0, 0.0, 0.0), Rgb::WHITE).into(),
         Spot::new(Vec3::new(0.0, 0.0, 3.0), Vec3::NEG_Z, 0.5, Rgb::WHITE).into(),
     ];
-    let cam = Camera { eye: Vec3::new(0.0, 0.0, 3.0), target: Vec3::ZERO, up: Vec3::Y, fov_y_deg: 50.0, near: 0.1, far: 10.0 };
+    let cam = Camera {
+        eye: Vec3::new(0.0, 0.0, 3.0),
+        target: Vec3::ZERO,
+        up: Vec3::Y,
+        fov_y_deg: 50.0,
+        near: 0.1,
+        far: 10.0,
+    };
     for shading in ShadingModel::ALL {
         for specular in [Specular::Phong, Specular::BlinnPhong] {
             let m = Material { shininess: 0.0, ..Material::default() };

@@ -7,7 +7,14 @@ use illume_scene::builtin;
 use proptest::prelude::*;
 
 fn camera() -> Camera {
-    Camera { eye: Vec3::new(0.0, 0.0, 2.0), target: Vec3::ZERO, up: Vec3::Y, fov_y_deg: 60.0, near: 0.1, far: 10.0 }
+    Camera {
+        eye: Vec3::new(0.0, 0.0, 2.0),
+        target: Vec3::ZERO,
+        up: Vec3::Y,
+        fov_y_deg: 60.0,
+        near: 0.1,
+        far: 10.0,
+    }
 }
 
 /// A fan of triangles around `centre` through the ring points `ring` (in the z = 0 plane),
@@ -65,8 +72,13 @@ proptest! {
 fn a_closed_mesh_covers_its_pixels_twice() {
     // Front and back of a closed, convex mesh: each covered pixel exactly twice.
     let cam = camera();
-    let counts = coverage_counts(&builtin::icosphere(3), &Transform::IDENTITY, cam.clip_from_world(1.0), 64, 64);
-    assert!(counts.iter().all(|&c| c == 0 || c == 2), "{:?}", counts.iter().filter(|&&c| c == 1 || c > 2).count());
+    let counts =
+        coverage_counts(&builtin::icosphere(3), &Transform::IDENTITY, cam.clip_from_world(1.0), 64, 64);
+    assert!(
+        counts.iter().all(|&c| c == 0 || c == 2),
+        "{:?}",
+        counts.iter().filter(|&&c| c == 1 || c > 2).count()
+    );
     assert!(counts.iter().filter(|&&c| c == 2).count() > 1000);
 }
 
@@ -74,14 +86,25 @@ fn a_closed_mesh_covers_its_pixels_twice() {
 fn a_triangle_crossing_the_near_plane_still_draws_its_visible_part() {
     // A floor that runs from in front of the camera to far behind it.
     let floor = Mesh {
-        positions: vec![Vec3::new(-5.0, -1.0, -10.0), Vec3::new(5.0, -1.0, -10.0), Vec3::new(0.0, -1.0, 20.0)],
+        positions: vec![
+            Vec3::new(-5.0, -1.0, -10.0),
+            Vec3::new(5.0, -1.0, -10.0),
+            Vec3::new(0.0, -1.0, 20.0),
+        ],
         normals: Some(vec![Vec3::Y; 3]),
         uvs: None,
         indices: vec![[0, 2, 1]],
     };
     let cam = Camera { eye: Vec3::ZERO, target: Vec3::new(0.0, 0.0, -1.0), ..camera() };
     let m = Material { ambient: Rgb::WHITE, diffuse: Rgb::BLACK, specular: Rgb::BLACK, shininess: 1.0 };
-    let o = object(floor, Transform::IDENTITY, m, ShadingModel::Phong, illume_lighting::Specular::Phong, Terms::ALL);
+    let o = object(
+        floor,
+        Transform::IDENTITY,
+        m,
+        ShadingModel::Phong,
+        illume_lighting::Specular::Phong,
+        Terms::ALL,
+    );
     let sc = scene(vec![o], vec![Directional::new(Vec3::NEG_Y, Rgb::WHITE).into()], Rgb::WHITE, cam);
     let img = draw(&sc, 64, 64);
     // The bottom row looks at the floor just in front of the camera: drawn.

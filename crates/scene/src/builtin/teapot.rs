@@ -4,10 +4,11 @@
 //!
 //! ```text
 //! P(u, v) = Σ_i Σ_j B_i(u) B_j(v) P_ij,    B_0..3(t) = (1-t)³, 3(1-t)²t, 3(1-t)t², t³
-//! n(u, v) = normalize(∂P/∂u × ∂P/∂v)
+//! n(u, v) = normalize(∂P/∂v × ∂P/∂u)
 //! ```
 //!
-//! evaluated (in f64) on an n × n grid of steps per patch. The data is z up; the mesh maps
+//! (the data's patches are all parameterized so that ∂P/∂u × ∂P/∂v points inwards, hence the
+//! order), evaluated (in f64) on an n × n grid of steps per patch. The data is z up; the mesh maps
 //! (x, y, z) to (x, z, -y) (y up, spout towards +x, handle towards -x) and scales by
 //! [`TEAPOT_SCALE`] = 0.5, so it stands on y = 0, its body axis is the y axis and its height
 //! (the lid's knob) is [`TEAPOT_HEIGHT`] = 1.575. The body is 2 wide (radius 1); the spout's
@@ -91,10 +92,11 @@ fn evaluate(cp: &Patch, u: Param, v: Param) -> (DVec3, DVec3, DVec3) {
     (curve(rows, u.bernstein()), curve(rows, u.bernstein_dt()), curve(rows_dv, u.bernstein()))
 }
 
-/// ∂P/∂u × ∂P/∂v, unit, or `None` where a derivative vanishes or the two are parallel.
+/// The outward unit normal ∂P/∂v × ∂P/∂u, or `None` where a derivative vanishes or the two
+/// are parallel.
 fn normal_at(cp: &Patch, u: Param, v: Param) -> Option<DVec3> {
     let (_, pu, pv) = evaluate(cp, u, v);
-    let n = pu.cross(pv);
+    let n = pv.cross(pu);
     let scale = pu.length_squared().max(pv.length_squared());
     (n.length() > 1e-9 * scale).then(|| n.normalize())
 }
@@ -126,9 +128,10 @@ fn to_mesh(p: DVec3, scale: f64) -> DVec3 {
     DVec3::new(p.x, p.z, -p.y) * scale
 }
 
-/// The teapot with `steps` × `steps` quads per patch (clamped to 1..=1024); see the module docs.
+/// The teapot with `steps` × `steps` quads per patch (clamped to 2..=1024; with one step the
+/// spout's tip would collapse to a line); see the module docs.
 pub fn teapot(steps: u32) -> Mesh {
-    let n = steps.clamp(1, 1024) as usize;
+    let n = steps.clamp(2, 1024) as usize;
     let params: Vec<Param> = (0..=n).map(|k| Param::at(k, n)).collect();
     let grid_points = (n + 1) * (n + 1);
     let triangles = 64 * n * n - 8 * n;
@@ -165,8 +168,8 @@ pub fn teapot(steps: u32) -> Mesh {
             for iv in 0..n {
                 let at = |du: usize, dv: usize| grid[(iu + du) * (n + 1) + iv + dv];
                 let (a, b, c, d) = (at(0, 0), at(1, 0), at(1, 1), at(0, 1));
-                // ∂P/∂u × ∂P/∂v points outwards in all of the data's patches.
-                for tri in [[a, b, c], [a, c, d]] {
+                // (a, b, c) would turn along ∂P/∂u × ∂P/∂v, which points inwards.
+                for tri in [[a, c, b], [a, d, c]] {
                     let [x, y, z] = tri.map(|i| positions[i as usize]);
                     if face_normal(x, y, z).is_some() {
                         indices.push(tri);
@@ -197,7 +200,7 @@ mod tests {
 
     #[test]
     fn triangle_count_is_64n2_minus_8n() {
-        for n in [1, 2, 3, 4, 7, 12, 20] {
+        for n in [2, 3, 4, 7, 12, 20] {
             assert_eq!(teapot(n).triangle_count(), 64 * n as usize * n as usize - 8 * n as usize);
         }
     }
@@ -261,40 +264,12 @@ mod tests {
     /// tube's plane of symmetry (z = 0 in the mesh), like the point does.
     #[test]
     fn tube_patches_face_outwards() {
-        for p in 12..20 {
-            let cp = control_points(&PATCHES[p]);
+        for (p, patch) in PATCHES.iter().enumerate().take(20).skip(12) {
+            let cp = control_points(patch);
             let mid = Param::at(1, 2);
             let point = to_mesh(evaluate(&cp, mid, mid).0, 1.0);
             let normal = to_mesh(surface_normal(&cp, mid, mid).unwrap(), 1.0);
             assert!(point.z * normal.z > 0.0, "patch {p}: {point} {normal}");
-        }
-    }
-}
-#[cfg(test)]
-mod diag {
-    use super::*;
-    #[test]
-    fn diag() {
-        for (p, patch) in PATCHES.iter().enumerate() {
-            let cp = control_points(patch);
-            let mid = Param::at(1, 2);
-            let (pt, _, _) = evaluate(&cp, mid, mid);
-            let n = surface_normal(&cp, mid, mid).unwrap();
-            let out = match p { 0..=11 => DVec3::new(pt.x, pt.y, 0.0), 28..=31 => DVec3::NEG_Z, 20..=27 => pt - DVec3::new(0.0,0.0,1.5), _ => DVec3::new(0.0, pt.y, 0.0) };
-            let m = teapot(1);
-            let _ = m;
-            println!("patch {p}: pt {pt:.3} n {n:.3} outward? {:.3}", n.dot(out));
-        }
-        for s in [1usize, 2] {
-            let params: Vec<Param> = (0..=s).map(|k| Param::at(k, s)).collect();
-            for (p, patch) in PATCHES.iter().enumerate() {
-                let cp = control_points(patch);
-                let g: Vec<Vec<Vec3>> = params.iter().map(|&u| params.iter().map(|&v| to_mesh(evaluate(&cp, u, v).0, 0.5).as_vec3()).collect()).collect();
-                for iu in 0..s { for iv in 0..s {
-                    let (a,b,c,d) = (g[iu][iv], g[iu+1][iv], g[iu+1][iv+1], g[iu][iv+1]);
-                    for t in [[a,b,c],[a,c,d]] { if face_normal(t[0],t[1],t[2]).is_none() { println!("s {s} patch {p} quad {iu},{iv} degenerate {t:?}"); } }
-                }}
-            }
         }
     }
 }

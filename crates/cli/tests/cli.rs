@@ -1,0 +1,154 @@
+//! The `illume` binary end to end: defaults, flags, exit codes, bad input, determinism.
+
+use std::fs;
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+fn illume(args: &[&str], dir: &Path) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_illume")).args(args).current_dir(dir).output().expect("runs")
+}
+
+fn tempdir(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("illume-cli-{}-{name}", std::process::id()));
+    let _ = fs::remove_dir_all(&d);
+    fs::create_dir_all(&d).unwrap();
+    d
+}
+
+fn stderr(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+#[test]
+fn render_with_no_arguments_writes_the_showcase() {
+    let d = tempdir("default");
+    let o = illume(&["render", "--quiet"], &d);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let img = image::open(d.join("render.png")).unwrap();
+    assert_eq!((img.width(), img.height()), (960, 720));
+    // Not a blank image: the teapot's red dominates somewhere.
+    let rgb = img.into_rgb8();
+    assert!(rgb.pixels().any(|p| p[0] > 150 && p[1] < 90));
+    fs::remove_dir_all(&d).unwrap();
+}
+
+#[test]
+fn flags_change_the_image_and_threads_do_not() {
+    let d = tempdir("flags");
+    let run = |extra: &[&str], out: &str| {
+        let mut args = vec!["render", "--quiet", "--width", "120", "--height", "90", "--out", out];
+        args.extend_from_slice(extra);
+        let o = illume(&args, &d);
+        assert!(o.status.success(), "{:?}: {}", extra, stderr(&o));
+        fs::read(d.join(out)).unwrap()
+    };
+    let one = run(&["--threads", "1"], "t1.png");
+    let two = run(&["--threads", "2"], "t2.png");
+    let four = run(&["--threads", "4"], "t4.png");
+    assert!(one == two && one == four, "thread count changed the image");
+    let flat = run(&["--shading", "flat"], "flat.png");
+    let gouraud = run(&["--shading", "gouraud"], "gouraud.png");
+    assert!(flat != one && gouraud != one && flat != gouraud);
+    let spec = run(&["--terms", "specular", "--specular", "blinn-phong", "--shininess", "10"], "s.png");
+    assert!(spec != one);
+    let lin = run(&["--encoding", "linear"], "lin.png");
+    assert!(lin != one);
+    let sixteen = run(&["--bit-depth", "16"], "16.png");
+    assert_eq!(image::load_from_memory(&sixteen).unwrap().color(), image::ColorType::Rgb16);
+    run(&["--mesh", "torus", "--samples", "1"], "torus.png");
+    run(&["--mesh", "sphere", "--detail", "8", "--normals", "average", "--weld"], "sphere.png");
+    run(&[], "x.exr");
+    let exr = image::open(d.join("x.exr")).unwrap();
+    assert_eq!(exr.color(), image::ColorType::Rgb32F);
+    fs::remove_dir_all(&d).unwrap();
+}
+
+#[test]
+fn obj_files_render() {
+    let d = tempdir("obj");
+    fs::write(d.join("quad.obj"), "v -1 -1 0\nv 1 -1 0\nv 1 1 0\nv -1 1 0\nf 1 2 3 4\n").unwrap();
+    let o = illume(
+        &["render", "-q", "--mesh", "quad.obj", "--width", "64", "--height", "64", "--out", "q.png"],
+        &d,
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(d.join("q.png").exists());
+    fs::remove_dir_all(&d).unwrap();
+}
+
+/// Runs a command that must fail with exit code 2, mention `needle`, and leave the
+/// existing output file untouched.
+fn refused(d: &Path, args: &[&str], needle: &str) {
+    let out = d.join("keep.png");
+    fs::write(&out, b"previous contents").unwrap();
+    let mut all = vec!["render", "--quiet", "--out", "keep.png"];
+    all.extend_from_slice(args);
+    let o = illume(&all, d);
+    let err = stderr(&o);
+    assert_eq!(o.status.code(), Some(2), "{args:?}: {err}");
+    assert!(err.contains(needle), "{args:?}: expected '{needle}' in: {err}");
+    assert!(!err.contains("panicked"), "{err}");
+    assert_eq!(fs::read(&out).unwrap(), b"previous contents", "{args:?} overwrote the output");
+}
+
+#[test]
+fn bad_input_is_refused_with_exit_code_2() {
+    let d = tempdir("bad");
+    fs::write(d.join("garbage.obj"), [0xff, 0xfe, 0x00, 0x13, 0x37, b'\n', b'f', b' ', b'x']).unwrap();
+    fs::write(d.join("nan.obj"), "v 0 0 0\nv 1 0 0\nv nan 1 0\nf 1 2 3\n").unwrap();
+    fs::write(d.join("range.obj"), "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 9\n").unwrap();
+    fs::write(d.join("empty.obj"), "# nothing\n").unwrap();
+    refused(&d, &["--mesh", "missing.obj"], "missing.obj");
+    refused(&d, &["--mesh", "garbage.obj"], "garbage.obj");
+    refused(&d, &["--mesh", "nan.obj"], "nan.obj:3");
+    refused(&d, &["--mesh", "range.obj"], "range.obj:4");
+    refused(&d, &["--mesh", "empty.obj"], "empty.obj");
+    refused(&d, &["--mesh", "no-such-builtin"], "--mesh");
+    refused(&d, &["--width", "0"], "--width");
+    refused(&d, &["--width", "16384", "--height", "16384", "--samples", "4"], "GiB");
+    refused(&d, &["--width", "16384", "--samples", "16"], "32768");
+    refused(&d, &["--height", "99999"], "--height");
+    refused(&d, &["--samples", "3"], "--samples");
+    refused(&d, &["--shininess", "-1"], "--shininess");
+    refused(&d, &["--shininess", "NaN"], "--shininess");
+    refused(&d, &["--threads", "0"], "--threads");
+    refused(&d, &["--bit-depth", "12"], "--bit-depth");
+    refused(&d, &["--crease-angle", "200"], "--crease-angle");
+    refused(&d, &["--shading", "wireframe"], "wireframe");
+    refused(&d, &["--no-such-flag"], "--no-such-flag");
+    // A bad output name is refused before rendering.
+    let o = illume(&["render", "-q", "--out", "x.jpg"], &d);
+    assert_eq!(o.status.code(), Some(2));
+    let o = illume(&["render", "-q", "--out", "no/such/dir/x.png"], &d);
+    assert_eq!(o.status.code(), Some(2));
+    fs::remove_dir_all(&d).unwrap();
+}
+
+#[test]
+fn help_documents_flags_and_exit_codes() {
+    let d = tempdir("help");
+    let o = illume(&["render", "--help"], &d);
+    assert!(o.status.success());
+    let text = String::from_utf8_lossy(&o.stdout);
+    for flag in [
+        "--out",
+        "--width",
+        "--height",
+        "--mesh",
+        "--shading",
+        "--reflection",
+        "--specular",
+        "--shininess",
+        "--terms",
+        "--samples",
+        "--encoding",
+        "--threads",
+        "--quiet",
+        "Exit codes",
+    ] {
+        assert!(text.contains(flag), "help lacks {flag}");
+    }
+    let o = illume(&["--help"], &d);
+    assert!(o.status.success());
+    fs::remove_dir_all(&d).unwrap();
+}
