@@ -94,15 +94,29 @@ pub enum NormalsArg {
 /// `illume render`.
 #[derive(Args, Debug)]
 pub struct RenderArgs {
+    /// What to render and how it is shaded.
+    #[command(flatten)]
+    pub scene: SceneArgs,
+    /// Image size, sampling and threads.
+    #[command(flatten)]
+    pub image: ImageArgs,
     /// Output file: .png (8- or 16-bit, see --bit-depth) or .exr (32-bit float, linear).
     #[arg(long, short, default_value = "render.png", value_name = "FILE")]
     pub out: PathBuf,
-    /// Image width in pixels (1 to 16384).
-    #[arg(long, default_value_t = 960)]
-    pub width: u32,
-    /// Image height in pixels (1 to 16384).
-    #[arg(long, default_value_t = 720)]
-    pub height: u32,
+    /// PNG transfer function; OpenEXR output is always linear.
+    #[arg(long, value_enum, default_value_t = EncodingArg::Srgb)]
+    pub encoding: EncodingArg,
+    /// PNG bits per channel: 8 or 16.
+    #[arg(long, default_value_t = 8, value_name = "BITS")]
+    pub bit_depth: u8,
+    /// No progress bar.
+    #[arg(long, short)]
+    pub quiet: bool,
+}
+
+/// The scene and the overrides of its objects' models: shared by every command that renders.
+#[derive(Args, Debug, Clone)]
+pub struct SceneArgs {
     /// Render this mesh alone, with the default light rig and a camera that frames it:
     /// a built-in name (sphere, icosphere, cube, plane, torus, teapot) or a Wavefront .obj file.
     #[arg(long, value_name = "NAME|FILE.obj")]
@@ -135,22 +149,24 @@ pub struct RenderArgs {
     /// degrees (sharp creases stay sharp).
     #[arg(long, value_name = "DEGREES", allow_negative_numbers = true)]
     pub crease_angle: Option<f32>,
-    /// Supersampling anti-aliasing: samples per pixel, a square number (1, 4, 9, 16, ..., 64).
-    #[arg(long, default_value_t = 4, value_name = "N")]
-    pub samples: u32,
     /// Skip triangles whose back faces the camera (default: draw them, lit two-sided).
     #[arg(long)]
     pub cull_back_faces: bool,
-    /// PNG transfer function; OpenEXR output is always linear.
-    #[arg(long, value_enum, default_value_t = EncodingArg::Srgb)]
-    pub encoding: EncodingArg,
-    /// PNG bits per channel: 8 or 16.
-    #[arg(long, default_value_t = 8, value_name = "BITS")]
-    pub bit_depth: u8,
+}
+
+/// Image size, sampling and threads: shared by every command that renders.
+#[derive(Args, Debug, Clone)]
+pub struct ImageArgs {
+    /// Image width in pixels (1 to 16384).
+    #[arg(long, default_value_t = 960)]
+    pub width: u32,
+    /// Image height in pixels (1 to 16384).
+    #[arg(long, default_value_t = 720)]
+    pub height: u32,
+    /// Supersampling anti-aliasing: samples per pixel, a square number (1, 4, 9, 16, ..., 64).
+    #[arg(long, default_value_t = 4, value_name = "N")]
+    pub samples: u32,
     /// Worker threads (default: one per core). The image is the same at any count.
     #[arg(long, value_name = "N")]
     pub threads: Option<usize>,
-    /// No progress bar.
-    #[arg(long, short)]
-    pub quiet: bool,
 }

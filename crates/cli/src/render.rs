@@ -1,6 +1,9 @@
 //! `illume render`: build the scene from the flags, render it, write the image.
 
-use crate::args::{EncodingArg, NormalsArg, ReflectionArg, RenderArgs, ShadingArg, SpecularArg, TermArg};
+use crate::args::{
+    EncodingArg, ImageArgs, NormalsArg, ReflectionArg, RenderArgs, SceneArgs, ShadingArg, SpecularArg,
+    TermArg,
+};
 use crate::progress::Bar;
 use crate::Failure;
 use illume_lighting::{PhongIllumination, Reflection, Specular, Terms};
@@ -14,20 +17,15 @@ use std::sync::Arc;
 /// Runs `illume render`.
 pub fn run(a: &RenderArgs) -> Result<(), Failure> {
     let format = check_output(a)?;
-    let mut scene = match &a.mesh {
-        None => Scene::showcase(),
-        Some(m) => Scene::single(m, load_mesh(m, a.detail)?),
-    };
-    apply_overrides(&mut scene, a)?;
-    let settings =
-        RenderSettings { width: a.width, height: a.height, samples: a.samples, ..RenderSettings::default() };
-    settings.validate().map_err(flag_names)?;
+    let scene = build_scene(&a.scene)?;
+    let settings = render_settings(&a.image, &a.scene)?;
 
     let bar = Bar::new("rendering", a.quiet);
     let report = |done: u64, total: u64| bar.update(done, total);
-    let image =
-        with_threads(a.threads, || illume_raster::render_with_progress(&scene, &settings, Some(&report)))?
-            .map_err(flag_names)?;
+    let image = with_threads(a.image.threads, || {
+        illume_raster::render_with_progress(&scene, &settings, Some(&report))
+    })?
+    .map_err(flag_names)?;
     bar.finish();
     let encoding = match a.encoding {
         EncodingArg::Srgb => Encoding::Srgb,
@@ -38,6 +36,29 @@ pub fn run(a: &RenderArgs) -> Result<(), Failure> {
         eprintln!("wrote {} ({}×{})", a.out.display(), image.width, image.height);
     }
     Ok(())
+}
+
+/// The scene the flags describe: the showcase, or `--mesh` alone, with the overrides applied.
+pub fn build_scene(a: &SceneArgs) -> Result<Scene, InputError> {
+    let mut scene = match &a.mesh {
+        None => Scene::showcase(),
+        Some(m) => Scene::single(m, load_mesh(m, a.detail)?),
+    };
+    apply_overrides(&mut scene, a)?;
+    Ok(scene)
+}
+
+/// The render settings the flags describe, validated (errors name the flags).
+pub fn render_settings(image: &ImageArgs, scene: &SceneArgs) -> Result<RenderSettings, InputError> {
+    let settings = RenderSettings {
+        width: image.width,
+        height: image.height,
+        samples: image.samples,
+        cull_back_faces: scene.cull_back_faces,
+        ..RenderSettings::default()
+    };
+    settings.validate().map_err(flag_names)?;
+    Ok(settings)
 }
 
 /// Runs `f` on a pool of `threads` workers, or on the global pool.
@@ -56,7 +77,7 @@ pub fn with_threads<T: Send>(threads: Option<usize>, f: impl FnOnce() -> T + Sen
 }
 
 /// Renames settings keys to the flags that set them.
-fn flag_names(mut e: InputError) -> InputError {
+pub fn flag_names(mut e: InputError) -> InputError {
     if let Some(illume_scene::Location::Key(k)) = &e.location {
         let flag = match k.as_str() {
             "render.width" => Some("--width"),
@@ -108,7 +129,7 @@ pub fn load_mesh(spec: &str, detail: Option<u32>) -> Result<Mesh, InputError> {
 }
 
 /// Applies the flags that override the scene's objects.
-fn apply_overrides(scene: &mut Scene, a: &RenderArgs) -> Result<(), InputError> {
+fn apply_overrides(scene: &mut Scene, a: &SceneArgs) -> Result<(), InputError> {
     if let Some(p) = a.shininess {
         if !(p.is_finite() && p >= 0.0) {
             return Err(InputError::at_key(
