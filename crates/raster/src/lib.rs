@@ -36,7 +36,7 @@ pub use output::{Encoding, Format};
 pub use settings::RenderSettings;
 
 use illume_lighting::{Reflection, ReflectionModel};
-use illume_scene::{InputError, Object, Scene, ShadingModel};
+use illume_scene::{InputError, Mesh, Object, Scene, ShadingModel};
 use pipeline::{DrawParams, Progress};
 use shading::{Flat, Gouraud, PhongShading, ShadeContext};
 
@@ -75,12 +75,14 @@ pub fn render_samples(
     let total = scene.objects.iter().map(|o| pipeline::work_units(&o.mesh, &fb)).sum();
     let progress = Progress::new(total, progress);
     let clip_from_world = camera.clip_from_world(aspect);
-    for object in &scene.objects {
+    let view_from_world = camera.view_from_world();
+    for (object, sorted) in draw_order(scene, view_from_world) {
         let params = DrawParams {
-            mesh: &object.mesh,
+            mesh: sorted.as_ref().unwrap_or(object.mesh.as_ref()),
             transform: &object.transform,
             clip_from_world,
             cull_back_faces: settings.cull_back_faces,
+            opacity: object.material.opacity,
         };
         match &object.reflection {
             Reflection::Phong(model) => {
@@ -89,6 +91,44 @@ pub fn render_samples(
         }
     }
     Ok(fb)
+}
+
+/// The order objects are drawn in: the opaque ones in scene order, then the transparent ones
+/// (opacity < 1) back to front by the view depth of their bounding box's centre, each with its
+/// triangles sorted back to front by the view depth of their centroids (the blended draws of
+/// the pipeline need far before near). Ties keep the scene's (and the mesh's) order, so the
+/// order, and the image, are deterministic.
+fn draw_order(scene: &Scene, view_from_world: glam::Mat4) -> Vec<(&Object, Option<Mesh>)> {
+    let depth = |p: glam::Vec3| -view_from_world.transform_point3(p).z;
+    let mut order: Vec<(&Object, Option<Mesh>)> =
+        scene.objects.iter().filter(|o| o.material.opacity >= 1.0).map(|o| (o, None)).collect();
+    let mut transparent: Vec<(f32, &Object)> = scene
+        .objects
+        .iter()
+        .filter(|o| o.material.opacity < 1.0)
+        .map(|o| (depth(o.world_bounds().center()), o))
+        .collect();
+    transparent.sort_by(|a, b| b.0.total_cmp(&a.0));
+    for (_, o) in transparent {
+        let mesh = &o.mesh;
+        let mut tris: Vec<(f32, [u32; 3])> = mesh
+            .indices
+            .iter()
+            .map(|t| {
+                let c = t.map(|i| o.transform.point(mesh.positions[i as usize]));
+                (depth((c[0] + c[1] + c[2]) / 3.0), *t)
+            })
+            .collect();
+        tris.sort_by(|a, b| b.0.total_cmp(&a.0));
+        let sorted = Mesh {
+            positions: mesh.positions.clone(),
+            normals: mesh.normals.clone(),
+            uvs: mesh.uvs.clone(),
+            indices: tris.into_iter().map(|(_, t)| t).collect(),
+        };
+        order.push((o, Some(sorted)));
+    }
+    order
 }
 
 /// Picks the shading pipeline for one object and draws it: the one `match` per draw.

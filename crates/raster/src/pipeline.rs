@@ -7,6 +7,7 @@
 //!     binned into the tiles its bounding box touches
 //! tiles ──par──▶ for each chunk in order, for each of its triangles in order:
 //!     edge test (top-left rule) ─▶ depth test (less) ─▶ Shader::fragment
+//!     ─▶ write colour and depth, or (opacity α < 1) blend α·C + (1 − α)·C_dst, no depth write
 //! ```
 //!
 //! Determinism: chunk boundaries are fixed sizes (not thread counts), each tile is drawn by
@@ -54,6 +55,10 @@ pub struct DrawParams<'a> {
     pub clip_from_world: Mat4,
     /// Skip triangles whose back the camera sees.
     pub cull_back_faces: bool,
+    /// α in [0, 1]: 1 draws opaquely (depth test and write); below 1 each fragment that
+    /// passes the depth test is blended over the sample, `α·C + (1 − α)·C_dst`, and depth is
+    /// not written, so the caller draws such objects last, back to front.
+    pub opacity: f32,
 }
 
 /// Counts finished work for a progress report.
@@ -115,7 +120,7 @@ pub fn draw<S: Shader>(fb: &mut Framebuffer, shader: &S, p: &DrawParams, progres
         let chunks: Vec<Chunk<S>> =
             batch.par_chunks(CHUNK).map(|tris| setup_chunk(shader, &ctx, tris)).collect();
         fb.tiles.par_iter_mut().enumerate().for_each(|(index, tile)| {
-            raster_tile(shader, tile, index, &chunks);
+            raster_tile(shader, tile, index, &chunks, p.opacity);
             progress.tick();
         });
     }
@@ -268,7 +273,8 @@ pub(crate) fn for_each_covered(e: &Edges, rect: [i32; 4], mut f: impl FnMut(i32,
 }
 
 /// Rasterizes every binned triangle that touches `tile`, in submission order.
-fn raster_tile<S: Shader>(shader: &S, tile: &mut Tile, index: usize, chunks: &[Chunk<S>]) {
+fn raster_tile<S: Shader>(shader: &S, tile: &mut Tile, index: usize, chunks: &[Chunk<S>], opacity: f32) {
+    let blend = opacity < 1.0;
     let rect = [tile.x0, tile.y0, tile.x0 + tile.width - 1, tile.y0 + tile.height - 1];
     let (tx0, ty0, tw) = (tile.x0, tile.y0, tile.width);
     let (depth, color) = (&mut tile.depth, &mut tile.color);
@@ -283,8 +289,13 @@ fn raster_tile<S: Shader>(shader: &S, tile: &mut Tile, index: usize, chunks: &[C
                     let q = [l[0] * s.inv_w[0], l[1] * s.inv_w[1], l[2] * s.inv_w[2]];
                     let inv_sum = 1.0 / (q[0] + q[1] + q[2]);
                     let b = [q[0] * inv_sum, q[1] * inv_sum, q[2] * inv_sum];
-                    depth[idx] = z;
-                    color[idx] = shader.fragment(&s.face, &s.vary, b);
+                    let c = shader.fragment(&s.face, &s.vary, b);
+                    if blend {
+                        color[idx] = c * opacity + color[idx] * (1.0 - opacity);
+                    } else {
+                        depth[idx] = z;
+                        color[idx] = c;
+                    }
                 }
             });
         }

@@ -120,6 +120,7 @@ impl Scene {
             diffuse: Rgb::new(0.75, 0.72, 0.65),
             specular: Rgb::splat(0.5),
             shininess: 40.0,
+            ..Material::default()
         };
         Scene { objects: vec![object], lights: Scene::light_rig(), ambient: Rgb::splat(0.1), camera: None }
     }
@@ -150,6 +151,7 @@ impl Scene {
             diffuse: Rgb::new(0.70, 0.14, 0.07),
             specular: Rgb::splat(1.0),
             shininess: 60.0,
+            ..Material::default()
         };
         let floor_transform =
             Transform::from_trs(Vec3::ZERO, Vec3::ZERO, Vec3::new(3.0, 1.0, 3.0)).expect("finite scale");
@@ -159,6 +161,7 @@ impl Scene {
             diffuse: Rgb::new(0.30, 0.32, 0.36),
             specular: Rgb::splat(0.2),
             shininess: 24.0,
+            ..Material::default()
         };
         let lights = vec![
             Light::from(Directional::new(Vec3::new(-0.5, -1.0, -0.7), Rgb::new(0.6, 0.6, 0.56))),

@@ -124,6 +124,7 @@ mod tests {
             diffuse: Rgb::new(0.5, 0.4, 0.3),
             specular: Rgb::new(0.3, 0.3, 0.3),
             shininess: 20.0,
+            ..Material::default()
         }
     }
 

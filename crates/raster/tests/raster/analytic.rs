@@ -10,6 +10,7 @@ fn mat() -> Material {
         diffuse: Rgb::new(0.5, 0.4, 0.3),
         specular: Rgb::new(0.25, 0.25, 0.2),
         shininess: 30.0,
+        ..Material::default()
     }
 }
 
@@ -117,8 +118,13 @@ fn spot_lit_region_ends_at_theta() {
     // Camera straight above a floor, spot straight down from height 1 with θ = 25°: the
     // lit disc has radius tan 25°.
     let theta = 25f32;
-    let m =
-        Material { ambient: Rgb::splat(0.1), diffuse: Rgb::splat(0.8), specular: Rgb::BLACK, shininess: 1.0 };
+    let m = Material {
+        ambient: Rgb::splat(0.1),
+        diffuse: Rgb::splat(0.8),
+        specular: Rgb::BLACK,
+        shininess: 1.0,
+        ..Material::default()
+    };
     let floor = Transform::from_trs(Vec3::ZERO, Vec3::ZERO, Vec3::splat(2.0)).unwrap();
     let cam = Camera {
         eye: Vec3::new(0.0, 3.0, 0.0),
@@ -178,7 +184,13 @@ fn highlights_peak_where_the_formulas_predict() {
     let light_pos = Vec3::new(2.0, 3.0, 4.0);
     let cam = front_camera(4.0);
     let (w, h) = (160, 160);
-    let m = Material { ambient: Rgb::BLACK, diffuse: Rgb::BLACK, specular: Rgb::WHITE, shininess: 200.0 };
+    let m = Material {
+        ambient: Rgb::BLACK,
+        diffuse: Rgb::BLACK,
+        specular: Rgb::WHITE,
+        shininess: 200.0,
+        ..Material::default()
+    };
     for specular in [Specular::Phong, Specular::BlinnPhong] {
         let o = object(
             builtin::uv_sphere(256, 128),
@@ -302,7 +314,13 @@ fn non_uniformly_scaled_sphere_has_ellipsoid_normals() {
     let s = Vec3::new(1.6, 0.7, 1.0);
     let t = Transform::from_trs(Vec3::ZERO, Vec3::ZERO, s).unwrap();
     let light = Directional::new(Vec3::new(-1.0, -1.0, -1.0), Rgb::WHITE);
-    let m = Material { ambient: Rgb::BLACK, diffuse: Rgb::WHITE, specular: Rgb::BLACK, shininess: 1.0 };
+    let m = Material {
+        ambient: Rgb::BLACK,
+        diffuse: Rgb::WHITE,
+        specular: Rgb::BLACK,
+        shininess: 1.0,
+        ..Material::default()
+    };
     let diffuse_only = Terms { ambient: false, diffuse: true, specular: false };
     let cam = front_camera(5.0);
     let o = object(builtin::uv_sphere(256, 128), t, m, ShadingModel::Phong, Specular::Phong, diffuse_only);
@@ -340,7 +358,13 @@ fn non_uniformly_scaled_sphere_has_ellipsoid_normals() {
 #[test]
 fn face_turned_away_from_the_light_gets_no_specular() {
     // The wall faces the camera; the light is behind it, mirrored so that v·r would peak.
-    let m = Material { ambient: Rgb::BLACK, diffuse: Rgb::BLACK, specular: Rgb::WHITE, shininess: 1.0 };
+    let m = Material {
+        ambient: Rgb::BLACK,
+        diffuse: Rgb::BLACK,
+        specular: Rgb::WHITE,
+        shininess: 1.0,
+        ..Material::default()
+    };
     let only_spec = Terms { ambient: false, diffuse: false, specular: true };
     for specular in [Specular::Phong, Specular::BlinnPhong] {
         for shading in ShadingModel::ALL {
@@ -357,7 +381,13 @@ fn face_turned_away_from_the_light_gets_no_specular() {
 #[test]
 fn back_faces_are_lit_with_the_flipped_normal() {
     // The wall seen from behind, with the light also behind: two-sided lighting lights it.
-    let m = Material { ambient: Rgb::BLACK, diffuse: Rgb::WHITE, specular: Rgb::BLACK, shininess: 1.0 };
+    let m = Material {
+        ambient: Rgb::BLACK,
+        diffuse: Rgb::WHITE,
+        specular: Rgb::BLACK,
+        shininess: 1.0,
+        ..Material::default()
+    };
     let cam = Camera { eye: Vec3::new(0.0, 0.0, -3.0), ..front_camera(3.0) };
     for shading in ShadingModel::ALL {
         let o = object(builtin::plane(1), wall(2.0), m, shading, Specular::Phong, Terms::ALL);
@@ -381,7 +411,13 @@ fn back_faces_are_lit_with_the_flipped_normal() {
 
 #[test]
 fn mirrored_objects_keep_their_front_faces() {
-    let m = Material { ambient: Rgb::BLACK, diffuse: Rgb::WHITE, specular: Rgb::BLACK, shininess: 1.0 };
+    let m = Material {
+        ambient: Rgb::BLACK,
+        diffuse: Rgb::WHITE,
+        specular: Rgb::BLACK,
+        shininess: 1.0,
+        ..Material::default()
+    };
     let light = Directional::new(Vec3::NEG_Z, Rgb::WHITE);
     let settings =
         RenderSettings { width: 40, height: 40, samples: 1, background: Rgb::BLACK, cull_back_faces: true };

@@ -5,6 +5,7 @@ mod analytic;
 mod determinism;
 mod robustness;
 mod rules;
+mod transparency;
 
 use glam::{Mat4, Vec3};
 use illume_lighting::{Light, Material, PhongIllumination, Reflection, Rgb, Specular, Terms};

@@ -96,7 +96,13 @@ fn a_triangle_crossing_the_near_plane_still_draws_its_visible_part() {
         indices: vec![[0, 2, 1]],
     };
     let cam = Camera { eye: Vec3::ZERO, target: Vec3::new(0.0, 0.0, -1.0), ..camera() };
-    let m = Material { ambient: Rgb::WHITE, diffuse: Rgb::BLACK, specular: Rgb::BLACK, shininess: 1.0 };
+    let m = Material {
+        ambient: Rgb::WHITE,
+        diffuse: Rgb::BLACK,
+        specular: Rgb::BLACK,
+        shininess: 1.0,
+        ..Material::default()
+    };
     let o = object(
         floor,
         Transform::IDENTITY,
