@@ -51,6 +51,12 @@ pub enum ShadingArg {
 pub enum ReflectionArg {
     /// The Phong illumination model: ambient + diffuse + specular.
     Phong,
+    /// Gooch: a blend from a cool colour (facing away from the light) to a warm one.
+    Gooch,
+    /// Toon: diffuse in discrete bands, a hard specular band.
+    Toon,
+    /// Cel: toon bands and outlines (silhouettes, creases, object borders).
+    Cel,
 }
 
 /// Specular lobe of the Phong illumination model.
@@ -139,6 +145,19 @@ pub struct SceneArgs {
     /// Which terms of the Phong illumination model to sum, comma-separated.
     #[arg(long, value_enum, value_delimiter = ',', value_name = "TERMS")]
     pub terms: Option<Vec<TermArg>>,
+    /// Gooch's b, y, α, β: k_cool = (0,0,b) + α·M_d, k_warm = (y,y,0) + β·M_d
+    /// (default 0.4,0.4,0.2,0.6, the paper's).
+    #[arg(long, value_delimiter = ',', value_name = "B,Y,ALPHA,BETA", allow_negative_numbers = true)]
+    pub gooch: Option<Vec<f32>>,
+    /// Toon and cel: the number of even diffuse bands (1 to 16; default 3).
+    #[arg(long, value_name = "N")]
+    pub toon_bands: Option<usize>,
+    /// Toon and cel: soften each band edge over this width in n·l (0 = hard, the default).
+    #[arg(long, value_name = "W", allow_negative_numbers = true)]
+    pub toon_softness: Option<f32>,
+    /// Gooch, toon and cel: no highlight (Gooch's Phong highlight, toon's specular band).
+    #[arg(long)]
+    pub no_highlight: bool,
     /// Vertex normals: the mesh's own, or averaged from face normals.
     #[arg(long, value_enum, default_value_t = NormalsArg::Auto)]
     pub normals: NormalsArg,

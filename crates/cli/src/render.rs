@@ -6,7 +6,8 @@ use crate::args::{
 };
 use crate::progress::Bar;
 use crate::Failure;
-use illume_lighting::{PhongIllumination, Reflection, Specular, Terms};
+use illume_lighting::reflection::MAX_BANDS;
+use illume_lighting::{Gooch, PhongIllumination, Reflection, Specular, Terms, Toon};
 use illume_raster::{output, Encoding, Format, RenderSettings};
 use illume_scene::builtin::{self, Detail};
 use illume_scene::normals::{self, NormalOptions};
@@ -148,6 +149,7 @@ fn apply_overrides(scene: &mut Scene, a: &SceneArgs) -> Result<(), InputError> {
     }
     let recompute = a.normals == NormalsArg::Average || a.weld || a.crease_angle.is_some();
     let opts = NormalOptions { weld: a.weld, crease_angle_deg: a.crease_angle };
+    let (mut gooch_seen, mut toon_seen) = (false, false);
     for o in &mut scene.objects {
         if recompute {
             o.mesh = Arc::new(normals::compute_vertex_normals(&o.mesh, &opts));
@@ -159,26 +161,109 @@ fn apply_overrides(scene: &mut Scene, a: &SceneArgs) -> Result<(), InputError> {
                 ShadingArg::Phong => ShadingModel::Phong,
             };
         }
-        if let Some(ReflectionArg::Phong) = a.reflection {
-            o.reflection = Reflection::Phong(PhongIllumination::default());
+        match a.reflection {
+            None => {}
+            Some(ReflectionArg::Phong) => o.reflection = Reflection::Phong(PhongIllumination::default()),
+            Some(ReflectionArg::Gooch) => o.reflection = Reflection::Gooch(Gooch::default()),
+            Some(ReflectionArg::Toon) => o.reflection = Reflection::Toon(Toon::default()),
+            Some(ReflectionArg::Cel) => o.reflection = Reflection::Cel(Toon::default()),
         }
-        let Reflection::Phong(model) = &mut o.reflection;
-        if let Some(s) = a.specular {
-            model.specular = match s {
-                SpecularArg::Phong => Specular::Phong,
-                SpecularArg::BlinnPhong => Specular::BlinnPhong,
-            };
-        }
-        if let Some(terms) = &a.terms {
-            model.terms = Terms {
-                ambient: terms.contains(&TermArg::Ambient),
-                diffuse: terms.contains(&TermArg::Diffuse),
-                specular: terms.contains(&TermArg::Specular),
-            };
+        let lobe = a.specular.map(|s| match s {
+            SpecularArg::Phong => Specular::Phong,
+            SpecularArg::BlinnPhong => Specular::BlinnPhong,
+        });
+        match &mut o.reflection {
+            Reflection::Phong(model) => {
+                if let Some(l) = lobe {
+                    model.specular = l;
+                }
+                if let Some(terms) = &a.terms {
+                    model.terms = Terms {
+                        ambient: terms.contains(&TermArg::Ambient),
+                        diffuse: terms.contains(&TermArg::Diffuse),
+                        specular: terms.contains(&TermArg::Specular),
+                    };
+                }
+            }
+            Reflection::Gooch(model) => {
+                gooch_seen = true;
+                if let Some(g) = &a.gooch {
+                    let [blue, yellow, alpha, beta] = gooch_params(g)?;
+                    *model = Gooch { blue, yellow, alpha, beta, ..*model };
+                }
+                if let (Some(l), Some(h)) = (lobe, &mut model.highlight) {
+                    *h = l;
+                }
+                if a.no_highlight {
+                    model.highlight = None;
+                }
+            }
+            Reflection::Toon(model) | Reflection::Cel(model) => {
+                toon_seen = true;
+                if let Some(n) = a.toon_bands {
+                    let mut bands = Toon::bands(n).ok_or_else(|| {
+                        InputError::at_key(
+                            "--toon-bands",
+                            format!("must be between 1 and {MAX_BANDS}, not {n}"),
+                        )
+                    })?;
+                    bands.softness = model.softness.min(bands.max_softness());
+                    bands.specular = model.specular;
+                    *model = bands;
+                }
+                if let Some(w) = a.toon_softness {
+                    if !(w >= 0.0 && w <= model.max_softness()) {
+                        return Err(InputError::at_key(
+                            "--toon-softness",
+                            format!(
+                                "must be between 0 and the gap between two band edges ({}), not {w}",
+                                model.max_softness()
+                            ),
+                        ));
+                    }
+                    model.softness = w;
+                }
+                if let (Some(l), Some(spec)) = (lobe, &mut model.specular) {
+                    spec.lobe = l;
+                }
+                if a.no_highlight {
+                    model.specular = None;
+                }
+            }
         }
         if let Some(p) = a.shininess {
             o.material.shininess = p;
         }
     }
+    if a.gooch.is_some() && !gooch_seen {
+        return Err(InputError::at_key("--gooch", "no object uses the Gooch model (add --reflection gooch)"));
+    }
+    for (flag, given) in
+        [("--toon-bands", a.toon_bands.is_some()), ("--toon-softness", a.toon_softness.is_some())]
+    {
+        if given && !toon_seen {
+            return Err(InputError::at_key(
+                flag,
+                "no object uses the toon or cel model (add --reflection toon or --reflection cel)",
+            ));
+        }
+    }
     Ok(())
+}
+
+/// `--gooch b,y,α,β`: four values in [0, 1].
+fn gooch_params(v: &[f32]) -> Result<[f32; 4], InputError> {
+    let Ok(p) = <[f32; 4]>::try_from(v) else {
+        return Err(InputError::at_key(
+            "--gooch",
+            format!("needs four values b,y,alpha,beta, not {}", v.len()),
+        ));
+    };
+    if let Some(x) = p.iter().find(|x| !(0.0..=1.0).contains(*x)) {
+        return Err(InputError::at_key(
+            "--gooch",
+            format!("each of b, y, alpha, beta must be in [0, 1], not {x}"),
+        ));
+    }
+    Ok(p)
 }

@@ -7,8 +7,8 @@
 //! - [`Rgb`]: linear colour with the lecture's channel-wise `*` ([`color`]);
 //! - [`light`]: directional, point and spot lights, each answering with an [`Incident`]
 //!   (direction to the light l and light colour S at a point);
-//! - [`reflection`]: reflection models, starting with the Phong illumination model
-//!   (ambient + Lambert diffuse + Phong or Blinn-Phong specular).
+//! - [`reflection`]: reflection models: the Phong illumination model (ambient + Lambert
+//!   diffuse + Phong or Blinn-Phong specular), and the stylised Gooch tones and toon bands.
 //!
 //! ```
 //! use illume_lighting::{Directional, Light, Material, PhongIllumination, ReflectionModel, Rgb, Surface};
@@ -31,5 +31,7 @@ pub mod surface;
 pub use color::Rgb;
 pub use light::{Attenuation, Directional, Incident, Light, Point, Spot};
 pub use material::Material;
-pub use reflection::{PhongIllumination, Reflection, ReflectionModel, Specular, Terms};
+pub use reflection::{
+    Gooch, PhongIllumination, Reflection, ReflectionModel, Specular, Terms, Toon, ToonSpecular,
+};
 pub use surface::Surface;

@@ -88,6 +88,13 @@ pub fn render_samples(
             Reflection::Phong(model) => {
                 draw_object(&mut fb, scene, object, model, camera.eye, settings, &params, &progress)
             }
+            Reflection::Gooch(model) => {
+                draw_object(&mut fb, scene, object, model, camera.eye, settings, &params, &progress)
+            }
+            // Cel shades like toon; its outlines are a post pass.
+            Reflection::Toon(model) | Reflection::Cel(model) => {
+                draw_object(&mut fb, scene, object, model, camera.eye, settings, &params, &progress)
+            }
         }
     }
     Ok(fb)

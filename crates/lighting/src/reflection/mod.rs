@@ -9,9 +9,13 @@
 //! per draw; the renderer's loops are generic over [`ReflectionModel`] and monomorphized for
 //! each model, with no dynamic dispatch per pixel.
 
+mod gooch;
 mod phong;
+mod toon;
 
+pub use gooch::{blend_weight, Gooch};
 pub use phong::{PhongIllumination, Specular, Terms};
+pub use toon::{Toon, ToonSpecular, MAX_BANDS};
 
 use crate::{Incident, Light, Material, Rgb, Surface};
 
@@ -37,12 +41,18 @@ pub trait ReflectionModel: Send + Sync {
     }
 }
 
-/// The reflection model of an object, as configured. Later variants add the stylised and
-/// environment-mapped models.
+/// The reflection model of an object, as configured.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Reflection {
     /// The Phong illumination model: ambient + diffuse + specular (Phong or Blinn-Phong lobe).
     Phong(PhongIllumination),
+    /// Gooch's cool-to-warm tones, with an optional highlight.
+    Gooch(Gooch),
+    /// Toon shading: banded diffuse, an optional specular band.
+    Toon(Toon),
+    /// Cel shading: toon bands here; the renderer also outlines the object (silhouettes,
+    /// creases, borders), as it does for any object whose outline is switched on.
+    Cel(Toon),
 }
 
 impl Default for Reflection {
@@ -56,6 +66,9 @@ impl Reflection {
     pub fn name(&self) -> &'static str {
         match self {
             Reflection::Phong(_) => "phong",
+            Reflection::Gooch(_) => "gooch",
+            Reflection::Toon(_) => "toon",
+            Reflection::Cel(_) => "cel",
         }
     }
 }
