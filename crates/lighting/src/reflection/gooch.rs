@@ -145,6 +145,7 @@ mod tests {
             diffuse: Rgb::new(0.6, 0.3, 0.1),
             specular: Rgb::splat(0.5),
             shininess: 20.0,
+            ..Material::default()
         }
     }
 

@@ -250,6 +250,7 @@ mod tests {
             diffuse: Rgb::new(0.8, 0.4, 0.2),
             specular: Rgb::splat(0.5),
             shininess: 10.0,
+            ..Material::default()
         };
         let s = Rgb::new(1.0, 0.9, 0.8);
         let t = Toon::bands(3).unwrap();
