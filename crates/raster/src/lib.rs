@@ -8,6 +8,9 @@
 //! - [`pipeline`]: vertex stage, near-plane clipping ([`clip`]), fixed-point triangle setup
 //!   with the top-left fill rule ([`setup`]), binning into tiles, depth test;
 //! - [`framebuffer`]: tiles of colour and depth, supersample resolve;
+//! - [`aov`]: per-term images (ambient, diffuse, specular, normal, depth, n·l), as extra
+//!   [`passes`] with other reflection models or shaders;
+//! - [`compare`]: PSNR, error and SSIM between two images, error heat maps;
 //! - [`output`]: sRGB or linear PNG (8/16-bit) and float OpenEXR, written atomically.
 //!
 //! The per-pixel path allocates nothing and calls nothing dynamically: the reflection model
@@ -23,9 +26,12 @@
 //! assert_eq!(image.pixels.len(), 64 * 48);
 //! ```
 
+pub mod aov;
 pub mod clip;
+pub mod compare;
 pub mod framebuffer;
 pub mod output;
+pub mod passes;
 pub mod pipeline;
 pub mod settings;
 pub mod setup;
@@ -140,7 +146,7 @@ fn draw_order(scene: &Scene, view_from_world: glam::Mat4) -> Vec<(&Object, Optio
 
 /// Picks the shading pipeline for one object and draws it: the one `match` per draw.
 #[allow(clippy::too_many_arguments)]
-fn draw_object<R: ReflectionModel>(
+pub(crate) fn draw_object<R: ReflectionModel>(
     fb: &mut Framebuffer,
     scene: &Scene,
     object: &Object,

@@ -2,6 +2,7 @@
 //! rasterization rules, not from the renderer's own output.
 
 mod analytic;
+mod aov;
 mod determinism;
 mod robustness;
 mod rules;

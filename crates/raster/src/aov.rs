@@ -1,0 +1,253 @@
+//! Per-term images (AOVs, "arbitrary output variables"): what each part of the formula
+//! contributes, one image each, rendered beside the beauty image.
+//!
+//! | AOV | pixel value | written |
+//! |---|---|---|
+//! | `ambient` | `M_a * S_ambient` | like the beauty image |
+//! | `diffuse` | `Σ_lights M_d * S · max(0, n·l)` | like the beauty image |
+//! | `specular` | `Σ_lights M_s * S · (v·r)^p` (or `(n·h)^p`) | like the beauty image |
+//! | `normal` | `(n + 1) / 2` of the world-space normal shaded (face normal for flat shading) | linear |
+//! | `depth` | `1 − (d − d_min) / (d_max − d_min)` of the eye distance d: near white, far black, background black | linear |
+//! | `n_dot_l` | n·l of the first light: grey `n·l` where positive, blue `−n·l` where the light is behind, black outside a spot's cone | linear |
+//!
+//! The three term AOVs are exact parts of the beauty image of objects lit by the Phong
+//! illumination model: each is the same object, material and shading model rendered by
+//! the Phong illumination model with only that term switched on (only the terms the object
+//! itself sums), so `ambient + diffuse + specular` is the beauty image, before clamping.
+//! Objects with other reflection models are drawn black in them (they still hide what is
+//! behind). The geometric AOVs evaluate per pixel with the interpolated normal.
+//!
+//! Each AOV is an extra pass through the ordinary pipeline ([`passes`](crate::passes)).
+
+use crate::passes::{render_with_model, render_with_shader};
+use crate::shading::Shader;
+use crate::{Image, RenderSettings};
+use glam::Vec3;
+use illume_lighting::{Light, PhongIllumination, Reflection, Rgb, Terms};
+use illume_scene::{InputError, Object, Scene, ShadingModel};
+
+/// One per-term image.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Aov {
+    /// The ambient term.
+    Ambient,
+    /// The diffuse (Lambert) term.
+    Diffuse,
+    /// The specular term.
+    Specular,
+    /// World-space normals as colours.
+    Normal,
+    /// Eye distance, normalized.
+    Depth,
+    /// n·l of the first light.
+    NDotL,
+}
+
+impl Aov {
+    /// Every AOV, in the order of the formula, then geometry.
+    pub const ALL: [Aov; 6] =
+        [Aov::Ambient, Aov::Diffuse, Aov::Specular, Aov::Normal, Aov::Depth, Aov::NDotL];
+
+    /// The name on the command line and in file names (`render.diffuse.png`).
+    pub fn name(self) -> &'static str {
+        match self {
+            Aov::Ambient => "ambient",
+            Aov::Diffuse => "diffuse",
+            Aov::Specular => "specular",
+            Aov::Normal => "normal",
+            Aov::Depth => "depth",
+            Aov::NDotL => "n_dot_l",
+        }
+    }
+
+    /// Whether the image holds data rather than light, and is written without a transfer
+    /// function (so that the stored value is the value).
+    pub fn is_data(self) -> bool {
+        matches!(self, Aov::Normal | Aov::Depth | Aov::NDotL)
+    }
+}
+
+/// Renders one AOV of `scene`; the resolved image, in linear values.
+pub fn render_aov(
+    scene: &Scene,
+    settings: &RenderSettings,
+    aov: Aov,
+    progress: Option<&(dyn Fn(u64, u64) + Sync)>,
+) -> Result<Image, InputError> {
+    let s = settings.grid();
+    let term = |ambient, diffuse, specular| {
+        let only = Terms { ambient, diffuse, specular };
+        move |o: &Object| match &o.reflection {
+            Reflection::Phong(m) => PhongIllumination {
+                specular: m.specular,
+                terms: Terms {
+                    ambient: only.ambient && m.terms.ambient,
+                    diffuse: only.diffuse && m.terms.diffuse,
+                    specular: only.specular && m.terms.specular,
+                },
+            },
+            #[allow(unreachable_patterns)]
+            _ => PhongIllumination {
+                terms: Terms { ambient: false, diffuse: false, specular: false },
+                ..Default::default()
+            },
+        }
+    };
+    // Data passes start from black: the background is "no value".
+    let data = RenderSettings { background: Rgb::BLACK, ..*settings };
+    let light = scene.lights.first().copied();
+    let fb = match aov {
+        Aov::Ambient => render_with_model(scene, settings, term(true, false, false), progress)?,
+        Aov::Diffuse => render_with_model(scene, settings, term(false, true, false), progress)?,
+        Aov::Specular => render_with_model(scene, settings, term(false, false, true), progress)?,
+        Aov::Normal => render_with_shader(scene, &data, |o, eye| Probe::new(o, NormalProbe, eye), progress)?,
+        Aov::NDotL => {
+            render_with_shader(scene, &data, |o, eye| Probe::new(o, NDotLProbe { light }, eye), progress)?
+        }
+        Aov::Depth => {
+            let img = render_with_shader(scene, &data, |o, eye| Probe::new(o, DepthProbe, eye), progress)?
+                .resolve(s);
+            return Ok(normalize_depth(img));
+        }
+    };
+    Ok(fb.resolve(s))
+}
+
+/// From (distance · coverage, coverage) per pixel to the normalized depth image.
+fn normalize_depth(mut img: Image) -> Image {
+    let (mut lo, mut hi) = (f32::INFINITY, f32::NEG_INFINITY);
+    for p in &img.pixels {
+        if p.g > 0.0 {
+            let d = p.r / p.g;
+            lo = lo.min(d);
+            hi = hi.max(d);
+        }
+    }
+    let range = if hi > lo { hi - lo } else { 1.0 };
+    for p in &mut img.pixels {
+        let v = if p.g > 0.0 { (1.0 - (p.r / p.g - lo) / range) * p.g } else { 0.0 };
+        *p = Rgb::splat(v);
+    }
+    img
+}
+
+/// What a geometric AOV computes from a shaded point.
+pub trait ProbeKind: Copy + Send + Sync {
+    /// The value at world position `position` with unit normal `normal`, seen from `eye`.
+    fn value(&self, position: Vec3, normal: Vec3, eye: Vec3) -> Rgb;
+}
+
+/// `(n + 1) / 2`.
+#[derive(Clone, Copy, Debug)]
+pub struct NormalProbe;
+
+impl ProbeKind for NormalProbe {
+    #[inline]
+    fn value(&self, _p: Vec3, n: Vec3, _eye: Vec3) -> Rgb {
+        Rgb::new(n.x * 0.5 + 0.5, n.y * 0.5 + 0.5, n.z * 0.5 + 0.5)
+    }
+}
+
+/// (eye distance, 1, 0): resolved, the green channel is the coverage.
+#[derive(Clone, Copy, Debug)]
+pub struct DepthProbe;
+
+impl ProbeKind for DepthProbe {
+    #[inline]
+    fn value(&self, p: Vec3, _n: Vec3, eye: Vec3) -> Rgb {
+        Rgb::new((p - eye).length(), 1.0, 0.0)
+    }
+}
+
+/// n·l of one light (none: black): grey where positive, blue where negative.
+#[derive(Clone, Copy, Debug)]
+pub struct NDotLProbe {
+    /// The light; `None` draws black.
+    pub light: Option<Light>,
+}
+
+impl ProbeKind for NDotLProbe {
+    #[inline]
+    fn value(&self, p: Vec3, n: Vec3, _eye: Vec3) -> Rgb {
+        match self.light.and_then(|l| l.incident(p)) {
+            Some(i) => n_dot_l_color(n.dot(i.to_light)),
+            None => Rgb::BLACK,
+        }
+    }
+}
+
+/// The `n_dot_l` colour of a value: `(d, d, d)` for d ≥ 0, `(0, 0.35|d|, |d|)` below.
+#[inline]
+pub fn n_dot_l_color(d: f32) -> Rgb {
+    if d >= 0.0 {
+        Rgb::splat(d)
+    } else {
+        Rgb::new(0.0, -0.35 * d, -d)
+    }
+}
+
+/// A shader that evaluates a [`ProbeKind`] per pixel at the interpolated position and
+/// renormalized normal (or the face normal, for flat-shaded objects), two-sided.
+pub struct Probe<P> {
+    kind: P,
+    eye: Vec3,
+    flat: bool,
+    mirroring: bool,
+}
+
+impl<P: ProbeKind> Probe<P> {
+    /// The probe `kind` for `object` seen from `eye`.
+    pub fn new(object: &Object, kind: P, eye: Vec3) -> Probe<P> {
+        Probe {
+            kind,
+            eye,
+            flat: object.shading == ShadingModel::Flat,
+            mirroring: object.transform.is_mirroring(),
+        }
+    }
+}
+
+/// A world-space position and (unnormalized) normal.
+#[derive(Clone, Copy, Debug)]
+pub struct ProbePoint {
+    position: Vec3,
+    normal: Vec3,
+}
+
+impl<P: ProbeKind> Shader for Probe<P> {
+    type Vertex = ProbePoint;
+    type Face = Vec3;
+    type Varying = ProbePoint;
+
+    #[inline]
+    fn vertex(&self, position: Vec3, normal: Vec3) -> ProbePoint {
+        ProbePoint { position, normal }
+    }
+
+    #[inline]
+    fn face(&self, p: [&ProbePoint; 3], front: bool) -> Vec3 {
+        let cross = (p[1].position - p[0].position).cross(p[2].position - p[0].position);
+        let out_of_front = if self.mirroring { -cross } else { cross };
+        (if front { out_of_front } else { -out_of_front }).normalize_or_zero()
+    }
+
+    #[inline]
+    fn varying(&self, v: &ProbePoint, front: bool) -> ProbePoint {
+        ProbePoint { position: v.position, normal: if front { v.normal } else { -v.normal } }
+    }
+
+    #[inline]
+    fn blend(v: &[ProbePoint; 3], w: [f32; 3]) -> ProbePoint {
+        ProbePoint {
+            position: v[0].position * w[0] + v[1].position * w[1] + v[2].position * w[2],
+            normal: v[0].normal * w[0] + v[1].normal * w[1] + v[2].normal * w[2],
+        }
+    }
+
+    #[inline]
+    fn fragment(&self, face: &Vec3, c: &[ProbePoint; 3], b: [f32; 3]) -> Rgb {
+        let v = Self::blend(c, b);
+        let n = if self.flat { *face } else { v.normal.normalize_or_zero() };
+        self.kind.value(v.position, n, self.eye)
+    }
+}

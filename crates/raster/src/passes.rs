@@ -1,0 +1,89 @@
+//! Extra passes over a scene: every object drawn with another reflection model or another
+//! shader, through the same generic [`pipeline::draw`], into a framebuffer of its own.
+//!
+//! This is how per-term images ([`aov`](crate::aov)) and the gallery's teaching figures
+//! (an unclamped Lambert term, say) are made without touching the objects' configured
+//! models: the caller picks, per object, a [`ReflectionModel`] (kept with the object's
+//! shading model) or a whole [`Shader`]. Both are generic, so each pass is monomorphized
+//! like an ordinary render.
+
+use crate::pipeline::{self, DrawParams, Progress};
+use crate::shading::Shader;
+use crate::{Framebuffer, RenderSettings};
+use glam::{Mat4, Vec3};
+use illume_lighting::ReflectionModel;
+use illume_scene::{InputError, Object, Scene};
+
+/// What a pass shares across its objects.
+struct Pass<'a> {
+    fb: Framebuffer,
+    eye: Vec3,
+    clip_from_world: Mat4,
+    progress: Progress<'a>,
+}
+
+impl<'a> Pass<'a> {
+    fn new(
+        scene: &Scene,
+        settings: &RenderSettings,
+        report: Option<&'a (dyn Fn(u64, u64) + Sync)>,
+    ) -> Result<Pass<'a>, InputError> {
+        settings.validate()?;
+        let aspect = settings.width as f32 / settings.height as f32;
+        let camera = scene.camera_or_framing(aspect);
+        camera.validate()?;
+        let s = settings.grid() as i32;
+        let fb = Framebuffer::new(settings.width as i32 * s, settings.height as i32 * s, settings.background);
+        let total = scene.objects.iter().map(|o| pipeline::work_units(&o.mesh, &fb)).sum();
+        Ok(Pass {
+            fb,
+            eye: camera.eye,
+            clip_from_world: camera.clip_from_world(aspect),
+            progress: Progress::new(total, report),
+        })
+    }
+
+    fn params<'o>(&self, object: &'o Object, settings: &RenderSettings) -> DrawParams<'o> {
+        DrawParams {
+            mesh: &object.mesh,
+            transform: &object.transform,
+            clip_from_world: self.clip_from_world,
+            cull_back_faces: settings.cull_back_faces,
+        }
+    }
+}
+
+/// Renders `scene` with every object's reflection model replaced by `model_for(object)`,
+/// each object keeping its material and shading model. Returns the supersampled
+/// framebuffer (resolve it with `settings.grid()`).
+pub fn render_with_model<R: ReflectionModel>(
+    scene: &Scene,
+    settings: &RenderSettings,
+    model_for: impl Fn(&Object) -> R,
+    progress: Option<&(dyn Fn(u64, u64) + Sync)>,
+) -> Result<Framebuffer, InputError> {
+    let mut pass = Pass::new(scene, settings, progress)?;
+    for object in &scene.objects {
+        let model = model_for(object);
+        let params = pass.params(object, settings);
+        crate::draw_object(&mut pass.fb, scene, object, &model, pass.eye, settings, &params, &pass.progress);
+    }
+    Ok(pass.fb)
+}
+
+/// Renders `scene` drawing each object with the shader `shader_for(object, eye)` (`eye`
+/// is the camera position, world space). Returns the supersampled framebuffer.
+pub fn render_with_shader<S: Shader>(
+    scene: &Scene,
+    settings: &RenderSettings,
+    shader_for: impl Fn(&Object, Vec3) -> S,
+    progress: Option<&(dyn Fn(u64, u64) + Sync)>,
+) -> Result<Framebuffer, InputError> {
+    let mut pass = Pass::new(scene, settings, progress)?;
+    for object in &scene.objects {
+        let shader = shader_for(object, pass.eye);
+        let params = pass.params(object, settings);
+        pipeline::draw(&mut pass.fb, &shader, &params, &pass.progress);
+    }
+    Ok(pass.fb)
+}
