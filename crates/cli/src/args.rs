@@ -6,14 +6,16 @@ use std::path::PathBuf;
 const AFTER_HELP: &str = "\
 Exit codes:
   0  success
-  1  failure other than bad input (e.g. the output file cannot be written)
+  1  failure other than bad input (e.g. the output file cannot be written; for diff, a
+     threshold is not met)
   2  bad input or usage: an unknown flag, a value out of range, a missing or malformed file
 
 Examples:
   illume render                                   the showcase scene to render.png
   illume render --mesh sphere --shading gouraud   a built-in mesh
   illume render --mesh bunny.obj --out bunny.exr  an OBJ file, float OpenEXR output
-  illume render --terms specular --specular blinn-phong --shininess 80";
+  illume render --terms specular --specular blinn-phong --shininess 80
+  illume render --aov ambient,diffuse,specular,normal    render.png and render.ambient.png, ...";
 
 /// illume renders the classic lighting lecture on the CPU: light sources (directional,
 /// point, spot), reflection models (Phong illumination with Phong or Blinn-Phong
@@ -33,7 +35,26 @@ pub enum Command {
     /// render.png.
     #[command(after_help = AFTER_HELP)]
     Render(RenderArgs),
+    /// Compare two images: PSNR, largest and mean absolute error, SSIM, an error heat map
+    /// (--out), and thresholds that set the exit code (0 pass, 1 a threshold failed,
+    /// 2 bad input).
+    #[command(after_help = DIFF_AFTER_HELP)]
+    Diff(crate::diff::DiffArgs),
+    /// Render every figure of the lecture as a labelled contact sheet into a folder, with
+    /// an index.html that shows them in the lecture's order with captions.
+    #[command(after_help = AFTER_HELP)]
+    Gallery(crate::gallery::GalleryArgs),
 }
+
+const DIFF_AFTER_HELP: &str = "\
+Exit codes:
+  0  every threshold given is met (or none given)
+  1  a threshold failed, or the heat map cannot be written
+  2  bad input: a file missing or unreadable, images of different sizes, a bad flag value
+
+Examples:
+  illume diff golden.png render.png
+  illume diff golden.png render.png --out heat.png --min-psnr 40 --max-error 0.02";
 
 /// Shading model: when the reflection model is evaluated.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
@@ -115,9 +136,32 @@ pub struct RenderArgs {
     /// PNG bits per channel: 8 or 16.
     #[arg(long, default_value_t = 8, value_name = "BITS")]
     pub bit_depth: u8,
+    /// Also write per-term images beside the output, one per name, comma-separated:
+    /// render.png gets render.ambient.png, render.diffuse.png, ... Terms are written like
+    /// the image; normal, depth and n_dot_l as linear data.
+    #[arg(long, value_enum, value_delimiter = ',', value_name = "AOVS")]
+    pub aov: Vec<AovArg>,
     /// No progress bar.
     #[arg(long, short)]
     pub quiet: bool,
+}
+
+/// A per-term image of `render --aov`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum AovArg {
+    /// M_a * S_ambient.
+    Ambient,
+    /// Σ M_d * S · max(0, n·l).
+    Diffuse,
+    /// Σ M_s * S · (v·r)^p or (n·h)^p.
+    Specular,
+    /// The shaded world-space normal, (n + 1) / 2.
+    Normal,
+    /// Eye distance: near white, far black.
+    Depth,
+    /// n·l of the first light: grey where lit, blue where the light is behind.
+    #[value(name = "n_dot_l", alias = "n-dot-l")]
+    NDotL,
 }
 
 /// The scene and the overrides of its objects' models: shared by every command that renders.

@@ -1,9 +1,12 @@
 //! `illume`: render the lighting lecture from the command line.
 //!
 //! Exit codes: 0 success; 2 bad input or usage (a flag, a value out of range, a file that is
-//! missing or malformed); 1 any other failure (e.g. the output cannot be written).
+//! missing or malformed); 1 any other failure (e.g. the output cannot be written, or a
+//! threshold of `illume diff` is not met).
 
 mod args;
+mod diff;
+mod gallery;
 mod progress;
 mod render;
 
@@ -17,6 +20,8 @@ pub enum Failure {
     Input(illume_scene::InputError),
     /// Anything else: exit code 1.
     Other(String),
+    /// A threshold of `illume diff` failed: exit code 1.
+    Threshold(String),
 }
 
 impl From<illume_scene::InputError> for Failure {
@@ -29,6 +34,8 @@ fn main() -> ExitCode {
     let cli = args::Cli::parse();
     let result = match cli.command {
         args::Command::Render(a) => render::run(&a),
+        args::Command::Diff(a) => diff::run(&a),
+        args::Command::Gallery(a) => gallery::run(&a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
@@ -38,6 +45,10 @@ fn main() -> ExitCode {
         }
         Err(Failure::Other(e)) => {
             eprintln!("illume: error: {e}");
+            ExitCode::from(1)
+        }
+        Err(Failure::Threshold(e)) => {
+            eprintln!("illume: diff failed: {e}");
             ExitCode::from(1)
         }
     }

@@ -1,18 +1,19 @@
 //! `illume render`: build the scene from the flags, render it, write the image.
 
 use crate::args::{
-    EncodingArg, ImageArgs, NormalsArg, ReflectionArg, RenderArgs, SceneArgs, ShadingArg, SpecularArg,
-    TermArg,
+    AovArg, EncodingArg, ImageArgs, NormalsArg, ReflectionArg, RenderArgs, SceneArgs, ShadingArg,
+    SpecularArg, TermArg,
 };
 use crate::progress::Bar;
 use crate::Failure;
 use illume_lighting::reflection::MAX_BANDS;
 use illume_lighting::{Gooch, PhongIllumination, Reflection, Specular, Terms, Toon};
+use illume_raster::aov::{self, Aov};
 use illume_raster::{output, Encoding, Format, RenderSettings};
 use illume_scene::builtin::{self, Detail};
 use illume_scene::normals::{self, NormalOptions};
 use illume_scene::{InputError, Mesh, Scene, ShadingModel};
-use std::path::Path;
+use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
 /// Runs `illume render`.
@@ -36,7 +37,43 @@ pub fn run(a: &RenderArgs) -> Result<(), Failure> {
     if !a.quiet {
         eprintln!("wrote {} ({}×{})", a.out.display(), image.width, image.height);
     }
+    let mut done = Vec::new();
+    for aov in a.aov.iter().map(|&x| aov_of(x)) {
+        if done.contains(&aov) {
+            continue;
+        }
+        done.push(aov);
+        let bar = Bar::new(aov.name(), a.quiet);
+        let report = |d: u64, t: u64| bar.update(d, t);
+        let image = with_threads(a.image.threads, || aov::render_aov(&scene, &settings, aov, Some(&report)))?
+            .map_err(flag_names)?;
+        bar.finish();
+        let path = aov_path(&a.out, aov);
+        let enc = if aov.is_data() { Encoding::Linear } else { encoding };
+        output::write_image(&image, &path, format, enc).map_err(|e| Failure::Other(e.to_string()))?;
+        if !a.quiet {
+            eprintln!("wrote {}", path.display());
+        }
+    }
     Ok(())
+}
+
+fn aov_of(a: AovArg) -> Aov {
+    match a {
+        AovArg::Ambient => Aov::Ambient,
+        AovArg::Diffuse => Aov::Diffuse,
+        AovArg::Specular => Aov::Specular,
+        AovArg::Normal => Aov::Normal,
+        AovArg::Depth => Aov::Depth,
+        AovArg::NDotL => Aov::NDotL,
+    }
+}
+
+/// `dir/name.png` → `dir/name.<aov>.png`.
+fn aov_path(out: &Path, aov: Aov) -> PathBuf {
+    let stem = out.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default();
+    let ext = out.extension().map(|e| e.to_string_lossy().into_owned()).unwrap_or_default();
+    out.with_file_name(format!("{stem}.{}.{ext}", aov.name()))
 }
 
 /// The scene the flags describe: the showcase, or `--mesh` alone, with the overrides applied.

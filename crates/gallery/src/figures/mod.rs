@@ -1,0 +1,92 @@
+//! The figures, in the lecture's order, and the scenes they share.
+//!
+//! | figure | module | panels |
+//! |---|---|---|
+//! | colour multiplication | [`color`] | swatches of S, M and S * M |
+//! | light sources, spot angle | [`lights`] | directional, point, spot; θ sweep |
+//! | Phong illumination, light from behind, p, Phong vs Blinn-Phong | [`phong`] | terms, clamping, exponent sweep, lobes |
+//! | flat / Gouraud / Phong, vertex normals, transforming normals | [`shading`] | whole and close-up; normals as lines; M vs (M^T)^-1 |
+//!
+//! Every panel is an ordinary illume render ([`illume_raster::render`], per-term
+//! [`aov`](illume_raster::aov) passes, or a [`passes`](illume_raster::passes) pass with a
+//! gallery-only model), at [`Options`]' size.
+
+pub mod color;
+pub mod lights;
+pub mod phong;
+pub mod shading;
+
+use crate::{FigureSpec, Options, Panel};
+use glam::Vec3;
+use illume_lighting::{Material, ReflectionModel, Rgb};
+use illume_raster::{passes, Image, RenderSettings};
+use illume_scene::{Camera, InputError, Scene};
+
+/// Every figure, in the lecture's order.
+pub const ALL: [FigureSpec; 10] = [
+    color::COLOR_MULTIPLICATION,
+    lights::LIGHT_SOURCES,
+    lights::SPOT_ANGLE,
+    phong::PHONG_TERMS,
+    phong::LIGHT_FROM_BEHIND,
+    phong::SPECULAR_EXPONENT,
+    phong::PHONG_VS_BLINN,
+    shading::SHADING_MODELS,
+    shading::VERTEX_NORMALS,
+    shading::TRANSFORMING_NORMALS,
+];
+
+/// Figures of the lecture that illume cannot render yet, with the reason.
+pub const PENDING: &[(&str, &str)] = &[
+    ("Gooch, toon and cel shading", "the stylised reflection models are not in illume yet"),
+    (
+        "Environment mapping: mirror, glossy, refraction",
+        "environment-mapped reflection models are not in illume yet",
+    ),
+];
+
+/// The render settings of a panel.
+pub fn settings(opts: &Options) -> RenderSettings {
+    RenderSettings {
+        width: opts.panel_width,
+        height: opts.panel_height,
+        samples: opts.samples,
+        background: Rgb::splat(0.035),
+        cull_back_faces: false,
+    }
+}
+
+/// The scene rendered as it is configured.
+pub fn beauty(scene: &Scene, opts: &Options) -> Result<Image, InputError> {
+    illume_raster::render(scene, &settings(opts))
+}
+
+/// The scene with every object lit by `model` instead of its own reflection model.
+pub fn with_model<R: ReflectionModel + Copy>(
+    scene: &Scene,
+    opts: &Options,
+    model: R,
+) -> Result<Image, InputError> {
+    let st = settings(opts);
+    Ok(passes::render_with_model(scene, &st, |_| model, None)?.resolve(st.grid()))
+}
+
+/// A labelled panel, after which `tick` is called.
+pub fn panel(label: impl Into<String>, image: Image, tick: &dyn Fn()) -> Panel {
+    tick();
+    Panel { label: label.into(), image }
+}
+
+/// A camera at `eye` looking at `target`, y up, with a `fov` degree vertical field of view.
+pub fn camera(eye: Vec3, target: Vec3, fov: f32) -> Camera {
+    let distance = (eye - target).length();
+    Camera { eye, target, up: Vec3::Y, fov_y_deg: fov, near: distance * 0.05, far: distance * 4.0 }
+}
+
+/// A material with colour `color` for ambient and diffuse, white specular `ks`, exponent `p`.
+pub fn material(color: Rgb, ks: f32, p: f32) -> Material {
+    Material { ambient: color, diffuse: color, specular: Rgb::splat(ks), shininess: p }
+}
+
+#[cfg(test)]
+mod tests;
