@@ -13,7 +13,9 @@
 //! The three term AOVs are exact parts of the beauty image of objects lit by the Phong
 //! illumination model: each is the same object, material and shading model rendered by
 //! the Phong illumination model with only that term switched on (only the terms the object
-//! itself sums), so `ambient + diffuse + specular` is the beauty image, before clamping.
+//! itself sums), so `ambient + diffuse + specular` is the beauty image, before clamping,
+//! on a black background (every AOV has a black background: it is no term and no value;
+//! blending with opacity is linear, so transparent objects keep the sum exact).
 //! Objects with other reflection models are drawn black in them (they still hide what is
 //! behind). The geometric AOVs evaluate per pixel with the interpolated normal.
 //!
@@ -93,13 +95,13 @@ pub fn render_aov(
             },
         }
     };
-    // Data passes start from black: the background is "no value".
+    // Every pass starts from black: the background is no term and no value.
     let data = RenderSettings { background: Rgb::BLACK, ..*settings };
     let light = scene.lights.first().copied();
     let fb = match aov {
-        Aov::Ambient => render_with_model(scene, settings, term(true, false, false), progress)?,
-        Aov::Diffuse => render_with_model(scene, settings, term(false, true, false), progress)?,
-        Aov::Specular => render_with_model(scene, settings, term(false, false, true), progress)?,
+        Aov::Ambient => render_with_model(scene, &data, term(true, false, false), progress)?,
+        Aov::Diffuse => render_with_model(scene, &data, term(false, true, false), progress)?,
+        Aov::Specular => render_with_model(scene, &data, term(false, false, true), progress)?,
         Aov::Normal => render_with_shader(scene, &data, |o, eye| Probe::new(o, NormalProbe, eye), progress)?,
         Aov::NDotL => {
             render_with_shader(scene, &data, |o, eye| Probe::new(o, NDotLProbe { light }, eye), progress)?

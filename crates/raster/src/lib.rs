@@ -111,7 +111,7 @@ pub fn render_samples(
 /// triangles sorted back to front by the view depth of their centroids (the blended draws of
 /// the pipeline need far before near). Ties keep the scene's (and the mesh's) order, so the
 /// order, and the image, are deterministic.
-fn draw_order(scene: &Scene, view_from_world: glam::Mat4) -> Vec<(&Object, Option<Mesh>)> {
+pub(crate) fn draw_order(scene: &Scene, view_from_world: glam::Mat4) -> Vec<(&Object, Option<Mesh>)> {
     let depth = |p: glam::Vec3| -view_from_world.transform_point3(p).z;
     let mut order: Vec<(&Object, Option<Mesh>)> =
         scene.objects.iter().filter(|o| o.material.opacity >= 1.0).map(|o| (o, None)).collect();

@@ -5,20 +5,22 @@
 //! (an unclamped Lambert term, say) are made without touching the objects' configured
 //! models: the caller picks, per object, a [`ReflectionModel`] (kept with the object's
 //! shading model) or a whole [`Shader`]. Both are generic, so each pass is monomorphized
-//! like an ordinary render.
+//! like an ordinary render. Objects are drawn in the render's order (transparent objects
+//! last, back to front, blended with their opacity), so a pass lines up with the image.
 
 use crate::pipeline::{self, DrawParams, Progress};
 use crate::shading::Shader;
 use crate::{Framebuffer, RenderSettings};
 use glam::{Mat4, Vec3};
 use illume_lighting::ReflectionModel;
-use illume_scene::{InputError, Object, Scene};
+use illume_scene::{InputError, Mesh, Object, Scene};
 
 /// What a pass shares across its objects.
 struct Pass<'a> {
     fb: Framebuffer,
     eye: Vec3,
     clip_from_world: Mat4,
+    view_from_world: Mat4,
     progress: Progress<'a>,
 }
 
@@ -39,16 +41,18 @@ impl<'a> Pass<'a> {
             fb,
             eye: camera.eye,
             clip_from_world: camera.clip_from_world(aspect),
+            view_from_world: camera.view_from_world(),
             progress: Progress::new(total, report),
         })
     }
 
-    fn params<'o>(&self, object: &'o Object, settings: &RenderSettings) -> DrawParams<'o> {
+    fn params<'o>(&self, object: &'o Object, mesh: &'o Mesh, settings: &RenderSettings) -> DrawParams<'o> {
         DrawParams {
-            mesh: &object.mesh,
+            mesh,
             transform: &object.transform,
             clip_from_world: self.clip_from_world,
             cull_back_faces: settings.cull_back_faces,
+            opacity: object.material.opacity,
         }
     }
 }
@@ -63,9 +67,9 @@ pub fn render_with_model<R: ReflectionModel>(
     progress: Option<&(dyn Fn(u64, u64) + Sync)>,
 ) -> Result<Framebuffer, InputError> {
     let mut pass = Pass::new(scene, settings, progress)?;
-    for object in &scene.objects {
+    for (object, sorted) in crate::draw_order(scene, pass.view_from_world) {
         let model = model_for(object);
-        let params = pass.params(object, settings);
+        let params = pass.params(object, sorted.as_ref().unwrap_or(&object.mesh), settings);
         crate::draw_object(&mut pass.fb, scene, object, &model, pass.eye, settings, &params, &pass.progress);
     }
     Ok(pass.fb)
@@ -80,9 +84,9 @@ pub fn render_with_shader<S: Shader>(
     progress: Option<&(dyn Fn(u64, u64) + Sync)>,
 ) -> Result<Framebuffer, InputError> {
     let mut pass = Pass::new(scene, settings, progress)?;
-    for object in &scene.objects {
+    for (object, sorted) in crate::draw_order(scene, pass.view_from_world) {
         let shader = shader_for(object, pass.eye);
-        let params = pass.params(object, settings);
+        let params = pass.params(object, sorted.as_ref().unwrap_or(&object.mesh), settings);
         pipeline::draw(&mut pass.fb, &shader, &params, &pass.progress);
     }
     Ok(pass.fb)

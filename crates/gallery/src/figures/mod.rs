@@ -85,7 +85,7 @@ pub fn camera(eye: Vec3, target: Vec3, fov: f32) -> Camera {
 
 /// A material with colour `color` for ambient and diffuse, white specular `ks`, exponent `p`.
 pub fn material(color: Rgb, ks: f32, p: f32) -> Material {
-    Material { ambient: color, diffuse: color, specular: Rgb::splat(ks), shininess: p }
+    Material { specular: Rgb::splat(ks), shininess: p, ..Material::new(color) }
 }
 
 #[cfg(test)]

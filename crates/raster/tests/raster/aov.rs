@@ -19,6 +19,10 @@ fn ambient_plus_diffuse_plus_specular_is_the_beauty_image() {
                 o.shading = shading;
                 o.reflection = Reflection::Phong(PhongIllumination { specular, terms: Terms::ALL });
             }
+            // Blending is linear too: a see-through teapot keeps the sum exact.
+            if specular == Specular::BlinnPhong {
+                sc.objects[1].material.opacity = 0.6;
+            }
             let st = settings(64, 48);
             let beauty = render(&sc, &st).unwrap();
             let terms =
