@@ -5,6 +5,7 @@
 //! | colour multiplication | [`color`] | swatches of S, M and S * M |
 //! | light sources, spot angle | [`lights`] | directional, point, spot; θ sweep |
 //! | Phong illumination, light from behind, p, Phong vs Blinn-Phong | [`phong`] | terms, clamping, exponent sweep, lobes |
+//! | Gooch and toon | [`npr`] | Phong for reference, Gooch, toon with 3 and 5 bands |
 //! | flat / Gouraud / Phong, vertex normals, transforming normals | [`shading`] | whole and close-up; normals as lines; M vs (M^T)^-1 |
 //!
 //! Every panel is an ordinary illume render ([`illume_raster::render`], per-term
@@ -13,6 +14,7 @@
 
 pub mod color;
 pub mod lights;
+pub mod npr;
 pub mod phong;
 pub mod shading;
 
@@ -23,7 +25,7 @@ use illume_raster::{passes, Image, RenderSettings};
 use illume_scene::{Camera, InputError, Scene};
 
 /// Every figure, in the lecture's order.
-pub const ALL: [FigureSpec; 10] = [
+pub const ALL: [FigureSpec; 11] = [
     color::COLOR_MULTIPLICATION,
     lights::LIGHT_SOURCES,
     lights::SPOT_ANGLE,
@@ -31,6 +33,7 @@ pub const ALL: [FigureSpec; 10] = [
     phong::LIGHT_FROM_BEHIND,
     phong::SPECULAR_EXPONENT,
     phong::PHONG_VS_BLINN,
+    npr::NPR,
     shading::SHADING_MODELS,
     shading::VERTEX_NORMALS,
     shading::TRANSFORMING_NORMALS,
@@ -38,7 +41,7 @@ pub const ALL: [FigureSpec; 10] = [
 
 /// Figures of the lecture that illume cannot render yet, with the reason.
 pub const PENDING: &[(&str, &str)] = &[
-    ("Gooch, toon and cel shading", "the stylised reflection models are not in illume yet"),
+    ("Cel shading", "toon bands with outlines: the outline pass is not in illume yet"),
     (
         "Environment mapping: mirror, glossy, refraction",
         "environment-mapped reflection models are not in illume yet",
