@@ -47,6 +47,40 @@ fn gallery_writes_every_sheet_and_an_index_in_order() {
 }
 
 #[test]
+fn gallery_is_the_same_at_any_thread_count() {
+    let d = tempdir("gallery-threads");
+    for (threads, dir) in [("1", "one"), ("3", "three")] {
+        let o = illume(
+            &[
+                "gallery",
+                "-q",
+                "--out",
+                dir,
+                "--width",
+                "32",
+                "--height",
+                "24",
+                "--samples",
+                "4",
+                "--threads",
+                threads,
+            ],
+            &d,
+        );
+        assert!(o.status.success(), "{}", stderr(&o));
+    }
+    for e in fs::read_dir(d.join("one")).unwrap() {
+        let name = e.unwrap().file_name();
+        assert_eq!(
+            fs::read(d.join("one").join(&name)).unwrap(),
+            fs::read(d.join("three").join(&name)).unwrap(),
+            "{name:?}"
+        );
+    }
+    fs::remove_dir_all(&d).unwrap();
+}
+
+#[test]
 fn gallery_refuses_bad_input() {
     let d = tempdir("gallery-bad");
     fs::write(d.join("file"), b"x").unwrap();
