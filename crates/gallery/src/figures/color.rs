@@ -15,7 +15,7 @@ pub const COLOR_MULTIPLICATION: FigureSpec = FigureSpec {
     title: "Colour multiplication: S * M",
     caption: "The lecture's * operator multiplies light colour S and material colour M channel by \
               channel. Top: a warm white light on a blue material. Bottom: a red light on a green \
-              material reflects almost nothing, since the channels are independent.",
+              material reflects almost nothing, since the channels are independent. (Values are linear.)",
     columns: 3,
     panel_count: 6,
     build,
