@@ -8,7 +8,10 @@
 //! - [`light`]: directional, point and spot lights, each answering with an [`Incident`]
 //!   (direction to the light l and light colour S at a point);
 //! - [`reflection`]: reflection models: the Phong illumination model (ambient + Lambert
-//!   diffuse + Phong or Blinn-Phong specular), and the stylised Gooch tones and toon bands.
+//!   diffuse + Phong or Blinn-Phong specular), the stylised Gooch tones and toon bands, and
+//!   the environment-mapped mirror, glossy and refraction models;
+//! - [`environment`]: cube maps (OpenGL faces, seamless bilinear, mip chain), the Phong-lobe
+//!   pre-filter and the built-in procedural environment.
 //!
 //! ```
 //! use illume_lighting::{Directional, Light, Material, PhongIllumination, ReflectionModel, Rgb, Surface};
@@ -23,15 +26,18 @@
 //! ```
 
 pub mod color;
+pub mod environment;
 pub mod light;
 pub mod material;
 pub mod reflection;
 pub mod surface;
 
 pub use color::Rgb;
+pub use environment::{CubeMap, Environment};
 pub use light::{Attenuation, Directional, Incident, Light, Point, Spot};
 pub use material::Material;
 pub use reflection::{
-    Gooch, PhongIllumination, Reflection, ReflectionModel, Specular, Terms, Toon, ToonSpecular,
+    Glossy, Gooch, Mirror, PhongIllumination, Reflection, ReflectionModel, RefractOptions, Refraction,
+    Specular, Terms, Toon, ToonSpecular,
 };
 pub use surface::Surface;
