@@ -7,7 +7,7 @@ use crate::mesh::{Aabb, Mesh};
 use crate::normals;
 use crate::transform::Transform;
 use glam::Vec3;
-use illume_lighting::{Directional, Light, Material, Point, Reflection, Rgb, Spot};
+use illume_lighting::{Directional, Environment, Light, Material, Point, Reflection, Rgb, Spot};
 use std::sync::Arc;
 
 /// When the reflection model is evaluated.
@@ -78,6 +78,15 @@ impl Object {
     }
 }
 
+/// What is seen where no object is drawn.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Background {
+    /// One colour, linear RGB.
+    Color(Rgb),
+    /// The environment (a skybox): the scene's, or the procedural one if it has none.
+    Environment,
+}
+
 /// Everything that is rendered.
 #[derive(Clone, Debug, Default)]
 pub struct Scene {
@@ -89,9 +98,21 @@ pub struct Scene {
     pub ambient: Rgb,
     /// The camera; `None` frames the scene's bounding box.
     pub camera: Option<Camera>,
+    /// The environment that the environment-mapped reflection models and the skybox look
+    /// up, in world coordinates; `None` uses the built-in procedural one
+    /// ([`crate::environment::procedural`]). Shared, so its pre-filtered levels are computed
+    /// once.
+    pub environment: Option<Arc<Environment>>,
+    /// The background; `None` uses the render settings' colour.
+    pub background: Option<Background>,
 }
 
 impl Scene {
+    /// The environment to look up: the scene's, or the shared procedural one.
+    pub fn environment_or_procedural(&self) -> Arc<Environment> {
+        self.environment.clone().unwrap_or_else(crate::environment::procedural)
+    }
+
     /// The world-space bounding box of all objects.
     pub fn bounds(&self) -> Aabb {
         self.objects.iter().fold(Aabb::EMPTY, |b, o| b.union(&o.world_bounds()))
@@ -122,7 +143,12 @@ impl Scene {
             shininess: 40.0,
             ..Material::default()
         };
-        Scene { objects: vec![object], lights: Scene::light_rig(), ambient: Rgb::splat(0.1), camera: None }
+        Scene {
+            objects: vec![object],
+            lights: Scene::light_rig(),
+            ambient: Rgb::splat(0.1),
+            ..Scene::default()
+        }
     }
 
     /// The default light rig for a subject of radius about 1 at the origin: a directional
@@ -185,6 +211,7 @@ impl Scene {
                 near: 0.1,
                 far: 50.0,
             }),
+            ..Scene::default()
         }
     }
 }

@@ -31,7 +31,7 @@ pub fn object(
 
 /// A scene of `objects` under `lights`.
 pub fn scene(objects: Vec<Object>, lights: Vec<Light>, ambient: Rgb, camera: Camera) -> Scene {
-    Scene { objects, lights, ambient, camera: Some(camera) }
+    Scene { objects, lights, ambient, camera: Some(camera), ..Scene::default() }
 }
 
 /// Renders with one sample per pixel on a black background.
