@@ -11,10 +11,14 @@
 //! - [`aov`]: per-term images (ambient, diffuse, specular, normal, depth, n·l), as extra
 //!   [`passes`] with other reflection models or shaders;
 //! - [`compare`]: PSNR, error and SSIM between two images, error heat maps;
+//! - [`background`]: the environment as a skybox behind the scene;
 //! - [`output`]: sRGB or linear PNG (8/16-bit) and float OpenEXR, written atomically.
 //!
 //! The per-pixel path allocates nothing and calls nothing dynamically: the reflection model
 //! and shading model are matched once per object and the loops below are monomorphized.
+//! The environment-mapped models get the scene's prepared environment (or the shared
+//! procedural one) at draw time; the glossy model's pre-filtered levels are computed on
+//! first use and cached in the environment.
 //!
 //! ```
 //! use illume_raster::{render, RenderSettings};
@@ -27,6 +31,7 @@
 //! ```
 
 pub mod aov;
+pub mod background;
 pub mod clip;
 pub mod compare;
 pub mod framebuffer;
@@ -41,8 +46,8 @@ pub use framebuffer::{Framebuffer, Image};
 pub use output::{Encoding, Format};
 pub use settings::RenderSettings;
 
-use illume_lighting::{Reflection, ReflectionModel};
-use illume_scene::{InputError, Mesh, Object, Scene, ShadingModel};
+use illume_lighting::{Glossy, Mirror, Reflection, ReflectionModel, Refraction};
+use illume_scene::{Background, InputError, Mesh, Object, Scene, ShadingModel};
 use pipeline::{DrawParams, Progress};
 use shading::{Flat, Gouraud, PhongShading, ShadeContext};
 
@@ -77,11 +82,26 @@ pub fn render_samples(
     let camera = scene.camera_or_framing(aspect);
     camera.validate()?;
     let s = settings.grid() as i32;
-    let mut fb = Framebuffer::new(settings.width as i32 * s, settings.height as i32 * s, settings.background);
+    let background = match scene.background {
+        Some(Background::Color(c)) if !c.is_finite() => {
+            return Err(InputError::at_key("background", "the colour must be finite"));
+        }
+        Some(Background::Color(c)) => c,
+        _ => settings.background,
+    };
+    let mut fb = Framebuffer::new(settings.width as i32 * s, settings.height as i32 * s, background);
     let total = scene.objects.iter().map(|o| pipeline::work_units(&o.mesh, &fb)).sum();
     let progress = Progress::new(total, progress);
     let clip_from_world = camera.clip_from_world(aspect);
     let view_from_world = camera.view_from_world();
+    if scene.background == Some(Background::Environment) {
+        background::fill_environment(
+            &mut fb,
+            scene.environment_or_procedural().base(),
+            clip_from_world,
+            camera.eye,
+        );
+    }
     for (object, sorted) in draw_order(scene, view_from_world) {
         let params = DrawParams {
             mesh: sorted.as_ref().unwrap_or(object.mesh.as_ref()),
@@ -100,6 +120,21 @@ pub fn render_samples(
             // Cel shades like toon; its outlines are a post pass.
             Reflection::Toon(model) | Reflection::Cel(model) => {
                 draw_object(&mut fb, scene, object, model, camera.eye, settings, &params, &progress)
+            }
+            Reflection::Mirror(phong) => {
+                let env = scene.environment_or_procedural();
+                let model = Mirror { env: env.base(), phong: *phong };
+                draw_object(&mut fb, scene, object, &model, camera.eye, settings, &params, &progress)
+            }
+            Reflection::Glossy(phong) => {
+                let env = scene.environment_or_procedural();
+                let model = Glossy { env: env.prefiltered(), phong: *phong };
+                draw_object(&mut fb, scene, object, &model, camera.eye, settings, &params, &progress)
+            }
+            Reflection::Refract(options) => {
+                let env = scene.environment_or_procedural();
+                let model = Refraction { env: env.base(), options: *options };
+                draw_object(&mut fb, scene, object, &model, camera.eye, settings, &params, &progress)
             }
         }
     }

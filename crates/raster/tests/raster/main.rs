@@ -4,6 +4,7 @@
 mod analytic;
 mod aov;
 mod determinism;
+mod environment;
 mod robustness;
 mod rules;
 mod transparency;
