@@ -15,7 +15,9 @@ Examples:
   illume render --mesh sphere --shading gouraud   a built-in mesh
   illume render --mesh bunny.obj --out bunny.exr  an OBJ file, float OpenEXR output
   illume render --terms specular --specular blinn-phong --shininess 80
-  illume render --aov ambient,diffuse,specular,normal    render.png and render.ambient.png, ...";
+  illume render --aov ambient,diffuse,specular,normal    render.png and render.ambient.png, ...
+  illume render --reflection glossy --glossiness 0.8 --background environment
+  illume render --mesh sphere --reflection refract --ior 1.5 --fresnel --environment sky.hdr";
 
 /// illume renders the classic lighting lecture on the CPU: light sources (directional,
 /// point, spot), reflection models (Phong illumination with Phong or Blinn-Phong
@@ -78,6 +80,13 @@ pub enum ReflectionArg {
     Toon,
     /// Cel: toon bands and outlines (silhouettes, creases, object borders).
     Cel,
+    /// Mirror: M_s * environment(reflect(V, N)), plus the Phong illumination model.
+    Mirror,
+    /// Glossy: M_s * environment pre-filtered with a cos^n lobe (n from --glossiness), plus Phong.
+    Glossy,
+    /// Refraction: M_s * environment(refract(V, N, 1/ior)) (Snell, total internal reflection),
+    /// plus Phong.
+    Refract,
 }
 
 /// Specular lobe of the Phong illumination model.
@@ -215,6 +224,36 @@ pub struct SceneArgs {
     /// Skip triangles whose back faces the camera (default: draw them, lit two-sided).
     #[arg(long)]
     pub cull_back_faces: bool,
+    /// The environment for the mirror, glossy and refract models and the skybox: an
+    /// equirectangular .hdr/.exr panorama, a cube cross (4:3 or 3:4), six faces (a path with
+    /// {face}, or a directory of px nx py ny pz nz images), or `procedural` (the default).
+    #[arg(long, value_name = "FILE|procedural")]
+    pub environment: Option<String>,
+    /// Cube face size in texels for panoramas and the procedural environment.
+    #[arg(long, value_name = "N", default_value_t = 256)]
+    pub environment_size: usize,
+    /// Background: `environment` (a skybox) or a colour: #rrggbb (sRGB), r,g,b (linear) or
+    /// one linear grey value.
+    #[arg(long, value_name = "environment|COLOUR")]
+    pub background: Option<String>,
+    /// Glossiness g in [0, 1] of the glossy model for every object: lobe exponent n = 4^(7g).
+    #[arg(long, value_name = "G", allow_negative_numbers = true)]
+    pub glossiness: Option<f32>,
+    /// Index of refraction (> 0) for every object; the ratio η1/η2 is 1/ior.
+    #[arg(long, value_name = "N", allow_negative_numbers = true, conflicts_with = "eta")]
+    pub ior: Option<f32>,
+    /// Refraction ratio η = η1/η2 (> 0) for every object; the same as --ior 1/η.
+    #[arg(long, value_name = "RATIO", allow_negative_numbers = true)]
+    pub eta: Option<f32>,
+    /// Refraction: mix in the reflection with Schlick's Fresnel term.
+    #[arg(long)]
+    pub fresnel: bool,
+    /// Refraction: dispersion δ ≥ 0, per-channel indices ior + δ·(−1, 0, +1) for R, G, B.
+    #[arg(long, value_name = "D", allow_negative_numbers = true)]
+    pub dispersion: Option<f32>,
+    /// Opacity α in [0, 1] for every object: below 1 objects are blended over what is behind.
+    #[arg(long, value_name = "ALPHA", allow_negative_numbers = true)]
+    pub opacity: Option<f32>,
 }
 
 /// Image size, sampling and threads: shared by every command that renders.

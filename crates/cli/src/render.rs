@@ -7,12 +7,12 @@ use crate::args::{
 use crate::progress::Bar;
 use crate::Failure;
 use illume_lighting::reflection::MAX_BANDS;
-use illume_lighting::{Gooch, PhongIllumination, Reflection, Specular, Terms, Toon};
+use illume_lighting::{Gooch, PhongIllumination, Reflection, RefractOptions, Rgb, Specular, Terms, Toon};
 use illume_raster::aov::{self, Aov};
 use illume_raster::{output, Encoding, Format, RenderSettings};
 use illume_scene::builtin::{self, Detail};
 use illume_scene::normals::{self, NormalOptions};
-use illume_scene::{InputError, Mesh, Scene, ShadingModel};
+use illume_scene::{Background, InputError, Mesh, Scene, ShadingModel};
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
@@ -166,6 +166,46 @@ pub fn load_mesh(spec: &str, detail: Option<u32>) -> Result<Mesh, InputError> {
     }
 }
 
+/// `--background`: `environment`, `#rrggbb` (sRGB), `r,g,b` (linear) or one linear grey.
+fn parse_background(s: &str) -> Result<Background, InputError> {
+    let bad = || {
+        InputError::at_key(
+            "--background",
+            format!("'{s}' is not `environment`, #rrggbb, r,g,b or a grey value (finite, ≥ 0)"),
+        )
+    };
+    if s == "environment" {
+        return Ok(Background::Environment);
+    }
+    let color = if let Some(hex) = s.strip_prefix('#') {
+        if hex.len() != 6 || !hex.is_ascii() {
+            return Err(bad());
+        }
+        let byte = |i: usize| u8::from_str_radix(&hex[i..i + 2], 16).map_err(|_| bad());
+        let srgb = |v: u8| {
+            let c = v as f32 / 255.0;
+            if c <= 0.04045 {
+                c / 12.92
+            } else {
+                ((c + 0.055) / 1.055).powf(2.4)
+            }
+        };
+        Rgb::new(srgb(byte(0)?), srgb(byte(2)?), srgb(byte(4)?))
+    } else {
+        let v: Vec<f32> =
+            s.split(',').map(|p| p.trim().parse::<f32>().map_err(|_| bad())).collect::<Result<_, _>>()?;
+        match v[..] {
+            [g] => Rgb::splat(g),
+            [r, g, b] => Rgb::new(r, g, b),
+            _ => return Err(bad()),
+        }
+    };
+    if !color.is_finite() || color.r < 0.0 || color.g < 0.0 || color.b < 0.0 {
+        return Err(bad());
+    }
+    Ok(Background::Color(color))
+}
+
 /// Applies the flags that override the scene's objects.
 fn apply_overrides(scene: &mut Scene, a: &SceneArgs) -> Result<(), InputError> {
     if let Some(p) = a.shininess {
@@ -183,6 +223,50 @@ fn apply_overrides(scene: &mut Scene, a: &SceneArgs) -> Result<(), InputError> {
                 format!("must be between 0 and 180 degrees, not {c}"),
             ));
         }
+    }
+    let unit = |flag: &str, v: Option<f32>| match v {
+        Some(x) if !(0.0..=1.0).contains(&x) => {
+            Err(InputError::at_key(flag, format!("must be between 0 and 1, not {x}")))
+        }
+        _ => Ok(()),
+    };
+    unit("--glossiness", a.glossiness)?;
+    unit("--opacity", a.opacity)?;
+    let positive = |flag: &str, v: Option<f32>| match v {
+        Some(x) if !(x > 0.0 && x.is_finite()) => {
+            Err(InputError::at_key(flag, format!("must be finite and > 0, not {x}")))
+        }
+        _ => Ok(()),
+    };
+    positive("--ior", a.ior)?;
+    positive("--eta", a.eta)?;
+    let ior = a.ior.or(a.eta.map(|eta| 1.0 / eta));
+    if let Some(d) = a.dispersion {
+        if !(d >= 0.0 && d.is_finite()) {
+            return Err(InputError::at_key("--dispersion", format!("must be finite and ≥ 0, not {d}")));
+        }
+        let least = ior.map_or_else(
+            || scene.objects.iter().map(|o| o.material.ior).fold(f32::INFINITY, f32::min),
+            |i| i,
+        );
+        if least - d <= 0.0 {
+            return Err(InputError::at_key(
+                "--dispersion",
+                format!("the red channel's index ior − δ = {least} − {d} must stay > 0"),
+            ));
+        }
+    }
+    if let Some(spec) = &a.environment {
+        let env = illume_scene::environment::load(spec, a.environment_size).map_err(|mut e| {
+            if e.path.is_none() {
+                e.location = Some(illume_scene::Location::Key("--environment-size".into()));
+            }
+            e
+        })?;
+        scene.environment = Some(env);
+    }
+    if let Some(b) = &a.background {
+        scene.background = Some(parse_background(b)?);
     }
     let recompute = a.normals == NormalsArg::Average || a.weld || a.crease_angle.is_some();
     let opts = NormalOptions { weld: a.weld, crease_angle_deg: a.crease_angle };
@@ -204,13 +288,34 @@ fn apply_overrides(scene: &mut Scene, a: &SceneArgs) -> Result<(), InputError> {
             Some(ReflectionArg::Gooch) => o.reflection = Reflection::Gooch(Gooch::default()),
             Some(ReflectionArg::Toon) => o.reflection = Reflection::Toon(Toon::default()),
             Some(ReflectionArg::Cel) => o.reflection = Reflection::Cel(Toon::default()),
+            Some(ReflectionArg::Mirror) => o.reflection = Reflection::Mirror(PhongIllumination::default()),
+            Some(ReflectionArg::Glossy) => o.reflection = Reflection::Glossy(PhongIllumination::default()),
+            Some(ReflectionArg::Refract) => o.reflection = Reflection::Refract(RefractOptions::default()),
+        }
+        if let Reflection::Refract(options) = &mut o.reflection {
+            options.fresnel |= a.fresnel;
+            if let Some(d) = a.dispersion {
+                options.dispersion = d;
+            }
+        }
+        if let Some(g) = a.glossiness {
+            o.material.glossiness = g;
+        }
+        if let Some(ior) = ior {
+            o.material.ior = ior;
+        }
+        if let Some(alpha) = a.opacity {
+            o.material.opacity = alpha;
         }
         let lobe = a.specular.map(|s| match s {
             SpecularArg::Phong => Specular::Phong,
             SpecularArg::BlinnPhong => Specular::BlinnPhong,
         });
         match &mut o.reflection {
-            Reflection::Phong(model) => {
+            Reflection::Phong(model)
+            | Reflection::Mirror(model)
+            | Reflection::Glossy(model)
+            | Reflection::Refract(RefractOptions { phong: model, .. }) => {
                 if let Some(l) = lobe {
                     model.specular = l;
                 }

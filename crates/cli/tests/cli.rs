@@ -64,6 +64,44 @@ fn flags_change_the_image_and_threads_do_not() {
 }
 
 #[test]
+fn environment_flags_render_and_change_the_image() {
+    let d = tempdir("env");
+    let run = |extra: &[&str], out: &str| {
+        let mut args =
+            vec!["render", "--quiet", "--width", "64", "--height", "48", "--samples", "1", "--out", out];
+        args.extend_from_slice(extra);
+        let o = illume(&args, &d);
+        assert!(o.status.success(), "{:?}: {}", extra, stderr(&o));
+        fs::read(d.join(out)).unwrap()
+    };
+    let env = ["--environment", "procedural", "--environment-size", "16"];
+    let plain = run(&env, "plain.png");
+    let mirror = run(&[&env[..], &["--reflection", "mirror"]].concat(), "mirror.png");
+    let glossy = run(&[&env[..], &["--reflection", "glossy", "--glossiness", "0.3"]].concat(), "g.png");
+    let sharp = run(&[&env[..], &["--reflection", "glossy", "--glossiness", "0.9"]].concat(), "s.png");
+    let refract =
+        run(&[&env[..], &["--reflection", "refract", "--eta", "0.75", "--fresnel"]].concat(), "r.png");
+    let sky = run(&[&env[..], &["--background", "environment"]].concat(), "sky.png");
+    let grey = run(&["--background", "#808080"], "grey.png");
+    let glass = run(
+        &[&env[..], &["--reflection", "refract", "--opacity", "0.5", "--dispersion", "0.05"]].concat(),
+        "glass.png",
+    );
+    let all = [&plain, &mirror, &glossy, &sharp, &refract, &sky, &grey, &glass];
+    for (i, a) in all.iter().enumerate() {
+        for b in &all[i + 1..] {
+            assert!(a != b, "two different flag sets gave the same image");
+        }
+    }
+    // A cross image as the environment.
+    image::RgbImage::from_fn(16, 12, |x, y| image::Rgb([(x * 15) as u8, (y * 20) as u8, 128]))
+        .save(d.join("cross.png"))
+        .unwrap();
+    run(&["--environment", "cross.png", "--reflection", "mirror", "--background", "environment"], "c.png");
+    fs::remove_dir_all(&d).unwrap();
+}
+
+#[test]
 fn obj_files_render() {
     let d = tempdir("obj");
     fs::write(d.join("quad.obj"), "v -1 -1 0\nv 1 -1 0\nv 1 1 0\nv -1 1 0\nf 1 2 3 4\n").unwrap();
@@ -116,6 +154,19 @@ fn bad_input_is_refused_with_exit_code_2() {
     refused(&d, &["--crease-angle", "200"], "--crease-angle");
     refused(&d, &["--shading", "wireframe"], "wireframe");
     refused(&d, &["--no-such-flag"], "--no-such-flag");
+    refused(&d, &["--environment", "missing.hdr"], "missing.hdr");
+    fs::write(d.join("junk.exr"), b"not an image").unwrap();
+    refused(&d, &["--environment", "junk.exr"], "junk.exr");
+    refused(&d, &["--environment", "procedural", "--environment-size", "0"], "--environment-size");
+    refused(&d, &["--background", "purple"], "--background");
+    refused(&d, &["--background", "#12345"], "--background");
+    refused(&d, &["--background", "1,2"], "--background");
+    refused(&d, &["--glossiness", "1.5"], "--glossiness");
+    refused(&d, &["--opacity", "-0.1"], "--opacity");
+    refused(&d, &["--ior", "0"], "--ior");
+    refused(&d, &["--eta", "-1"], "--eta");
+    refused(&d, &["--ior", "1.5", "--eta", "0.7"], "--eta");
+    refused(&d, &["--dispersion", "2", "--ior", "1.5"], "--dispersion");
     // A bad output name is refused before rendering.
     let o = illume(&["render", "-q", "--out", "x.jpg"], &d);
     assert_eq!(o.status.code(), Some(2));
@@ -144,6 +195,12 @@ fn help_documents_flags_and_exit_codes() {
         "--encoding",
         "--threads",
         "--quiet",
+        "--environment",
+        "--background",
+        "--glossiness",
+        "--ior",
+        "--eta",
+        "--opacity",
         "Exit codes",
     ] {
         assert!(text.contains(flag), "help lacks {flag}");
