@@ -29,8 +29,8 @@
 //! direction ω = (R + aT + bB)/√(1 + a² + b²), with cos θ = 1/√(1 + a² + b²) and solid angle
 //! `dω = da db / (1 + a² + b²)^(3/2)`, so each grid point weighs `(1 + a² + b²)^(−(n+3)/2)`,
 //! the same for every R of a level: the weights are computed once per level and no power is
-//! taken per sample. The grid spacing is θ½ / 2, the lobe is cut where its weight drops
-//! below 10⁻³ of the peak, and each sample is a seamless bilinear lookup into the coarsest
+//! taken per sample. The grid spacing is θ½ / 1.5, the lobe is cut where its weight drops
+//! below 1% of the peak (the weights are renormalized), and each sample is a seamless bilinear lookup into the coarsest
 //! level of the box mip chain whose texels are no wider than the spacing. Wide lobes (n ≤ 16)
 //! are summed over every texel of a small mip level (16² to 32² per face), each weighted by
 //! `max(0, ω·R)^n · Ω_texel`. Levels are computed in parallel (rayon), once per environment.
@@ -45,9 +45,11 @@ pub const LEVELS: usize = 8;
 /// The largest lod, `LEVELS − 1`.
 pub const MAX_LOD: f32 = (LEVELS - 1) as f32;
 /// Weights below this fraction of the lobe's peak are left out.
-const CUTOFF: f32 = 1e-3;
+const CUTOFF: f32 = 1e-2;
+/// Output texels per half width at half maximum of the lobe (at a face centre).
+const OUTPUT_TEXELS_PER_HALF_WIDTH: f32 = 1.0;
 /// Grid samples per half width at half maximum of the lobe.
-const SAMPLES_PER_HALF_WIDTH: f32 = 2.0;
+const SAMPLES_PER_HALF_WIDTH: f32 = 1.5;
 /// Lobes whose support is wider than this (radians) are summed over every texel.
 const WIDE: f32 = 40.0 * std::f32::consts::PI / 180.0;
 /// The range of face sizes summed over for wide lobes.
@@ -82,7 +84,7 @@ fn half_width(n: f32) -> f32 {
 
 /// The face size of the level with exponent `n` for a base of `base` texels.
 fn level_size(n: f32, base: usize) -> usize {
-    let want = (2.0 / half_width(n)).ceil() as usize;
+    let want = (OUTPUT_TEXELS_PER_HALF_WIDTH * 2.0 / half_width(n)).ceil() as usize;
     want.next_power_of_two().clamp(8, base.max(1)).min(base)
 }
 
@@ -216,12 +218,14 @@ fn source_texels(cube: &CubeMap) -> Vec<(Vec3, f32, Rgb)> {
     v
 }
 
-/// `Σ c·Ω·max(0, ω·r)^n / Σ Ω·max(0, ω·r)^n` over `texels`, in double precision.
+/// `Σ c·Ω·max(0, ω·r)^n / Σ Ω·max(0, ω·r)^n` over `texels`, in double precision (terms
+/// whose weight is below 10⁻¹² of the peak are skipped).
 fn lobe_sum(texels: &[(Vec3, f32, Rgb)], r: Vec3, n: f32) -> Rgb {
     let (mut sum, mut wsum) = ([0.0f64; 3], 0.0f64);
+    let least = 1e-12f64.powf(1.0 / n as f64).max(0.0) as f32;
     for &(d, omega, c) in texels {
         let cos = d.dot(r);
-        if cos > 0.0 {
+        if cos > least {
             let w = (cos as f64).powf(n as f64) * omega as f64;
             sum[0] += c.r as f64 * w;
             sum[1] += c.g as f64 * w;
@@ -237,27 +241,34 @@ fn lobe_sum(texels: &[(Vec3, f32, Rgb)], r: Vec3, n: f32) -> Rgb {
 
 /// The reference: `L_n(r)` by brute force, the lobe integrated over every texel of `cube`
 /// (each weighted by its exact solid angle). Slow (all 6·size² texels per call); for tests
-/// and for measuring the error of [`Prefiltered::sample`].
+/// and for measuring the error of [`Prefiltered::sample`]. See [`LobeReference`] for many
+/// calls on one cube map.
 pub fn lobe_integral(cube: &CubeMap, r: Vec3, n: f32) -> Rgb {
-    let size = cube.size();
-    let r = r.normalize();
-    let (mut sum, mut wsum) = ([0.0f64; 3], 0.0f64);
-    for face in Face::ALL {
-        for j in 0..size {
-            for i in 0..size {
-                let cos = cube.texel_direction(face, i, j).dot(r);
-                if cos > 0.0 {
-                    let w = (cos as f64).powf(n as f64) * texel_solid_angle(size, i, j) as f64;
-                    let c = cube.texel(face, i, j);
-                    sum[0] += c.r as f64 * w;
-                    sum[1] += c.g as f64 * w;
-                    sum[2] += c.b as f64 * w;
-                    wsum += w;
-                }
-            }
-        }
+    LobeReference::new(cube).integral(r, n)
+}
+
+/// Brute-force lobe integration over every texel of a cube map, with the texels' directions
+/// and solid angles computed once.
+pub struct LobeReference {
+    texels: Vec<(Vec3, f32, Rgb)>,
+}
+
+impl LobeReference {
+    /// Prepares `cube`'s texels.
+    pub fn new(cube: &CubeMap) -> LobeReference {
+        LobeReference { texels: source_texels(cube) }
     }
-    Rgb::new((sum[0] / wsum) as f32, (sum[1] / wsum) as f32, (sum[2] / wsum) as f32)
+
+    /// Integrates the bilinear reconstruction of `cube` (what its lookups return) with
+    /// `k × k` points per texel, for lobes only a few texels wide.
+    pub fn supersampled(cube: &CubeMap, k: usize) -> LobeReference {
+        LobeReference::new(&CubeMap::from_fn(cube.size() * k, |d| cube.sample(d)))
+    }
+
+    /// `Σ c·Ω·max(0, ω·r)^n / Σ Ω·max(0, ω·r)^n` over every texel.
+    pub fn integral(&self, r: Vec3, n: f32) -> Rgb {
+        lobe_sum(&self.texels, r.normalize(), n)
+    }
 }
 
 #[cfg(test)]
