@@ -245,10 +245,8 @@ fn apply_overrides(scene: &mut Scene, a: &SceneArgs) -> Result<(), InputError> {
         if !(d >= 0.0 && d.is_finite()) {
             return Err(InputError::at_key("--dispersion", format!("must be finite and ≥ 0, not {d}")));
         }
-        let least = ior.map_or_else(
-            || scene.objects.iter().map(|o| o.material.ior).fold(f32::INFINITY, f32::min),
-            |i| i,
-        );
+        let least =
+            ior.unwrap_or_else(|| scene.objects.iter().map(|o| o.material.ior).fold(f32::INFINITY, f32::min));
         if least - d <= 0.0 {
             return Err(InputError::at_key(
                 "--dispersion",
