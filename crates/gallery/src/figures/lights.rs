@@ -65,6 +65,7 @@ pub fn stage(lights: Vec<Light>) -> Scene {
         lights,
         ambient: Rgb::splat(0.06),
         camera: Some(camera(Vec3::new(0.0, 3.0, 4.6), Vec3::new(0.0, 0.4, 0.0), 45.0)),
+        ..Scene::default()
     }
 }
 

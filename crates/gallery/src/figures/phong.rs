@@ -89,6 +89,7 @@ pub fn studio(lights: Vec<Light>, color: Rgb, ks: f32, p: f32, ambient: f32) -> 
         lights,
         ambient: Rgb::splat(ambient),
         camera: Some(camera(Vec3::new(0.0, 0.0, 3.6), Vec3::ZERO, 40.0)),
+        ..Scene::default()
     }
 }
 

@@ -75,6 +75,7 @@ pub fn shading_scene(shading: ShadingModel, cam: Camera) -> Scene {
         lights: vec![Directional::new(KEY, Rgb::splat(0.9)).into()],
         ambient: Rgb::splat(0.08),
         camera: Some(cam),
+        ..Scene::default()
     }
 }
 
@@ -110,7 +111,7 @@ fn single(mesh: Mesh, shading: ShadingModel, transform: Transform, cam: Camera, 
     let mut o = Object::new("mesh", mesh, transform);
     o.material = material(Rgb::new(0.3, 0.45, 0.75), 0.5, 30.0);
     o.shading = shading;
-    Scene { objects: vec![o], lights, ambient: Rgb::splat(0.1), camera: Some(cam) }
+    Scene { objects: vec![o], lights, ambient: Rgb::splat(0.1), camera: Some(cam), ..Scene::default() }
 }
 
 fn key_light() -> Vec<Light> {
