@@ -254,7 +254,12 @@ fn apply_overrides(scene: &mut Scene, a: &SceneArgs) -> Result<(), InputError> {
             ));
         }
     }
-    if let Some(spec) = &a.environment {
+    // --environment-size alone re-bakes the procedural environment at that size.
+    let spec = a
+        .environment
+        .as_deref()
+        .or((a.environment_size != illume_scene::environment::DEFAULT_SIZE).then_some("procedural"));
+    if let Some(spec) = spec {
         let env = illume_scene::environment::load(spec, a.environment_size).map_err(|mut e| {
             if e.path.is_none() {
                 e.location = Some(illume_scene::Location::Key("--environment-size".into()));

@@ -6,7 +6,8 @@
 
 use glam::Vec3;
 use illume_lighting::environment::prefilter::{lod_for_exponent, LobeReference};
-use illume_lighting::environment::{Environment, Prefiltered};
+use illume_lighting::environment::{CubeMap, Environment, Prefiltered};
+use illume_lighting::Rgb;
 use rayon::prelude::*;
 use std::time::Instant;
 
@@ -35,8 +36,15 @@ fn main() {
         );
     }
 
-    // Error of the lookup against brute force, procedural environment at 256².
-    let env = Environment::procedural(256);
+    // Error of the lookup against brute force: the procedural environment (hard edges: the
+    // HDR sun and the grid lines), and a smooth one (no edges), both at 256².
+    let smooth =
+        CubeMap::from_fn(256, |d| Rgb::new(1.0 + 0.8 * d.x, 1.0 + 0.5 * d.y * d.y, 1.2 + 0.7 * d.z * d.x));
+    measure("procedural 256²", &Environment::procedural(256), dirs);
+    measure("smooth 256²", &Environment::new(smooth), dirs);
+}
+
+fn measure(name: &str, env: &Environment, dirs: usize) {
     // The reference integrates the base level's bilinear reconstruction, 2×2 points per texel.
     let reference = LobeReference::supersampled(env.base(), 2);
     let p = env.prefiltered();
@@ -50,7 +58,7 @@ fn main() {
             Vec3::new(r * phi.cos(), y, r * phi.sin())
         })
         .collect();
-    println!("lookup error vs brute force ({dirs} directions, procedural 256², reference 2×2 points per texel), relative to the reference's");
+    println!("lookup error vs brute force ({dirs} directions, {name}, reference 2×2 points per texel), relative to the reference's");
     println!("largest channel: exponent, lod, mean, 95th percentile, max");
     for n in [16384.0, 8192.0, 4096.0, 2048.0, 1024.0, 300.0, 64.0, 20.0, 4.0, 1.0f32] {
         let lod = lod_for_exponent(n);
