@@ -25,7 +25,7 @@ use crate::passes::{render_with_model, render_with_shader};
 use crate::shading::Shader;
 use crate::{Image, RenderSettings};
 use glam::Vec3;
-use illume_lighting::{Light, PhongIllumination, Reflection, Rgb, Terms};
+use illume_lighting::{Light, PhongIllumination, Rgb, Terms};
 use illume_scene::{InputError, Object, Scene, ShadingModel};
 
 /// One per-term image.
@@ -79,8 +79,10 @@ pub fn render_aov(
     let s = settings.grid();
     let term = |ambient, diffuse, specular| {
         let only = Terms { ambient, diffuse, specular };
-        move |o: &Object| match &o.reflection {
-            Reflection::Phong(m) => PhongIllumination {
+        // The Phong terms of the Phong model and of the environment-mapped models (which add
+        // to it); none for the models without them.
+        move |o: &Object| match o.reflection.phong() {
+            Some(m) => PhongIllumination {
                 specular: m.specular,
                 terms: Terms {
                     ambient: only.ambient && m.terms.ambient,
@@ -88,8 +90,7 @@ pub fn render_aov(
                     specular: only.specular && m.terms.specular,
                 },
             },
-            #[allow(unreachable_patterns)]
-            _ => PhongIllumination {
+            None => PhongIllumination {
                 terms: Terms { ambient: false, diffuse: false, specular: false },
                 ..Default::default()
             },

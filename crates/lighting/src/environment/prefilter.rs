@@ -85,7 +85,7 @@ fn half_width(n: f32) -> f32 {
 /// The face size of the level with exponent `n` for a base of `base` texels.
 fn level_size(n: f32, base: usize) -> usize {
     let want = (OUTPUT_TEXELS_PER_HALF_WIDTH * 2.0 / half_width(n)).ceil() as usize;
-    want.next_power_of_two().clamp(8, base.max(1)).min(base)
+    want.next_power_of_two().max(8).min(base)
 }
 
 /// The environment pre-filtered with the Phong lobe: [`LEVELS`] cube maps, level k for
@@ -343,6 +343,15 @@ mod tests {
         for d in dirs {
             let mirror = env.base().sample(d);
             assert!((p.sample(d, 0.0) - mirror).max_channel().abs() < 2e-3);
+        }
+    }
+
+    #[test]
+    fn tiny_environments_prefilter_too() {
+        for size in [1, 2, 5] {
+            let p = Environment::new(CubeMap::constant(size, Rgb::splat(2.0))).prefiltered().clone();
+            assert!(p.levels().iter().all(|l| l.size() == size));
+            assert!((p.sample(Vec3::new(0.3, 0.2, -0.9), 3.5) - Rgb::splat(2.0)).max_channel().abs() < 1e-5);
         }
     }
 
