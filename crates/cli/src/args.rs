@@ -118,6 +118,17 @@ pub enum TermArg {
     Specular,
 }
 
+/// A kind of edge that outlines are drawn along.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum EdgeArg {
+    /// Against the background or a surface farther away, and front/back transitions.
+    Silhouette,
+    /// Between faces of one object that meet at more than the crease angle.
+    Crease,
+    /// Between two objects.
+    Border,
+}
+
 /// Where vertex normals come from.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
 pub enum NormalsArg {
@@ -211,6 +222,21 @@ pub struct SceneArgs {
     /// Gooch, toon and cel: no highlight (Gooch's Phong highlight, toon's specular band).
     #[arg(long)]
     pub no_highlight: bool,
+    /// Outline every object, whatever its reflection model (cel objects always are).
+    #[arg(long)]
+    pub outline: bool,
+    /// Outline width in output pixels, whatever --samples (default 2; at most 64).
+    #[arg(long, value_name = "PIXELS", allow_negative_numbers = true)]
+    pub outline_width: Option<f32>,
+    /// Outline colour, linear R,G,B ≥ 0 (default 0.01,0.01,0.01).
+    #[arg(long, value_delimiter = ',', value_name = "R,G,B", allow_negative_numbers = true)]
+    pub outline_color: Option<Vec<f32>>,
+    /// Outline creases where face normals differ by more than this many degrees (default 40).
+    #[arg(long, value_name = "DEGREES", allow_negative_numbers = true)]
+    pub outline_crease: Option<f32>,
+    /// Which edges to outline, comma-separated (default all).
+    #[arg(long, value_enum, value_delimiter = ',', value_name = "EDGES")]
+    pub outline_edges: Option<Vec<EdgeArg>>,
     /// Vertex normals: the mesh's own, or averaged from face normals.
     #[arg(long, value_enum, default_value_t = NormalsArg::Auto)]
     pub normals: NormalsArg,

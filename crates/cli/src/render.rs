@@ -1,7 +1,7 @@
 //! `illume render`: build the scene from the flags, render it, write the image.
 
 use crate::args::{
-    AovArg, EncodingArg, ImageArgs, NormalsArg, ReflectionArg, RenderArgs, SceneArgs, ShadingArg,
+    AovArg, EdgeArg, EncodingArg, ImageArgs, NormalsArg, ReflectionArg, RenderArgs, SceneArgs, ShadingArg,
     SpecularArg, TermArg,
 };
 use crate::progress::Bar;
@@ -12,7 +12,7 @@ use illume_raster::aov::{self, Aov};
 use illume_raster::{output, Encoding, Format, RenderSettings};
 use illume_scene::builtin::{self, Detail};
 use illume_scene::normals::{self, NormalOptions};
-use illume_scene::{Background, InputError, Mesh, Scene, ShadingModel};
+use illume_scene::{Background, InputError, Mesh, OutlineEdges, Scene, ShadingModel};
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
@@ -380,6 +380,7 @@ fn apply_overrides(scene: &mut Scene, a: &SceneArgs) -> Result<(), InputError> {
             o.material.shininess = p;
         }
     }
+    apply_outline(scene, a)?;
     if a.gooch.is_some() && !gooch_seen {
         return Err(InputError::at_key("--gooch", "no object uses the Gooch model (add --reflection gooch)"));
     }
@@ -390,6 +391,64 @@ fn apply_overrides(scene: &mut Scene, a: &SceneArgs) -> Result<(), InputError> {
             return Err(InputError::at_key(
                 flag,
                 "no object uses the toon or cel model (add --reflection toon or --reflection cel)",
+            ));
+        }
+    }
+    Ok(())
+}
+
+/// The outline flags: `--outline` for every object, the style for all outlines.
+fn apply_outline(scene: &mut Scene, a: &SceneArgs) -> Result<(), InputError> {
+    if a.outline {
+        for o in &mut scene.objects {
+            o.outline = true;
+        }
+    }
+    let style = &mut scene.outline;
+    if let Some(w) = a.outline_width {
+        style.width = w;
+    }
+    if let Some(c) = &a.outline_color {
+        let Ok([r, g, b]) = <[f32; 3]>::try_from(c.as_slice()) else {
+            return Err(InputError::at_key(
+                "--outline-color",
+                format!("needs three values R,G,B, not {}", c.len()),
+            ));
+        };
+        style.color = Rgb::new(r, g, b);
+    }
+    if let Some(deg) = a.outline_crease {
+        style.crease_angle_deg = deg;
+    }
+    if let Some(edges) = &a.outline_edges {
+        style.edges = OutlineEdges {
+            silhouettes: edges.contains(&EdgeArg::Silhouette),
+            creases: edges.contains(&EdgeArg::Crease),
+            borders: edges.contains(&EdgeArg::Border),
+        };
+    }
+    style.validate().map_err(|mut e| {
+        if let Some(illume_scene::Location::Key(k)) = &e.location {
+            let flag = match k.as_str() {
+                "outline.width" => "--outline-width",
+                "outline.color" => "--outline-color",
+                _ => "--outline-crease",
+            };
+            e.location = Some(illume_scene::Location::Key(flag.into()));
+        }
+        e
+    })?;
+    let given = [
+        ("--outline-width", a.outline_width.is_some()),
+        ("--outline-color", a.outline_color.is_some()),
+        ("--outline-crease", a.outline_crease.is_some()),
+        ("--outline-edges", a.outline_edges.is_some()),
+    ];
+    if let Some((flag, _)) = given.iter().find(|(_, g)| *g) {
+        if !scene.objects.iter().any(|o| o.is_outlined()) {
+            return Err(InputError::at_key(
+                *flag,
+                "no object is outlined: add --outline or --reflection cel",
             ));
         }
     }

@@ -30,8 +30,14 @@ fn each_model_and_its_flags_change_the_image() {
     let gooch = render(&d, &["--reflection", "gooch"], "gooch.png");
     let toon = render(&d, &["--reflection", "toon"], "toon.png");
     let cel = render(&d, &["--reflection", "cel"], "cel.png");
-    assert!(phong != gooch && phong != toon && gooch != toon);
-    let _ = cel;
+    assert!(phong != gooch && phong != toon && gooch != toon && toon != cel);
+    let outlined = render(&d, &["--outline"], "outlined.png");
+    assert!(outlined != phong);
+    let o2 = render(&d, &["--reflection", "cel", "--outline-width", "3.5"], "o2.png");
+    let o3 = render(&d, &["--reflection", "cel", "--outline-color", "1,0,0"], "o3.png");
+    let o4 = render(&d, &["--reflection", "cel", "--outline-crease", "20"], "o4.png");
+    let o5 = render(&d, &["--reflection", "cel", "--outline-edges", "silhouette"], "o5.png");
+    assert!(o2 != cel && o3 != cel && o4 != cel && o5 != cel);
     let g2 = render(&d, &["--reflection", "gooch", "--gooch", "0.6,0.3,0.1,0.5"], "g2.png");
     let g3 = render(&d, &["--reflection", "gooch", "--no-highlight"], "g3.png");
     assert!(g2 != gooch && g3 != gooch);
@@ -58,6 +64,13 @@ fn bad_model_flags_are_refused_with_exit_code_2() {
         (&["--reflection", "gooch", "--gooch", "0.4,0.4"], "--gooch"),
         (&["--reflection", "gooch", "--gooch", "0.4,0.4,0.2,2"], "--gooch"),
         (&["--gooch", "0.4,0.4,0.2,0.6"], "--gooch"),
+        (&["--outline", "--outline-width", "0"], "--outline-width"),
+        (&["--outline", "--outline-width", "100"], "--outline-width"),
+        (&["--outline", "--outline-color", "1,0"], "--outline-color"),
+        (&["--outline", "--outline-color", "1,-1,0"], "--outline-color"),
+        (&["--outline", "--outline-crease", "180"], "--outline-crease"),
+        (&["--outline", "--outline-edges", "hatching"], "hatching"),
+        (&["--outline-color", "1,0,0"], "--outline-color"),
     ] {
         fs::write(d.join("keep.png"), b"previous").unwrap();
         let mut all = vec!["render", "-q", "--out", "keep.png"];

@@ -105,6 +105,34 @@ impl Framebuffer {
         t.depth[((y - t.y0) * t.width + (x - t.x0)) as usize]
     }
 
+    /// Every sample's colour, row-major (`y · width + x`).
+    pub fn colors(&self) -> Vec<Rgb> {
+        let mut out = vec![Rgb::BLACK; (self.width * self.height) as usize];
+        out.par_chunks_mut(self.width as usize).enumerate().for_each(|(y, row)| {
+            for (x, c) in row.iter_mut().enumerate() {
+                *c = self.sample(x as i32, y as i32);
+            }
+        });
+        out
+    }
+
+    /// Sets the colour of every sample where `mask` (row-major, like [`Framebuffer::colors`])
+    /// is true; depth is unchanged.
+    pub fn fill_where(&mut self, mask: &[bool], color: Rgb) {
+        debug_assert_eq!(mask.len(), (self.width * self.height) as usize);
+        let width = self.width as usize;
+        self.tiles.par_iter_mut().for_each(|t| {
+            for y in 0..t.height {
+                let row = &mask[(t.y0 + y) as usize * width + t.x0 as usize..][..t.width as usize];
+                for (x, &m) in row.iter().enumerate() {
+                    if m {
+                        t.color[(y * t.width) as usize + x] = color;
+                    }
+                }
+            }
+        });
+    }
+
     /// Averages each `s×s` block of samples into one pixel (a box filter in linear light).
     pub fn resolve(&self, s: u32) -> Image {
         let s = s as i32;

@@ -12,6 +12,8 @@
 //!   [`passes`] with other reflection models or shaders;
 //! - [`compare`]: PSNR, error and SSIM between two images, error heat maps;
 //! - [`background`]: the environment as a skybox behind the scene;
+//! - [`post`]: outlines (silhouettes, creases, object borders) from a G-buffer drawn through
+//!   the same pipeline, before the resolve;
 //! - [`output`]: sRGB or linear PNG (8/16-bit) and float OpenEXR, written atomically.
 //!
 //! The per-pixel path allocates nothing and calls nothing dynamically: the reflection model
@@ -38,6 +40,7 @@ pub mod framebuffer;
 pub mod output;
 pub mod passes;
 pub mod pipeline;
+pub mod post;
 pub mod settings;
 pub mod setup;
 pub mod shading;
@@ -49,6 +52,7 @@ pub use settings::RenderSettings;
 use illume_lighting::{Glossy, Mirror, Reflection, ReflectionModel, Refraction};
 use illume_scene::{Background, InputError, Mesh, Object, Scene, ShadingModel};
 use pipeline::{DrawParams, Progress};
+use post::gbuffer::GBufferTargets;
 use shading::{Flat, Gouraud, PhongShading, ShadeContext};
 
 /// Renders `scene` with `settings`; see [`render_with_progress`].
@@ -82,6 +86,25 @@ pub fn render_samples(
     let camera = scene.camera_or_framing(aspect);
     camera.validate()?;
     let s = settings.grid() as i32;
+    let outlines = scene.objects.iter().any(|o| o.is_outlined());
+    if outlines {
+        scene.outline.validate()?;
+        let extra = settings.width as u64 * settings.height as u64 * settings.samples as u64;
+        let bytes = settings.memory_needed() + extra * post::gbuffer::BYTES_PER_SAMPLE;
+        if bytes > settings::MAX_BYTES {
+            return Err(InputError::at_key(
+                "render.samples",
+                format!(
+                    "with outlines, a {}×{} image with {} samples per pixel needs {:.1} GiB of memory; the limit is {} GiB",
+                    settings.width,
+                    settings.height,
+                    settings.samples,
+                    bytes as f64 / (1u64 << 30) as f64,
+                    settings::MAX_BYTES >> 30
+                ),
+            ));
+        }
+    }
     let background = match scene.background {
         Some(Background::Color(c)) if !c.is_finite() => {
             return Err(InputError::at_key("background", "the colour must be finite"));
@@ -90,7 +113,15 @@ pub fn render_samples(
         _ => settings.background,
     };
     let mut fb = Framebuffer::new(settings.width as i32 * s, settings.height as i32 * s, background);
-    let total = scene.objects.iter().map(|o| pipeline::work_units(&o.mesh, &fb)).sum();
+    // The G-buffer passes draw the opaque objects twice more.
+    let total = scene
+        .objects
+        .iter()
+        .map(|o| {
+            let passes = if outlines && o.material.opacity >= 1.0 { 3 } else { 1 };
+            passes * pipeline::work_units(&o.mesh, &fb)
+        })
+        .sum();
     let progress = Progress::new(total, progress);
     let clip_from_world = camera.clip_from_world(aspect);
     let view_from_world = camera.view_from_world();
@@ -102,6 +133,9 @@ pub fn render_samples(
             camera.eye,
         );
     }
+    let mut gbuffer = outlines.then(|| GBufferTargets::new(fb.width, fb.height, view_from_world));
+    // outlined[id]: id 0 is the background, objects are numbered in draw order from 1.
+    let mut outlined = vec![false];
     for (object, sorted) in draw_order(scene, view_from_world) {
         let params = DrawParams {
             mesh: sorted.as_ref().unwrap_or(object.mesh.as_ref()),
@@ -137,6 +171,25 @@ pub fn render_samples(
                 draw_object(&mut fb, scene, object, &model, camera.eye, settings, &params, &progress)
             }
         }
+        // Transparent objects stay out of the G-buffer: they are not outlined and do not
+        // hide the outlines of what is seen through them.
+        if let Some(g) = &mut gbuffer {
+            if object.material.opacity >= 1.0 {
+                outlined.push(object.is_outlined());
+                g.draw(outlined.len() as u32 - 1, &params, &progress);
+            }
+        }
+    }
+    if let Some(g) = gbuffer {
+        let g = g.finish();
+        post::outline::draw_outlines(
+            &mut fb,
+            &g,
+            &outlined,
+            &scene.outline,
+            camera.clip_from_view(aspect),
+            settings.grid(),
+        );
     }
     Ok(fb)
 }

@@ -13,11 +13,13 @@ pub mod error;
 pub mod mesh;
 pub mod normals;
 pub mod obj;
+pub mod outline;
 pub mod scene;
 pub mod transform;
 
 pub use camera::Camera;
 pub use error::{InputError, Location};
 pub use mesh::{Aabb, Mesh, MeshError};
+pub use outline::{Outline, OutlineEdges};
 pub use scene::{Background, Object, Scene, ShadingModel};
 pub use transform::Transform;

@@ -5,6 +5,7 @@ use crate::builtin::{self, Detail};
 use crate::camera::Camera;
 use crate::mesh::{Aabb, Mesh};
 use crate::normals;
+use crate::outline::Outline;
 use crate::transform::Transform;
 use glam::Vec3;
 use illume_lighting::{Directional, Environment, Light, Material, Point, Reflection, Rgb, Spot};
@@ -52,6 +53,9 @@ pub struct Object {
     pub reflection: Reflection,
     /// When the reflection model is evaluated.
     pub shading: ShadingModel,
+    /// Draw outlines around this object in the scene's [`Outline`] style, whatever its
+    /// reflection model (a [`Reflection::Cel`] object is outlined either way).
+    pub outline: bool,
 }
 
 impl Object {
@@ -65,7 +69,13 @@ impl Object {
             material: Material::default(),
             reflection: Reflection::default(),
             shading: ShadingModel::default(),
+            outline: false,
         }
+    }
+
+    /// Whether the renderer outlines this object: its `outline` flag, or the cel model.
+    pub fn is_outlined(&self) -> bool {
+        self.outline || matches!(self.reflection, Reflection::Cel(_))
     }
 
     /// The world-space bounding box.
@@ -105,6 +115,8 @@ pub struct Scene {
     pub environment: Option<Arc<Environment>>,
     /// The background; `None` uses the render settings' colour.
     pub background: Option<Background>,
+    /// How outlined objects' outlines look.
+    pub outline: Outline,
 }
 
 impl Scene {

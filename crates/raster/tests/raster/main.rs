@@ -5,6 +5,8 @@ mod analytic;
 mod aov;
 mod determinism;
 mod environment;
+mod golden;
+mod npr;
 mod robustness;
 mod rules;
 mod transparency;

@@ -1,0 +1,12 @@
+//! Post passes: what is done to the supersampled image after every object is drawn and
+//! before the resolve.
+//!
+//! - [`gbuffer`]: per-sample face normal, object id, facing and linear depth, drawn through
+//!   the same pipeline as the colour with two small shaders;
+//! - [`outline`]: edges (silhouettes, creases, object borders) found in the G-buffer and
+//!   drawn with a constant width in output pixels;
+//! - [`distance`]: the exact Euclidean distance transform that gives lines their width.
+
+pub mod distance;
+pub mod gbuffer;
+pub mod outline;
