@@ -36,7 +36,7 @@ pub enum Command {
     /// showcase (the teapot on a plane under a directional, a point and a spot light) to
     /// render.png.
     #[command(after_help = AFTER_HELP)]
-    Render(RenderArgs),
+    Render(Box<RenderArgs>),
     /// Compare two images: PSNR, largest and mean absolute error, SSIM, an error heat map
     /// (--out), and thresholds that set the exit code (0 pass, 1 a threshold failed,
     /// 2 bad input).
