@@ -254,6 +254,106 @@ fn no_outline_across_a_plane_seen_at_a_grazing_angle() {
     }
 }
 
+#[test]
+fn where_front_and_back_faces_meet_is_a_silhouette() {
+    // A square of two coplanar triangles facing the camera; in the second mesh the lower
+    // right triangle is wound the other way, so the camera sees its back. The diagonal is
+    // then a front/back transition: no depth jump, and not a crease (creases are between
+    // faces seen from the same side).
+    let camera = camera_at(Vec3::new(0.0, 0.0, 4.0), Vec3::ZERO);
+    let positions = vec![
+        Vec3::new(-1.0, -1.0, 0.0),
+        Vec3::new(1.0, -1.0, 0.0),
+        Vec3::new(1.0, 1.0, 0.0),
+        Vec3::new(-1.0, 1.0, 0.0),
+    ];
+    let square =
+        |indices: Vec<[u32; 3]>| Mesh { positions: positions.clone(), normals: None, uvs: None, indices };
+    let consistent = square(vec![[0, 1, 2], [0, 2, 3]]);
+    let flipped = square(vec![[0, 2, 1], [0, 2, 3]]);
+    let lights = vec![Directional::new(Vec3::NEG_Z, Rgb::WHITE).into()];
+    let (w, h) = (64, 64);
+    let draw = |mesh: &Mesh, edges| {
+        let mut o = npr_object(mesh.clone(), Transform::IDENTITY, Reflection::Toon(Toon::default()));
+        o.outline = true;
+        let sc = Scene {
+            objects: vec![o],
+            lights: lights.clone(),
+            camera: Some(camera),
+            outline: outline(2.0, edges),
+            ..Scene::default()
+        };
+        render_with(&sc, w, h, 1)
+    };
+    // Points on the diagonal from (−1, −1) to (1, 1), away from the square's corners.
+    let diagonal: Vec<(u32, u32)> = [-0.5f32, -0.2, 0.2, 0.5]
+        .iter()
+        .map(|&t| {
+            let (x, y) = to_pixel(&camera, w, h, Vec3::new(t, t, 0.0));
+            (x as u32, y as u32)
+        })
+        .collect();
+    let on = draw(&flipped, OutlineEdges::ALL);
+    let off = draw(&flipped, OutlineEdges { silhouettes: false, ..OutlineEdges::ALL });
+    let same_side = draw(&consistent, OutlineEdges::ALL);
+    for &(x, y) in &diagonal {
+        assert_eq!(on.get(x, y), GREEN, "front/back at ({x}, {y})");
+        assert_eq!(same_side.get(x, y).g, 0.0, "one side only at ({x}, {y})");
+    }
+    assert!(off.pixels.iter().all(|c| c.g == 0.0), "silhouettes off: no line at all");
+}
+
+#[test]
+fn borders_between_objects_and_depth_jumps_in_front_of_a_wall() {
+    // Two unit cubes side by side, touching, their front faces in one plane z = 1; a wall far
+    // behind them at z = −3.
+    let camera = camera_at(Vec3::new(0.0, 0.0, 7.0), Vec3::ZERO);
+    let at = |x: f32| Transform::from_trs(Vec3::new(x, 0.0, 0.0), Vec3::ZERO, Vec3::ONE).unwrap();
+    let wall =
+        Transform::from_trs(Vec3::new(0.0, 0.0, -3.0), Vec3::new(90.0, 0.0, 0.0), Vec3::splat(6.0)).unwrap();
+    let lights = vec![Directional::new(Vec3::new(0.2, -0.3, -1.0), Rgb::WHITE).into()];
+    let (w, h) = (128, 96);
+    let draw = |edges| {
+        let mut objects = vec![
+            npr_object(builtin::cube(), at(-1.0), Reflection::Cel(Toon::default())),
+            npr_object(builtin::cube(), at(1.0), Reflection::Cel(Toon::default())),
+            npr_object(builtin::plane(4), wall, Reflection::Phong(PhongIllumination::default())),
+        ];
+        objects[2].outline = false;
+        let sc = Scene {
+            objects,
+            lights: lights.clone(),
+            camera: Some(camera),
+            outline: outline(2.0, edges),
+            ..Scene::default()
+        };
+        render_with(&sc, w, h, 1)
+    };
+    let px = |p: Vec3| {
+        let (x, y) = to_pixel(&camera, w, h, p);
+        (x as u32, y as u32)
+    };
+    let all = draw(OutlineEdges::ALL);
+    let no_borders = draw(OutlineEdges { borders: false, ..OutlineEdges::ALL });
+    let only_borders = draw(OutlineEdges { silhouettes: false, creases: false, borders: true });
+    // The seam between the cubes' front faces at x = 0: a border, nothing else.
+    for y in [-0.6f32, 0.0, 0.6] {
+        let (x, y) = px(Vec3::new(0.0, y, 1.0));
+        assert_eq!(all.get(x, y), GREEN, "seam at ({x}, {y})");
+        assert_eq!(only_borders.get(x, y), GREEN, "seam at ({x}, {y}), borders only");
+        assert_eq!(no_borders.get(x, y).g, 0.0, "seam at ({x}, {y}) without borders");
+    }
+    // The cubes' outer sides over the wall: a depth jump, drawn with borders off too.
+    for y in [-0.5f32, 0.5] {
+        let (x, y) = px(Vec3::new(2.0, y, 1.0));
+        assert_eq!(no_borders.get(x, y), GREEN, "silhouette over the wall at ({x}, {y})");
+    }
+    // The wall (not outlined) has no lines of its own: its centre between the cubes' tops
+    // and the image's top stays clear.
+    let (x, y) = px(Vec3::new(0.0, 2.2, -3.0));
+    assert_eq!(all.get(x, y).g, 0.0);
+}
+
 /// One teapot, framed, under the default light rig, on a grey background.
 fn teapot(reflection: Reflection) -> Scene {
     let mut sc = Scene::single("teapot", builtin::by_name("teapot", Detail::Level(8)).unwrap());
