@@ -122,11 +122,11 @@ pub enum TermArg {
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
 pub enum EdgeArg {
     /// Against the background or a surface farther away, and front/back transitions.
-    Silhouette,
+    Silhouettes,
     /// Between faces of one object that meet at more than the crease angle.
-    Crease,
+    Creases,
     /// Between two objects.
-    Border,
+    Borders,
 }
 
 /// Where vertex normals come from.

@@ -422,9 +422,9 @@ fn apply_outline(scene: &mut Scene, a: &SceneArgs) -> Result<(), InputError> {
     }
     if let Some(edges) = &a.outline_edges {
         style.edges = OutlineEdges {
-            silhouettes: edges.contains(&EdgeArg::Silhouette),
-            creases: edges.contains(&EdgeArg::Crease),
-            borders: edges.contains(&EdgeArg::Border),
+            silhouettes: edges.contains(&EdgeArg::Silhouettes),
+            creases: edges.contains(&EdgeArg::Creases),
+            borders: edges.contains(&EdgeArg::Borders),
         };
     }
     style.validate().map_err(|mut e| {

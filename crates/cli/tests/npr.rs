@@ -36,7 +36,7 @@ fn each_model_and_its_flags_change_the_image() {
     let o2 = render(&d, &["--reflection", "cel", "--outline-width", "3.5"], "o2.png");
     let o3 = render(&d, &["--reflection", "cel", "--outline-color", "1,0,0"], "o3.png");
     let o4 = render(&d, &["--reflection", "cel", "--outline-crease", "20"], "o4.png");
-    let o5 = render(&d, &["--reflection", "cel", "--outline-edges", "silhouette"], "o5.png");
+    let o5 = render(&d, &["--reflection", "cel", "--outline-edges", "silhouettes"], "o5.png");
     assert!(o2 != cel && o3 != cel && o4 != cel && o5 != cel);
     let g2 = render(&d, &["--reflection", "gooch", "--gooch", "0.6,0.3,0.1,0.5"], "g2.png");
     let g3 = render(&d, &["--reflection", "gooch", "--no-highlight"], "g3.png");
