@@ -31,7 +31,7 @@ fn gallery_writes_every_sheet_and_an_index_in_order() {
         .filter(|n| n.ends_with(".png"))
         .collect();
     sheets.sort();
-    assert_eq!(sheets.len(), 11, "{sheets:?}");
+    assert_eq!(sheets.len(), 12, "{sheets:?}");
     let mut last = 0;
     for name in &sheets {
         let img = image::open(d.join("g").join(name)).unwrap();
@@ -40,7 +40,13 @@ fn gallery_writes_every_sheet_and_an_index_in_order() {
         assert!(at > last, "{name} out of order");
         last = at;
     }
-    for title in ["Colour multiplication", "Light from behind", "Transforming normals", "Not yet rendered"] {
+    for title in [
+        "Colour multiplication",
+        "Light from behind",
+        "Transforming normals",
+        "Environment mapping",
+        "Not yet rendered",
+    ] {
         assert!(index.contains(title), "{title}");
     }
     fs::remove_dir_all(&d).unwrap();

@@ -7,12 +7,14 @@
 //! | Phong illumination, light from behind, p, Phong vs Blinn-Phong | [`phong`] | terms, clamping, exponent sweep, lobes |
 //! | Gooch and toon | [`npr`] | Phong for reference, Gooch, toon with 3 and 5 bands |
 //! | flat / Gouraud / Phong, vertex normals, transforming normals | [`shading`] | whole and close-up; normals as lines; M vs (M^T)^-1 |
+//! | environment mapping | [`environment`] | mirror, glossy at two glossinesses, refraction with Fresnel, transparent glass |
 //!
 //! Every panel is an ordinary illume render ([`illume_raster::render`], per-term
 //! [`aov`](illume_raster::aov) passes, or a [`passes`](illume_raster::passes) pass with a
 //! gallery-only model), at [`Options`]' size.
 
 pub mod color;
+pub mod environment;
 pub mod lights;
 pub mod npr;
 pub mod phong;
@@ -25,7 +27,7 @@ use illume_raster::{passes, Image, RenderSettings};
 use illume_scene::{Camera, InputError, Scene};
 
 /// Every figure, in the lecture's order.
-pub const ALL: [FigureSpec; 11] = [
+pub const ALL: [FigureSpec; 12] = [
     color::COLOR_MULTIPLICATION,
     lights::LIGHT_SOURCES,
     lights::SPOT_ANGLE,
@@ -37,16 +39,12 @@ pub const ALL: [FigureSpec; 11] = [
     shading::SHADING_MODELS,
     shading::VERTEX_NORMALS,
     shading::TRANSFORMING_NORMALS,
+    environment::ENVIRONMENT,
 ];
 
 /// Figures of the lecture that illume cannot render yet, with the reason.
-pub const PENDING: &[(&str, &str)] = &[
-    ("Cel shading", "toon bands with outlines: the outline pass is not in illume yet"),
-    (
-        "Environment mapping: mirror, glossy, refraction",
-        "environment-mapped reflection models are not in illume yet",
-    ),
-];
+pub const PENDING: &[(&str, &str)] =
+    &[("Cel shading", "toon bands with outlines: the outline pass is not in illume yet")];
 
 /// The render settings of a panel.
 pub fn settings(opts: &Options) -> RenderSettings {
