@@ -12,6 +12,8 @@ Exit codes:
 
 Examples:
   illume render                                   the showcase scene to render.png
+  illume render scene.toml                        a scene file (see docs/scene-format.md)
+  illume render model.glb                         a glTF with its own lights and camera
   illume render --mesh sphere --shading gouraud   a built-in mesh
   illume render --mesh bunny.obj --out bunny.exr  an OBJ file, float OpenEXR output
   illume render --terms specular --specular blinn-phong --shininess 80
@@ -150,12 +152,13 @@ pub struct RenderArgs {
     /// Output file: .png (8- or 16-bit, see --bit-depth) or .exr (32-bit float, linear).
     #[arg(long, short, default_value = "render.png", value_name = "FILE")]
     pub out: PathBuf,
-    /// PNG transfer function; OpenEXR output is always linear.
-    #[arg(long, value_enum, default_value_t = EncodingArg::Srgb)]
-    pub encoding: EncodingArg,
-    /// PNG bits per channel: 8 or 16.
-    #[arg(long, default_value_t = 8, value_name = "BITS")]
-    pub bit_depth: u8,
+    /// PNG transfer function; OpenEXR output is always linear. Default: the scene file's
+    /// render.encoding, else srgb.
+    #[arg(long, value_enum)]
+    pub encoding: Option<EncodingArg>,
+    /// PNG bits per channel: 8 or 16. Default: the scene file's render.bit_depth, else 8.
+    #[arg(long, value_name = "BITS")]
+    pub bit_depth: Option<u8>,
     /// Also write per-term images beside the output, one per name, comma-separated:
     /// render.png gets render.ambient.png, render.diffuse.png, ... Terms are written like
     /// the image; normal, depth and n_dot_l as linear data.
@@ -187,9 +190,14 @@ pub enum AovArg {
 /// The scene and the overrides of its objects' models: shared by every command that renders.
 #[derive(Args, Debug, Clone)]
 pub struct SceneArgs {
+    /// What to render: a scene file (.toml, see docs/scene-format.md), a mesh file (.obj with
+    /// its .mtl, .gltf, .glb: with its own lights and camera, or framed under the default
+    /// light rig) or a built-in mesh name. Default: the showcase. Flags override the file.
+    #[arg(value_name = "INPUT")]
+    pub input: Option<String>,
     /// Render this mesh alone, with the default light rig and a camera that frames it:
-    /// a built-in name (sphere, icosphere, cube, plane, torus, teapot) or a Wavefront .obj file.
-    #[arg(long, value_name = "NAME|FILE.obj")]
+    /// a built-in name (sphere, icosphere, cube, plane, torus, teapot) or a .obj, .gltf or .glb file.
+    #[arg(long, value_name = "NAME|FILE")]
     pub mesh: Option<String>,
     /// Level of detail for a built-in mesh (its subdivision parameter; see the README).
     #[arg(long, value_name = "N")]
@@ -282,18 +290,20 @@ pub struct SceneArgs {
     pub opacity: Option<f32>,
 }
 
-/// Image size, sampling and threads: shared by every command that renders.
+/// Image size, sampling and threads: shared by every command that renders. Sizes and
+/// samples not given come from the scene file's `[render]`, else the defaults below.
 #[derive(Args, Debug, Clone)]
 pub struct ImageArgs {
-    /// Image width in pixels (1 to 16384).
-    #[arg(long, default_value_t = 960)]
-    pub width: u32,
-    /// Image height in pixels (1 to 16384).
-    #[arg(long, default_value_t = 720)]
-    pub height: u32,
-    /// Supersampling anti-aliasing: samples per pixel, a square number (1, 4, 9, 16, ..., 64).
-    #[arg(long, default_value_t = 4, value_name = "N")]
-    pub samples: u32,
+    /// Image width in pixels (1 to 16384) [default: 960].
+    #[arg(long)]
+    pub width: Option<u32>,
+    /// Image height in pixels (1 to 16384) [default: 720].
+    #[arg(long)]
+    pub height: Option<u32>,
+    /// Supersampling anti-aliasing: samples per pixel, a square number (1, 4, 9, 16, ..., 64)
+    /// [default: 4].
+    #[arg(long, value_name = "N")]
+    pub samples: Option<u32>,
     /// Worker threads (default: one per core). The image is the same at any count.
     #[arg(long, value_name = "N")]
     pub threads: Option<usize>,

@@ -1,4 +1,4 @@
-//! `illume render`: build the scene from the flags, render it, write the image.
+//! `illume render`: build the scene from INPUT and the flags, render it, write the image.
 
 use crate::args::{
     AovArg, EdgeArg, EncodingArg, ImageArgs, NormalsArg, ReflectionArg, RenderArgs, SceneArgs, ShadingArg,
@@ -12,15 +12,23 @@ use illume_raster::aov::{self, Aov};
 use illume_raster::{output, Encoding, Format, RenderSettings};
 use illume_scene::builtin::{self, Detail};
 use illume_scene::normals::{self, NormalOptions};
-use illume_scene::{Background, InputError, Mesh, OutlineEdges, Scene, ShadingModel};
+use illume_scene::{Background, InputError, Mesh, OutlineEdges, OutputEncoding, Scene, ShadingModel};
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
+/// Image defaults when neither a flag nor the scene file gives a value.
+pub const DEFAULT_WIDTH: u32 = 960;
+/// See [`DEFAULT_WIDTH`].
+pub const DEFAULT_HEIGHT: u32 = 720;
+/// See [`DEFAULT_WIDTH`].
+pub const DEFAULT_SAMPLES: u32 = 4;
+
 /// Runs `illume render`.
 pub fn run(a: &RenderArgs) -> Result<(), Failure> {
-    let format = check_output(a)?;
+    check_output_path(a)?;
     let scene = build_scene(&a.scene)?;
-    let settings = render_settings(&a.image, &a.scene)?;
+    let format = output_format(a, &scene)?;
+    let settings = render_settings(&a.image, &a.scene, &scene)?;
 
     let bar = Bar::new("rendering", a.quiet);
     let report = |done: u64, total: u64| bar.update(done, total);
@@ -30,8 +38,12 @@ pub fn run(a: &RenderArgs) -> Result<(), Failure> {
     .map_err(flag_names)?;
     bar.finish();
     let encoding = match a.encoding {
-        EncodingArg::Srgb => Encoding::Srgb,
-        EncodingArg::Linear => Encoding::Linear,
+        Some(EncodingArg::Srgb) => Encoding::Srgb,
+        Some(EncodingArg::Linear) => Encoding::Linear,
+        None => match scene.render.encoding {
+            Some(OutputEncoding::Linear) => Encoding::Linear,
+            Some(OutputEncoding::Srgb) | None => Encoding::Srgb,
+        },
     };
     output::write_image(&image, &a.out, format, encoding).map_err(|e| Failure::Other(e.to_string()))?;
     if !a.quiet {
@@ -76,26 +88,64 @@ fn aov_path(out: &Path, aov: Aov) -> PathBuf {
     out.with_file_name(format!("{stem}.{}.{ext}", aov.name()))
 }
 
-/// The scene the flags describe: the showcase, or `--mesh` alone, with the overrides applied.
+/// The scene the arguments describe: INPUT (a scene file, a mesh file or a built-in mesh),
+/// `--mesh` alone, or the showcase; with the flags' overrides applied. A scene file's
+/// `[render]` settings travel in [`Scene::render`]; [`render_settings`] merges them.
 pub fn build_scene(a: &SceneArgs) -> Result<Scene, InputError> {
-    let mut scene = match &a.mesh {
-        None => Scene::showcase(),
-        Some(m) => Scene::single(m, load_mesh(m, a.detail)?),
+    let mut scene = match (&a.input, &a.mesh) {
+        (Some(_), Some(_)) => {
+            return Err(InputError::at_key("--mesh", "give either INPUT or --mesh, not both"));
+        }
+        (Some(input), None) => illume_scene::open(input, a.detail)?,
+        (None, Some(m)) if builtin::NAMES.contains(&m.as_str()) => Scene::single(m, load_mesh(m, a.detail)?),
+        (None, Some(m)) => {
+            if illume_scene::load::FileKind::of(Path::new(m)) == Some(illume_scene::load::FileKind::Scene) {
+                return Err(InputError::at_key("--mesh", format!("'{m}' is a scene file: give it as INPUT")));
+            }
+            illume_scene::open(m, a.detail).map_err(|e| {
+                if e.path.is_none() && e.location.is_none() {
+                    InputError::at_key("--mesh", e.message)
+                } else {
+                    e
+                }
+            })?
+        }
+        (None, None) => Scene::showcase(),
     };
     apply_overrides(&mut scene, a)?;
     Ok(scene)
 }
 
-/// The render settings the flags describe, validated (errors name the flags).
-pub fn render_settings(image: &ImageArgs, scene: &SceneArgs) -> Result<RenderSettings, InputError> {
+/// The render settings: each value from its flag, else the scene file's `[render]`, else
+/// the default; validated, with errors naming the flag, or the scene file and its key.
+pub fn render_settings(
+    image: &ImageArgs,
+    a: &SceneArgs,
+    scene: &Scene,
+) -> Result<RenderSettings, InputError> {
+    let hints = &scene.render;
     let settings = RenderSettings {
-        width: image.width,
-        height: image.height,
-        samples: image.samples,
-        cull_back_faces: scene.cull_back_faces,
+        width: image.width.or(hints.width).unwrap_or(DEFAULT_WIDTH),
+        height: image.height.or(hints.height).unwrap_or(DEFAULT_HEIGHT),
+        samples: image.samples.or(hints.samples).unwrap_or(DEFAULT_SAMPLES),
+        cull_back_faces: a.cull_back_faces || hints.cull_back_faces.unwrap_or(false),
         ..RenderSettings::default()
     };
-    settings.validate().map_err(flag_names)?;
+    settings.validate().map_err(|e| {
+        let from_flag = match &e.location {
+            Some(illume_scene::Location::Key(k)) => match k.as_str() {
+                "render.width" => image.width.is_some() || hints.width.is_none(),
+                "render.height" => image.height.is_some() || hints.height.is_none(),
+                "render.samples" => image.samples.is_some() || hints.samples.is_none(),
+                _ => true,
+            },
+            _ => true,
+        };
+        match (&hints.source, from_flag) {
+            (Some(path), false) => e.with_path(path),
+            _ => flag_names(e),
+        }
+    })?;
     Ok(settings)
 }
 
@@ -130,14 +180,30 @@ pub fn flag_names(mut e: InputError) -> InputError {
     e
 }
 
-/// Checks the output flags before any work, so bad input never costs a render.
-fn check_output(a: &RenderArgs) -> Result<Format, InputError> {
-    if a.bit_depth != 8 && a.bit_depth != 16 {
-        return Err(InputError::at_key("--bit-depth", format!("must be 8 or 16, not {}", a.bit_depth)));
+/// The output format from `--out` and the bit depth (flag, else scene file, else 8).
+fn output_format(a: &RenderArgs, scene: &Scene) -> Result<Format, InputError> {
+    let bits = a.bit_depth.or(scene.render.bit_depth).unwrap_or(8);
+    if bits != 8 && bits != 16 {
+        return Err(InputError::at_key("--bit-depth", format!("must be 8 or 16, not {bits}")));
     }
-    let format = Format::for_path(&a.out, a.bit_depth).ok_or_else(|| {
+    Format::for_path(&a.out, bits).ok_or_else(|| {
         InputError::at_key("--out", format!("{}: the file name must end in .png or .exr", a.out.display()))
-    })?;
+    })
+}
+
+/// Checks the output flags before any work, so bad input never costs a render.
+fn check_output_path(a: &RenderArgs) -> Result<(), InputError> {
+    if let Some(b) = a.bit_depth {
+        if b != 8 && b != 16 {
+            return Err(InputError::at_key("--bit-depth", format!("must be 8 or 16, not {b}")));
+        }
+    }
+    if Format::for_path(&a.out, 8).is_none() {
+        return Err(InputError::at_key(
+            "--out",
+            format!("{}: the file name must end in .png or .exr", a.out.display()),
+        ));
+    }
     if let Some(dir) = a.out.parent() {
         if !dir.as_os_str().is_empty() && !dir.is_dir() {
             return Err(InputError::at_key("--out", format!("{}: no such directory", dir.display())));
@@ -146,10 +212,10 @@ fn check_output(a: &RenderArgs) -> Result<Format, InputError> {
     if a.out.is_dir() {
         return Err(InputError::at_key("--out", format!("{} is a directory", a.out.display())));
     }
-    Ok(format)
+    Ok(())
 }
 
-/// A built-in mesh by name, or a mesh file.
+/// A built-in mesh by name, or an OBJ file as one mesh (its materials ignored).
 pub fn load_mesh(spec: &str, detail: Option<u32>) -> Result<Mesh, InputError> {
     let detail = detail.map_or(Detail::Default, Detail::Level);
     if let Some(mesh) = builtin::by_name(spec, detail) {
@@ -207,7 +273,7 @@ fn parse_background(s: &str) -> Result<Background, InputError> {
 }
 
 /// Applies the flags that override the scene's objects.
-fn apply_overrides(scene: &mut Scene, a: &SceneArgs) -> Result<(), InputError> {
+pub fn apply_overrides(scene: &mut Scene, a: &SceneArgs) -> Result<(), InputError> {
     if let Some(p) = a.shininess {
         if !(p.is_finite() && p >= 0.0) {
             return Err(InputError::at_key(

@@ -2,15 +2,21 @@
 //!
 //! What illume draws: object-space [`Mesh`]es (built-in generators and loaders), vertex
 //! normals ([`normals`]), object transforms with their normal matrix, the camera, and the
-//! scene that ties objects, materials, lights, camera and environment together, and the
-//! environment loader ([`environment`]: cube faces, crosses, HDR/EXR panoramas).
+//! scene that ties objects, materials, lights, camera and environment together; the
+//! environment loader ([`environment`]: cube faces, crosses, HDR/EXR panoramas), the scene
+//! file ([`file`]), and the OBJ/MTL ([`obj`], [`mtl`]) and glTF 2.0 ([`gltf`]) loaders
+//! ([`load`]).
 //! All validation of user input happens here; what leaves this crate is valid.
 
 pub mod builtin;
 pub mod camera;
 pub mod environment;
 pub mod error;
+pub mod file;
+pub mod gltf;
+pub mod load;
 pub mod mesh;
+pub mod mtl;
 pub mod normals;
 pub mod obj;
 pub mod outline;
@@ -19,7 +25,8 @@ pub mod transform;
 
 pub use camera::Camera;
 pub use error::{InputError, Location};
+pub use load::{open, Imported};
 pub use mesh::{Aabb, Mesh, MeshError};
 pub use outline::{Outline, OutlineEdges};
-pub use scene::{Background, Object, Scene, ShadingModel};
+pub use scene::{Background, Object, OutputEncoding, RenderHints, Scene, ShadingModel};
 pub use transform::Transform;

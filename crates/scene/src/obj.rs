@@ -3,11 +3,12 @@
 //! What is kept: positions (`v x y z [w]`, divided by w), texture coordinates (`vt u v`, as in
 //! the file: v points up), normals (`vn`, normalized) and faces (`f`, polygons fanned into
 //! triangles around their first vertex, in the file's winding). Every object and group (`o`,
-//! `g`) goes into one [`Mesh`]; a vertex used with different `vt`/`vn` becomes several
-//! vertices. Normals are kept only if every face vertex in the file has one (and all can be
-//! normalized), texture coordinates only if every face vertex has one; otherwise they are
+//! `g`) goes into one [`Mesh`] ([`load_obj`]), or into one mesh per material
+//! ([`load_obj_objects`], with the `mtllib` libraries read by [`crate::mtl`]); a vertex used
+//! with different `vt`/`vn` becomes several vertices. Normals are kept only if every face
+//! vertex in the file has one (and all can be normalized), texture coordinates only if every face vertex has one; otherwise they are
 //! `None`, and normals get computed later ([`crate::normals::ensure_normals`]). Materials
-//! (`mtllib`, `usemtl`), vertex colours, lines (`l`) and everything else are ignored here.
+//! are ignored by [`load_obj`]; vertex colours, lines (`l`) and everything else always.
 //!
 //! `tobj` reports no line numbers, so the text is first scanned once for what can be checked
 //! per line: the numbers of `v`, `vt` and `vn` (present, parseable and finite, also after the
@@ -22,7 +23,11 @@ use std::path::Path;
 use glam::{Vec2, Vec3};
 
 use crate::error::InputError;
+use crate::load::Imported;
 use crate::mesh::Mesh;
+use crate::mtl::{load_mtl, MtlMaterial};
+use crate::scene::Object;
+use crate::transform::Transform;
 
 /// Reads and parses the OBJ file at `path`; see the module docs. Errors name the file and,
 /// where the problem is on one line, the line.
@@ -43,6 +48,108 @@ fn parse_obj_bytes(bytes: &[u8], path: &Path) -> Result<Mesh, InputError> {
 /// Parses OBJ `text` as if read from `path` (used in error messages only; material libraries
 /// are not loaded); see the module docs.
 pub fn parse_obj(text: &str, path: &Path) -> Result<Mesh, InputError> {
+    let (models, _) = parse_models(text, path, &[])?;
+    let mesh = merge(models.iter().map(|m| &m.mesh), path)?;
+    mesh.validate().map_err(|e| InputError::in_file(path, e.to_string()))?;
+    Ok(mesh)
+}
+
+/// Reads the OBJ file at `path` with its materials: one [`Object`] per material used
+/// (faces without a material share one with [`Scene::single_material`]'s colours), each
+/// with the Phong material its MTL entry maps to ([`crate::mtl`]). Every `mtllib` must
+/// exist (relative to the OBJ's folder) and, when the file has any, every `usemtl` must name
+/// a material they define; both are reported at their line.
+///
+/// [`Scene::single_material`]: crate::Scene::single_material
+pub fn load_obj_objects(path: &Path) -> Result<Imported, InputError> {
+    let bytes = std::fs::read(path).map_err(|e| InputError::in_file(path, format!("cannot read: {e}")))?;
+    let text = std::str::from_utf8(&bytes).map_err(|e| {
+        let line = bytes[..e.valid_up_to()].iter().filter(|&&b| b == b'\n').count() + 1;
+        InputError::at_line(path, line, "this is not text (invalid UTF-8); is it really an OBJ file?")
+    })?;
+    parse_obj_objects(text, path)
+}
+
+/// [`load_obj_objects`] for OBJ `text` read from `path` (material libraries are looked up
+/// relative to its folder).
+pub fn parse_obj_objects(text: &str, path: &Path) -> Result<Imported, InputError> {
+    let dir = path.parent().unwrap_or(Path::new(""));
+    // The libraries, read first so that a missing or broken one is reported at its line.
+    let mut libraries: Vec<(String, Vec<MtlMaterial>)> = Vec::new();
+    for (i, line) in text.lines().enumerate() {
+        if line.split_whitespace().next() == Some("mtllib") {
+            let name = line.split_once(' ').map_or("", |(_, n)| n.trim());
+            if name.is_empty() {
+                return Err(InputError::at_line(path, i + 1, "'mtllib' needs a file name"));
+            }
+            let file = dir.join(name);
+            if !file.is_file() {
+                return Err(InputError::at_line(
+                    path,
+                    i + 1,
+                    format!("the material library {} does not exist", file.display()),
+                ));
+            }
+            libraries.push((name.to_string(), load_mtl(&file)?));
+        }
+    }
+    if !libraries.is_empty() {
+        for (i, line) in text.lines().enumerate() {
+            if line.split_whitespace().next() == Some("usemtl") {
+                let name = line.split_once(' ').map_or("", |(_, n)| n.trim());
+                if !name.is_empty() && !libraries.iter().any(|(_, l)| l.iter().any(|m| m.name == name)) {
+                    let files: Vec<&str> = libraries.iter().map(|(f, _)| f.as_str()).collect();
+                    return Err(InputError::at_line(
+                        path,
+                        i + 1,
+                        format!("no material '{name}' in the material libraries ({})", files.join(", ")),
+                    ));
+                }
+            }
+        }
+    }
+    let (models, materials) = parse_models(text, path, &libraries)?;
+    // Group the models by material, in order of first use.
+    let mut groups: Vec<(Option<usize>, Vec<&tobj::Mesh>)> = Vec::new();
+    for m in models.iter().filter(|m| !m.mesh.indices.is_empty()) {
+        let id = m.mesh.material_id;
+        match groups.iter_mut().find(|(g, _)| *g == id) {
+            Some((_, list)) => list.push(&m.mesh),
+            None => groups.push((id, vec![&m.mesh])),
+        }
+    }
+    if groups.is_empty() {
+        return Err(InputError::in_file(
+            path,
+            "the file has no faces ('f' lines), so there is nothing to draw",
+        ));
+    }
+    let mut objects = Vec::with_capacity(groups.len());
+    for (id, meshes) in groups {
+        let mesh = merge(meshes.into_iter(), path)?;
+        mesh.validate().map_err(|e| InputError::in_file(path, e.to_string()))?;
+        let name = id.and_then(|i| materials.get(i)).map(|m| m.name.clone());
+        let found = name
+            .as_ref()
+            .and_then(|n| libraries.iter().rev().flat_map(|(_, l)| l.iter()).find(|m| &m.name == n));
+        let mut object =
+            Object::new(name.clone().unwrap_or_else(|| "default".into()), mesh, Transform::IDENTITY);
+        match found {
+            Some(m) => object.material = m.material,
+            None => object.material = crate::Scene::single_material(),
+        }
+        objects.push(object);
+    }
+    Ok(Imported { objects, ..Imported::default() })
+}
+
+/// The pre-scan, then `tobj`, with the materials of `libraries` (file name as written after
+/// `mtllib`, its materials) handed to `tobj` by name.
+fn parse_models(
+    text: &str,
+    path: &Path,
+    libraries: &[(String, Vec<MtlMaterial>)],
+) -> Result<(Vec<tobj::Model>, Vec<tobj::Material>), InputError> {
     let source = prescan(text, path)?;
     // The update is needed when another crate turns on tobj's `merging` or `reordering`
     // features, which add fields.
@@ -55,12 +162,18 @@ pub fn parse_obj(text: &str, path: &Path) -> Result<Mesh, InputError> {
         ..Default::default()
     };
     let mut reader = source.as_bytes();
-    let (models, _materials) =
-        tobj::load_obj_buf(&mut reader, &options, |_| Err(tobj::LoadError::OpenFileFailed))
-            .map_err(|e| InputError::in_file(path, describe(e)))?;
-    let mesh = merge(&models, path)?;
-    mesh.validate().map_err(|e| InputError::in_file(path, e.to_string()))?;
-    Ok(mesh)
+    let loader = |p: &Path| {
+        let Some((_, list)) = libraries.iter().find(|(name, _)| Path::new(name) == p) else {
+            return Err(tobj::LoadError::OpenFileFailed);
+        };
+        let map = list.iter().enumerate().map(|(i, m)| (m.name.clone(), i)).collect();
+        let mats: Vec<tobj::Material> =
+            list.iter().map(|m| tobj::Material { name: m.name.clone(), ..Default::default() }).collect();
+        Ok((mats, map))
+    };
+    let (models, materials) = tobj::load_obj_buf(&mut reader, &options, loader)
+        .map_err(|e| InputError::in_file(path, describe(e)))?;
+    Ok((models, materials.unwrap_or_default()))
 }
 
 /// Readable words for what `tobj` reports; the pre-scan catches most of these with a line.
@@ -246,9 +359,9 @@ fn check_reference(reference: &str, seen: Counts, total: Counts) -> Result<(), S
     Ok(())
 }
 
-/// Concatenates `tobj`'s models into one mesh, offsetting their indices.
-fn merge(models: &[tobj::Model], path: &Path) -> Result<Mesh, InputError> {
-    let models: Vec<&tobj::Mesh> = models.iter().map(|m| &m.mesh).filter(|m| !m.indices.is_empty()).collect();
+/// Concatenates `tobj`'s meshes into one mesh, offsetting their indices.
+fn merge<'a>(meshes: impl Iterator<Item = &'a tobj::Mesh>, path: &Path) -> Result<Mesh, InputError> {
+    let models: Vec<&tobj::Mesh> = meshes.filter(|m| !m.indices.is_empty()).collect();
     if models.is_empty() {
         return Err(InputError::in_file(
             path,

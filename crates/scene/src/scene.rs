@@ -9,6 +9,7 @@ use crate::outline::Outline;
 use crate::transform::Transform;
 use glam::Vec3;
 use illume_lighting::{Directional, Environment, Light, Material, Point, Reflection, Rgb, Spot};
+use std::path::PathBuf;
 use std::sync::Arc;
 
 /// When the reflection model is evaluated.
@@ -117,6 +118,39 @@ pub struct Scene {
     pub background: Option<Background>,
     /// How outlined objects' outlines look.
     pub outline: Outline,
+    /// Render settings the scene's file asks for (its `[render]` table); command-line flags
+    /// override them. All `None` for scenes built in code.
+    pub render: RenderHints,
+}
+
+/// Output transfer function a scene file asks for.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum OutputEncoding {
+    /// The sRGB curve.
+    Srgb,
+    /// No transfer function.
+    Linear,
+}
+
+/// The render settings a scene file gives (its `[render]` table; its `background` goes to
+/// [`Scene::background`]); `None` where it gives none. The renderer does not read these: whoever builds the render settings (the CLI)
+/// merges them with its flags and validates the result.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct RenderHints {
+    /// The scene file they come from, for messages.
+    pub source: Option<PathBuf>,
+    /// `render.width`, pixels.
+    pub width: Option<u32>,
+    /// `render.height`, pixels.
+    pub height: Option<u32>,
+    /// `render.samples`, samples per pixel.
+    pub samples: Option<u32>,
+    /// `render.encoding`.
+    pub encoding: Option<OutputEncoding>,
+    /// `render.bit_depth`, 8 or 16.
+    pub bit_depth: Option<u8>,
+    /// `render.cull_back_faces`.
+    pub cull_back_faces: Option<bool>,
 }
 
 impl Scene {
@@ -141,26 +175,40 @@ impl Scene {
     /// the default light rig (a key directional light, a point fill light and a spot from
     /// above), with a camera that frames it.
     pub fn single(name: &str, mesh: Mesh) -> Scene {
-        let b = mesh.bounds();
-        let scale = 1.0 / b.radius().max(1e-20);
-        let transform = Transform::new(
-            glam::Mat4::from_scale(Vec3::splat(scale)) * glam::Mat4::from_translation(-b.center()),
-        )
-        .unwrap_or(Transform::IDENTITY);
-        let mut object = Object::new(name, mesh, transform);
-        object.material = Material {
+        let mut object = Object::new(name, mesh, Transform::IDENTITY);
+        object.material = Scene::single_material();
+        Scene::around(vec![object])
+    }
+
+    /// The material [`Scene::single`] gives a mesh that comes without one: a warm light grey
+    /// with a white highlight.
+    pub fn single_material() -> Material {
+        Material {
             ambient: Rgb::new(0.75, 0.72, 0.65),
             diffuse: Rgb::new(0.75, 0.72, 0.65),
             specular: Rgb::splat(0.5),
             shininess: 40.0,
             ..Material::default()
-        };
-        Scene {
-            objects: vec![object],
-            lights: Scene::light_rig(),
-            ambient: Rgb::splat(0.1),
-            ..Scene::default()
         }
+    }
+
+    /// `objects` together, scaled uniformly to a bounding radius of 1 around the origin
+    /// (their transforms are kept and followed by that scale), under the default light rig,
+    /// with a camera that frames them: how a mesh file without lights is shown.
+    pub fn around(mut objects: Vec<Object>) -> Scene {
+        let b = objects.iter().fold(Aabb::EMPTY, |b, o| b.union(&o.world_bounds()));
+        if !b.is_empty() {
+            let scale = 1.0 / b.radius().max(1e-20);
+            let fit = Transform::new(
+                glam::Mat4::from_scale(Vec3::splat(scale)) * glam::Mat4::from_translation(-b.center()),
+            );
+            if let Some(fit) = fit {
+                for o in &mut objects {
+                    o.transform = o.transform.then(&fit).unwrap_or(o.transform);
+                }
+            }
+        }
+        Scene { objects, lights: Scene::light_rig(), ambient: Rgb::splat(0.1), ..Scene::default() }
     }
 
     /// The default light rig for a subject of radius about 1 at the origin: a directional

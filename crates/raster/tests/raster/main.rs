@@ -3,6 +3,7 @@
 
 mod analytic;
 mod aov;
+mod assets;
 mod determinism;
 mod environment;
 mod golden;

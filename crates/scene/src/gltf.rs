@@ -1,0 +1,457 @@
+//! glTF 2.0 (`.gltf` with its `.bin` or `data:` buffers, and binary `.glb`), read with the
+//! `gltf` crate; accessors are read here, with every offset, stride and count checked
+//! against the buffer, so that no file makes this panic or allocate more than it holds.
+//!
+//! What is kept, from the default scene (or the first, or every root node when there is no
+//! scene), walking the node hierarchy with `world = parent · node` (the node's matrix or
+//! its translation · rotation · scale):
+//!
+//! - **Meshes**: every primitive with mode triangles, triangle strip or triangle fan (points
+//!   and lines are skipped): `POSITION`, `NORMAL` (normalized; dropped and recomputed if any
+//!   is zero), `TEXCOORD_0` (flipped to OBJ's convention, `v = 1 − v_glTF`), indices
+//!   (`u8`/`u16`/`u32`, or none). glTF's counter-clockwise front faces are illume's.
+//! - **Materials** (pbrMetallicRoughness factors; textures are not read), mapped to the
+//!   Phong illumination model with base colour `C`, metallic `m` and roughness `r`:
+//!   `M_a = C`, `M_d = C·(1 − m)`, `M_s = 0.04·(1 − m) + C·m` (the usual reflectance at
+//!   normal incidence), and the exponent `p = 2/α² − 2` with `α = max(r², 0.01)` (the
+//!   Blinn-Phong exponent whose lobe matches a microfacet distribution of roughness α; r = 1
+//!   gives p = 0, r = 0.5 gives p = 30, r = 0.2 gives p ≈ 1250, r = 0 gives p = 19 998).
+//!   The base colour's alpha is the opacity α in `BLEND` mode (1 otherwise);
+//!   `KHR_materials_ior` gives the index of refraction (default 1.5, glTF's too). A primitive without a material gets
+//!   glTF's default (white, m = 1, r = 1).
+//! - **Lights** (`KHR_lights_punctual`), at the node's world position, pointing along its
+//!   world −z: the light colour is `S = color · intensity` (so intensity 1 is S = color;
+//!   candela for point and spot lights and lux for directional lights are taken as 1 per
+//!   unit of S); point and spot lights fall off as `1/d²`, cut off smoothly at `range`
+//!   when given ([`Attenuation::InverseSquare`]); a spot's `outerConeAngle` is θ and its
+//!   `innerConeAngle` (default 0) θ_i, glTF's own soft edge ([`Spot::with_inner_angle`]).
+//! - **Camera**: the first perspective camera met in the walk, at the node's world position,
+//!   looking along its world −z with its world +y up; `yfov` is the vertical field of view,
+//!   `znear`/`zfar` the planes (no `zfar`: twice the distance to the far side of the
+//!   scene). Orthographic cameras are skipped. The image's aspect ratio is the render's.
+//!
+//! Problems are reported as `file: 'key': message` with the glTF key (e.g.
+//! `meshes[0].primitives[1].indices`).
+
+use crate::camera::Camera;
+use crate::error::InputError;
+use crate::load::Imported;
+use crate::mesh::Mesh;
+use crate::normals::normalize_robust;
+use crate::scene::Object;
+use crate::transform::Transform;
+use ::gltf::accessor::{DataType, Dimensions};
+use ::gltf::mesh::Mode;
+use ::gltf::Semantic;
+use base64::Engine as _;
+use glam::{Mat4, Vec2, Vec3};
+use illume_lighting::{Attenuation, Directional, Light, Material, Point, Rgb, Spot};
+use std::path::Path;
+
+/// Reads the glTF (`.gltf`) or binary glTF (`.glb`) file at `path`; buffers in other files
+/// are read relative to its folder.
+pub fn load_gltf(path: &Path) -> Result<Imported, InputError> {
+    let bytes = std::fs::read(path).map_err(|e| InputError::in_file(path, format!("cannot read: {e}")))?;
+    parse_gltf(&bytes, path)
+}
+
+/// Parses glTF or binary glTF `bytes` as if read from `path` (external buffers are read
+/// relative to its folder).
+pub fn parse_gltf(bytes: &[u8], path: &Path) -> Result<Imported, InputError> {
+    let file_err = |m: String| InputError::in_file(path, m);
+    let binary = path.extension().is_some_and(|e| e.eq_ignore_ascii_case("glb"));
+    if bytes.starts_with(b"glTF") {
+        // The crate subtracts the header size from the declared length unchecked.
+        let declared = bytes.get(8..12).map(|b| u32::from_le_bytes([b[0], b[1], b[2], b[3]]) as usize);
+        if declared.is_none_or(|n| n < 12 || n > bytes.len()) {
+            return Err(file_err("a binary glTF whose header gives a wrong length (truncated file?)".into()));
+        }
+    } else if binary {
+        return Err(file_err("not a binary glTF file: it does not start with 'glTF'".into()));
+    } else if bytes.iter().find(|b| !b.is_ascii_whitespace()).is_none_or(|&b| b != b'{') {
+        return Err(file_err("not a glTF file: it is not JSON (it should start with '{')".into()));
+    }
+    let gltf = ::gltf::Gltf::from_slice(bytes).map_err(|e| file_err(format!("not valid glTF 2.0: {e}")))?;
+    let doc = &gltf.document;
+    let dir = path.parent().unwrap_or(Path::new(""));
+    let buffers = load_buffers(doc, gltf.blob.as_deref(), dir, path)?;
+    let key_err = |key: String, m: String| InputError::at_key(key, m).with_path(path);
+
+    // Each primitive once, shared by every node that uses its mesh.
+    let mut meshes: Vec<Vec<Object>> = Vec::new();
+    for mesh in doc.meshes() {
+        let mut prims = Vec::new();
+        let count = mesh.primitives().len();
+        for prim in mesh.primitives() {
+            let key = format!("meshes[{}].primitives[{}]", mesh.index(), prim.index());
+            let Some(m) = primitive(&prim, &buffers).map_err(|(k, m)| key_err(format!("{key}{k}"), m))?
+            else {
+                continue;
+            };
+            let base = mesh.name().map_or_else(|| format!("mesh{}", mesh.index()), str::to_string);
+            let name = if count == 1 { base } else { format!("{base}.{}", prim.index()) };
+            let mut object = Object::new(name, m, Transform::IDENTITY);
+            object.material = material(&prim.material());
+            prims.push(object);
+        }
+        meshes.push(prims);
+    }
+
+    let roots: Vec<::gltf::Node> = match doc.default_scene().or_else(|| doc.scenes().next()) {
+        Some(scene) => scene.nodes().collect(),
+        None => {
+            let mut child = vec![false; doc.nodes().len()];
+            for n in doc.nodes() {
+                for c in n.children() {
+                    child[c.index()] = true;
+                }
+            }
+            doc.nodes().filter(|n| !child[n.index()]).collect()
+        }
+    };
+    let mut out = Imported::default();
+    // (index, world, yfov, znear, zfar) of the perspective cameras met.
+    let mut cameras: Vec<(usize, Mat4, f32, f32, Option<f32>)> = Vec::new();
+    let mut visited = vec![false; doc.nodes().len()];
+    // Depth-first, parents before children, with an explicit stack (no recursion depth).
+    let mut stack: Vec<(::gltf::Node, Mat4)> = roots.into_iter().rev().map(|n| (n, Mat4::IDENTITY)).collect();
+    while let Some((node, parent)) = stack.pop() {
+        let key = format!("nodes[{}]", node.index());
+        if std::mem::replace(&mut visited[node.index()], true) {
+            return Err(key_err(key, "is used twice (glTF nodes form a tree)".into()));
+        }
+        let local = Mat4::from_cols_array_2d(&node.transform().matrix());
+        let world = parent * local;
+        if !world.is_finite() {
+            return Err(key_err(key, "its transform is not finite".into()));
+        }
+        if let Some(mesh) = node.mesh() {
+            let transform = Transform::new(world).ok_or_else(|| {
+                key_err(
+                    key.clone(),
+                    "its transform is singular or not affine, so it cannot place a mesh".into(),
+                )
+            })?;
+            for o in &meshes[mesh.index()] {
+                let mut o = o.clone();
+                o.transform = transform;
+                out.objects.push(o);
+            }
+        }
+        if let Some(light) = node.light() {
+            out.lights.push(punctual(&light, world).map_err(|m| {
+                key_err(format!("extensions.KHR_lights_punctual.lights[{}]", light.index()), m)
+            })?);
+        }
+        if let Some(camera) = node.camera() {
+            if let ::gltf::camera::Projection::Perspective(p) = camera.projection() {
+                cameras.push((camera.index(), world, p.yfov(), p.znear(), p.zfar()));
+            }
+        }
+        for child in node.children().collect::<Vec<_>>().into_iter().rev() {
+            stack.push((child, world));
+        }
+    }
+    if out.objects.is_empty() {
+        return Err(file_err("the file has no triangles in its scene, so there is nothing to draw".into()));
+    }
+    if let Some((index, world, yfov, znear, zfar)) = cameras.into_iter().next() {
+        let key = format!("cameras[{index}]");
+        let eye = world.transform_point3(Vec3::ZERO);
+        let forward = world.transform_vector3(Vec3::NEG_Z);
+        let up = world.transform_vector3(Vec3::Y);
+        let far = match zfar {
+            Some(f) => f,
+            None => {
+                let b = out.objects.iter().fold(crate::mesh::Aabb::EMPTY, |b, o| b.union(&o.world_bounds()));
+                ((b.center() - eye).length() + b.radius()) * 2.0
+            }
+        };
+        let camera = Camera {
+            eye,
+            target: eye + forward.normalize_or(Vec3::NEG_Z),
+            up,
+            fov_y_deg: yfov.to_degrees(),
+            near: znear,
+            far: far.max(znear * 2.0),
+        };
+        camera.validate().map_err(|e| key_err(key, e.message))?;
+        out.camera = Some(camera);
+    }
+    Ok(out)
+}
+
+/// The data of every buffer: the GLB's binary chunk, a `data:` URI or a file.
+fn load_buffers(
+    doc: &::gltf::Document,
+    blob: Option<&[u8]>,
+    dir: &Path,
+    path: &Path,
+) -> Result<Vec<Vec<u8>>, InputError> {
+    let mut out = Vec::with_capacity(doc.buffers().len());
+    for buffer in doc.buffers() {
+        let key = format!("buffers[{}]", buffer.index());
+        let err = |m: String| InputError::at_key(key.clone(), m).with_path(path);
+        let data = match buffer.source() {
+            ::gltf::buffer::Source::Bin => {
+                blob.ok_or_else(|| err("refers to the binary chunk, but the file has none".into()))?.to_vec()
+            }
+            ::gltf::buffer::Source::Uri(uri) if uri.starts_with("data:") => {
+                let (_, payload) = uri
+                    .split_once(";base64,")
+                    .ok_or_else(|| err("a data URI must be base64 (data:...;base64,...)".into()))?;
+                base64::engine::general_purpose::STANDARD
+                    .decode(payload)
+                    .map_err(|e| err(format!("its data URI is not valid base64: {e}")))?
+            }
+            ::gltf::buffer::Source::Uri(uri) => {
+                let file = dir.join(uri.replace("%20", " "));
+                std::fs::read(&file)
+                    .map_err(|e| err(format!("cannot read its file {}: {e}", file.display())))?
+            }
+        };
+        if data.len() < buffer.length() {
+            return Err(err(format!(
+                "holds {} bytes, fewer than its byteLength {}",
+                data.len(),
+                buffer.length()
+            )));
+        }
+        out.push(data);
+    }
+    Ok(out)
+}
+
+/// A problem in a primitive: the key below the primitive (e.g. `.indices`) and the message.
+type PrimError = (String, String);
+
+/// The mesh of one primitive; `None` for points and lines.
+fn primitive(prim: &::gltf::Primitive, buffers: &[Vec<u8>]) -> Result<Option<Mesh>, PrimError> {
+    let mode = prim.mode();
+    if !matches!(mode, Mode::Triangles | Mode::TriangleStrip | Mode::TriangleFan) {
+        return Ok(None);
+    }
+    let attr = |name: &str| format!(".attributes.{name}");
+    let positions_acc =
+        prim.get(&Semantic::Positions).ok_or_else(|| (attr("POSITION"), "is missing".to_string()))?;
+    let positions: Vec<Vec3> = read_floats::<3>(&positions_acc, buffers, false)
+        .map_err(|m| (attr("POSITION"), m))?
+        .into_iter()
+        .map(Vec3::from_array)
+        .collect();
+    let n = positions.len();
+    let normals = match prim.get(&Semantic::Normals) {
+        Some(acc) => {
+            let v = read_floats::<3>(&acc, buffers, false).map_err(|m| (attr("NORMAL"), m))?;
+            if v.len() != n {
+                return Err((attr("NORMAL"), format!("has {} entries for {n} positions", v.len())));
+            }
+            v.into_iter().map(|a| normalize_robust(Vec3::from_array(a))).collect::<Option<Vec<_>>>()
+        }
+        None => None,
+    };
+    let uvs = match prim.get(&Semantic::TexCoords(0)) {
+        Some(acc) => {
+            let v = read_floats::<2>(&acc, buffers, true).map_err(|m| (attr("TEXCOORD_0"), m))?;
+            if v.len() != n {
+                return Err((attr("TEXCOORD_0"), format!("has {} entries for {n} positions", v.len())));
+            }
+            Some(v.into_iter().map(|[u, v]| Vec2::new(u, 1.0 - v)).collect())
+        }
+        None => None,
+    };
+    let order: Vec<u32> = match prim.indices() {
+        Some(acc) => read_indices(&acc, buffers).map_err(|m| (".indices".to_string(), m))?,
+        None => (0..n as u32).collect(),
+    };
+    let indices: Vec<[u32; 3]> = match mode {
+        Mode::Triangles => {
+            if !order.len().is_multiple_of(3) {
+                return Err((".indices".into(), format!("{} indices are not whole triangles", order.len())));
+            }
+            order.chunks_exact(3).map(|t| [t[0], t[1], t[2]]).collect()
+        }
+        // Every other strip triangle is flipped to keep the winding.
+        Mode::TriangleStrip => (0..order.len().saturating_sub(2))
+            .map(|i| {
+                if i % 2 == 0 {
+                    [order[i], order[i + 1], order[i + 2]]
+                } else {
+                    [order[i + 1], order[i], order[i + 2]]
+                }
+            })
+            .collect(),
+        _ => (1..order.len().saturating_sub(1)).map(|i| [order[0], order[i], order[i + 1]]).collect(),
+    };
+    let mesh = Mesh { positions, normals, uvs, indices };
+    mesh.validate().map_err(|e| (String::new(), e.to_string()))?;
+    Ok(Some(mesh))
+}
+
+/// The bytes of an accessor's elements: `count` slices of `size` bytes, `stride` apart,
+/// all checked to lie in the buffer.
+fn accessor_bytes<'b>(
+    acc: &::gltf::Accessor,
+    buffers: &'b [Vec<u8>],
+    size: usize,
+) -> Result<(&'b [u8], usize, usize), String> {
+    if acc.sparse().is_some() {
+        return Err("sparse accessors are not supported".into());
+    }
+    let view = acc.view().ok_or("an accessor without a bufferView is not supported")?;
+    let data = &buffers[view.buffer().index()];
+    let stride = view.stride().unwrap_or(size);
+    if stride < size {
+        return Err(format!("its byteStride {stride} is smaller than an element ({size} bytes)"));
+    }
+    let count = acc.count();
+    let view_end = view.offset().checked_add(view.length()).filter(|&e| e <= data.len());
+    let view_end = view_end.ok_or("its bufferView lies outside its buffer")?;
+    let start = view.offset().checked_add(acc.offset()).ok_or("offset overflows")?;
+    let end = match count {
+        0 => start,
+        c => (c - 1)
+            .checked_mul(stride)
+            .and_then(|x| x.checked_add(size))
+            .and_then(|x| x.checked_add(start))
+            .ok_or("size overflows")?,
+    };
+    if end > view_end {
+        return Err(format!(
+            "{count} elements of {size} bytes, {stride} apart, do not fit in its bufferView"
+        ));
+    }
+    Ok((&data[start..end], stride, count))
+}
+
+/// `N`-component float vectors; with `normalized_ints`, also normalized `u8`/`u16`.
+fn read_floats<const N: usize>(
+    acc: &::gltf::Accessor,
+    buffers: &[Vec<u8>],
+    normalized_ints: bool,
+) -> Result<Vec<[f32; N]>, String> {
+    let dims = match acc.dimensions() {
+        Dimensions::Vec2 => 2,
+        Dimensions::Vec3 => 3,
+        _ => 0,
+    };
+    if dims != N {
+        return Err(format!("must be VEC{N}, not {:?}", acc.dimensions()));
+    }
+    let (component, decode): (usize, fn(&[u8]) -> f32) = match acc.data_type() {
+        DataType::F32 => (4, |b| f32::from_le_bytes([b[0], b[1], b[2], b[3]])),
+        DataType::U8 if normalized_ints && acc.normalized() => (1, |b| b[0] as f32 / 255.0),
+        DataType::U16 if normalized_ints && acc.normalized() => {
+            (2, |b| u16::from_le_bytes([b[0], b[1]]) as f32 / 65535.0)
+        }
+        t => return Err(format!("component type {t:?} is not supported here (expected FLOAT)")),
+    };
+    let (bytes, stride, count) = accessor_bytes(acc, buffers, component * N)?;
+    let mut out = Vec::with_capacity(count);
+    for i in 0..count {
+        let e = &bytes[i * stride..];
+        let mut v = [0.0; N];
+        for (c, slot) in v.iter_mut().enumerate() {
+            *slot = decode(&e[c * component..]);
+        }
+        if v.iter().any(|x| !x.is_finite()) {
+            return Err(format!("element {i} is not finite ({v:?})"));
+        }
+        out.push(v);
+    }
+    Ok(out)
+}
+
+/// Scalar `u8`, `u16` or `u32` indices.
+fn read_indices(acc: &::gltf::Accessor, buffers: &[Vec<u8>]) -> Result<Vec<u32>, String> {
+    if acc.dimensions() != Dimensions::Scalar {
+        return Err(format!("must be SCALAR, not {:?}", acc.dimensions()));
+    }
+    let (size, decode): (usize, fn(&[u8]) -> u32) = match acc.data_type() {
+        DataType::U8 => (1, |b| b[0] as u32),
+        DataType::U16 => (2, |b| u16::from_le_bytes([b[0], b[1]]) as u32),
+        DataType::U32 => (4, |b| u32::from_le_bytes([b[0], b[1], b[2], b[3]])),
+        t => return Err(format!("component type {t:?} is not an index type (u8, u16, u32)")),
+    };
+    let (bytes, stride, count) = accessor_bytes(acc, buffers, size)?;
+    Ok((0..count).map(|i| decode(&bytes[i * stride..])).collect())
+}
+
+/// The material for a glTF material (module docs).
+fn material(m: &::gltf::Material) -> Material {
+    let pbr = m.pbr_metallic_roughness();
+    let [r, g, b, a] = pbr.base_color_factor().map(|x| if x.is_finite() { x.clamp(0.0, 1.0) } else { 1.0 });
+    let metallic = finite_or(pbr.metallic_factor(), 1.0).clamp(0.0, 1.0);
+    let roughness = finite_or(pbr.roughness_factor(), 1.0).clamp(0.0, 1.0);
+    let base = Rgb::new(r, g, b);
+    let defaults = Material::default();
+    Material {
+        ambient: base,
+        diffuse: base * (1.0 - metallic),
+        specular: Rgb::splat(0.04 * (1.0 - metallic)) + base * metallic,
+        shininess: shininess_from_roughness(roughness),
+        // glTF's default index of refraction is 1.5, as ours.
+        ior: m.ior().filter(|x| x.is_finite() && *x > 0.0).unwrap_or(1.5),
+        // Alpha is opacity only in blend mode; opaque and masked materials draw opaque.
+        opacity: if m.alpha_mode() == ::gltf::material::AlphaMode::Blend { a } else { 1.0 },
+        ..defaults
+    }
+}
+
+/// The Phong exponent for glTF roughness `r` in [0, 1]: `p = 2/α² − 2`, `α = max(r², 0.01)`.
+pub fn shininess_from_roughness(r: f32) -> f32 {
+    let alpha = (r * r).max(0.01);
+    2.0 / (alpha * alpha) - 2.0
+}
+
+fn finite_or(x: f32, default: f32) -> f32 {
+    if x.is_finite() {
+        x
+    } else {
+        default
+    }
+}
+
+/// A `KHR_lights_punctual` light placed by its node's world matrix (module docs).
+fn punctual(light: &::gltf::khr_lights_punctual::Light, world: Mat4) -> Result<Light, String> {
+    let c = light.color();
+    if c.iter().any(|x| !x.is_finite() || *x < 0.0) {
+        return Err(format!("color must be finite and ≥ 0, not {c:?}"));
+    }
+    let intensity = light.intensity();
+    if !(intensity.is_finite() && intensity >= 0.0) {
+        return Err(format!("intensity must be finite and ≥ 0, not {intensity}"));
+    }
+    let color = Rgb::new(c[0], c[1], c[2]) * intensity;
+    let range = match light.range() {
+        Some(r) if !(r.is_finite() && r > 0.0) => return Err(format!("range must be > 0, not {r}")),
+        r => r,
+    };
+    let position = world.transform_point3(Vec3::ZERO);
+    let direction = world
+        .transform_vector3(Vec3::NEG_Z)
+        .try_normalize()
+        .ok_or("its node's transform has no direction (−z maps to zero)")?;
+    let attenuation = Attenuation::InverseSquare { range };
+    Ok(match light.kind() {
+        ::gltf::khr_lights_punctual::Kind::Directional => Directional::new(direction, color).into(),
+        ::gltf::khr_lights_punctual::Kind::Point => {
+            Point { attenuation, ..Point::new(position, color) }.into()
+        }
+        ::gltf::khr_lights_punctual::Kind::Spot { inner_cone_angle, outer_cone_angle } => {
+            let pi = std::f32::consts::PI;
+            if !(outer_cone_angle > 0.0 && outer_cone_angle < pi) {
+                return Err(format!("spot.outerConeAngle must be in (0, π/2], not {outer_cone_angle}"));
+            }
+            if !(inner_cone_angle >= 0.0 && inner_cone_angle < outer_cone_angle) {
+                return Err(format!(
+                    "spot.innerConeAngle must be in [0, outerConeAngle = {outer_cone_angle}), not {inner_cone_angle}"
+                ));
+            }
+            Spot::new(position, direction, outer_cone_angle, color)
+                .with_inner_angle(inner_cone_angle)
+                .with_attenuation(attenuation)
+                .into()
+        }
+    })
+}

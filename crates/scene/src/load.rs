@@ -1,0 +1,141 @@
+//! What a user names on the command line or in a scene file's `mesh` key, loaded:
+//! a built-in mesh, a Wavefront `.obj` (with its `.mtl` materials), a glTF 2.0 `.gltf` /
+//! `.glb` (meshes, materials, lights and cameras), or a scene file `.toml`.
+//!
+//! The file's extension says what it is; a file whose content does not match its extension
+//! (a `.glb` without the glTF magic, a binary `.obj`) is refused with a message that says so.
+
+use crate::builtin::{self, Detail};
+use crate::camera::Camera;
+use crate::error::InputError;
+use crate::scene::{Object, Scene};
+use crate::transform::Transform;
+use illume_lighting::Light;
+use std::path::{Path, PathBuf};
+
+/// What a mesh file holds: objects (mesh, transform, material), and the lights and camera
+/// of formats that have them (glTF).
+#[derive(Clone, Debug, Default)]
+pub struct Imported {
+    /// The objects, with their transforms and materials.
+    pub objects: Vec<Object>,
+    /// The file's lights, world space.
+    pub lights: Vec<Light>,
+    /// The file's camera, if any.
+    pub camera: Option<Camera>,
+}
+
+/// The kinds of file [`open`] and [`mesh_objects`] read, by extension.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum FileKind {
+    /// `.toml`: a scene file.
+    Scene,
+    /// `.obj`: Wavefront OBJ.
+    Obj,
+    /// `.gltf` (JSON) or `.glb` (binary): glTF 2.0.
+    Gltf,
+}
+
+impl FileKind {
+    /// The kind for a path's extension (case-insensitive).
+    pub fn of(path: &Path) -> Option<FileKind> {
+        let ext = path.extension()?.to_str()?.to_ascii_lowercase();
+        match ext.as_str() {
+            "toml" => Some(FileKind::Scene),
+            "obj" => Some(FileKind::Obj),
+            "gltf" | "glb" => Some(FileKind::Gltf),
+            _ => None,
+        }
+    }
+}
+
+/// What `illume render INPUT` renders: a scene file as it says; a mesh file with its own
+/// lights and camera, or (lacking lights) framed under the default light rig; a built-in
+/// mesh alone under the light rig. `detail` applies to built-in meshes.
+pub fn open(input: &str, detail: Option<u32>) -> Result<Scene, InputError> {
+    if let Some(mesh) = builtin::by_name(input, detail.map_or(Detail::Default, Detail::Level)) {
+        return Ok(Scene::single(input, mesh));
+    }
+    let path = Path::new(input);
+    match FileKind::of(path) {
+        Some(FileKind::Scene) => crate::file::load_scene(path),
+        Some(_) => {
+            let imported = load_file(path)?;
+            Ok(scene_of(imported))
+        }
+        None => Err(InputError::new(format!(
+            "'{input}' is neither a built-in mesh ({}) nor a file illume reads (.toml, .obj, .gltf, .glb)",
+            builtin::NAMES.join(", ")
+        ))),
+    }
+}
+
+/// The scene for a mesh file: its lights and camera when it has lights; without lights,
+/// the default light rig scaled and moved to the objects' bounding sphere, keeping the
+/// file's camera if it has one; with neither, the objects framed under the rig
+/// ([`Scene::around`]).
+pub fn scene_of(imported: Imported) -> Scene {
+    let Imported { objects, lights, camera } = imported;
+    let ambient = illume_lighting::Rgb::splat(0.1);
+    if !lights.is_empty() {
+        return Scene { objects, lights, ambient, camera, ..Scene::default() };
+    }
+    if camera.is_none() {
+        return Scene::around(objects);
+    }
+    let mut scene = Scene { objects, lights: Vec::new(), ambient, camera, ..Scene::default() };
+    let b = scene.bounds();
+    let (center, radius) =
+        if b.is_empty() { (glam::Vec3::ZERO, 1.0) } else { (b.center(), b.radius().max(1e-6)) };
+    scene.lights = Scene::light_rig()
+        .into_iter()
+        .map(|l| match l {
+            Light::Point(p) => {
+                Light::Point(illume_lighting::Point { position: center + p.position * radius, ..p })
+            }
+            Light::Spot(s) => Light::Spot(illume_lighting::Spot::new(
+                center + s.position * radius,
+                s.direction(),
+                s.angle(),
+                s.color,
+            )),
+            other => other,
+        })
+        .collect();
+    scene
+}
+
+/// The objects a scene file's `mesh = "..."` names: a built-in mesh (one object with the
+/// default material), or a mesh file relative to `base_dir`. Lights and cameras of the file
+/// are returned too; the scene file ignores them.
+pub fn mesh_objects(spec: &str, detail: Option<u32>, base_dir: &Path) -> Result<Imported, InputError> {
+    if let Some(mesh) = builtin::by_name(spec, detail.map_or(Detail::Default, Detail::Level)) {
+        return Ok(Imported {
+            objects: vec![Object::new(spec, mesh, Transform::IDENTITY)],
+            ..Imported::default()
+        });
+    }
+    let path: PathBuf = base_dir.join(spec);
+    match FileKind::of(&path) {
+        Some(FileKind::Obj) | Some(FileKind::Gltf) => {
+            if !path.is_file() {
+                return Err(InputError::new(format!("{}: no such file", path.display())));
+            }
+            load_file(&path)
+        }
+        Some(FileKind::Scene) => Err(InputError::new("a scene file cannot be used as a mesh")),
+        None => Err(InputError::new(format!(
+            "'{spec}' is neither a built-in mesh ({}) nor a .obj, .gltf or .glb file",
+            builtin::NAMES.join(", ")
+        ))),
+    }
+}
+
+/// Loads a mesh file by its extension: `.obj` (with materials) or `.gltf` / `.glb`.
+pub fn load_file(path: &Path) -> Result<Imported, InputError> {
+    match FileKind::of(path) {
+        Some(FileKind::Obj) => crate::obj::load_obj_objects(path),
+        Some(FileKind::Gltf) => crate::gltf::load_gltf(path),
+        _ => Err(InputError::in_file(path, "not a mesh file (.obj, .gltf or .glb)")),
+    }
+}

@@ -1,0 +1,224 @@
+//! Wavefront MTL material libraries, mapped to the Phong illumination model.
+//!
+//! | MTL | meaning | becomes |
+//! |---|---|---|
+//! | `newmtl NAME` | starts a material | |
+//! | `Ka r [g b]` | ambient reflectance | M_a (default: M_d) |
+//! | `Kd r [g b]` | diffuse reflectance | M_d (default 0.8 grey) |
+//! | `Ks r [g b]` | specular reflectance | M_s (default 0.5 grey) |
+//! | `Ns p` | specular exponent | p, ≥ 0 (default 32) |
+//! | `d x` / `Tr x` | dissolve / transparency (`d = 1 − Tr`) | opacity α in [0, 1] (default 1) |
+//! | `Ni n` | optical density | index of refraction, > 0 (default 1.5) |
+//!
+//! A colour with one number is a grey (`g` and `b` default to `r`, as the format says).
+//! Other statements (`illum`, `Ke`, texture maps `map_*`, ...) are read past. Parsed by
+//! hand rather than by `tobj`, so that every problem is reported with its line, and no input
+//! panics.
+
+use crate::error::InputError;
+use illume_lighting::{Material, Rgb};
+use std::path::Path;
+
+/// One material of a library.
+#[derive(Clone, Debug, PartialEq)]
+pub struct MtlMaterial {
+    /// Its `newmtl` name.
+    pub name: String,
+    /// The material: colours and exponent, opacity from `d` / `Tr` and index of refraction
+    /// from `Ni` where given (otherwise [`Material::default`]'s).
+    pub material: Material,
+}
+
+/// Reads the MTL file at `path`.
+pub fn load_mtl(path: &Path) -> Result<Vec<MtlMaterial>, InputError> {
+    let bytes = std::fs::read(path).map_err(|e| InputError::in_file(path, format!("cannot read: {e}")))?;
+    let text = std::str::from_utf8(&bytes).map_err(|e| {
+        let line = bytes[..e.valid_up_to()].iter().filter(|&&b| b == b'\n').count() + 1;
+        InputError::at_line(path, line, "this is not text (invalid UTF-8); is it really an MTL file?")
+    })?;
+    parse_mtl(text, path)
+}
+
+/// A material being read: colours not yet given stay `None` until the end.
+#[derive(Default)]
+struct Partial {
+    name: String,
+    ka: Option<Rgb>,
+    kd: Option<Rgb>,
+    ks: Option<Rgb>,
+    ns: Option<f32>,
+    opacity: Option<f32>,
+    ior: Option<f32>,
+}
+
+impl Partial {
+    fn finish(self) -> MtlMaterial {
+        let d = Material::default();
+        let diffuse = self.kd.unwrap_or(d.diffuse);
+        MtlMaterial {
+            name: self.name,
+            material: Material {
+                ambient: self.ka.unwrap_or(diffuse),
+                diffuse,
+                specular: self.ks.unwrap_or(d.specular),
+                shininess: self.ns.unwrap_or(d.shininess),
+                ior: self.ior.unwrap_or(d.ior),
+                opacity: self.opacity.unwrap_or(d.opacity),
+                ..d
+            },
+        }
+    }
+}
+
+/// Parses MTL `text` as if read from `path` (for messages).
+pub fn parse_mtl(text: &str, path: &Path) -> Result<Vec<MtlMaterial>, InputError> {
+    let mut done = Vec::new();
+    let mut current: Option<Partial> = None;
+    for (i, line) in text.lines().enumerate() {
+        let err = |m: String| InputError::at_line(path, i + 1, m);
+        let line = line.split('#').next().unwrap_or("");
+        let mut words = line.split_whitespace();
+        let Some(keyword) = words.next() else { continue };
+        if keyword == "newmtl" {
+            let name = line.trim_start().strip_prefix("newmtl").unwrap_or("").trim();
+            if name.is_empty() {
+                return Err(err("'newmtl' needs a material name".into()));
+            }
+            if let Some(m) = current.take() {
+                done.push(m.finish());
+            }
+            current = Some(Partial { name: name.to_string(), ..Partial::default() });
+            continue;
+        }
+        let known = matches!(keyword, "Ka" | "Kd" | "Ks" | "Ns" | "d" | "Tr" | "Ni");
+        if !known {
+            continue;
+        }
+        let Some(m) = current.as_mut() else {
+            return Err(err(format!("'{keyword}' before any 'newmtl'")));
+        };
+        let numbers: Vec<&str> = words.collect();
+        match keyword {
+            "Ka" | "Kd" | "Ks" => {
+                let c = color(&numbers).map_err(|e| err(format!("'{keyword}': {e}")))?;
+                match keyword {
+                    "Ka" => m.ka = Some(c),
+                    "Kd" => m.kd = Some(c),
+                    _ => m.ks = Some(c),
+                }
+            }
+            _ => {
+                let x = single(&numbers).map_err(|e| err(format!("'{keyword}': {e}")))?;
+                let range = |ok: bool, what: &str| {
+                    if ok {
+                        Ok(())
+                    } else {
+                        Err(err(format!("'{keyword}' {what}, not {x}")))
+                    }
+                };
+                match keyword {
+                    "Ns" => {
+                        range(x >= 0.0, "(the specular exponent) must be ≥ 0")?;
+                        m.ns = Some(x);
+                    }
+                    "d" => {
+                        range((0.0..=1.0).contains(&x), "(dissolve, the opacity) must be in [0, 1]")?;
+                        m.opacity = Some(x);
+                    }
+                    "Tr" => {
+                        range((0.0..=1.0).contains(&x), "(transparency) must be in [0, 1]")?;
+                        m.opacity = Some(1.0 - x);
+                    }
+                    _ => {
+                        range(x > 0.0, "(the index of refraction) must be > 0")?;
+                        m.ior = Some(x);
+                    }
+                }
+            }
+        }
+    }
+    if let Some(m) = current.take() {
+        done.push(m.finish());
+    }
+    Ok(done)
+}
+
+fn number(word: &str) -> Result<f32, String> {
+    match word.parse::<f32>() {
+        Ok(x) if x.is_finite() => Ok(x),
+        Ok(_) => Err(format!("'{word}' is not a finite number")),
+        Err(_) => Err(format!("'{word}' is not a number")),
+    }
+}
+
+fn single(words: &[&str]) -> Result<f32, String> {
+    match words {
+        [w] => number(w),
+        _ => Err(format!("needs one number, found {} value(s)", words.len())),
+    }
+}
+
+fn color(words: &[&str]) -> Result<Rgb, String> {
+    if words.first().is_some_and(|w| *w == "spectral" || *w == "xyz") {
+        return Err(format!("'{}' colours are not supported; give r g b", words[0]));
+    }
+    let c = match words {
+        [r] => {
+            let r = number(r)?;
+            [r, r, r]
+        }
+        [r, g, b] => [number(r)?, number(g)?, number(b)?],
+        _ => return Err(format!("needs r g b (or one number for a grey), found {} value(s)", words.len())),
+    };
+    if c.iter().any(|x| *x < 0.0) {
+        return Err(format!("a reflectance must be ≥ 0, not {c:?}"));
+    }
+    Ok(Rgb::new(c[0], c[1], c[2]))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn parse(text: &str) -> Result<Vec<MtlMaterial>, InputError> {
+        parse_mtl(text, Path::new("t.mtl"))
+    }
+
+    #[test]
+    fn maps_every_statement() {
+        let m = parse(
+            "# comment\nnewmtl red\nKa 0.1 0 0\nKd 0.8 0.1 0.1\nKs 0.5\nNs 96\nd 0.25\nNi 1.45\nillum 2\n\
+             map_Kd red.png\nnewmtl plain\nKd 0.2 0.3 0.4\nTr 0.75\n",
+        )
+        .unwrap();
+        assert_eq!(m.len(), 2);
+        assert_eq!(m[0].name, "red");
+        assert_eq!(m[0].material.ambient, Rgb::new(0.1, 0.0, 0.0));
+        assert_eq!(m[0].material.diffuse, Rgb::new(0.8, 0.1, 0.1));
+        assert_eq!(m[0].material.specular, Rgb::splat(0.5), "one number is a grey");
+        assert_eq!(m[0].material.shininess, 96.0);
+        assert_eq!((m[0].material.opacity, m[0].material.ior), (0.25, 1.45));
+        // Ka defaults to Kd; Tr is 1 − d.
+        assert_eq!(m[1].material.ambient, Rgb::new(0.2, 0.3, 0.4));
+        assert_eq!(m[1].material.opacity, 0.25);
+        assert_eq!(m[1].material.ior, Material::default().ior);
+    }
+
+    #[test]
+    fn errors_have_lines() {
+        for (text, line, needle) in [
+            ("Kd 1 1 1\n", 1, "before any 'newmtl'"),
+            ("newmtl a\nKd 1 1\n", 2, "r g b"),
+            ("newmtl a\n\nNs -4\n", 3, "≥ 0"),
+            ("newmtl a\nd 2\n", 2, "[0, 1]"),
+            ("newmtl a\nNi 0\n", 2, "> 0"),
+            ("newmtl a\nKd nan 0 0\n", 2, "finite"),
+            ("newmtl a\nKs x y z\n", 2, "not a number"),
+            ("newmtl\n", 1, "name"),
+        ] {
+            let e = parse(text).unwrap_err();
+            assert_eq!(e.location, Some(crate::Location::Line(line)), "{text:?}: {e}");
+            assert!(e.message.contains(needle), "{text:?}: {e}");
+        }
+    }
+}
