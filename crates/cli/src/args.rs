@@ -48,6 +48,10 @@ pub enum Command {
     /// an index.html that shows them in the lecture's order with captions.
     #[command(after_help = AFTER_HELP)]
     Gallery(crate::gallery::GalleryArgs),
+    /// Time the renderer: standard scenes (or --mesh) at 1920×1080, no supersampling;
+    /// prints median and minimum ms per frame, Mpixel/s, Mtriangle/s and peak memory.
+    #[command(after_help = BENCH_HELP)]
+    Bench(BenchArgs),
 }
 
 const DIFF_AFTER_HELP: &str = "\
@@ -59,6 +63,14 @@ Exit codes:
 Examples:
   illume diff golden.png render.png
   illume diff golden.png render.png --out heat.png --min-psnr 40 --max-error 0.02";
+
+const BENCH_HELP: &str = "\
+Examples:
+  illume bench                                    flat, Gouraud, Phong shading; 720p; 8 lights
+  illume bench --suite scaling                    0.1M/1M/10M triangles × 720p/1080p/2160p
+  illume bench --suite threads                    1 thread against 2
+  illume bench --mesh bunny.obj --shading phong   your own mesh, framed to cover 20%
+  illume bench --json > bench.json                machine-readable results";
 
 /// Shading model: when the reflection model is evaluated.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
@@ -307,4 +319,47 @@ pub struct ImageArgs {
     /// Worker threads (default: one per core). The image is the same at any count.
     #[arg(long, value_name = "N")]
     pub threads: Option<usize>,
+}
+
+/// Which standard cases `illume bench` runs.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum BenchSuite {
+    /// The ~70k-triangle teapot at 1920×1080: each shading model, 1280×720, the Phong lobe,
+    /// eight lights.
+    Standard,
+    /// Phong shading for 0.1M, 1M and 10M triangles at 1280×720, 1920×1080 and 3840×2160.
+    Scaling,
+    /// Each shading model with one thread and with two.
+    Threads,
+    /// All of the above.
+    All,
+}
+
+/// `illume bench`.
+#[derive(Args, Debug)]
+#[command(
+    mut_arg("width", |a| a.default_value("1920")),
+    mut_arg("height", |a| a.default_value("1080")),
+    mut_arg("samples", |a| a.default_value("1"))
+)]
+pub struct BenchArgs {
+    /// With --mesh: time that mesh (each shading model unless --shading), framed to cover
+    /// 20% of the frame under a directional and a point light. Without: the standard suite.
+    #[command(flatten)]
+    pub scene: SceneArgs,
+    /// Image size (default 1920×1080 here), samples (default 1 here) and threads.
+    #[command(flatten)]
+    pub image: ImageArgs,
+    /// Which standard cases to run when no --mesh is given.
+    #[arg(long, value_enum, default_value_t = BenchSuite::Standard)]
+    pub suite: BenchSuite,
+    /// Timed frames per case (the median and minimum are reported).
+    #[arg(long, default_value_t = 20, value_name = "N")]
+    pub frames: u32,
+    /// Untimed frames before the timed ones.
+    #[arg(long, default_value_t = 3, value_name = "N")]
+    pub warmup: u32,
+    /// Print the results as JSON on stdout instead of a table on stderr.
+    #[arg(long)]
+    pub json: bool,
 }

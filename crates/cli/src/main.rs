@@ -5,6 +5,7 @@
 //! threshold of `illume diff` is not met).
 
 mod args;
+mod bench;
 mod diff;
 mod gallery;
 mod progress;
@@ -36,6 +37,7 @@ fn main() -> ExitCode {
         args::Command::Render(a) => render::run(&a),
         args::Command::Diff(a) => diff::run(&a),
         args::Command::Gallery(a) => gallery::run(&a),
+        args::Command::Bench(a) => bench::run(&a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
