@@ -1,7 +1,8 @@
 //! `illume bench`: time the renderer on standard scenes or on the user's own mesh.
 //!
-//! Every case renders the same frame `--warmup` times untimed, then `--frames` times timed
-//! (a whole [`illume_raster::render`]: clear, draw, resolve; no encoding). It reports the
+//! Every case renders the same frame `--warmup` times untimed, then `--frames` times timed,
+//! as a viewer would: [`illume_raster::render_into`] clears the framebuffer, draws and
+//! resolves into an image, reusing both allocations (no encoding, no file). It reports the
 //! median and the minimum time per frame, megapixels and megatriangles per second at the
 //! median, the fraction of the frame the mesh covers, and the peak resident memory while
 //! the case ran (`VmHWM`, reset per case where the kernel allows it).
@@ -14,7 +15,7 @@ use crate::args::{BenchArgs, BenchSuite};
 use crate::render::{apply_overrides, flag_names, load_mesh, with_threads};
 use crate::Failure;
 use illume_lighting::{Directional, Light, PhongIllumination, Point, Reflection, Rgb, Specular, Terms};
-use illume_raster::{render, render_samples, RenderSettings};
+use illume_raster::{render_into, render_samples, Framebuffer, Image, RenderSettings};
 use illume_scene::builtin::{self, Detail};
 use illume_scene::{Camera, InputError, Mesh, Scene, ShadingModel};
 use std::fmt::Write as _;
@@ -22,6 +23,10 @@ use std::time::Instant;
 
 /// Fraction of the frame the standard scenes' mesh covers.
 const TARGET_COVERAGE: f64 = 0.2;
+
+/// Builds a group of cases (and their meshes) when it runs, so a big mesh is alive only
+/// during its own cases.
+type CaseMaker = Box<dyn Fn() -> Result<Vec<Case>, InputError>>;
 
 /// One thing to time.
 struct Case {
@@ -46,6 +51,8 @@ struct Timing {
     coverage: f64,
     median_ms: f64,
     min_ms: f64,
+    /// Processor time (all threads, user + system) per frame, averaged.
+    cpu_ms: Option<f64>,
     peak_mib: Option<f64>,
 }
 
@@ -59,7 +66,7 @@ pub fn run(a: &BenchArgs) -> Result<(), Failure> {
     if threads == Some(0) {
         return Err(InputError::at_key("--threads", "must be at least 1").into());
     }
-    let cases: Vec<Box<dyn Fn() -> Result<Vec<Case>, InputError>>> = match &a.scene.mesh {
+    let cases: Vec<CaseMaker> = match &a.scene.mesh {
         Some(mesh) => {
             let mesh = mesh.clone();
             let args = a.scene.clone();
@@ -106,15 +113,9 @@ pub fn run(a: &BenchArgs) -> Result<(), Failure> {
     Ok(())
 }
 
-/// The cases of a suite; each closure builds its meshes only when it runs, so a big mesh
-/// is alive only during its own cases.
-#[allow(clippy::type_complexity)]
-fn standard_cases(
-    suite: BenchSuite,
-    base: RenderSettings,
-    threads: Option<usize>,
-) -> Vec<Box<dyn Fn() -> Result<Vec<Case>, InputError>>> {
-    let mut out: Vec<Box<dyn Fn() -> Result<Vec<Case>, InputError>>> = vec![];
+/// The cases of a suite.
+fn standard_cases(suite: BenchSuite, base: RenderSettings, threads: Option<usize>) -> Vec<CaseMaker> {
+    let mut out: Vec<CaseMaker> = vec![];
     let hd = RenderSettings { width: 1920, height: 1080, samples: 1, ..base };
     if matches!(suite, BenchSuite::Standard | BenchSuite::All) {
         out.push(Box::new(move || {
@@ -123,7 +124,13 @@ fn standard_cases(
             for s in ShadingModel::ALL {
                 let mut sc = scene.clone();
                 set_shading(&mut sc, s);
-                cases.push(Case { name: s.name().into(), mesh: "teapot".into(), scene: sc, settings: hd, threads });
+                cases.push(Case {
+                    name: s.name().into(),
+                    mesh: "teapot".into(),
+                    scene: sc,
+                    settings: hd,
+                    threads,
+                });
             }
             let phong = |f: &dyn Fn(&mut Scene)| {
                 let mut sc = scene.clone();
@@ -284,17 +291,22 @@ fn coverage(scene: &Scene, settings: &RenderSettings, threads: Option<usize>) ->
 fn time_case(case: &Case, warmup: u32, frames: u32) -> Result<Timing, Failure> {
     let coverage = coverage(&case.scene, &case.settings, case.threads)?;
     reset_peak_memory();
-    let (times, threads) = with_threads(case.threads, || {
+    let (times, threads, cpu_ms) = with_threads(case.threads, || {
+        let mut fb = Framebuffer::new(0, 0, case.settings.background);
+        let mut image = Image { width: 0, height: 0, pixels: Vec::new() };
         for _ in 0..warmup {
-            std::hint::black_box(render(&case.scene, &case.settings)?);
+            render_into(&case.scene, &case.settings, &mut fb, &mut image)?;
         }
         let mut times = Vec::with_capacity(frames as usize);
+        let cpu0 = cpu_seconds();
         for _ in 0..frames {
             let t0 = Instant::now();
-            std::hint::black_box(render(&case.scene, &case.settings)?);
+            render_into(&case.scene, &case.settings, &mut fb, &mut image)?;
+            std::hint::black_box(&image);
             times.push(t0.elapsed().as_secs_f64() * 1e3);
         }
-        Ok::<_, InputError>((times, rayon::current_num_threads()))
+        let cpu = cpu_seconds().zip(cpu0).map(|(b, a)| (b - a) * 1e3 / frames as f64);
+        Ok::<_, InputError>((times, rayon::current_num_threads(), cpu))
     })?
     .map_err(flag_names)?;
     let mut sorted = times.clone();
@@ -311,8 +323,20 @@ fn time_case(case: &Case, warmup: u32, frames: u32) -> Result<Timing, Failure> {
         coverage,
         median_ms: median,
         min_ms: sorted[0],
+        cpu_ms,
         peak_mib: peak_memory_mib(),
     })
+}
+
+/// User + system time of the whole process so far, in seconds (`/proc/self/stat`, which
+/// counts in clock ticks of 10 ms: averaged over the frames of a case).
+fn cpu_seconds() -> Option<f64> {
+    let stat = std::fs::read_to_string("/proc/self/stat").ok()?;
+    // Fields after the command name, which is in parentheses and may contain spaces.
+    let rest = &stat[stat.rfind(')')? + 2..];
+    let f: Vec<&str> = rest.split_whitespace().collect();
+    let ticks = f.get(11)?.parse::<f64>().ok()? + f.get(12)?.parse::<f64>().ok()?;
+    Some(ticks / 100.0)
 }
 
 /// Resets the process's peak resident set size (Linux: `5` to `/proc/self/clear_refs`).
@@ -330,15 +354,26 @@ fn peak_memory_mib() -> Option<f64> {
 
 fn header() -> String {
     format!(
-        "{:<24} {:<7} {:>10} {:>10} {:>3} {:>6} {:>9} {:>9} {:>8} {:>8} {:>9}",
-        "case", "mesh", "triangles", "size", "thr", "cover", "median ms", "min ms", "Mpix/s", "Mtri/s", "peak MiB"
+        "{:<24} {:<7} {:>10} {:>10} {:>3} {:>6} {:>9} {:>9} {:>8} {:>8} {:>8} {:>9}",
+        "case",
+        "mesh",
+        "triangles",
+        "size",
+        "thr",
+        "cover",
+        "median ms",
+        "min ms",
+        "cpu ms",
+        "Mpix/s",
+        "Mtri/s",
+        "peak MiB"
     )
 }
 
 fn row(t: &Timing) -> String {
     let secs = t.median_ms / 1e3;
     format!(
-        "{:<24} {:<7} {:>10} {:>10} {:>3} {:>5.1}% {:>9.2} {:>9.2} {:>8.1} {:>8.1} {:>9}",
+        "{:<24} {:<7} {:>10} {:>10} {:>3} {:>5.1}% {:>9.2} {:>9.2} {:>8} {:>8.1} {:>8.1} {:>9}",
         t.name,
         t.mesh,
         t.triangles,
@@ -347,6 +382,7 @@ fn row(t: &Timing) -> String {
         t.coverage * 100.0,
         t.median_ms,
         t.min_ms,
+        t.cpu_ms.map_or("-".into(), |m| format!("{m:.1}")),
         (t.width as f64 * t.height as f64) / secs / 1e6,
         t.triangles as f64 / secs / 1e6,
         t.peak_mib.map_or("-".into(), |m| format!("{m:.0}")),
@@ -364,7 +400,7 @@ fn json(results: &[Timing], frames: u32) -> String {
         let _ = write!(
             s,
             "{{\"case\": {:?}, \"mesh\": {:?}, \"triangles\": {}, \"width\": {}, \"height\": {}, \
-             \"threads\": {}, \"coverage\": {:.4}, \"median_ms\": {:.3}, \"min_ms\": {:.3}, \
+             \"threads\": {}, \"coverage\": {:.4}, \"median_ms\": {:.3}, \"min_ms\": {:.3}, \"cpu_ms\": {}, \
              \"mpixel_per_s\": {:.2}, \"mtriangle_per_s\": {:.2}, \"peak_mib\": {}}}",
             t.name,
             t.mesh,
@@ -375,6 +411,7 @@ fn json(results: &[Timing], frames: u32) -> String {
             t.coverage,
             t.median_ms,
             t.min_ms,
+            t.cpu_ms.map_or("null".into(), |m| format!("{m:.3}")),
             (t.width as f64 * t.height as f64) / secs / 1e6,
             t.triangles as f64 / secs / 1e6,
             t.peak_mib.map_or("null".into(), |m| format!("{m:.1}")),

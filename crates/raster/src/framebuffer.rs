@@ -133,13 +133,44 @@ impl Framebuffer {
         });
     }
 
+    /// Clears every sample to `background` and infinite depth, keeping the allocation (for
+    /// rendering frame after frame).
+    pub fn clear(&mut self, background: Rgb) {
+        self.tiles.par_iter_mut().for_each(|t| {
+            t.color.fill(background);
+            t.depth.fill(f32::INFINITY);
+        });
+    }
+
     /// Averages each `s×s` block of samples into one pixel (a box filter in linear light).
     pub fn resolve(&self, s: u32) -> Image {
+        let mut image = Image { width: 0, height: 0, pixels: Vec::new() };
+        self.resolve_into(s, &mut image);
+        image
+    }
+
+    /// [`Framebuffer::resolve`] into `image`, reusing its allocation.
+    pub fn resolve_into(&self, s: u32, image: &mut Image) {
         let s = s as i32;
         let (w, h) = (self.width / s, self.height / s);
+        image.width = w as u32;
+        image.height = h as u32;
+        image.pixels.resize((w * h) as usize, Rgb::BLACK);
+        if s == 1 {
+            // One sample per pixel: copy the tiles' rows.
+            image.pixels.par_chunks_mut((w * TILE) as usize).enumerate().for_each(|(ty, band)| {
+                for tile in &self.tiles[ty * self.tiles_x as usize..(ty + 1) * self.tiles_x as usize] {
+                    let tw = tile.width as usize;
+                    for (row, src) in tile.color.chunks_exact(tw).enumerate() {
+                        let at = row * w as usize + tile.x0 as usize;
+                        band[at..at + tw].copy_from_slice(src);
+                    }
+                }
+            });
+            return;
+        }
         let inv = 1.0 / (s * s) as f32;
-        let mut pixels = vec![Rgb::BLACK; (w * h) as usize];
-        pixels.par_chunks_mut(w as usize).enumerate().for_each(|(y, row)| {
+        image.pixels.par_chunks_mut(w as usize).enumerate().for_each(|(y, row)| {
             let y = y as i32;
             for (x, out) in row.iter_mut().enumerate() {
                 let x = x as i32;
@@ -149,9 +180,8 @@ impl Framebuffer {
                         sum += self.sample(x * s + i, y * s + j);
                     }
                 }
-                *out = if s == 1 { sum } else { sum * inv };
+                *out = sum * inv;
             }
         });
-        Image { width: w as u32, height: h as u32, pixels }
     }
 }

@@ -44,6 +44,7 @@ pub mod post;
 pub mod settings;
 pub mod setup;
 pub mod shading;
+pub mod simd;
 
 pub use framebuffer::{Framebuffer, Image};
 pub use output::{Encoding, Format};
@@ -53,7 +54,7 @@ use illume_lighting::{Glossy, Mirror, Reflection, ReflectionModel, Refraction};
 use illume_scene::{Background, InputError, Mesh, Object, Scene, ShadingModel};
 use pipeline::{DrawParams, Progress};
 use post::gbuffer::GBufferTargets;
-use shading::{Flat, Gouraud, PhongShading, ShadeContext};
+use shading::{Flat, Gouraud, PhongLanes, PhongShading, ShadeContext};
 
 /// Renders `scene` with `settings`; see [`render_with_progress`].
 pub fn render(scene: &Scene, settings: &RenderSettings) -> Result<Image, InputError> {
@@ -81,6 +82,32 @@ pub fn render_samples(
     settings: &RenderSettings,
     progress: Option<&(dyn Fn(u64, u64) + Sync)>,
 ) -> Result<Framebuffer, InputError> {
+    let mut fb = Framebuffer::new(0, 0, settings.background);
+    render_samples_into(scene, settings, &mut fb, progress)?;
+    Ok(fb)
+}
+
+/// Renders one frame into `fb` and resolves it into `image`, reusing both allocations when
+/// the size has not changed: what an interactive viewer or a benchmark does frame after
+/// frame. The result is the same as [`render`]'s.
+pub fn render_into(
+    scene: &Scene,
+    settings: &RenderSettings,
+    fb: &mut Framebuffer,
+    image: &mut Image,
+) -> Result<(), InputError> {
+    render_samples_into(scene, settings, fb, None)?;
+    fb.resolve_into(settings.grid(), image);
+    Ok(())
+}
+
+/// [`render_samples`] into an existing framebuffer (reallocated only if its size differs).
+pub fn render_samples_into(
+    scene: &Scene,
+    settings: &RenderSettings,
+    fb: &mut Framebuffer,
+    progress: Option<&(dyn Fn(u64, u64) + Sync)>,
+) -> Result<(), InputError> {
     settings.validate()?;
     let aspect = settings.width as f32 / settings.height as f32;
     let camera = scene.camera_or_framing(aspect);
@@ -112,14 +139,20 @@ pub fn render_samples(
         Some(Background::Color(c)) => c,
         _ => settings.background,
     };
-    let mut fb = Framebuffer::new(settings.width as i32 * s, settings.height as i32 * s, background);
+    let (w, h) = (settings.width as i32 * s, settings.height as i32 * s);
+    if fb.width == w && fb.height == h {
+        fb.clear(background);
+    } else {
+        *fb = Framebuffer::new(w, h, background);
+    }
+    let fb = &mut *fb;
     // The G-buffer passes draw the opaque objects twice more.
     let total = scene
         .objects
         .iter()
         .map(|o| {
             let passes = if outlines && o.material.opacity >= 1.0 { 3 } else { 1 };
-            passes * pipeline::work_units(&o.mesh, &fb)
+            passes * pipeline::work_units(&o.mesh, fb)
         })
         .sum();
     let progress = Progress::new(total, progress);
@@ -127,7 +160,7 @@ pub fn render_samples(
     let view_from_world = camera.view_from_world();
     if scene.background == Some(Background::Environment) {
         background::fill_environment(
-            &mut fb,
+            fb,
             scene.environment_or_procedural().base(),
             clip_from_world,
             camera.eye,
@@ -145,30 +178,35 @@ pub fn render_samples(
             opacity: object.material.opacity,
         };
         match &object.reflection {
+            // Phong shading of the Phong illumination model has its own SIMD pixel loop.
+            Reflection::Phong(model) if object.shading == ShadingModel::Phong => {
+                let ctx = shade_context(scene, object, model, camera.eye);
+                pipeline::draw(fb, &PhongLanes::new(ctx), &params, &progress)
+            }
             Reflection::Phong(model) => {
-                draw_object(&mut fb, scene, object, model, camera.eye, settings, &params, &progress)
+                draw_object(fb, scene, object, model, camera.eye, settings, &params, &progress)
             }
             Reflection::Gooch(model) => {
-                draw_object(&mut fb, scene, object, model, camera.eye, settings, &params, &progress)
+                draw_object(fb, scene, object, model, camera.eye, settings, &params, &progress)
             }
             // Cel shades like toon; its outlines are a post pass.
             Reflection::Toon(model) | Reflection::Cel(model) => {
-                draw_object(&mut fb, scene, object, model, camera.eye, settings, &params, &progress)
+                draw_object(fb, scene, object, model, camera.eye, settings, &params, &progress)
             }
             Reflection::Mirror(phong) => {
                 let env = scene.environment_or_procedural();
                 let model = Mirror { env: env.base(), phong: *phong };
-                draw_object(&mut fb, scene, object, &model, camera.eye, settings, &params, &progress)
+                draw_object(fb, scene, object, &model, camera.eye, settings, &params, &progress)
             }
             Reflection::Glossy(phong) => {
                 let env = scene.environment_or_procedural();
                 let model = Glossy { env: env.prefiltered(), phong: *phong };
-                draw_object(&mut fb, scene, object, &model, camera.eye, settings, &params, &progress)
+                draw_object(fb, scene, object, &model, camera.eye, settings, &params, &progress)
             }
             Reflection::Refract(options) => {
                 let env = scene.environment_or_procedural();
                 let model = Refraction { env: env.base(), options: *options };
-                draw_object(&mut fb, scene, object, &model, camera.eye, settings, &params, &progress)
+                draw_object(fb, scene, object, &model, camera.eye, settings, &params, &progress)
             }
         }
         // Transparent objects stay out of the G-buffer: they are not outlined and do not
@@ -183,7 +221,7 @@ pub fn render_samples(
     if let Some(g) = gbuffer {
         let g = g.finish();
         post::outline::draw_outlines(
-            &mut fb,
+            fb,
             &g,
             &outlined,
             &scene.outline,
@@ -191,7 +229,7 @@ pub fn render_samples(
             settings.grid(),
         );
     }
-    Ok(fb)
+    Ok(())
 }
 
 /// The order objects are drawn in: the opaque ones in scene order, then the transparent ones
@@ -244,19 +282,29 @@ pub(crate) fn draw_object<R: ReflectionModel>(
     params: &DrawParams,
     progress: &Progress,
 ) {
-    let ctx = ShadeContext {
-        model,
-        material: &object.material,
-        lights: &scene.lights,
-        ambient: scene.ambient,
-        eye,
-        mirroring: object.transform.is_mirroring(),
-    };
+    let ctx = shade_context(scene, object, model, eye);
     match object.shading {
         ShadingModel::Flat => pipeline::draw(fb, &Flat { ctx }, params, progress),
         ShadingModel::Gouraud => {
             pipeline::draw(fb, &Gouraud { ctx, two_sided: !settings.cull_back_faces }, params, progress)
         }
         ShadingModel::Phong => pipeline::draw(fb, &PhongShading { ctx }, params, progress),
+    }
+}
+
+/// What the shaders see of `object` and `scene`.
+fn shade_context<'a, R>(
+    scene: &'a Scene,
+    object: &'a Object,
+    model: &'a R,
+    eye: glam::Vec3,
+) -> ShadeContext<'a, R> {
+    ShadeContext {
+        model,
+        material: &object.material,
+        lights: &scene.lights,
+        ambient: scene.ambient,
+        eye,
+        mirroring: object.transform.is_mirroring(),
     }
 }

@@ -18,8 +18,10 @@
 use crate::clip::{clip_triangle, ClipPlanes, MAX_VERTICES};
 use crate::framebuffer::{Framebuffer, Tile, TILE};
 use crate::setup::{to_fixed, Edges};
-use crate::shading::Shader;
+use crate::shading::{Fragment, Shader};
+use crate::simd::{F32x8, I32x8, LANES};
 use glam::{Mat4, Vec4};
+use illume_lighting::Rgb;
 use illume_scene::{Mesh, Transform};
 use rayon::prelude::*;
 
@@ -39,10 +41,19 @@ pub struct Setup<S: Shader> {
     vary: [S::Varying; 3],
 }
 
-/// One chunk's set-up triangles and, per tile, which of them touch it.
+/// One chunk's set-up triangles and, per tile, which of them touch it: tile `t`'s bin is
+/// `items[offsets[t]..offsets[t + 1]]`, in submission order.
 pub struct Chunk<S: Shader> {
     setups: Vec<Setup<S>>,
-    bins: Vec<Vec<u32>>,
+    offsets: Vec<u32>,
+    items: Vec<u32>,
+}
+
+impl<S: Shader> Chunk<S> {
+    #[inline]
+    fn bin(&self, tile: usize) -> &[u32] {
+        &self.items[self.offsets[tile] as usize..self.offsets[tile + 1] as usize]
+    }
 }
 
 /// What stays fixed during one object's draw.
@@ -89,23 +100,28 @@ pub fn work_units(mesh: &Mesh, fb: &Framebuffer) -> u64 {
 
 /// Draws one object with `shader` into `fb`.
 pub fn draw<S: Shader>(fb: &mut Framebuffer, shader: &S, p: &DrawParams, progress: &Progress) {
+    draw_with::<S, true>(fb, shader, p, progress)
+}
+
+/// [`draw`] with the reference pixel loop: scalar 64-bit edge functions and one
+/// [`Shader::fragment`] call per pixel, no SIMD and no batching. It gives the same image as
+/// [`draw`], bit for bit (the tests check), and is slower.
+pub fn draw_scalar<S: Shader>(fb: &mut Framebuffer, shader: &S, p: &DrawParams, progress: &Progress) {
+    draw_with::<S, false>(fb, shader, p, progress)
+}
+
+fn draw_with<S: Shader, const SIMD: bool>(
+    fb: &mut Framebuffer,
+    shader: &S,
+    p: &DrawParams,
+    progress: &Progress,
+) {
     let mesh = p.mesh;
     let t = p.transform;
-    let clip_from_world = p.clip_from_world;
-    let normals = mesh.normals.as_deref();
-    let mut verts: Vec<(Vec4, S::Vertex)> = Vec::with_capacity(mesh.positions.len());
-    mesh.positions
-        .par_iter()
-        .enumerate()
-        .map(|(i, &pos)| {
-            let world = t.point(pos);
-            let normal = normals.map_or(glam::Vec3::ZERO, |n| t.normal(n[i]).normalize_or_zero());
-            (clip_from_world * world.extend(1.0), shader.vertex(world, normal))
-        })
-        .collect_into_vec(&mut verts);
-
     let (w, h) = (fb.width, fb.height);
     let planes = ClipPlanes::new(2.0 * GUARD_PIXELS / w as f32, 2.0 * GUARD_PIXELS / h as f32);
+    let verts =
+        vertex_stage(mesh, t, p.clip_from_world, &planes, w, h, |world, normal| shader.vertex(world, normal));
     let ctx = SetupContext {
         verts: &verts,
         planes,
@@ -120,7 +136,11 @@ pub fn draw<S: Shader>(fb: &mut Framebuffer, shader: &S, p: &DrawParams, progres
         let chunks: Vec<Chunk<S>> =
             batch.par_chunks(CHUNK).map(|tris| setup_chunk(shader, &ctx, tris)).collect();
         fb.tiles.par_iter_mut().enumerate().for_each(|(index, tile)| {
-            raster_tile(shader, tile, index, &chunks, p.opacity);
+            if SIMD {
+                raster_tile(shader, tile, index, &chunks, p.opacity);
+            } else {
+                raster_tile_scalar(shader, tile, index, &chunks, p.opacity);
+            }
             progress.tick();
         });
     }
@@ -131,8 +151,48 @@ pub fn draw<S: Shader>(fb: &mut Framebuffer, shader: &S, p: &DrawParams, progres
     }
 }
 
+/// A vertex after the vertex stage: clip position, outcode and, when it is inside every
+/// clip plane, its projection; plus the shader's output.
+struct Vert<V> {
+    clip: Vec4,
+    code: u8,
+    projected: Projected,
+    out: V,
+}
+
+/// Screen position (fixed point), depth and 1/w.
+type Projected = ([i64; 2], f32, f32);
+
+/// The vertex stage, in parallel: each vertex is transformed, classified and projected
+/// once, however many triangles share it.
+fn vertex_stage<V: Send>(
+    mesh: &Mesh,
+    t: &Transform,
+    clip_from_world: Mat4,
+    planes: &ClipPlanes,
+    width: i32,
+    height: i32,
+    shade: impl Fn(glam::Vec3, glam::Vec3) -> V + Sync,
+) -> Vec<Vert<V>> {
+    let normals = mesh.normals.as_deref();
+    let mut verts = Vec::with_capacity(mesh.positions.len());
+    mesh.positions
+        .par_iter()
+        .enumerate()
+        .map(|(i, &pos)| {
+            let world = t.point(pos);
+            let normal = normals.map_or(glam::Vec3::ZERO, |n| t.normal(n[i]).normalize_or_zero());
+            let clip = clip_from_world * world.extend(1.0);
+            let code = planes.outcode(clip);
+            let projected = if code == 0 { project(clip, width, height) } else { ([0; 2], 0.0, 0.0) };
+            Vert { clip, code, projected, out: shade(world, normal) }
+        })
+        .collect_into_vec(&mut verts);
+    verts
+}
+
 struct SetupContext<'a, V> {
-    verts: &'a [(Vec4, V)],
+    verts: &'a [Vert<V>],
     planes: ClipPlanes,
     width: i32,
     height: i32,
@@ -144,7 +204,7 @@ struct SetupContext<'a, V> {
 
 /// Screen position (fixed point), depth and 1/w of a clip-space vertex with w > 0.
 #[inline]
-fn project(v: Vec4, width: i32, height: i32) -> ([i64; 2], f32, f32) {
+fn project(v: Vec4, width: i32, height: i32) -> Projected {
     let inv_w = 1.0 / v.w;
     let x = (v.x * inv_w * 0.5 + 0.5) * width as f32;
     let y = (0.5 - v.y * inv_w * 0.5) * height as f32;
@@ -153,14 +213,16 @@ fn project(v: Vec4, width: i32, height: i32) -> ([i64; 2], f32, f32) {
 }
 
 fn setup_chunk<S: Shader>(shader: &S, ctx: &SetupContext<S::Vertex>, tris: &[[u32; 3]]) -> Chunk<S> {
-    let mut chunk = Chunk { setups: Vec::with_capacity(tris.len()), bins: vec![Vec::new(); ctx.tile_count] };
+    let mut setups = Vec::with_capacity(tris.len());
+    // (tile, setup index) pairs, sorted by tile below.
+    let mut pairs: Vec<(u32, u32)> = Vec::with_capacity(tris.len() * 2);
     for tri in tris {
         let [a, b, c] = tri.map(|i| &ctx.verts[i as usize]);
-        let clip = [a.0, b.0, c.0];
-        let codes = clip.map(|v| ctx.planes.outcode(v));
+        let codes = [a.code, b.code, c.code];
         if codes[0] & codes[1] & codes[2] != 0 {
             continue;
         }
+        let clip = [a.clip, b.clip, c.clip];
         // Orientation of the projected triangle from homogeneous coordinates: valid even
         // for corners behind the eye. Positive is counter-clockwise on screen.
         let h = clip.map(|v| glam::Vec3::new(v.x, v.y, v.w));
@@ -172,14 +234,19 @@ fn setup_chunk<S: Shader>(shader: &S, ctx: &SetupContext<S::Vertex>, tris: &[[u3
         if ctx.cull && !front {
             continue;
         }
-        let corners = [&a.1, &b.1, &c.1];
-        let vary = corners.map(|v| shader.varying(v, front));
+        let corners = [&a.out, &b.out, &c.out];
         let mut face: Option<S::Face> = None;
+        let mut out = Emit { setups: &mut setups, pairs: &mut pairs };
 
         if codes[0] | codes[1] | codes[2] == 0 {
-            let pr = clip.map(|v| project(v, ctx.width, ctx.height));
-            emit(shader, ctx, &mut chunk, &mut face, corners, front, [pr[0], pr[1], pr[2]], vary);
+            let pr = [a.projected, b.projected, c.projected];
+            let Some(edges) = Edges::new([pr[0].0, pr[1].0, pr[2].0], ctx.width, ctx.height) else {
+                continue;
+            };
+            let vary = corners.map(|v| shader.varying(v, front));
+            out.push(shader, ctx, &mut face, corners, front, edges, pr, vary);
         } else {
+            let vary = corners.map(|v| shader.varying(v, front));
             let poly = clip_triangle(&ctx.planes, clip, codes);
             if poly.len < 3 {
                 continue;
@@ -191,57 +258,73 @@ fn setup_chunk<S: Shader>(shader: &S, ctx: &SetupContext<S::Vertex>, tris: &[[u3
                 pv[i] = S::blend(&vary, poly.weights[i]);
             }
             for i in 1..poly.len - 1 {
-                emit(
-                    shader,
-                    ctx,
-                    &mut chunk,
-                    &mut face,
-                    corners,
-                    front,
-                    [pr[0], pr[i], pr[i + 1]],
-                    [pv[0], pv[i], pv[i + 1]],
-                );
+                let p3 = [pr[0], pr[i], pr[i + 1]];
+                let Some(edges) = Edges::new([p3[0].0, p3[1].0, p3[2].0], ctx.width, ctx.height) else {
+                    continue;
+                };
+                out.push(shader, ctx, &mut face, corners, front, edges, p3, [pv[0], pv[i], pv[i + 1]]);
             }
         }
     }
-    chunk
+    // Counting sort by tile; stable, so each tile keeps submission order.
+    let mut offsets = vec![0u32; ctx.tile_count + 1];
+    for &(t, _) in &pairs {
+        offsets[t as usize + 1] += 1;
+    }
+    for i in 0..ctx.tile_count {
+        offsets[i + 1] += offsets[i];
+    }
+    let mut items = vec![0u32; pairs.len()];
+    let mut cursor: Vec<u32> = offsets[..ctx.tile_count].to_vec();
+    for &(t, i) in &pairs {
+        let c = &mut cursor[t as usize];
+        items[*c as usize] = i;
+        *c += 1;
+    }
+    Chunk { setups, offsets, items }
 }
 
-#[allow(clippy::too_many_arguments)]
-#[inline]
-fn emit<S: Shader>(
-    shader: &S,
-    ctx: &SetupContext<S::Vertex>,
-    chunk: &mut Chunk<S>,
-    face: &mut Option<S::Face>,
-    corners: [&S::Vertex; 3],
-    front: bool,
-    pr: [([i64; 2], f32, f32); 3],
-    mut vary: [S::Varying; 3],
-) {
-    let Some(edges) = Edges::new([pr[0].0, pr[1].0, pr[2].0], ctx.width, ctx.height) else {
-        return;
-    };
-    let face = *face.get_or_insert_with(|| shader.face(corners, front));
-    let mut z = [pr[0].1, pr[1].1, pr[2].1];
-    let mut inv_w = [pr[0].2, pr[1].2, pr[2].2];
-    if edges.swapped {
-        vary.swap(1, 2);
-        z.swap(1, 2);
-        inv_w.swap(1, 2);
-    }
-    let index = chunk.setups.len() as u32;
-    let [x0, y0, x1, y1] = edges.bbox;
-    if ctx.tile_count == 1 {
-        chunk.bins[0].push(index);
-    } else {
-        for ty in y0 / TILE..=y1 / TILE {
-            for tx in x0 / TILE..=x1 / TILE {
-                chunk.bins[(ty * ctx.tiles_x + tx) as usize].push(index);
+/// Where [`setup_chunk`] puts set-up triangles and their tile bins.
+struct Emit<'a, S: Shader> {
+    setups: &'a mut Vec<Setup<S>>,
+    pairs: &'a mut Vec<(u32, u32)>,
+}
+
+impl<S: Shader> Emit<'_, S> {
+    #[allow(clippy::too_many_arguments)]
+    #[inline]
+    fn push(
+        &mut self,
+        shader: &S,
+        ctx: &SetupContext<S::Vertex>,
+        face: &mut Option<S::Face>,
+        corners: [&S::Vertex; 3],
+        front: bool,
+        edges: Edges,
+        pr: [Projected; 3],
+        mut vary: [S::Varying; 3],
+    ) {
+        let face = *face.get_or_insert_with(|| shader.face(corners, front));
+        let mut z = [pr[0].1, pr[1].1, pr[2].1];
+        let mut inv_w = [pr[0].2, pr[1].2, pr[2].2];
+        if edges.swapped {
+            vary.swap(1, 2);
+            z.swap(1, 2);
+            inv_w.swap(1, 2);
+        }
+        let index = self.setups.len() as u32;
+        let [x0, y0, x1, y1] = edges.bbox;
+        if ctx.tile_count == 1 {
+            self.pairs.push((0, index));
+        } else {
+            for ty in y0 / TILE..=y1 / TILE {
+                for tx in x0 / TILE..=x1 / TILE {
+                    self.pairs.push(((ty * ctx.tiles_x + tx) as u32, index));
+                }
             }
         }
+        self.setups.push(Setup { edges, z, inv_w, face, vary });
     }
-    chunk.setups.push(Setup { edges, z, inv_w, face, vary });
 }
 
 /// Calls `f(x, y, l)` for every pixel centre inside the triangle `e` within the inclusive
@@ -272,34 +355,193 @@ pub(crate) fn for_each_covered(e: &Edges, rect: [i32; 4], mut f: impl FnMut(i32,
     }
 }
 
-/// Rasterizes every binned triangle that touches `tile`, in submission order.
-fn raster_tile<S: Shader>(shader: &S, tile: &mut Tile, index: usize, chunks: &[Chunk<S>], opacity: f32) {
-    let blend = opacity < 1.0;
+/// Depth `z` and perspective-correct barycentrics from screen-space barycentrics `l`
+/// (weights ∝ l_i / w_i). The SIMD loop computes the same, in the same order, per lane.
+#[inline(always)]
+fn depth_and_weights<S: Shader>(s: &Setup<S>, l: [f32; 3]) -> (f32, [f32; 3]) {
+    let z = l[0] * s.z[0] + l[1] * s.z[1] + l[2] * s.z[2];
+    let q = [l[0] * s.inv_w[0], l[1] * s.inv_w[1], l[2] * s.inv_w[2]];
+    let inv_sum = 1.0 / (q[0] + q[1] + q[2]);
+    (z, [q[0] * inv_sum, q[1] * inv_sum, q[2] * inv_sum])
+}
+
+/// The reference pixel loop: every binned triangle that touches `tile`, in submission
+/// order, one pixel and one `fragment` at a time.
+fn raster_tile_scalar<S: Shader>(
+    shader: &S,
+    tile: &mut Tile,
+    index: usize,
+    chunks: &[Chunk<S>],
+    opacity: f32,
+) {
     let rect = [tile.x0, tile.y0, tile.x0 + tile.width - 1, tile.y0 + tile.height - 1];
     let (tx0, ty0, tw) = (tile.x0, tile.y0, tile.width);
     let (depth, color) = (&mut tile.depth, &mut tile.color);
     for chunk in chunks {
-        for &i in &chunk.bins[index] {
+        for &i in chunk.bin(index) {
             let s = &chunk.setups[i as usize];
             for_each_covered(&s.edges, rect, |x, y, l| {
                 let idx = ((y - ty0) * tw + (x - tx0)) as usize;
-                let z = l[0] * s.z[0] + l[1] * s.z[1] + l[2] * s.z[2];
+                let (z, b) = depth_and_weights(s, l);
                 if z < depth[idx] {
-                    // Perspective correction: weights ∝ l_i / w_i.
-                    let q = [l[0] * s.inv_w[0], l[1] * s.inv_w[1], l[2] * s.inv_w[2]];
-                    let inv_sum = 1.0 / (q[0] + q[1] + q[2]);
-                    let b = [q[0] * inv_sum, q[1] * inv_sum, q[2] * inv_sum];
-                    let c = shader.fragment(&s.face, &s.vary, b);
-                    if blend {
-                        color[idx] = c * opacity + color[idx] * (1.0 - opacity);
-                    } else {
+                    if opacity >= 1.0 {
                         depth[idx] = z;
-                        color[idx] = c;
                     }
+                    write(color, idx, shader.fragment(&s.face, &s.vary, b), opacity);
                 }
             });
         }
     }
+}
+
+/// Writes a fragment's colour: opaque (`α = 1`) replaces, else `α·C + (1 − α)·C_dst`.
+#[inline(always)]
+fn write(color: &mut [Rgb], idx: usize, c: Rgb, opacity: f32) {
+    color[idx] = if opacity >= 1.0 { c } else { c * opacity + color[idx] * (1.0 - opacity) };
+}
+
+/// Fragments that passed the depth test, waiting to be shaded as a batch; colours are
+/// written in the order the fragments arrived, so a later triangle still wins.
+struct Queue<'a, S: Shader> {
+    frags: Vec<Fragment<'a, S>>,
+    at: [usize; LANES],
+    colors: [Rgb; LANES],
+}
+
+impl<'a, S: Shader> Queue<'a, S> {
+    #[inline(always)]
+    fn push(&mut self, shader: &S, color: &mut [Rgb], at: usize, frag: Fragment<'a, S>, opacity: f32) {
+        self.at[self.frags.len()] = at;
+        self.frags.push(frag);
+        if self.frags.len() == LANES {
+            self.flush(shader, color, opacity);
+        }
+    }
+
+    #[inline(always)]
+    fn flush(&mut self, shader: &S, color: &mut [Rgb], opacity: f32) {
+        let n = self.frags.len();
+        if n == 0 {
+            return;
+        }
+        shader.fragments(&self.frags, &mut self.colors[..n]);
+        for k in 0..n {
+            write(color, self.at[k], self.colors[k], opacity);
+        }
+        self.frags.clear();
+    }
+}
+
+/// The fast pixel loop: rows of [`LANES`] pixels with 32-bit SIMD edge functions where the
+/// triangle's values fit (nearly always; else the 64-bit scalar loop), a SIMD depth test
+/// before any shading, and batched fragments for shaders that ask for them.
+fn raster_tile<S: Shader>(shader: &S, tile: &mut Tile, index: usize, chunks: &[Chunk<S>], opacity: f32) {
+    let rect = [tile.x0, tile.y0, tile.x0 + tile.width - 1, tile.y0 + tile.height - 1];
+    let (tx0, ty0, tw) = (tile.x0, tile.y0, tile.width);
+    let (depth, color) = (&mut tile.depth, &mut tile.color);
+    let mut queue: Queue<S> = Queue {
+        frags: Vec::with_capacity(if S::BATCHED { LANES } else { 0 }),
+        at: [0; LANES],
+        colors: [Rgb::BLACK; LANES],
+    };
+    let lane_index = I32x8::new([0, 1, 2, 3, 4, 5, 6, 7]);
+    for chunk in chunks {
+        for &i in chunk.bin(index) {
+            let s = &chunk.setups[i as usize];
+            let e = &s.edges;
+            let x0 = e.bbox[0].max(rect[0]);
+            let x1 = e.bbox[2].min(rect[2]);
+            let y0 = e.bbox[1].max(rect[1]);
+            let y1 = e.bbox[3].min(rect[3]);
+            if x0 > x1 || y0 > y1 {
+                continue;
+            }
+            let mut covered = |idx: usize, z: f32, b: [f32; 3], depth: &mut [f32], color: &mut [Rgb]| {
+                // Blended (transparent) draws test depth but do not write it.
+                if opacity >= 1.0 {
+                    depth[idx] = z;
+                }
+                if S::BATCHED {
+                    queue.push(shader, color, idx, Fragment { face: &s.face, vary: &s.vary, b }, opacity);
+                } else {
+                    write(color, idx, shader.fragment(&s.face, &s.vary, b), opacity);
+                }
+            };
+            // The last lane the rows reach: x0 + 8k − 1 ≥ x1.
+            let x_end = x0 + ((x1 - x0) / LANES as i32 + 1) * LANES as i32 - 1;
+            if !fits_i32(e, [x0, y0, x_end, y1]) {
+                for_each_covered(e, [x0, y0, x1, y1], |x, y, l| {
+                    let idx = ((y - ty0) * tw + (x - tx0)) as usize;
+                    let (z, b) = depth_and_weights(s, l);
+                    if z < depth[idx] {
+                        covered(idx, z, b, depth, color);
+                    }
+                });
+                continue;
+            }
+            let lane_step: [I32x8; 3] =
+                std::array::from_fn(|k| lane_index * I32x8::splat(e.step_x[k] as i32));
+            let inv_area2 = F32x8::splat(e.inv_area2);
+            let sz = s.z.map(F32x8::splat);
+            let siw = s.inv_w.map(F32x8::splat);
+            let mut row = e.at(x0, y0);
+            for y in y0..=y1 {
+                let row_at = (y - ty0) * tw - tx0;
+                let mut ex = row;
+                let mut x = x0;
+                while x <= x1 {
+                    let n = ((x1 - x + 1) as usize).min(LANES);
+                    let ev: [I32x8; 3] = std::array::from_fn(|k| I32x8::splat(ex[k] as i32) + lane_step[k]);
+                    let all_ge0: F32x8 =
+                        wide::bytemuck::cast((ev[0] | ev[1] | ev[2]).simd_gt(I32x8::splat(-1)));
+                    let inside = all_ge0.to_bitmask() & ((1u32 << n) - 1);
+                    ex[0] += e.step_x[0] * LANES as i64;
+                    ex[1] += e.step_x[1] * LANES as i64;
+                    ex[2] += e.step_x[2] * LANES as i64;
+                    let at = (row_at + x) as usize;
+                    x += LANES as i32;
+                    if inside == 0 {
+                        continue;
+                    }
+                    let l = ev.map(|v| v.round_float() * inv_area2);
+                    let z = l[0] * sz[0] + l[1] * sz[1] + l[2] * sz[2];
+                    let d = match depth.get(at..at + LANES) {
+                        Some(d) => F32x8::new(d.try_into().expect("eight lanes")),
+                        None => F32x8::new(std::array::from_fn(|k| if k < n { depth[at + k] } else { 0.0 })),
+                    };
+                    let pass = inside & z.simd_lt(d).to_bitmask();
+                    if pass == 0 {
+                        continue;
+                    }
+                    let q = [l[0] * siw[0], l[1] * siw[1], l[2] * siw[2]];
+                    let inv_sum = F32x8::splat(1.0) / (q[0] + q[1] + q[2]);
+                    let b = q.map(|q| (q * inv_sum).to_array());
+                    let z = z.to_array();
+                    let mut bits = pass;
+                    while bits != 0 {
+                        let k = bits.trailing_zeros() as usize;
+                        bits &= bits - 1;
+                        covered(at + k, z[k], [b[0][k], b[1][k], b[2][k]], depth, color);
+                    }
+                }
+                row[0] += e.step_y[0];
+                row[1] += e.step_y[1];
+                row[2] += e.step_y[2];
+            }
+        }
+    }
+    queue.flush(shader, color, opacity);
+}
+
+/// Whether the edge values over the rectangle `r` (inclusive) fit the 32-bit lanes: an
+/// edge function is linear, so its extremes are at the corners; 2^30 leaves room for the
+/// lane offsets `k·∂E/∂x`, differences of two such values.
+#[inline]
+fn fits_i32(e: &Edges, r: [i32; 4]) -> bool {
+    const LIMIT: i64 = 1 << 30;
+    [(r[0], r[1]), (r[2], r[1]), (r[0], r[3]), (r[2], r[3])]
+        .iter()
+        .all(|&(x, y)| e.at(x, y).iter().all(|v| v.abs() < LIMIT))
 }
 
 /// Draws `mesh` with no depth test and no culling and counts, per sample, how many
@@ -323,14 +565,14 @@ pub fn coverage_counts(
         fn varying(&self, _v: &(), _front: bool) {}
         fn blend(_v: &[(); 3], _w: [f32; 3]) {}
         fn fragment(&self, _f: &(), _c: &[(); 3], _b: [f32; 3]) -> illume_lighting::Rgb {
-            illume_lighting::Rgb::BLACK
+            Rgb::BLACK
         }
     }
-    let verts: Vec<(Vec4, ())> =
-        mesh.positions.iter().map(|&p| (clip_from_world * transform.point(p).extend(1.0), ())).collect();
+    let planes = ClipPlanes::new(2.0 * GUARD_PIXELS / width as f32, 2.0 * GUARD_PIXELS / height as f32);
+    let verts = vertex_stage(mesh, transform, clip_from_world, &planes, width, height, |_, _| ());
     let ctx = SetupContext {
         verts: &verts,
-        planes: ClipPlanes::new(2.0 * GUARD_PIXELS / width as f32, 2.0 * GUARD_PIXELS / height as f32),
+        planes,
         width,
         height,
         // One bin for the whole target: the binning is not what is being counted.

@@ -21,8 +21,19 @@ pub struct PhongShading<'a, R> {
 /// A world-space position and (unnormalized) normal.
 #[derive(Clone, Copy, Debug)]
 pub struct PositionNormal {
-    position: Vec3,
-    normal: Vec3,
+    /// World-space position.
+    pub position: Vec3,
+    /// World-space normal, not normalized.
+    pub normal: Vec3,
+}
+
+/// `Σ w_i v_i` of positions and normals.
+#[inline]
+pub(crate) fn blend_position_normal(v: &[PositionNormal; 3], w: [f32; 3]) -> PositionNormal {
+    PositionNormal {
+        position: blend3([v[0].position, v[1].position, v[2].position], w),
+        normal: blend3([v[0].normal, v[1].normal, v[2].normal], w),
+    }
 }
 
 impl<R: ReflectionModel> Shader for PhongShading<'_, R> {
@@ -45,10 +56,7 @@ impl<R: ReflectionModel> Shader for PhongShading<'_, R> {
 
     #[inline]
     fn blend(v: &[PositionNormal; 3], w: [f32; 3]) -> PositionNormal {
-        PositionNormal {
-            position: blend3([v[0].position, v[1].position, v[2].position], w),
-            normal: blend3([v[0].normal, v[1].normal, v[2].normal], w),
-        }
+        blend_position_normal(v, w)
     }
 
     #[inline]

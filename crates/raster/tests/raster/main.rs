@@ -10,6 +10,7 @@ mod golden;
 mod npr;
 mod robustness;
 mod rules;
+mod simd;
 mod transparency;
 
 use glam::{Mat4, Vec3};

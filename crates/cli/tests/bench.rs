@@ -1,0 +1,63 @@
+//! `illume bench` end to end, on tiny frames.
+
+use std::process::{Command, Output};
+
+fn illume(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_illume")).args(args).output().expect("runs")
+}
+
+/// The number after `"key": ` in each case of the JSON output.
+fn values(json: &str, key: &str) -> Vec<f64> {
+    json.split(&format!("\"{key}\": "))
+        .skip(1)
+        .map(|rest| rest.split([',', '}']).next().unwrap().trim().parse().unwrap())
+        .collect()
+}
+
+#[test]
+fn bench_times_a_mesh_framed_to_a_fifth_of_the_frame() {
+    let o = illume(&[
+        "bench", "--mesh", "sphere", "--detail", "12", "--width", "160", "--height", "90", "--frames", "3",
+        "--warmup", "1", "--json",
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let json = String::from_utf8_lossy(&o.stdout);
+    assert!(json.starts_with('{') && json.trim_end().ends_with('}'), "{json}");
+    // Each shading model when --shading is not given.
+    for s in ["\"flat\"", "\"gouraud\"", "\"phong\""] {
+        assert!(json.contains(s), "{json}");
+    }
+    assert_eq!(values(&json, "triangles"), vec![4.0 * 12.0 * 11.0; 3]);
+    for c in values(&json, "coverage") {
+        assert!((0.17..0.23).contains(&c), "coverage {c}");
+    }
+    let (median, min) = (values(&json, "median_ms"), values(&json, "min_ms"));
+    for (m, n) in median.iter().zip(&min) {
+        assert!(*n > 0.0 && n <= m, "min {n} median {m}");
+    }
+}
+
+#[test]
+fn bench_prints_a_table_and_refuses_bad_flags() {
+    let o = illume(&[
+        "bench",
+        "--mesh",
+        "cube",
+        "--shading",
+        "flat",
+        "--width",
+        "64",
+        "--height",
+        "48",
+        "--frames",
+        "2",
+    ]);
+    assert!(o.status.success());
+    let table = String::from_utf8_lossy(&o.stderr);
+    assert!(table.contains("median ms") && table.contains("Mpix/s") && table.contains("flat"), "{table}");
+    let o = illume(&["bench", "--mesh", "cube", "--frames", "0"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("--frames"));
+    let o = illume(&["bench", "--mesh", "nothing.obj", "--frames", "1"]);
+    assert_eq!(o.status.code(), Some(2));
+}

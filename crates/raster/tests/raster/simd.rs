@@ -1,0 +1,123 @@
+//! The SIMD pixel loop against the scalar reference loop: the same image, bit for bit.
+
+use super::*;
+use illume_lighting::{Attenuation, Directional, Point, Spot};
+use illume_raster::pipeline::{self, DrawParams, Progress};
+use illume_raster::shading::{Flat, Gouraud, PhongLanes, PhongShading, ShadeContext, Shader};
+use illume_raster::Framebuffer;
+use illume_scene::builtin;
+
+/// Draws `object` with `shader` through both pixel loops and returns the two framebuffers'
+/// colour and depth bits.
+fn both<S: Shader>(shader: &S, object: &Object, clip_from_world: Mat4, w: i32, h: i32) -> [Vec<u32>; 2] {
+    let params = DrawParams {
+        mesh: &object.mesh,
+        transform: &object.transform,
+        clip_from_world,
+        cull_back_faces: false,
+    };
+    let bits = |simd: bool| {
+        let mut fb = Framebuffer::new(w, h, Rgb::BLACK);
+        let progress = Progress::new(0, None);
+        if simd {
+            pipeline::draw(&mut fb, shader, &params, &progress);
+        } else {
+            pipeline::draw_scalar(&mut fb, shader, &params, &progress);
+        }
+        let mut out = vec![];
+        for y in 0..h {
+            for x in 0..w {
+                let c = fb.sample(x, y);
+                out.extend([c.r.to_bits(), c.g.to_bits(), c.b.to_bits(), fb.depth(x, y).to_bits()]);
+            }
+        }
+        out
+    };
+    [bits(true), bits(false)]
+}
+
+#[test]
+fn simd_and_scalar_loops_give_the_same_bits() {
+    let lights: Vec<Light> = vec![
+        Directional::new(Vec3::new(-0.4, -1.0, -0.6), Rgb::new(0.6, 0.6, 0.5)).into(),
+        Point::new(Vec3::new(1.5, 1.0, 2.0), Rgb::new(0.3, 0.3, 0.5)).into(),
+        Point {
+            attenuation: Attenuation::InverseSquare { range: Some(4.0) },
+            ..Point::new(Vec3::new(-1.5, 0.5, 1.0), Rgb::new(0.4, 0.2, 0.1))
+        }
+        .into(),
+        Spot::new(Vec3::new(0.0, 3.0, 0.5), Vec3::NEG_Y, 25f32.to_radians(), Rgb::splat(0.5))
+            .with_inner_angle(15f32.to_radians())
+            .into(),
+    ];
+    // A teapot (small triangles: the 32-bit SIMD lanes) on a big floor that crosses the
+    // near plane (clipped, with triangles too big for 32 bits: the 64-bit fallback).
+    let teapot = Object::new("teapot", builtin::teapot(8), Transform::IDENTITY);
+    let floor_t = Transform::from_trs(Vec3::ZERO, Vec3::ZERO, Vec3::splat(40.0)).unwrap();
+    let floor = Object::new("floor", builtin::plane(2), floor_t);
+    let cam = Camera { eye: Vec3::new(0.4, 1.6, 3.2), target: Vec3::new(0.0, 0.5, 0.0), ..Camera::default() };
+    let (w, h) = (173, 131);
+    let clip_from_world = cam.clip_from_world(w as f32 / h as f32);
+    let m = Material { shininess: 37.0, ..Material::default() };
+    for object in [&teapot, &floor] {
+        for specular in [Specular::Phong, Specular::BlinnPhong] {
+            let model = PhongIllumination { specular, terms: Terms::ALL };
+            let ctx = ShadeContext {
+                model: &model,
+                material: &m,
+                lights: &lights,
+                ambient: Rgb::splat(0.1),
+                eye: cam.eye,
+                mirroring: false,
+            };
+            let [a, b] = both(&PhongLanes::new(ctx), object, clip_from_world, w, h);
+            assert!(a == b, "PhongLanes {specular:?} on {}", object.name);
+            assert!(a.chunks(4).filter(|p| f32::from_bits(p[3]).is_finite()).count() > 2000);
+            let [a, b] = both(&PhongShading { ctx }, object, clip_from_world, w, h);
+            assert!(a == b, "PhongShading {specular:?} on {}", object.name);
+            let [a, b] = both(&Gouraud { ctx, two_sided: true }, object, clip_from_world, w, h);
+            assert!(a == b, "Gouraud on {}", object.name);
+            let [a, b] = both(&Flat { ctx }, object, clip_from_world, w, h);
+            assert!(a == b, "Flat on {}", object.name);
+        }
+    }
+}
+
+#[test]
+fn lanes_match_the_lighting_crate_per_pixel() {
+    // The specialised Phong-shading loop against the generic one, which calls the lighting
+    // crate's `shade` (with `powf`): the same formula, so within float rounding.
+    let lights: Vec<Light> = vec![
+        Directional::new(Vec3::new(-0.4, -1.0, -0.6), Rgb::new(0.6, 0.6, 0.5)).into(),
+        Point::new(Vec3::new(1.5, 1.0, 2.0), Rgb::new(0.3, 0.3, 0.5)).into(),
+        Spot::new(Vec3::new(0.0, 3.0, 0.5), Vec3::NEG_Y, 25f32.to_radians(), Rgb::splat(0.5)).into(),
+    ];
+    let teapot = Object::new("teapot", builtin::teapot(8), Transform::IDENTITY);
+    let cam = Camera { eye: Vec3::new(0.4, 1.6, 3.2), target: Vec3::new(0.0, 0.5, 0.0), ..Camera::default() };
+    let (w, h) = (160, 120);
+    let clip_from_world = cam.clip_from_world(w as f32 / h as f32);
+    for (specular, shininess) in
+        [(Specular::Phong, 12.0), (Specular::BlinnPhong, 80.0), (Specular::Phong, 0.0)]
+    {
+        let m = Material { shininess, ..Material::default() };
+        let model = PhongIllumination { specular, terms: Terms::ALL };
+        let ctx = ShadeContext {
+            model: &model,
+            material: &m,
+            lights: &lights,
+            ambient: Rgb::splat(0.1),
+            eye: cam.eye,
+            mirroring: false,
+        };
+        let [fast, _] = both(&PhongLanes::new(ctx), &teapot, clip_from_world, w, h);
+        let [generic, _] = both(&PhongShading { ctx }, &teapot, clip_from_world, w, h);
+        let mut worst = 0.0f32;
+        for (a, b) in fast.chunks(4).zip(generic.chunks(4)) {
+            assert_eq!(a[3], b[3], "same coverage and depth");
+            for i in 0..3 {
+                worst = worst.max((f32::from_bits(a[i]) - f32::from_bits(b[i])).abs());
+            }
+        }
+        assert!(worst < 1e-4, "{specular:?} p = {shininess}: worst {worst}");
+    }
+}
