@@ -14,7 +14,9 @@
 use crate::args::{BenchArgs, BenchSuite};
 use crate::render::{apply_overrides, flag_names, load_mesh, with_threads};
 use crate::Failure;
-use illume_lighting::{Directional, Light, PhongIllumination, Point, Reflection, Rgb, Specular, Terms};
+use illume_lighting::{
+    Directional, Gooch, Light, PhongIllumination, Point, Reflection, Rgb, Specular, Terms, Toon,
+};
 use illume_raster::{render_into, render_samples, Framebuffer, Image, RenderSettings};
 use illume_scene::builtin::{self, Detail};
 use illume_scene::{Camera, InputError, Mesh, Scene, ShadingModel};
@@ -152,6 +154,20 @@ fn standard_cases(suite: BenchSuite, base: RenderSettings, threads: Option<usize
                 settings: hd,
                 threads,
             });
+            let models = [
+                ("phong, Gooch", Reflection::Gooch(Gooch::default())),
+                ("phong, toon", Reflection::Toon(Toon::default())),
+                ("phong, cel", Reflection::Cel(Toon::default())),
+            ];
+            for (name, model) in models {
+                cases.push(Case {
+                    name: name.into(),
+                    mesh: "teapot".into(),
+                    scene: phong(&|s| s.objects.iter_mut().for_each(|o| o.reflection = model)),
+                    settings: hd,
+                    threads,
+                });
+            }
             cases.push(Case {
                 name: "phong, 8 lights".into(),
                 mesh: "teapot".into(),

@@ -10,11 +10,23 @@ use illume_scene::builtin;
 /// Draws `object` with `shader` through both pixel loops and returns the two framebuffers'
 /// colour and depth bits.
 fn both<S: Shader>(shader: &S, object: &Object, clip_from_world: Mat4, w: i32, h: i32) -> [Vec<u32>; 2] {
+    both_with_opacity(shader, object, clip_from_world, w, h, 1.0)
+}
+
+fn both_with_opacity<S: Shader>(
+    shader: &S,
+    object: &Object,
+    clip_from_world: Mat4,
+    w: i32,
+    h: i32,
+    opacity: f32,
+) -> [Vec<u32>; 2] {
     let params = DrawParams {
         mesh: &object.mesh,
         transform: &object.transform,
         clip_from_world,
         cull_back_faces: false,
+        opacity,
     };
     let bits = |simd: bool| {
         let mut fb = Framebuffer::new(w, h, Rgb::BLACK);
@@ -73,6 +85,9 @@ fn simd_and_scalar_loops_give_the_same_bits() {
             let [a, b] = both(&PhongLanes::new(ctx), object, clip_from_world, w, h);
             assert!(a == b, "PhongLanes {specular:?} on {}", object.name);
             assert!(a.chunks(4).filter(|p| f32::from_bits(p[3]).is_finite()).count() > 2000);
+            // Blended (transparent) draws: colours are blended in fragment order.
+            let [a, b] = both_with_opacity(&PhongLanes::new(ctx), object, clip_from_world, w, h, 0.4);
+            assert!(a == b, "PhongLanes, opacity 0.4, {specular:?} on {}", object.name);
             let [a, b] = both(&PhongShading { ctx }, object, clip_from_world, w, h);
             assert!(a == b, "PhongShading {specular:?} on {}", object.name);
             let [a, b] = both(&Gouraud { ctx, two_sided: true }, object, clip_from_world, w, h);
