@@ -15,7 +15,8 @@ use crate::args::{BenchArgs, BenchSuite};
 use crate::render::{apply_overrides, flag_names, load_mesh, with_threads};
 use crate::Failure;
 use illume_lighting::{
-    Directional, Gooch, Light, PhongIllumination, Point, Reflection, Rgb, Specular, Terms, Toon,
+    Directional, Gooch, Light, PhongIllumination, Point, Reflection, RefractOptions, Rgb, Specular, Terms,
+    Toon,
 };
 use illume_raster::{render_into, render_samples, Framebuffer, Image, RenderSettings};
 use illume_scene::builtin::{self, Detail};
@@ -154,10 +155,14 @@ fn standard_cases(suite: BenchSuite, base: RenderSettings, threads: Option<usize
                 settings: hd,
                 threads,
             });
+            let blinn = PhongIllumination { specular: Specular::BlinnPhong, terms: Terms::ALL };
             let models = [
                 ("phong, Gooch", Reflection::Gooch(Gooch::default())),
                 ("phong, toon", Reflection::Toon(Toon::default())),
                 ("phong, cel", Reflection::Cel(Toon::default())),
+                ("phong, mirror", Reflection::Mirror(blinn)),
+                ("phong, glossy", Reflection::Glossy(blinn)),
+                ("phong, refract", Reflection::Refract(RefractOptions::default())),
             ];
             for (name, model) in models {
                 cases.push(Case {
