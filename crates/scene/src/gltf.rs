@@ -71,6 +71,27 @@ pub fn parse_gltf(bytes: &[u8], path: &Path) -> Result<Imported, InputError> {
     } else if bytes.iter().find(|b| !b.is_ascii_whitespace()).is_none_or(|&b| b != b'{') {
         return Err(file_err("not a glTF file: it is not JSON (it should start with '{')".into()));
     }
+    // gltf-json 1.4's validation indexes the accessors with a primitive's POSITION index
+    // before checking it: check that first, on an unvalidated parse.
+    {
+        let raw = ::gltf::Gltf::from_slice_without_validation(bytes)
+            .map_err(|e| file_err(format!("not valid glTF 2.0: {e}")))?;
+        let root = raw.document.as_json();
+        for (mi, mesh) in root.meshes.iter().enumerate() {
+            for (pi, prim) in mesh.primitives.iter().enumerate() {
+                if prim.attributes.values().any(|a| a.value() >= root.accessors.len()) {
+                    return Err(InputError::at_key(
+                        format!("meshes[{mi}].primitives[{pi}].attributes"),
+                        format!(
+                            "refers to an accessor the file does not have (it has {})",
+                            root.accessors.len()
+                        ),
+                    )
+                    .with_path(path));
+                }
+            }
+        }
+    }
     let gltf = ::gltf::Gltf::from_slice(bytes).map_err(|e| file_err(format!("not valid glTF 2.0: {e}")))?;
     let doc = &gltf.document;
     let dir = path.parent().unwrap_or(Path::new(""));
