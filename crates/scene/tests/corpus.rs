@@ -100,11 +100,11 @@ fn glb_of(gltf_text: &str) -> Vec<u8> {
     let key = gltf_text[..start].rfind("\"uri\"").unwrap();
     let comma = gltf_text[..key].rfind(',').unwrap();
     let mut json = format!("{}{}", &gltf_text[..comma], &gltf_text[end + 1..]).into_bytes();
-    while json.len() % 4 != 0 {
+    while !json.len().is_multiple_of(4) {
         json.push(b' ');
     }
     let mut bin = bin;
-    while bin.len() % 4 != 0 {
+    while !bin.len().is_multiple_of(4) {
         bin.push(0);
     }
     let total = 12 + 8 + json.len() + 8 + bin.len();
