@@ -51,7 +51,7 @@ pub enum Command {
     /// Time the renderer: standard scenes (or --mesh) at 1920×1080, no supersampling;
     /// prints median and minimum ms per frame, Mpixel/s, Mtriangle/s and peak memory.
     #[command(after_help = BENCH_HELP)]
-    Bench(BenchArgs),
+    Bench(Box<BenchArgs>),
 }
 
 const DIFF_AFTER_HELP: &str = "\

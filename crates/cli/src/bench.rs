@@ -64,7 +64,8 @@ pub fn run(a: &BenchArgs) -> Result<(), Failure> {
     if a.frames == 0 {
         return Err(InputError::at_key("--frames", "must be at least 1").into());
     }
-    let settings = crate::render::render_settings(&a.image, &a.scene)?;
+    // The bench builds its own scenes: no scene file gives render settings.
+    let settings = crate::render::render_settings(&a.image, &a.scene, &illume_scene::Scene::default())?;
     let threads = a.image.threads;
     if threads == Some(0) {
         return Err(InputError::at_key("--threads", "must be at least 1").into());
