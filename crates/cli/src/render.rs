@@ -49,6 +49,16 @@ pub fn run(a: &RenderArgs) -> Result<(), Failure> {
     if !a.quiet {
         eprintln!("wrote {} ({}×{})", a.out.display(), image.width, image.height);
     }
+    let terms = a.aov.iter().any(|x| matches!(x, AovArg::Ambient | AovArg::Diffuse | AovArg::Specular));
+    if terms && !a.quiet {
+        for o in scene.objects.iter().filter(|o| !matches!(o.reflection, Reflection::Phong(_))) {
+            eprintln!(
+                "note: '{}' uses the {} model, not the Phong illumination model: it is black in the term images",
+                o.name,
+                o.reflection.name()
+            );
+        }
+    }
     let mut done = Vec::new();
     for aov in a.aov.iter().map(|&x| aov_of(x)) {
         if done.contains(&aov) {
