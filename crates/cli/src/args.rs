@@ -190,6 +190,8 @@ pub enum AovArg {
     Diffuse,
     /// Σ M_s * S · (v·r)^p or (n·h)^p.
     Specular,
+    /// M_s * the environment looked up (mirror, glossy, refraction).
+    Environment,
     /// The shaded world-space normal, (n + 1) / 2.
     Normal,
     /// Eye distance: near white, far black.

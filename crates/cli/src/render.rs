@@ -49,11 +49,16 @@ pub fn run(a: &RenderArgs) -> Result<(), Failure> {
     if !a.quiet {
         eprintln!("wrote {} ({}×{})", a.out.display(), image.width, image.height);
     }
-    let terms = a.aov.iter().any(|x| matches!(x, AovArg::Ambient | AovArg::Diffuse | AovArg::Specular));
+    let terms = a
+        .aov
+        .iter()
+        .any(|x| matches!(x, AovArg::Ambient | AovArg::Diffuse | AovArg::Specular | AovArg::Environment));
     if terms && !a.quiet {
-        for o in scene.objects.iter().filter(|o| !matches!(o.reflection, Reflection::Phong(_))) {
+        let stylised =
+            |r: &Reflection| matches!(r, Reflection::Gooch(_) | Reflection::Toon(_) | Reflection::Cel(_));
+        for o in scene.objects.iter().filter(|o| stylised(&o.reflection)) {
             eprintln!(
-                "note: '{}' uses the {} model, not the Phong illumination model: it is black in the term images",
+                "note: '{}' uses the {} model, which has no Phong or environment terms: it is black in the term images",
                 o.name,
                 o.reflection.name()
             );
@@ -85,6 +90,7 @@ fn aov_of(a: AovArg) -> Aov {
         AovArg::Ambient => Aov::Ambient,
         AovArg::Diffuse => Aov::Diffuse,
         AovArg::Specular => Aov::Specular,
+        AovArg::Environment => Aov::Environment,
         AovArg::Normal => Aov::Normal,
         AovArg::Depth => Aov::Depth,
         AovArg::NDotL => Aov::NDotL,

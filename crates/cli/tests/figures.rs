@@ -31,7 +31,7 @@ fn gallery_writes_every_sheet_and_an_index_in_order() {
         .filter(|n| n.ends_with(".png"))
         .collect();
     sheets.sort();
-    assert_eq!(sheets.len(), 12, "{sheets:?}");
+    assert_eq!(sheets.len(), 13, "{sheets:?}");
     let mut last = 0;
     for name in &sheets {
         let img = image::open(d.join("g").join(name)).unwrap();
@@ -133,6 +133,29 @@ fn aov_writes_each_term_beside_the_image() {
     // Linear data: the background of the normal image is exactly 0.
     let normal = image::open(d.join("r.normal.png")).unwrap().into_rgb8();
     assert_eq!(normal.get_pixel(0, 0).0, [0, 0, 0]);
+    // The environment term of a mirror; none of the showcase's own Phong-lit objects.
+    let o = illume(
+        &[
+            "render",
+            "-q",
+            "--width",
+            "48",
+            "--height",
+            "36",
+            "--samples",
+            "1",
+            "--reflection",
+            "mirror",
+            "--out",
+            "m.png",
+            "--aov",
+            "environment",
+        ],
+        &d,
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    let env = image::open(d.join("m.environment.png")).unwrap().into_rgb8();
+    assert!(env.pixels().filter(|p| p.0.iter().any(|&c| c > 10)).count() > 100);
     let o = illume(&["render", "-q", "--aov", "albedo"], &d);
     assert_eq!(o.status.code(), Some(2));
     fs::remove_dir_all(&d).unwrap();

@@ -6,26 +6,31 @@
 //! | `ambient` | `M_a * S_ambient` | like the beauty image |
 //! | `diffuse` | `Σ_lights M_d * S · max(0, n·l)` | like the beauty image |
 //! | `specular` | `Σ_lights M_s * S · (v·r)^p` (or `(n·h)^p`) | like the beauty image |
+//! | `environment` | `M_s * L(R)` (mirror, glossy) or `M_s * E` (refraction) | like the beauty image |
 //! | `normal` | `(n + 1) / 2` of the world-space normal shaded (face normal for flat shading) | linear |
 //! | `depth` | `1 − (d − d_min) / (d_max − d_min)` of the eye distance d: near white, far black, background black | linear |
 //! | `n_dot_l` | n·l of the first light: grey `n·l` where positive, blue `−n·l` where the light is behind, black outside a spot's cone | linear |
 //!
-//! The three term AOVs are exact parts of the beauty image of objects lit by the Phong
-//! illumination model: each is the same object, material and shading model rendered by
-//! the Phong illumination model with only that term switched on (only the terms the object
-//! itself sums), so `ambient + diffuse + specular` is the beauty image, before clamping,
+//! The four term AOVs are exact parts of the beauty image of objects lit by the Phong
+//! illumination model or an environment-mapped model (which adds its environment term to
+//! the Phong model's): each is the same object, material and shading model rendered with
+//! only that term switched on (only the terms the object itself sums), so
+//! `ambient + diffuse + specular + environment` is the beauty image, before clamping,
 //! on a black background (every AOV has a black background: it is no term and no value;
 //! blending with opacity is linear, so transparent objects keep the sum exact).
-//! Objects with other reflection models are drawn black in them (they still hide what is
-//! behind). The geometric AOVs evaluate per pixel with the interpolated normal.
+//! Objects with other reflection models (Gooch, toon, cel) are drawn black in them (they
+//! still hide what is behind). The geometric AOVs evaluate per pixel with the interpolated normal.
 //!
 //! Each AOV is an extra pass through the ordinary pipeline ([`passes`](crate::passes)).
 
-use crate::passes::{render_with_model, render_with_shader};
+use crate::passes::{render_each, render_with_model, render_with_shader};
 use crate::shading::Shader;
 use crate::{Image, RenderSettings};
 use glam::Vec3;
-use illume_lighting::{Light, PhongIllumination, Rgb, Terms};
+use illume_lighting::reflection::{Glossy, Mirror, RefractOptions, Refraction};
+use illume_lighting::{
+    Incident, Light, Material, PhongIllumination, Reflection, ReflectionModel, Rgb, Surface, Terms,
+};
 use illume_scene::{InputError, Object, Scene, ShadingModel};
 
 /// One per-term image.
@@ -37,6 +42,8 @@ pub enum Aov {
     Diffuse,
     /// The specular term.
     Specular,
+    /// The environment term of the environment-mapped models.
+    Environment,
     /// World-space normals as colours.
     Normal,
     /// Eye distance, normalized.
@@ -56,6 +63,7 @@ impl Aov {
             Aov::Ambient => "ambient",
             Aov::Diffuse => "diffuse",
             Aov::Specular => "specular",
+            Aov::Environment => "environment",
             Aov::Normal => "normal",
             Aov::Depth => "depth",
             Aov::NDotL => "n_dot_l",
@@ -68,6 +76,9 @@ impl Aov {
         matches!(self, Aov::Normal | Aov::Depth | Aov::NDotL)
     }
 }
+
+/// No term of the Phong illumination model.
+const NO_TERMS: Terms = Terms { ambient: false, diffuse: false, specular: false };
 
 /// Renders one AOV of `scene`; the resolved image, in linear values.
 pub fn render_aov(
@@ -90,10 +101,7 @@ pub fn render_aov(
                     specular: only.specular && m.terms.specular,
                 },
             },
-            None => PhongIllumination {
-                terms: Terms { ambient: false, diffuse: false, specular: false },
-                ..Default::default()
-            },
+            None => PhongIllumination { terms: NO_TERMS, ..Default::default() },
         }
     };
     // Every pass starts from black: the background is no term and no value.
@@ -103,6 +111,7 @@ pub fn render_aov(
         Aov::Ambient => render_with_model(scene, &data, term(true, false, false), progress)?,
         Aov::Diffuse => render_with_model(scene, &data, term(false, true, false), progress)?,
         Aov::Specular => render_with_model(scene, &data, term(false, false, true), progress)?,
+        Aov::Environment => render_environment(scene, &data, progress)?,
         Aov::Normal => render_with_shader(scene, &data, |o, eye| Probe::new(o, NormalProbe, eye), progress)?,
         Aov::NDotL => {
             render_with_shader(scene, &data, |o, eye| Probe::new(o, NDotLProbe { light }, eye), progress)?
@@ -114,6 +123,59 @@ pub fn render_aov(
         }
     };
     Ok(fb.resolve(s))
+}
+
+/// The environment term alone: each environment-mapped object drawn by its own model with
+/// the Phong terms left out; every other object black.
+fn render_environment(
+    scene: &Scene,
+    settings: &RenderSettings,
+    progress: Option<&(dyn Fn(u64, u64) + Sync)>,
+) -> Result<crate::Framebuffer, InputError> {
+    let uses_env = scene.objects.iter().any(|o| {
+        matches!(o.reflection, Reflection::Mirror(_) | Reflection::Glossy(_) | Reflection::Refract(_))
+    });
+    // Only an environment-mapped object needs the environment (and its pre-filtering).
+    let env = uses_env.then(|| scene.environment_or_procedural());
+    let none = PhongIllumination { terms: NO_TERMS, ..Default::default() };
+    render_each(
+        scene,
+        settings,
+        |o, d| match (&o.reflection, &env) {
+            (Reflection::Mirror(_), Some(env)) => {
+                d.with_model(&EnvironmentOnly(Mirror { env: env.base(), phong: none }))
+            }
+            (Reflection::Glossy(_), Some(env)) => {
+                d.with_model(&EnvironmentOnly(Glossy { env: env.prefiltered(), phong: none }))
+            }
+            (Reflection::Refract(options), Some(env)) => d.with_model(&EnvironmentOnly(Refraction {
+                env: env.base(),
+                options: RefractOptions { phong: none, ..*options },
+            })),
+            _ => d.with_model(&none),
+        },
+        progress,
+    )
+}
+
+/// A model's environment term alone: no ambient, no direct light.
+pub struct EnvironmentOnly<R>(pub R);
+
+impl<R: ReflectionModel> ReflectionModel for EnvironmentOnly<R> {
+    #[inline]
+    fn ambient(&self, _material: &Material, _s_ambient: Rgb) -> Rgb {
+        Rgb::BLACK
+    }
+
+    #[inline]
+    fn direct(&self, _material: &Material, _surface: &Surface, _light: &Incident) -> Rgb {
+        Rgb::BLACK
+    }
+
+    #[inline]
+    fn environment(&self, material: &Material, surface: &Surface) -> Rgb {
+        self.0.environment(material, surface)
+    }
 }
 
 /// From (distance · coverage, coverage) per pixel to the normalized depth image.

@@ -57,6 +57,52 @@ impl<'a> Pass<'a> {
     }
 }
 
+/// One object's draw within a pass: the caller picks the model (a `match` per object, so
+/// that each object's model can be a different type).
+pub struct ObjectDraw<'p, 'a> {
+    pass: &'p mut Pass<'a>,
+    scene: &'p Scene,
+    object: &'p Object,
+    params: DrawParams<'p>,
+    settings: &'p RenderSettings,
+}
+
+impl ObjectDraw<'_, '_> {
+    /// Draws the object with `model`, keeping its material and shading model.
+    pub fn with_model<R: ReflectionModel>(&mut self, model: &R) {
+        let p = &mut *self.pass;
+        crate::draw_object(
+            &mut p.fb,
+            self.scene,
+            self.object,
+            model,
+            p.eye,
+            self.settings,
+            &self.params,
+            &p.progress,
+        );
+    }
+}
+
+/// Renders `scene` calling `draw(object, drawer)` for each object in the render's order;
+/// `drawer.with_model(&model)` draws it. Returns the supersampled framebuffer (resolve it
+/// with `settings.grid()`).
+pub fn render_each(
+    scene: &Scene,
+    settings: &RenderSettings,
+    mut draw: impl FnMut(&Object, &mut ObjectDraw),
+    progress: Option<&(dyn Fn(u64, u64) + Sync)>,
+) -> Result<Framebuffer, InputError> {
+    let mut pass = Pass::new(scene, settings, progress)?;
+    let view_from_world = pass.view_from_world;
+    for (object, sorted) in crate::draw_order(scene, view_from_world) {
+        let params = pass.params(object, sorted.as_ref().unwrap_or(&object.mesh), settings);
+        let mut drawer = ObjectDraw { pass: &mut pass, scene, object, params, settings };
+        draw(object, &mut drawer);
+    }
+    Ok(pass.fb)
+}
+
 /// Renders `scene` with every object's reflection model replaced by `model_for(object)`,
 /// each object keeping its material and shading model. Returns the supersampled
 /// framebuffer (resolve it with `settings.grid()`).
@@ -66,13 +112,7 @@ pub fn render_with_model<R: ReflectionModel>(
     model_for: impl Fn(&Object) -> R,
     progress: Option<&(dyn Fn(u64, u64) + Sync)>,
 ) -> Result<Framebuffer, InputError> {
-    let mut pass = Pass::new(scene, settings, progress)?;
-    for (object, sorted) in crate::draw_order(scene, pass.view_from_world) {
-        let model = model_for(object);
-        let params = pass.params(object, sorted.as_ref().unwrap_or(&object.mesh), settings);
-        crate::draw_object(&mut pass.fb, scene, object, &model, pass.eye, settings, &params, &pass.progress);
-    }
-    Ok(pass.fb)
+    render_each(scene, settings, |o, d| d.with_model(&model_for(o)), progress)
 }
 
 /// Renders `scene` drawing each object with the shader `shader_for(object, eye)` (`eye`

@@ -6,8 +6,8 @@
 //! | light sources, spot angle | [`lights`] | directional, point, spot; θ sweep |
 //! | Phong illumination, light from behind, p, Phong vs Blinn-Phong | [`phong`] | terms, clamping, exponent sweep, lobes |
 //! | Gooch and toon | [`npr`] | Phong for reference, Gooch, toon with 3 and 5 bands |
+//! | environment mapping | [`environment`] | a sphere: mirror, glossy at 3 levels, refraction at 3 ratios and with Fresnel; the teapot: mirror, glossy, refraction, glass |
 //! | flat / Gouraud / Phong, vertex normals, transforming normals | [`shading`] | whole and close-up; normals as lines; M vs (M^T)^-1 |
-//! | environment mapping | [`environment`] | mirror, glossy at two glossinesses, refraction with Fresnel, transparent glass |
 //!
 //! Every panel is an ordinary illume render ([`illume_raster::render`], per-term
 //! [`aov`](illume_raster::aov) passes, or a [`passes`](illume_raster::passes) pass with a
@@ -27,7 +27,7 @@ use illume_raster::{passes, Image, RenderSettings};
 use illume_scene::{Camera, InputError, Scene};
 
 /// Every figure, in the lecture's order.
-pub const ALL: [FigureSpec; 12] = [
+pub const ALL: [FigureSpec; 13] = [
     color::COLOR_MULTIPLICATION,
     lights::LIGHT_SOURCES,
     lights::SPOT_ANGLE,
@@ -36,10 +36,11 @@ pub const ALL: [FigureSpec; 12] = [
     phong::SPECULAR_EXPONENT,
     phong::PHONG_VS_BLINN,
     npr::NPR,
+    environment::ENVIRONMENT,
+    environment::TEAPOT,
     shading::SHADING_MODELS,
     shading::VERTEX_NORMALS,
     shading::TRANSFORMING_NORMALS,
-    environment::ENVIRONMENT,
 ];
 
 /// Figures of the lecture that illume cannot render yet, with the reason.

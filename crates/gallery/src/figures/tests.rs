@@ -143,3 +143,17 @@ fn colour_swatches_are_the_channel_products() {
     }
     assert_eq!(fig.panels[2].label, "S * M = (0.20, 0.38, 0.54)");
 }
+
+#[test]
+fn glossier_is_closer_to_the_mirror() {
+    use illume_lighting::{PhongIllumination, Reflection};
+    let phong = PhongIllumination::default();
+    let render = |r, g| beauty(&environment::sphere_in_environment(r, g, 1.5), &SMALL).unwrap();
+    let mirror = render(Reflection::Mirror(phong), 1.0);
+    let errors: Vec<f64> = environment::GLOSSINESS
+        .iter()
+        .map(|&g| compare(&mirror, &render(Reflection::Glossy(phong), g)).mse)
+        .collect();
+    // GLOSSINESS runs from sharp to dull: the error to the mirror grows.
+    assert!(errors.windows(2).all(|w| w[1] > w[0]), "{errors:?}");
+}

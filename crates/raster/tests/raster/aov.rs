@@ -43,6 +43,35 @@ fn ambient_plus_diffuse_plus_specular_is_the_beauty_image() {
 }
 
 #[test]
+fn with_an_environment_the_four_terms_are_the_beauty_image() {
+    use illume_lighting::reflection::RefractOptions;
+    let phong = PhongIllumination::default();
+    for teapot in [
+        Reflection::Mirror(phong),
+        Reflection::Glossy(phong),
+        Reflection::Refract(RefractOptions { fresnel: true, ..RefractOptions::default() }),
+    ] {
+        let mut sc = Scene::showcase();
+        sc.objects[1].reflection = teapot;
+        let st = settings(48, 36);
+        let beauty = render(&sc, &st).unwrap();
+        let terms = [Aov::Ambient, Aov::Diffuse, Aov::Specular, Aov::Environment]
+            .map(|a| render_aov(&sc, &st, a, None).unwrap());
+        let mut worst = 0.0f32;
+        for i in 0..beauty.pixels.len() {
+            let sum = terms.iter().fold(Rgb::BLACK, |acc, t| acc + t.pixels[i]);
+            worst = worst.max(diff(sum, beauty.pixels[i]));
+        }
+        assert!(worst < 1e-4, "{}: terms differ from beauty by {worst}", teapot.name());
+        let env = &terms[3];
+        assert!(env.pixels.iter().filter(|p| p.max_channel() > 0.01).count() > 100, "{}", teapot.name());
+        // The floor is lit by the Phong illumination model: no environment term. Its
+        // corner pixel (bottom left) shows floor only.
+        assert_eq!(env.get(0, 35), Rgb::BLACK, "{}", teapot.name());
+    }
+}
+
+#[test]
 fn terms_the_object_does_not_sum_stay_black() {
     let mut sc = Scene::showcase();
     for o in &mut sc.objects {
