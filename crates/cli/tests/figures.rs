@@ -40,13 +40,8 @@ fn gallery_writes_every_sheet_and_an_index_in_order() {
         assert!(at > last, "{name} out of order");
         last = at;
     }
-    for title in [
-        "Colour multiplication",
-        "Light from behind",
-        "Transforming normals",
-        "Environment mapping",
-        "Not yet rendered",
-    ] {
+    for title in ["Colour multiplication", "Light from behind", "Environment mapping", "Transforming normals"]
+    {
         assert!(index.contains(title), "{title}");
     }
     fs::remove_dir_all(&d).unwrap();

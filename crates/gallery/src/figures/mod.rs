@@ -5,7 +5,7 @@
 //! | colour multiplication | [`color`] | swatches of S, M and S * M |
 //! | light sources, spot angle | [`lights`] | directional, point, spot; θ sweep |
 //! | Phong illumination, light from behind, p, Phong vs Blinn-Phong | [`phong`] | terms, clamping, exponent sweep, lobes |
-//! | Gooch and toon | [`npr`] | Phong for reference, Gooch, toon with 3 and 5 bands |
+//! | Gooch, toon and cel | [`npr`] | Phong for reference, Gooch, toon, cel |
 //! | environment mapping | [`environment`] | a sphere: mirror, glossy at 3 levels, refraction at 3 ratios and with Fresnel; the teapot: mirror, glossy, refraction, glass |
 //! | flat / Gouraud / Phong, vertex normals, transforming normals | [`shading`] | whole and close-up; normals as lines; M vs (M^T)^-1 |
 //!
@@ -44,8 +44,7 @@ pub const ALL: [FigureSpec; 13] = [
 ];
 
 /// Figures of the lecture that illume cannot render yet, with the reason.
-pub const PENDING: &[(&str, &str)] =
-    &[("Cel shading", "toon bands with outlines: the outline pass is not in illume yet")];
+pub const PENDING: &[(&str, &str)] = &[];
 
 /// The render settings of a panel.
 pub fn settings(opts: &Options) -> RenderSettings {

@@ -1,10 +1,11 @@
 //! Non-photorealistic models: the teapot under the Phong illumination model, Gooch's
-//! cool-to-warm tones and toon bands.
+//! cool-to-warm tones, toon bands, and cel shading (toon bands and outlines).
 //!
 //! ```text
 //! Gooch  Color = w·k_warm + (1 − w)·k_cool,  w = (1 + n·l)/2,
 //!        k_cool = (0, 0, b) + α·M_d,  k_warm = (y, y, 0) + β·M_d   (b = y = 0.4, α = 0.2, β = 0.6)
 //! toon   diffuse in discrete steps: band k of n·l, level k/(N − 1)
+//! cel    toon, and the detected edges coloured (the renderer's outline pass)
 //! ```
 
 use super::{beauty, material, panel};
@@ -16,12 +17,14 @@ use illume_scene::{InputError, Scene};
 
 /// The figure.
 pub const NPR: FigureSpec = FigureSpec {
-    id: "gooch-toon",
-    title: "Gooch and toon shading",
+    id: "gooch-toon-cel",
+    title: "Gooch, toon and cel shading",
     caption: "Non-photorealistic reflection models on the teapot, one light. Phong illumination for \
               reference; Gooch blends between a cool and a warm colour, warm facing the light \
               (w = (1 + n.l)/2, the paper's b = y = 0.4, alpha = 0.2, beta = 0.6); toon shading \
-              draws diffuse light in discrete steps, here 3 and 5 bands, with a hard specular band.",
+              draws diffuse light in discrete steps (3 bands) with a hard specular band; cel \
+              shading is toon shading with its edges detected and coloured: silhouettes, creases \
+              and borders.",
     columns: 4,
     panel_count: 4,
     build,
@@ -42,6 +45,7 @@ pub fn teapot(reflection: Reflection) -> Scene {
 
 fn build(opts: &Options, tick: &dyn Fn()) -> Result<Vec<Panel>, InputError> {
     let toon = |n| Reflection::Toon(Toon::bands(n).expect("a valid band count"));
+    let cel = Reflection::Cel(Toon::bands(3).expect("a valid band count"));
     Ok(vec![
         panel(
             "Phong illumination",
@@ -50,6 +54,6 @@ fn build(opts: &Options, tick: &dyn Fn()) -> Result<Vec<Panel>, InputError> {
         ),
         panel("Gooch, w = (1 + n.l)/2", beauty(&teapot(Reflection::Gooch(Gooch::default())), opts)?, tick),
         panel("toon, 3 bands", beauty(&teapot(toon(3)), opts)?, tick),
-        panel("toon, 5 bands", beauty(&teapot(toon(5)), opts)?, tick),
+        panel("cel: toon + outlines", beauty(&teapot(cel), opts)?, tick),
     ])
 }
