@@ -39,7 +39,7 @@ use std::sync::{Arc, OnceLock};
 /// The face size of panoramas and of the procedural environment unless told otherwise.
 pub const DEFAULT_SIZE: usize = 256;
 /// The largest face size a conversion may ask for.
-pub const MAX_SIZE: usize = 4096;
+pub const MAX_SIZE: usize = 2048;
 
 /// The built-in procedural environment at [`DEFAULT_SIZE`], made once per process and shared
 /// (so its pre-filtered levels are computed once too).
