@@ -120,11 +120,11 @@ pub fn scene(def: SceneDef, cx: &Ctx) -> Result<Scene, InputError> {
         None => Outline::default(),
     };
     let size = match &def.environment_size {
-        Some(n) if !(1..=8192).contains(n.get_ref()) => {
+        Some(n) if !(1..=crate::environment::MAX_SIZE).contains(n.get_ref()) => {
             return Err(cx.err(
                 n.span(),
                 "environment_size",
-                format!("must be between 1 and 8192 texels, not {}", n.get_ref()),
+                format!("must be between 1 and {} texels, not {}", crate::environment::MAX_SIZE, n.get_ref()),
             ))
         }
         Some(n) => *n.get_ref(),
