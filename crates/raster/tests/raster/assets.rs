@@ -33,7 +33,10 @@ fn every_example_scene_renders() {
         }
     }
     names.sort();
-    assert_eq!(names, ["gltf.toml", "lights.toml", "models.toml", "obj-mtl.toml", "shading-models.toml"]);
+    assert_eq!(
+        names,
+        ["gltf.toml", "lights.toml", "models.toml", "npr.toml", "obj-mtl.toml", "shading-models.toml"]
+    );
 }
 
 #[test]

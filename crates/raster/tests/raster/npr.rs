@@ -416,3 +416,18 @@ fn outlines_are_the_same_at_any_thread_count() {
         assert!(one == image(n), "{n} threads differ from 1");
     }
 }
+
+#[test]
+fn the_example_scene_file_sets_every_model_and_the_outline_style() {
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../examples/scenes/npr.toml");
+    let scene = illume_scene::file::load_scene(&path).unwrap_or_else(|e| panic!("{e}"));
+    let names: Vec<_> = scene.objects.iter().map(|o| o.reflection.name()).collect();
+    assert_eq!(names, ["phong", "gooch", "toon", "cel"]);
+    let outlined: Vec<_> = scene.objects.iter().map(|o| o.is_outlined()).collect();
+    assert_eq!(outlined, [false, true, false, true]);
+    assert_eq!(scene.outline.width, 2.0);
+    assert_eq!(scene.outline.crease_angle_deg, 50.0);
+    assert_eq!(scene.outline.color, Rgb::new(0.02, 0.02, 0.03));
+    let Reflection::Toon(toon) = scene.objects[2].reflection else { panic!("toon") };
+    assert_eq!(toon.levels().len(), 4);
+}
