@@ -52,6 +52,11 @@ pub enum Command {
     /// prints median and minimum ms per frame, Mpixel/s, Mtriangle/s and peak memory.
     #[command(after_help = BENCH_HELP)]
     Bench(Box<BenchArgs>),
+    /// Open a window with the scene rendered live: orbit, pan and zoom the camera, switch
+    /// shading and reflection models, the Phong terms and each light (see README.md for the
+    /// keys). Takes the same scene and image flags as render as its starting state.
+    #[command(after_help = VIEW_AFTER_HELP)]
+    View(Box<ViewArgs>),
 }
 
 const DIFF_AFTER_HELP: &str = "\
@@ -71,6 +76,21 @@ Examples:
   illume bench --suite threads                    1 thread against 2
   illume bench --mesh bunny.obj --shading phong   your own mesh, framed to cover 20%
   illume bench --json > bench.json                machine-readable results";
+
+const VIEW_AFTER_HELP: &str = "\
+Keys: 0-3 shading (scene/flat/Gouraud/Phong), R reflection model, B Phong/Blinn-Phong,
+A D S ambient/diffuse/specular term, [ ] specular exponent p, F1-F9 lights on/off,
+M anti-aliasing, F frame, H reset camera, P screenshot, Q or Esc quit.
+Mouse: left drag orbits, right or middle drag pans, the wheel zooms.
+
+Exit codes: 0 success; 2 bad input (a flag, a script line); 1 any other failure (no display,
+a screenshot that cannot be written).
+
+Examples:
+  illume view --mesh teapot --shading gouraud
+  illume view --mesh bunny.obj                       reloads bunny.obj when it changes
+  illume view --screenshot shot.png --frames 3       draw 3 frames, save, exit
+  illume view --script session.txt                   see docs/viewer.md";
 
 /// Shading model: when the reflection model is evaluated.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
@@ -199,6 +219,27 @@ pub enum AovArg {
     /// n·l of the first light: grey where lit, blue where the light is behind.
     #[value(name = "n_dot_l", alias = "n-dot-l")]
     NDotL,
+}
+
+/// `illume view`.
+#[derive(Args, Debug)]
+pub struct ViewArgs {
+    /// What to show and how it is shaded, at the start.
+    #[command(flatten)]
+    pub scene: SceneArgs,
+    /// The image area's size (the window is larger by the side panel), sampling and threads.
+    #[command(flatten)]
+    pub image: ImageArgs,
+    /// Draw --frames frames, save the view to this PNG (as `illume render` would draw it) and
+    /// exit.
+    #[arg(long, value_name = "FILE.png", conflicts_with = "script")]
+    pub screenshot: Option<PathBuf>,
+    /// With --screenshot: frames to draw once the image is complete, before saving.
+    #[arg(long, value_name = "N", default_value_t = 1, requires = "screenshot")]
+    pub frames: u32,
+    /// Run the actions in this file (one per line; see docs/viewer.md), then exit.
+    #[arg(long, value_name = "FILE")]
+    pub script: Option<PathBuf>,
 }
 
 /// The scene and the overrides of its objects' models: shared by every command that renders.

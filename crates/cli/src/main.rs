@@ -10,6 +10,7 @@ mod diff;
 mod gallery;
 mod progress;
 mod render;
+mod view;
 
 use clap::Parser;
 use std::process::ExitCode;
@@ -38,6 +39,7 @@ fn main() -> ExitCode {
         args::Command::Diff(a) => diff::run(&a),
         args::Command::Gallery(a) => gallery::run(&a),
         args::Command::Bench(a) => bench::run(&a),
+        args::Command::View(a) => view::run(&a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
