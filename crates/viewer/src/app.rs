@@ -479,6 +479,10 @@ impl Viewer {
         let from_scene = self
             .first_object(|o| match o.reflection {
                 Reflection::Phong(m) => (m.specular, m.terms),
+                Reflection::Gooch(g) => (g.highlight.unwrap_or_default(), Terms::ALL),
+                Reflection::Toon(t) | Reflection::Cel(t) => {
+                    (t.specular.map(|s| s.lobe).unwrap_or_default(), Terms::ALL)
+                }
             })
             .unwrap_or((Specular::Phong, Terms::ALL));
         (self.overrides.specular.unwrap_or(from_scene.0), self.overrides.terms.unwrap_or(from_scene.1))
@@ -631,6 +635,26 @@ impl Viewer {
             if terms != before.1 {
                 self.overrides.terms = Some(terms);
                 self.changed();
+            }
+            let current = self.first_object(|o| o.reflection);
+            if let Some(Reflection::Gooch(_) | Reflection::Toon(_) | Reflection::Cel(_)) = current {
+                let has = match current {
+                    Some(Reflection::Gooch(g)) => g.highlight.is_some(),
+                    Some(Reflection::Toon(t) | Reflection::Cel(t)) => t.specular.is_some(),
+                    _ => false,
+                };
+                let mut h = self.overrides.highlight.unwrap_or(has);
+                if ui.checkbox(&mut h, "highlight (Gooch, toon)").changed() {
+                    self.overrides.highlight = Some(h);
+                    self.changed();
+                }
+            }
+            if let Some(Reflection::Toon(t) | Reflection::Cel(t)) = current {
+                let mut n = self.overrides.toon_bands.unwrap_or(t.levels().len());
+                if ui.add(egui::Slider::new(&mut n, 1..=illume_lighting::reflection::MAX_BANDS).text("toon bands")).changed() {
+                    self.overrides.toon_bands = Some(n);
+                    self.changed();
+                }
             }
             let mut p = self.shininess();
             ui.add(egui::Slider::new(&mut p, 0.0..=1000.0).logarithmic(true).text("p ([ ])"));

@@ -7,13 +7,20 @@
 //! as a list of [`LightControl`]s, taken afresh from each reloaded scene.
 
 use glam::Vec3;
-use illume_lighting::{Directional, Light, PhongIllumination, Point, Reflection, Rgb, Specular, Spot, Terms};
+use illume_lighting::{
+    Directional, Gooch, Light, PhongIllumination, Point, Reflection, Rgb, Specular, Spot, Terms, Toon, ToonSpecular,
+};
 use illume_scene::{Camera, Scene, ShadingModel};
 
 /// The reflection models the viewer offers, by the name the command line uses, with the
 /// configuration each starts from.
 pub fn reflection_models() -> Vec<(&'static str, Reflection)> {
-    vec![("phong", Reflection::Phong(PhongIllumination::default()))]
+    vec![
+        ("phong", Reflection::Phong(PhongIllumination::default())),
+        ("gooch", Reflection::Gooch(Gooch::default())),
+        ("toon", Reflection::Toon(Toon::default())),
+        ("cel", Reflection::Cel(Toon::default())),
+    ]
 }
 
 /// The reflection model called `name` (as [`reflection_models`] spells it).
@@ -28,8 +35,12 @@ pub struct Overrides {
     pub shading: Option<ShadingModel>,
     /// Reflection model for every object.
     pub reflection: Option<Reflection>,
-    /// The specular lobe of every Phong illumination model.
+    /// The specular lobe of every model that has one (Phong; Gooch's and toon's highlight).
     pub specular: Option<Specular>,
+    /// Whether Gooch and toon/cel models have their highlight.
+    pub highlight: Option<bool>,
+    /// Number of even bands of every toon and cel model, 1 to `MAX_BANDS`.
+    pub toon_bands: Option<usize>,
     /// The terms of every Phong illumination model.
     pub terms: Option<Terms>,
     /// Specular exponent p of every material, ≥ 0.
@@ -49,13 +60,40 @@ impl Overrides {
             if let Some(r) = self.reflection {
                 o.reflection = r;
             }
-            #[allow(irrefutable_let_patterns)] // more reflection models are coming
-            if let Reflection::Phong(model) = &mut o.reflection {
-                if let Some(s) = self.specular {
-                    model.specular = s;
+            match &mut o.reflection {
+                Reflection::Phong(model) => {
+                    if let Some(s) = self.specular {
+                        model.specular = s;
+                    }
+                    if let Some(t) = self.terms {
+                        model.terms = t;
+                    }
                 }
-                if let Some(t) = self.terms {
-                    model.terms = t;
+                Reflection::Gooch(model) => {
+                    match self.highlight {
+                        Some(false) => model.highlight = None,
+                        Some(true) if model.highlight.is_none() => model.highlight = Some(Specular::Phong),
+                        _ => {}
+                    }
+                    if let (Some(s), Some(h)) = (self.specular, &mut model.highlight) {
+                        *h = s;
+                    }
+                }
+                Reflection::Toon(model) | Reflection::Cel(model) => {
+                    if let Some(bands) = self.toon_bands.and_then(Toon::bands) {
+                        let (softness, specular) = (model.softness, model.specular);
+                        *model = bands;
+                        model.softness = softness.min(model.max_softness());
+                        model.specular = specular;
+                    }
+                    match self.highlight {
+                        Some(false) => model.specular = None,
+                        Some(true) if model.specular.is_none() => model.specular = Some(ToonSpecular::default()),
+                        _ => {}
+                    }
+                    if let (Some(s), Some(spec)) = (self.specular, &mut model.specular) {
+                        spec.lobe = s;
+                    }
                 }
             }
             if let Some(p) = self.shininess {
@@ -212,10 +250,31 @@ mod tests {
         for obj in &scene.objects {
             assert_eq!(obj.shading, ShadingModel::Flat);
             assert_eq!(obj.material.shininess, 7.0);
-            let Reflection::Phong(m) = obj.reflection;
+            let Reflection::Phong(m) = obj.reflection else { panic!("the showcase uses Phong") };
             assert_eq!(m.specular, Specular::BlinnPhong);
             assert!(!m.terms.ambient && m.terms.diffuse && !m.terms.specular);
         }
+    }
+
+    #[test]
+    fn toon_overrides_set_bands_highlight_and_lobe() {
+        let mut scene = Scene::showcase();
+        let o = Overrides {
+            reflection: reflection_by_name("cel"),
+            toon_bands: Some(5),
+            specular: Some(Specular::BlinnPhong),
+            ..Overrides::default()
+        };
+        o.apply(&mut scene);
+        let Reflection::Cel(t) = scene.objects[0].reflection else { panic!("cel") };
+        assert_eq!(t.levels().len(), 5);
+        assert_eq!(t.specular.unwrap().lobe, Specular::BlinnPhong);
+        let mut scene = Scene::showcase();
+        let o = Overrides { reflection: reflection_by_name("gooch"), highlight: Some(false), ..Overrides::default() };
+        o.apply(&mut scene);
+        let Reflection::Gooch(g) = scene.objects[1].reflection else { panic!("gooch") };
+        assert_eq!(g.highlight, None);
+        assert_eq!(reflection_models().len(), 4, "phong, gooch, toon, cel");
     }
 
     #[test]
