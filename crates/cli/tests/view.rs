@@ -175,3 +175,54 @@ fn bad_scripts_and_flags_fail_before_any_window() {
     assert_eq!(o.status.code(), Some(2), "--frames needs --screenshot");
     fs::remove_dir_all(&d).unwrap();
 }
+
+/// A one-triangle OBJ file facing the camera, its corner at `x`.
+fn triangle_obj(x: f32) -> String {
+    format!("v -1 -1 0\nv {x} -1 0\nv 0 1 0\nf 1 2 3\n")
+}
+
+/// Replaces `path` at once (as editors do), so the viewer never reads it half-written.
+fn replace(path: &Path, text: &str) {
+    let tmp = path.with_extension("tmp");
+    fs::write(&tmp, text).unwrap();
+    fs::rename(&tmp, path).unwrap();
+}
+
+/// Waits (with the time limit) until `path` exists.
+fn wait_for_file(path: &Path) {
+    let start = Instant::now();
+    while !path.exists() {
+        assert!(start.elapsed() < TIMEOUT, "{} never appeared", path.display());
+        std::thread::sleep(Duration::from_millis(50));
+    }
+}
+
+#[test]
+fn an_edited_mesh_is_reloaded_and_a_bad_edit_keeps_the_last_good_one() {
+    if !display() {
+        return;
+    }
+    let d = tempdir("reload");
+    fs::write(d.join("m.obj"), triangle_obj(1.0)).unwrap();
+    fs::write(d.join("s.txt"), "screenshot a.png\nreload\nscreenshot b.png\nreload\nscreenshot c.png\n").unwrap();
+    let dir = d.clone();
+    let session = std::thread::spawn(move || {
+        illume(&["view", "--mesh", "m.obj", "--width", "64", "--height", "48", "--script", "s.txt"], &dir)
+    });
+    wait_for_file(&d.join("a.png"));
+    // A different triangle (the mesh is framed, so change its shape, not only its size).
+    replace(&d.join("m.obj"), &triangle_obj(2.5));
+    wait_for_file(&d.join("b.png"));
+    replace(&d.join("m.obj"), "v 0 0 0\nf 1 2 3\n");
+    let o = session.join().unwrap();
+    assert!(o.status.success(), "{}", stderr(&o));
+    let (a, b, c) = (rgb(&d.join("a.png")), rgb(&d.join("b.png")), rgb(&d.join("c.png")));
+    assert!(a != b, "the edit was not reloaded");
+    assert!(b == c, "a bad edit must keep the last good scene");
+    // b is what illume render draws from the edited file.
+    fs::write(d.join("m.obj"), triangle_obj(2.5)).unwrap();
+    let r = illume(&["render", "--quiet", "--mesh", "m.obj", "--width", "64", "--height", "48", "--out", "r.png"], &d);
+    assert!(r.status.success(), "{}", stderr(&r));
+    assert!(b == rgb(&d.join("r.png")));
+    fs::remove_dir_all(&d).unwrap();
+}

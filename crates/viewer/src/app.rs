@@ -95,8 +95,10 @@ struct Running {
     next: usize,
     /// Frames still to draw for a `wait`.
     wait: u32,
-    /// Screenshots written so far, for the report at the end.
-    saved: usize,
+    /// Waiting for a reload.
+    awaiting_reload: bool,
+    /// Reloads the script has waited for: `reload` waits for one more than these.
+    reloads_seen: u64,
 }
 
 /// The viewer's state.
@@ -111,6 +113,8 @@ struct Viewer {
     worker: Worker,
     watcher: Option<Watcher>,
     reload_error: Option<String>,
+    /// Reloads so far, good or bad.
+    reloads: u64,
     render_error: Option<String>,
     /// Bumped on every change of what is drawn.
     generation: u64,
@@ -159,6 +163,7 @@ impl Viewer {
             worker,
             watcher,
             reload_error: None,
+            reloads: 0,
             render_error: None,
             generation: 1,
             last_change: Instant::now() - SETTLE,
@@ -174,7 +179,7 @@ impl Viewer {
             screenshot_wanted: None,
             next_screenshot: 1,
             message: None,
-            script: options.script.map(|script| Running { script, next: 0, wait: 0, saved: 0 }),
+            script: options.script.map(|script| Running { script, next: 0, wait: 0, awaiting_reload: false, reloads_seen: 0 }),
             failure,
         })
     }
@@ -217,6 +222,7 @@ impl Viewer {
     fn take_results(&mut self) {
         if let Some(w) = &self.watcher {
             for result in w.reloaded() {
+                self.reloads += 1;
                 match result {
                     Ok(scene) => {
                         self.base = Arc::new(scene);
@@ -237,9 +243,6 @@ impl Viewer {
             match result {
                 Ok(()) => {
                     self.message = Some(format!("saved {}", path.display()));
-                    if let Some(s) = &mut self.script {
-                        s.saved += 1;
-                    }
                 }
                 Err(e) => {
                     self.message = Some(e.clone());
@@ -385,6 +388,13 @@ impl Viewer {
             run.wait -= 1;
             return;
         }
+        if run.awaiting_reload {
+            if self.reloads == run.reloads_seen {
+                return;
+            }
+            run.awaiting_reload = false;
+            run.reloads_seen = self.reloads;
+        }
         let Some((line, action)) = run.script.actions.get(run.next).cloned() else {
             self.ctx.send_viewport_cmd(egui::ViewportCommand::Close);
             self.script = None;
@@ -443,6 +453,15 @@ impl Viewer {
             Action::Wait(n) => {
                 if let Some(r) = &mut self.script {
                     r.wait = n;
+                }
+                return Ok(());
+            }
+            Action::Reload => {
+                if self.watcher.is_none() {
+                    return Err("the scene is not read from a file: there is nothing to reload".into());
+                }
+                if let Some(r) = &mut self.script {
+                    r.awaiting_reload = true;
                 }
                 return Ok(());
             }

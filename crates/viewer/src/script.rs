@@ -39,6 +39,9 @@ pub enum Action {
     Reset,
     /// `wait N`: draw N more frames.
     Wait(u32),
+    /// `reload`: wait until the scene's files change on disk and are read again (a bad
+    /// edit counts too: its error is shown and the last good scene kept).
+    Reload,
     /// `screenshot FILE.png`: save the view as `illume render` would draw it.
     Screenshot(PathBuf),
     /// `quit`: close the window (the script also quits after its last line).
@@ -202,6 +205,10 @@ fn parse_action(line: &str) -> Result<Action, String> {
             want(1)?;
             Action::Wait(args[0].parse::<u32>().map_err(|_| format!("'{}' is not a frame count", args[0]))?)
         }
+        "reload" => {
+            want(0)?;
+            Action::Reload
+        }
         "screenshot" => {
             want(1)?;
             let p = PathBuf::from(args[0]);
@@ -217,7 +224,7 @@ fn parse_action(line: &str) -> Result<Action, String> {
         _ => {
             return Err(format!(
                 "unknown action '{verb}' (shading, reflection, specular, shininess, terms, light, samples, \
-                 orbit, pan, zoom, frame, reset, wait, screenshot, quit)"
+                 orbit, pan, zoom, frame, reset, wait, reload, screenshot, quit)"
             ))
         }
     })
@@ -237,7 +244,7 @@ mod tests {
     fn parses_every_action() {
         let text = "# a session\nshading gouraud\nshading scene\nreflection phong\nspecular blinn-phong\n\
                     shininess 12.5\nterms ambient,specular\nterms none\nlight 2 off\nsamples 9\n\
-                    orbit 30 -10   # turn\npan 0.5 0\nzoom 0.8\nframe\nreset\nwait 3\nscreenshot out.png\nquit\n";
+                    orbit 30 -10   # turn\npan 0.5 0\nzoom 0.8\nframe\nreset\nwait 3\nreload\nscreenshot out.png\nquit\n";
         let a = parse(text).unwrap();
         let none = Terms { ambient: false, diffuse: false, specular: false };
         assert_eq!(
@@ -258,6 +265,7 @@ mod tests {
                 Action::Frame,
                 Action::Reset,
                 Action::Wait(3),
+                Action::Reload,
                 Action::Screenshot("out.png".into()),
                 Action::Quit,
             ]
