@@ -745,14 +745,14 @@ impl Viewer {
             _ => "rendering…".into(),
         };
         format!(
-            "{} shading · {} ({}) · p {:.3} · terms {} · lights {on}/{} · {}×{} · {}× AA · {timing}{}",
+            "shading {} · reflection {}, {} lobe · p {} · terms {} · lights {on}/{} · {}×{} · {}× AA · {timing}{}",
             shading.join("/"),
             reflection.join("/"),
             match specular {
                 Specular::Phong => "phong",
                 Specular::BlinnPhong => "blinn-phong",
             },
-            self.shininess(),
+            (self.shininess() * 10.0).round() / 10.0,
             if t.is_empty() { "none".into() } else { t.join("+") },
             self.lights.len(),
             self.settings.width,
