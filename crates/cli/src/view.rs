@@ -49,7 +49,10 @@ fn watched_files(a: &SceneArgs) -> Option<Vec<PathBuf>> {
 /// A screenshot must be a PNG in a directory that exists.
 fn check_png(out: &Path) -> Result<(), InputError> {
     if out.extension().and_then(|e| e.to_str()).map(|e| e.eq_ignore_ascii_case("png")) != Some(true) {
-        return Err(InputError::at_key("--screenshot", format!("{}: a screenshot is a .png file", out.display())));
+        return Err(InputError::at_key(
+            "--screenshot",
+            format!("{}: a screenshot is a .png file", out.display()),
+        ));
     }
     if let Some(dir) = out.parent() {
         if !dir.as_os_str().is_empty() && !dir.is_dir() {

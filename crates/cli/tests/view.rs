@@ -55,7 +55,8 @@ fn stderr(o: &Output) -> String {
 
 /// Whether a window can be opened: fails loudly in CI, skips with a message elsewhere.
 fn display() -> bool {
-    let has = ["DISPLAY", "WAYLAND_DISPLAY"].iter().any(|v| std::env::var_os(v).is_some_and(|s| !s.is_empty()));
+    let has =
+        ["DISPLAY", "WAYLAND_DISPLAY"].iter().any(|v| std::env::var_os(v).is_some_and(|s| !s.is_empty()));
     if !has {
         if std::env::var("CI").is_ok_and(|v| v == "true") {
             panic!("no display: CI must run the viewer tests under Xvfb (see .ci/run)");
@@ -108,7 +109,8 @@ fn scripted_session_screenshots_are_the_render_images() {
         assert!(shot == reference, "{model}: the screenshot differs from illume render's image");
         shots.push(shot);
     }
-    let differ = |a: &image::RgbImage, b: &image::RgbImage| a.pixels().zip(b.pixels()).filter(|(p, q)| p != q).count();
+    let differ =
+        |a: &image::RgbImage, b: &image::RgbImage| a.pixels().zip(b.pixels()).filter(|(p, q)| p != q).count();
     for (i, j) in [(0, 1), (0, 2), (1, 2)] {
         assert!(differ(&shots[i], &shots[j]) > 100, "shading models {i} and {j} look the same");
     }
@@ -204,7 +206,8 @@ fn an_edited_mesh_is_reloaded_and_a_bad_edit_keeps_the_last_good_one() {
     }
     let d = tempdir("reload");
     fs::write(d.join("m.obj"), triangle_obj(1.0)).unwrap();
-    fs::write(d.join("s.txt"), "screenshot a.png\nreload\nscreenshot b.png\nreload\nscreenshot c.png\n").unwrap();
+    fs::write(d.join("s.txt"), "screenshot a.png\nreload\nscreenshot b.png\nreload\nscreenshot c.png\n")
+        .unwrap();
     let dir = d.clone();
     let session = std::thread::spawn(move || {
         illume(&["view", "--mesh", "m.obj", "--width", "64", "--height", "48", "--script", "s.txt"], &dir)
@@ -221,7 +224,10 @@ fn an_edited_mesh_is_reloaded_and_a_bad_edit_keeps_the_last_good_one() {
     assert!(b == c, "a bad edit must keep the last good scene");
     // b is what illume render draws from the edited file.
     fs::write(d.join("m.obj"), triangle_obj(2.5)).unwrap();
-    let r = illume(&["render", "--quiet", "--mesh", "m.obj", "--width", "64", "--height", "48", "--out", "r.png"], &d);
+    let r = illume(
+        &["render", "--quiet", "--mesh", "m.obj", "--width", "64", "--height", "48", "--out", "r.png"],
+        &d,
+    );
     assert!(r.status.success(), "{}", stderr(&r));
     assert!(b == rgb(&d.join("r.png")));
     fs::remove_dir_all(&d).unwrap();

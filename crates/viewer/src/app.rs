@@ -15,7 +15,7 @@ use eframe::egui;
 use illume_lighting::{Reflection, Specular, Terms};
 use illume_raster::output::{self, Encoding, Format};
 use illume_raster::{Image, RenderSettings};
-use illume_scene::{InputError, Scene, ShadingModel};
+use illume_scene::{Background, InputError, Scene, ShadingModel};
 use std::path::{Path, PathBuf};
 use std::sync::mpsc::{self, Receiver, Sender};
 use std::sync::{Arc, Mutex};
@@ -141,7 +141,11 @@ struct Viewer {
 }
 
 impl Viewer {
-    fn new(options: Options, ctx: egui::Context, failure: Arc<Mutex<Option<ViewError>>>) -> Result<Viewer, String> {
+    fn new(
+        options: Options,
+        ctx: egui::Context,
+        failure: Arc<Mutex<Option<ViewError>>>,
+    ) -> Result<Viewer, String> {
         let wake_ctx = ctx.clone();
         let worker = Worker::start(options.threads, move || wake_ctx.request_repaint())?;
         let watcher = match options.source {
@@ -179,7 +183,13 @@ impl Viewer {
             screenshot_wanted: None,
             next_screenshot: 1,
             message: None,
-            script: options.script.map(|script| Running { script, next: 0, wait: 0, awaiting_reload: false, reloads_seen: 0 }),
+            script: options.script.map(|script| Running {
+                script,
+                next: 0,
+                wait: 0,
+                awaiting_reload: false,
+                reloads_seen: 0,
+            }),
             failure,
         })
     }
@@ -497,7 +507,8 @@ impl Viewer {
     fn phong_settings(&self) -> (Specular, Terms) {
         let from_scene = self
             .first_object(|o| match o.reflection {
-                Reflection::Phong(m) => (m.specular, m.terms),
+                Reflection::Phong(m) | Reflection::Mirror(m) | Reflection::Glossy(m) => (m.specular, m.terms),
+                Reflection::Refract(r) => (r.phong.specular, r.phong.terms),
                 Reflection::Gooch(g) => (g.highlight.unwrap_or_default(), Terms::ALL),
                 Reflection::Toon(t) | Reflection::Cel(t) => {
                     (t.specular.map(|s| s.lobe).unwrap_or_default(), Terms::ALL)
@@ -580,7 +591,10 @@ impl Viewer {
             }
         }
         if pressed(egui::Key::M) {
-            let i = SAMPLES.iter().position(|&s| s == self.settings.samples).map_or(0, |i| (i + 1) % SAMPLES.len());
+            let i = SAMPLES
+                .iter()
+                .position(|&s| s == self.settings.samples)
+                .map_or(0, |i| (i + 1) % SAMPLES.len());
             actions.push(Action::Samples(SAMPLES[i]));
         }
         if pressed(egui::Key::F) {
@@ -622,14 +636,15 @@ impl Viewer {
 
             ui.label("Reflection model (R)");
             let mut reflection = self.overrides.reflection.map(|r| r.name());
-            egui::ComboBox::from_id_salt("reflection")
-                .selected_text(reflection.unwrap_or("scene"))
-                .show_ui(ui, |ui| {
+            egui::ComboBox::from_id_salt("reflection").selected_text(reflection.unwrap_or("scene")).show_ui(
+                ui,
+                |ui| {
                     ui.selectable_value(&mut reflection, None, "scene");
                     for (name, _) in controls::reflection_models() {
                         ui.selectable_value(&mut reflection, Some(name), name);
                     }
-                });
+                },
+            );
             if reflection != self.overrides.reflection.map(|r| r.name()) {
                 self.overrides.reflection = reflection.and_then(controls::reflection_by_name);
                 self.changed();
@@ -670,8 +685,30 @@ impl Viewer {
             }
             if let Some(Reflection::Toon(t) | Reflection::Cel(t)) = current {
                 let mut n = self.overrides.toon_bands.unwrap_or(t.levels().len());
-                if ui.add(egui::Slider::new(&mut n, 1..=illume_lighting::reflection::MAX_BANDS).text("toon bands")).changed() {
+                if ui
+                    .add(
+                        egui::Slider::new(&mut n, 1..=illume_lighting::reflection::MAX_BANDS)
+                            .text("toon bands"),
+                    )
+                    .changed()
+                {
                     self.overrides.toon_bands = Some(n);
+                    self.changed();
+                }
+            }
+            if let Some(Reflection::Glossy(_)) = current {
+                let g0 = self.overrides.glossiness.or_else(|| self.first_object(|o| o.material.glossiness));
+                let mut g = g0.unwrap_or(0.5);
+                if ui.add(egui::Slider::new(&mut g, 0.0..=1.0).text("glossiness g")).changed() {
+                    self.overrides.glossiness = Some(g);
+                    self.changed();
+                }
+            }
+            if let Some(Reflection::Refract(_)) = current {
+                let i0 = self.overrides.ior.or_else(|| self.first_object(|o| o.material.ior));
+                let mut ior = i0.unwrap_or(1.5);
+                if ui.add(egui::Slider::new(&mut ior, 1.0..=3.0).text("index of refraction")).changed() {
+                    self.overrides.ior = Some(ior);
                     self.changed();
                 }
             }
@@ -683,11 +720,30 @@ impl Viewer {
             }
 
             ui.separator();
+            ui.label("Environment (mirror, glossy, refract)");
+            ui.horizontal(|ui| {
+                if ui.checkbox(&mut self.overrides.procedural_environment, "procedural sky").changed() {
+                    self.changed();
+                }
+                let on =
+                    self.overrides.skybox.unwrap_or(self.base.background == Some(Background::Environment));
+                let mut sky = on;
+                if ui.checkbox(&mut sky, "as background").changed() {
+                    self.overrides.skybox = Some(sky);
+                    self.changed();
+                }
+            });
+
+            ui.separator();
             ui.label("Anti-aliasing (M)");
             let mut samples = self.settings.samples;
             ui.horizontal(|ui| {
                 for s in SAMPLES {
-                    ui.selectable_value(&mut samples, s, if s == 1 { "off".to_string() } else { format!("{s}×") });
+                    ui.selectable_value(
+                        &mut samples,
+                        s,
+                        if s == 1 { "off".to_string() } else { format!("{s}×") },
+                    );
                 }
             });
             let mut cull = self.settings.cull_back_faces;
@@ -773,8 +829,7 @@ impl Viewer {
                 let inner = ui.ctx().content_rect().size();
                 let dw = (wanted[0] as f32 - w as f32) / ppp;
                 let dh = (wanted[1] as f32 - h as f32) / ppp;
-                ui.ctx()
-                    .send_viewport_cmd(egui::ViewportCommand::InnerSize(inner + egui::vec2(dw, dh)));
+                ui.ctx().send_viewport_cmd(egui::ViewportCommand::InnerSize(inner + egui::vec2(dw, dh)));
             }
         }
         if [w, h] != [self.settings.width, self.settings.height] {
@@ -878,7 +933,8 @@ fn light_controls(ui: &mut egui::Ui, i: usize, l: &mut LightControl) -> bool {
                 });
             }
             if l.kind == LightKind::Spot {
-                rebuild |= ui.add(egui::Slider::new(&mut l.angle_deg, 0.1..=179.9).text("angle θ (°)")).changed();
+                rebuild |=
+                    ui.add(egui::Slider::new(&mut l.angle_deg, 0.1..=179.9).text("angle θ (°)")).changed();
             }
         },
     );

@@ -8,9 +8,10 @@
 
 use glam::Vec3;
 use illume_lighting::{
-    Directional, Gooch, Light, PhongIllumination, Point, Reflection, Rgb, Specular, Spot, Terms, Toon, ToonSpecular,
+    Directional, Gooch, Light, PhongIllumination, Point, Reflection, RefractOptions, Rgb, Specular, Spot,
+    Terms, Toon, ToonSpecular,
 };
-use illume_scene::{Camera, Scene, ShadingModel};
+use illume_scene::{environment, Background, Camera, Scene, ShadingModel};
 
 /// The reflection models the viewer offers, by the name the command line uses, with the
 /// configuration each starts from.
@@ -20,6 +21,9 @@ pub fn reflection_models() -> Vec<(&'static str, Reflection)> {
         ("gooch", Reflection::Gooch(Gooch::default())),
         ("toon", Reflection::Toon(Toon::default())),
         ("cel", Reflection::Cel(Toon::default())),
+        ("mirror", Reflection::Mirror(PhongIllumination::default())),
+        ("glossy", Reflection::Glossy(PhongIllumination::default())),
+        ("refract", Reflection::Refract(RefractOptions::default())),
     ]
 }
 
@@ -45,6 +49,14 @@ pub struct Overrides {
     pub terms: Option<Terms>,
     /// Specular exponent p of every material, ≥ 0.
     pub shininess: Option<f32>,
+    /// Glossiness g of every material (the glossy model's blur), in [0, 1].
+    pub glossiness: Option<f32>,
+    /// Index of refraction of every material (the refract model), > 0.
+    pub ior: Option<f32>,
+    /// Use the built-in procedural environment instead of the scene's.
+    pub procedural_environment: bool,
+    /// Draw the environment as the background (a skybox) rather than a colour.
+    pub skybox: Option<bool>,
     /// The camera; `None` keeps the scene's (or its framing).
     pub camera: Option<Camera>,
 }
@@ -61,7 +73,10 @@ impl Overrides {
                 o.reflection = r;
             }
             match &mut o.reflection {
-                Reflection::Phong(model) => {
+                Reflection::Phong(model)
+                | Reflection::Mirror(model)
+                | Reflection::Glossy(model)
+                | Reflection::Refract(RefractOptions { phong: model, .. }) => {
                     if let Some(s) = self.specular {
                         model.specular = s;
                     }
@@ -88,7 +103,9 @@ impl Overrides {
                     }
                     match self.highlight {
                         Some(false) => model.specular = None,
-                        Some(true) if model.specular.is_none() => model.specular = Some(ToonSpecular::default()),
+                        Some(true) if model.specular.is_none() => {
+                            model.specular = Some(ToonSpecular::default())
+                        }
                         _ => {}
                     }
                     if let (Some(s), Some(spec)) = (self.specular, &mut model.specular) {
@@ -99,6 +116,20 @@ impl Overrides {
             if let Some(p) = self.shininess {
                 o.material.shininess = p;
             }
+            if let Some(g) = self.glossiness {
+                o.material.glossiness = g;
+            }
+            if let Some(ior) = self.ior {
+                o.material.ior = ior;
+            }
+        }
+        if self.procedural_environment {
+            scene.environment = Some(environment::procedural());
+        }
+        match self.skybox {
+            Some(true) => scene.background = Some(Background::Environment),
+            Some(false) if scene.background == Some(Background::Environment) => scene.background = None,
+            _ => {}
         }
         if let Some(c) = self.camera {
             scene.camera = Some(c);
@@ -270,11 +301,18 @@ mod tests {
         assert_eq!(t.levels().len(), 5);
         assert_eq!(t.specular.unwrap().lobe, Specular::BlinnPhong);
         let mut scene = Scene::showcase();
-        let o = Overrides { reflection: reflection_by_name("gooch"), highlight: Some(false), ..Overrides::default() };
+        let o = Overrides {
+            reflection: reflection_by_name("gooch"),
+            highlight: Some(false),
+            ..Overrides::default()
+        };
         o.apply(&mut scene);
         let Reflection::Gooch(g) = scene.objects[1].reflection else { panic!("gooch") };
         assert_eq!(g.highlight, None);
-        assert_eq!(reflection_models().len(), 4, "phong, gooch, toon, cel");
+        assert_eq!(reflection_models().len(), 7, "phong, gooch, toon, cel, mirror, glossy, refract");
+        for (name, r) in reflection_models() {
+            assert_eq!(r.name(), name);
+        }
     }
 
     #[test]
@@ -299,7 +337,8 @@ mod tests {
 
     #[test]
     fn changing_the_kind_keeps_position_and_colour() {
-        let mut c = LightControl::new(Light::from(Point::new(Vec3::new(1.0, 2.0, 3.0), Rgb::new(0.5, 0.25, 1.0))));
+        let mut c =
+            LightControl::new(Light::from(Point::new(Vec3::new(1.0, 2.0, 3.0), Rgb::new(0.5, 0.25, 1.0))));
         c.kind = LightKind::Spot;
         c.direction = Vec3::new(0.0, -2.0, 0.0);
         c.rebuild();

@@ -60,7 +60,8 @@ pub struct Script {
 impl Script {
     /// Reads and parses a script file; errors name the file and line.
     pub fn load(path: &Path) -> Result<Script, InputError> {
-        let text = std::fs::read_to_string(path).map_err(|e| InputError::in_file(path, format!("cannot read: {e}")))?;
+        let text = std::fs::read_to_string(path)
+            .map_err(|e| InputError::in_file(path, format!("cannot read: {e}")))?;
         Script::parse(&text, path)
     }
 
@@ -107,12 +108,9 @@ fn parse_action(line: &str) -> Result<Action, String> {
             want(1)?;
             Action::Shading(match args[0] {
                 "scene" => None,
-                name => Some(
-                    ShadingModel::ALL
-                        .into_iter()
-                        .find(|m| m.name() == name)
-                        .ok_or_else(|| format!("unknown shading model '{name}' (flat, gouraud, phong, scene)"))?,
-                ),
+                name => Some(ShadingModel::ALL.into_iter().find(|m| m.name() == name).ok_or_else(|| {
+                    format!("unknown shading model '{name}' (flat, gouraud, phong, scene)")
+                })?),
             })
         }
         "reflection" => {
@@ -150,7 +148,11 @@ fn parse_action(line: &str) -> Result<Action, String> {
                         "ambient" => t.ambient = true,
                         "diffuse" => t.diffuse = true,
                         "specular" => t.specular = true,
-                        _ => return Err(format!("unknown term '{term}' (ambient, diffuse, specular, or none)")),
+                        _ => {
+                            return Err(format!(
+                                "unknown term '{term}' (ambient, diffuse, specular, or none)"
+                            ))
+                        }
                     }
                 }
             }
@@ -158,9 +160,11 @@ fn parse_action(line: &str) -> Result<Action, String> {
         }
         "light" => {
             want(2)?;
-            let n = args[0].parse::<usize>().ok().filter(|&n| n >= 1).ok_or_else(|| {
-                format!("'{}' is not a light number (1 is the first light)", args[0])
-            })?;
+            let n = args[0]
+                .parse::<usize>()
+                .ok()
+                .filter(|&n| n >= 1)
+                .ok_or_else(|| format!("'{}' is not a light number (1 is the first light)", args[0]))?;
             let on = match args[1] {
                 "on" => true,
                 "off" => false,

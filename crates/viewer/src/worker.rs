@@ -138,8 +138,14 @@ fn worker_loop(
             Ok(img) => to_rgba8(img),
             Err(_) => Vec::new(),
         };
-        let done =
-            Rendered { id: job.id, quality: job.quality, settings: job.settings, image: image.map(Arc::new), rgba, ms };
+        let done = Rendered {
+            id: job.id,
+            quality: job.quality,
+            settings: job.settings,
+            image: image.map(Arc::new),
+            rgba,
+            ms,
+        };
         if tx.send(done).is_err() {
             return;
         }
