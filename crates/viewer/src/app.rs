@@ -82,6 +82,9 @@ pub fn run(options: Options) -> Result<(), ViewError> {
     }
 }
 
+/// A screenshot written, or why it could not be.
+type Saved = (PathBuf, Result<(), String>);
+
 /// The image currently on screen.
 struct Shown {
     texture: egui::TextureHandle,
@@ -128,7 +131,8 @@ struct Viewer {
     preview_divisor: u32,
     /// Renders finished, and their total time, for the report at exit.
     stats: (u64, f64),
-    saves: (Sender<(PathBuf, Result<(), String>)>, Receiver<(PathBuf, Result<(), String>)>),
+    /// Finished screenshots: where, and whether writing worked.
+    saves: (Sender<Saved>, Receiver<Saved>),
     saves_pending: usize,
     /// A screenshot asked for before the full image was ready.
     screenshot_wanted: Option<PathBuf>,

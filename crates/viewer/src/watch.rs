@@ -84,9 +84,7 @@ mod tests {
         let loader: Loader = Box::new(move || {
             let text = std::fs::read_to_string(&f).map_err(|e| InputError::in_file(&f, e.to_string()))?;
             let n: usize = text.trim().parse().map_err(|_| InputError::at_line(&f, 1, "not a number"))?;
-            let mut s = Scene::default();
-            s.lights = Scene::light_rig().into_iter().cycle().take(n).collect();
-            Ok(s)
+            Ok(Scene { lights: Scene::light_rig().into_iter().cycle().take(n).collect(), ..Scene::default() })
         });
         let w = Watcher::start(Source { files: vec![file.clone()], loader }, || {}).unwrap();
         let wait = |w: &Watcher| {
