@@ -88,7 +88,7 @@ a screenshot that cannot be written).
 
 Examples:
   illume view --mesh teapot --shading gouraud
-  illume view --mesh bunny.obj                       reloads bunny.obj when it changes
+  illume view scene.toml                             reloads the scene when its files change
   illume view --screenshot shot.png --frames 3       draw 3 frames, save, exit
   illume view --script session.txt                   see docs/viewer.md";
 

@@ -21,12 +21,13 @@ pub fn run(a: &ViewArgs) -> Result<(), Failure> {
         (None, None) => None,
     };
     let scene = build_scene(&a.scene)?;
-    let settings = render_settings(&a.image, &a.scene)?;
-    let source = watched_files(&a.scene).map(|files| {
+    let settings = render_settings(&a.image, &a.scene, &scene)?;
+    let source = input_file(&a.scene).map(|file| {
         let args = a.scene.clone();
+        let files = Box::new(move || watched_files(&file));
         Source { files, loader: Box::new(move || build_scene(&args)) }
     });
-    let title = match &a.scene.mesh {
+    let title = match a.scene.input.as_ref().or(a.scene.mesh.as_ref()) {
         Some(m) => format!("illume view: {m}"),
         None => "illume view: showcase".into(),
     };
@@ -37,13 +38,34 @@ pub fn run(a: &ViewArgs) -> Result<(), Failure> {
     })
 }
 
-/// The files the scene is read from, if any: these are reloaded when they change.
-fn watched_files(a: &SceneArgs) -> Option<Vec<PathBuf>> {
-    let m = a.mesh.as_ref()?;
+/// The file the scene is read from (INPUT or `--mesh`), unless it is built in.
+fn input_file(a: &SceneArgs) -> Option<PathBuf> {
+    let m = a.input.as_ref().or(a.mesh.as_ref())?;
     if builtin::NAMES.contains(&m.as_str()) {
         return None;
     }
-    Some(vec![PathBuf::from(m)])
+    Some(PathBuf::from(m))
+}
+
+/// `file` and the files it names that exist beside it: quoted strings in a scene file or a
+/// glTF's JSON (meshes, buffers, images, environments), `mtllib` lines of an OBJ file. An
+/// edit of any of them reloads the scene.
+fn watched_files(file: &Path) -> Vec<PathBuf> {
+    let mut files = vec![file.to_path_buf()];
+    let dir = file.parent().unwrap_or(Path::new(""));
+    let Ok(text) = std::fs::read_to_string(file) else { return files };
+    let mut names: Vec<&str> = text.split('"').skip(1).step_by(2).collect();
+    names.extend(text.lines().filter_map(|l| l.trim().strip_prefix("mtllib ")).map(str::trim));
+    for name in names {
+        if name.is_empty() || name.len() > 4096 || name.contains('\n') {
+            continue;
+        }
+        let p = dir.join(name);
+        if p.is_file() && !files.contains(&p) {
+            files.push(p);
+        }
+    }
+    files
 }
 
 /// A screenshot must be a PNG in a directory that exists.

@@ -210,7 +210,7 @@ fn an_edited_mesh_is_reloaded_and_a_bad_edit_keeps_the_last_good_one() {
         .unwrap();
     let dir = d.clone();
     let session = std::thread::spawn(move || {
-        illume(&["view", "--mesh", "m.obj", "--width", "64", "--height", "48", "--script", "s.txt"], &dir)
+        illume(&["view", "m.obj", "--width", "64", "--height", "48", "--script", "s.txt"], &dir)
     });
     wait_for_file(&d.join("a.png"));
     // A different triangle (the mesh is framed, so change its shape, not only its size).
@@ -224,10 +224,7 @@ fn an_edited_mesh_is_reloaded_and_a_bad_edit_keeps_the_last_good_one() {
     assert!(b == c, "a bad edit must keep the last good scene");
     // b is what illume render draws from the edited file.
     fs::write(d.join("m.obj"), triangle_obj(2.5)).unwrap();
-    let r = illume(
-        &["render", "--quiet", "--mesh", "m.obj", "--width", "64", "--height", "48", "--out", "r.png"],
-        &d,
-    );
+    let r = illume(&["render", "--quiet", "m.obj", "--width", "64", "--height", "48", "--out", "r.png"], &d);
     assert!(r.status.success(), "{}", stderr(&r));
     assert!(b == rgb(&d.join("r.png")));
     fs::remove_dir_all(&d).unwrap();

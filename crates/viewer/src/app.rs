@@ -16,7 +16,7 @@ use illume_lighting::{Reflection, Specular, Terms};
 use illume_raster::output::{self, Encoding, Format};
 use illume_raster::{Image, RenderSettings};
 use illume_scene::{Background, InputError, Scene, ShadingModel};
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 use std::sync::mpsc::{self, Receiver, Sender};
 use std::sync::{Arc, Mutex};
 use std::time::{Duration, Instant};
@@ -350,11 +350,12 @@ impl Viewer {
             return;
         };
         let image = Arc::clone(image);
+        let (format, encoding) = output_of(&self.base);
         let tx = self.saves.0.clone();
         let wake = self.ctx.clone();
         self.saves_pending += 1;
         std::thread::spawn(move || {
-            let result = write_png(&image, &path);
+            let result = output::write_image(&image, &path, format, encoding).map_err(|e| e.to_string());
             let _ = tx.send((path, result));
             wake.request_repaint();
         });
@@ -739,6 +740,29 @@ impl Viewer {
             });
 
             ui.separator();
+            ui.label("Outlines (cel objects always)");
+            ui.horizontal(|ui| {
+                let all = self.base.objects.iter().all(|o| o.outline);
+                let mut on = self.overrides.outline_all.unwrap_or(all);
+                if ui.checkbox(&mut on, "every object").changed() {
+                    self.overrides.outline_all = Some(on);
+                    self.changed();
+                }
+                let mut w = self.overrides.outline_width.unwrap_or(self.base.outline.width);
+                let max = illume_scene::outline::MAX_OUTLINE_WIDTH;
+                if ui.add(egui::Slider::new(&mut w, 0.5..=max.min(16.0)).text("width (px)")).changed() {
+                    self.overrides.outline_width = Some(w);
+                    self.changed();
+                }
+                let c = self.overrides.outline_color.unwrap_or(self.base.outline.color);
+                let mut rgb = [c.r, c.g, c.b].map(|v| v.min(1.0));
+                if ui.color_edit_button_rgb(&mut rgb).changed() {
+                    self.overrides.outline_color = Some(illume_lighting::Rgb::new(rgb[0], rgb[1], rgb[2]));
+                    self.changed();
+                }
+            });
+
+            ui.separator();
             ui.label("Anti-aliasing (M)");
             let mut samples = self.settings.samples;
             ui.horizontal(|ui| {
@@ -973,7 +997,13 @@ impl eframe::App for Viewer {
     }
 }
 
-/// Saves `image` like `illume render` does (8-bit sRGB PNG, written atomically).
-pub fn write_png(image: &Image, path: &Path) -> Result<(), String> {
-    output::write_image(image, path, Format::Png8, Encoding::Srgb).map_err(|e| e.to_string())
+/// The PNG format and transfer function `illume render` writes for `scene` without flags:
+/// the scene file's `render.bit_depth` and `render.encoding`, else 8-bit sRGB.
+pub fn output_of(scene: &Scene) -> (Format, Encoding) {
+    let format = if scene.render.bit_depth == Some(16) { Format::Png16 } else { Format::Png8 };
+    let encoding = match scene.render.encoding {
+        Some(illume_scene::OutputEncoding::Linear) => Encoding::Linear,
+        _ => Encoding::Srgb,
+    };
+    (format, encoding)
 }

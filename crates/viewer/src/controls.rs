@@ -57,6 +57,12 @@ pub struct Overrides {
     pub procedural_environment: bool,
     /// Draw the environment as the background (a skybox) rather than a colour.
     pub skybox: Option<bool>,
+    /// Outline every object (cel objects are outlined either way).
+    pub outline_all: Option<bool>,
+    /// Outline width in output pixels, in (0, `MAX_OUTLINE_WIDTH`].
+    pub outline_width: Option<f32>,
+    /// Outline colour, linear RGB, ≥ 0.
+    pub outline_color: Option<Rgb>,
     /// The camera; `None` keeps the scene's (or its framing).
     pub camera: Option<Camera>,
 }
@@ -122,6 +128,15 @@ impl Overrides {
             if let Some(ior) = self.ior {
                 o.material.ior = ior;
             }
+            if let Some(on) = self.outline_all {
+                o.outline = on;
+            }
+        }
+        if let Some(w) = self.outline_width {
+            scene.outline.width = w.clamp(0.1, illume_scene::outline::MAX_OUTLINE_WIDTH);
+        }
+        if let Some(c) = self.outline_color {
+            scene.outline.color = c;
         }
         if self.procedural_environment {
             scene.environment = Some(environment::procedural());

@@ -22,7 +22,7 @@ pub mod worker;
 
 pub use app::{run, Options};
 pub use script::{Action, Script};
-pub use watch::{Loader, Source};
+pub use watch::{Files, Loader, Source};
 
 use illume_scene::InputError;
 

@@ -16,10 +16,14 @@ pub type Loader = Box<dyn Fn() -> Result<Scene, InputError> + Send>;
 /// How often the files are looked at.
 pub const POLL: Duration = Duration::from_millis(250);
 
+/// Lists the files a scene is read from (asked again after each reload, since an edit may
+/// name other files).
+pub type Files = Box<dyn Fn() -> Vec<PathBuf> + Send>;
+
 /// The files a scene is read from and how to read them again.
 pub struct Source {
     /// Files whose change triggers a reload.
-    pub files: Vec<PathBuf>,
+    pub files: Files,
     /// Reads the scene.
     pub loader: Loader,
 }
@@ -43,17 +47,20 @@ impl Watcher {
         std::thread::Builder::new()
             .name("illume-watch".into())
             .spawn(move || {
-                let mut stamps: Vec<Stamp> = source.files.iter().map(stamp).collect();
+                let mut files = (source.files)();
+                let mut stamps: Vec<Stamp> = files.iter().map(stamp).collect();
                 loop {
                     std::thread::sleep(POLL);
-                    let now: Vec<Stamp> = source.files.iter().map(stamp).collect();
+                    let now: Vec<Stamp> = files.iter().map(stamp).collect();
                     if now == stamps {
                         continue;
                     }
                     // Let an editor finish writing before reading.
                     std::thread::sleep(POLL / 5);
-                    stamps = source.files.iter().map(stamp).collect();
-                    if tx.send((source.loader)()).is_err() {
+                    let scene = (source.loader)();
+                    files = (source.files)();
+                    stamps = files.iter().map(stamp).collect();
+                    if tx.send(scene).is_err() {
                         return;
                     }
                     wake();
@@ -86,7 +93,9 @@ mod tests {
             let n: usize = text.trim().parse().map_err(|_| InputError::at_line(&f, 1, "not a number"))?;
             Ok(Scene { lights: Scene::light_rig().into_iter().cycle().take(n).collect(), ..Scene::default() })
         });
-        let w = Watcher::start(Source { files: vec![file.clone()], loader }, || {}).unwrap();
+        let listed = file.clone();
+        let files: Files = Box::new(move || vec![listed.clone()]);
+        let w = Watcher::start(Source { files, loader }, || {}).unwrap();
         let wait = |w: &Watcher| {
             let deadline = Instant::now() + Duration::from_secs(20);
             loop {
