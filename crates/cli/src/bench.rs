@@ -303,7 +303,7 @@ fn frame(scene: &mut Scene, settings: &RenderSettings, threads: Option<usize>) -
 fn coverage(scene: &Scene, settings: &RenderSettings, threads: Option<usize>) -> Result<f64, Failure> {
     let fb = with_threads(threads, || render_samples(scene, settings, None))?.map_err(flag_names)?;
     let (mut hit, mut all) = (0u64, 0u64);
-    for t in &fb.tiles {
+    for t in fb.tiles() {
         hit += t.depth.iter().filter(|d| d.is_finite()).count() as u64;
         all += t.depth.len() as u64;
     }

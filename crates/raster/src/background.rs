@@ -21,6 +21,7 @@ pub fn fill_environment(fb: &mut Framebuffer, env: &CubeMap, clip_from_world: Ma
     let dx = (far(1.0, 1.0) - top_left) / fb.width as f32;
     let dy = (far(-1.0, -1.0) - top_left) / fb.height as f32;
     fb.tiles.par_iter_mut().for_each(|tile| {
+        tile.blank = None;
         for j in 0..tile.height {
             let y = (tile.y0 + j) as f32 + 0.5;
             for i in 0..tile.width {

@@ -25,6 +25,18 @@ pub struct Tile {
     pub color: Vec<Rgb>,
     /// Depth in [0, 1] (0 at the near plane); `+inf` where nothing was drawn.
     pub depth: Vec<f32>,
+    /// `Some(c)` while every sample is known to hold colour `c` at infinite depth: cleared,
+    /// and nothing drawn into it since. [`Framebuffer::clear`] skips such a tile when it is
+    /// asked for the same colour, so frame after frame only the tiles that were drawn into
+    /// are cleared again. Whatever writes samples sets it to `None`.
+    pub(crate) blank: Option<Rgb>,
+}
+
+/// Whether two colours are the same bit for bit (so that −0 and +0 differ, as they do in
+/// the image).
+#[inline]
+fn same_bits(a: Rgb, b: Rgb) -> bool {
+    a.r.to_bits() == b.r.to_bits() && a.g.to_bits() == b.g.to_bits() && a.b.to_bits() == b.b.to_bits()
 }
 
 /// A linear-light RGB image, row-major, top row first.
@@ -56,8 +68,9 @@ pub struct Framebuffer {
     pub tiles_x: i32,
     /// Tiles per column.
     pub tiles_y: i32,
-    /// Row-major tiles.
-    pub tiles: Vec<Tile>,
+    /// Row-major tiles; written only inside this crate, so that which tiles are blank is
+    /// known (see [`Framebuffer::tiles`]).
+    pub(crate) tiles: Vec<Tile>,
 }
 
 impl Framebuffer {
@@ -79,10 +92,16 @@ impl Framebuffer {
                     height: h,
                     color: vec![background; n],
                     depth: vec![f32::INFINITY; n],
+                    blank: Some(background),
                 });
             }
         }
         Framebuffer { width, height, tiles_x, tiles_y, tiles }
+    }
+
+    /// The tiles, row-major (`ty · tiles_x + tx`), each with its samples row-major.
+    pub fn tiles(&self) -> &[Tile] {
+        &self.tiles
     }
 
     /// The tile holding sample (x, y).
@@ -127,6 +146,7 @@ impl Framebuffer {
                 for (x, &m) in row.iter().enumerate() {
                     if m {
                         t.color[(y * t.width) as usize + x] = color;
+                        t.blank = None;
                     }
                 }
             }
@@ -134,11 +154,15 @@ impl Framebuffer {
     }
 
     /// Clears every sample to `background` and infinite depth, keeping the allocation (for
-    /// rendering frame after frame).
+    /// rendering frame after frame). Tiles still blank in that colour are left as they are.
     pub fn clear(&mut self, background: Rgb) {
         self.tiles.par_iter_mut().for_each(|t| {
+            if t.blank.is_some_and(|c| same_bits(c, background)) {
+                return;
+            }
             t.color.fill(background);
             t.depth.fill(f32::INFINITY);
+            t.blank = Some(background);
         });
     }
 

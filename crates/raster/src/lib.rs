@@ -54,7 +54,7 @@ use illume_lighting::{Glossy, Mirror, Reflection, ReflectionModel, Refraction};
 use illume_scene::{Background, InputError, Mesh, Object, Scene, ShadingModel};
 use pipeline::{DrawParams, Progress};
 use post::gbuffer::GBufferTargets;
-use shading::{Flat, Gouraud, PhongLanes, PhongShading, ShadeContext};
+use shading::{Flat, Gouraud, GouraudLanes, PhongLanes, PhongShading, ShadeContext};
 
 /// Renders `scene` with `settings`; see [`render_with_progress`].
 pub fn render(scene: &Scene, settings: &RenderSettings) -> Result<Image, InputError> {
@@ -182,6 +182,12 @@ pub fn render_samples_into(
             Reflection::Phong(model) if object.shading == ShadingModel::Phong => {
                 let ctx = shade_context(scene, object, model, camera.eye);
                 pipeline::draw(fb, &PhongLanes::new(ctx), &params, &progress)
+            }
+            // So has Gouraud shading of it, per vertex.
+            Reflection::Phong(model) if object.shading == ShadingModel::Gouraud => {
+                let ctx = shade_context(scene, object, model, camera.eye);
+                let shader = GouraudLanes::new(ctx, !settings.cull_back_faces);
+                pipeline::draw(fb, &shader, &params, &progress)
             }
             Reflection::Phong(model) => {
                 draw_object(fb, scene, object, model, camera.eye, settings, &params, &progress)

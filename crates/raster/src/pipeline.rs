@@ -116,38 +116,116 @@ fn draw_with<S: Shader, const SIMD: bool>(
     p: &DrawParams,
     progress: &Progress,
 ) {
-    let mesh = p.mesh;
-    let t = p.transform;
-    let (w, h) = (fb.width, fb.height);
-    let planes = ClipPlanes::new(2.0 * GUARD_PIXELS / w as f32, 2.0 * GUARD_PIXELS / h as f32);
-    let verts =
-        vertex_stage(mesh, t, p.clip_from_world, &planes, w, h, |world, normal| shader.vertex(world, normal));
-    let ctx = SetupContext {
-        verts: &verts,
-        planes,
-        width: w,
-        height: h,
-        tiles_x: fb.tiles_x,
-        tile_count: fb.tiles.len(),
-        cull: p.cull_back_faces,
-        mirroring: t.is_mirroring(),
-    };
-    for batch in mesh.indices.chunks(BATCH) {
-        let chunks: Vec<Chunk<S>> =
-            batch.par_chunks(CHUNK).map(|tris| setup_chunk(shader, &ctx, tris)).collect();
-        fb.tiles.par_iter_mut().enumerate().for_each(|(index, tile)| {
-            if SIMD {
-                raster_tile(shader, tile, index, &chunks, p.opacity);
-            } else {
-                raster_tile_scalar(shader, tile, index, &chunks, p.opacity);
-            }
-            progress.tick();
-        });
+    let stages = Stages::vertex(fb, shader, p);
+    for batch in p.mesh.indices.chunks(BATCH) {
+        let chunks = stages.setup_batch(batch);
+        stages.raster_with::<SIMD>(fb, &chunks, p.opacity, progress);
     }
-    if mesh.indices.is_empty() {
+    if p.mesh.indices.is_empty() {
         for _ in 0..fb.tiles.len() {
             progress.tick();
         }
+    }
+}
+
+/// The stages of [`draw`], one call each: what [`draw`] runs, opened up for benchmarks
+/// (`crates/raster/benches/pipeline.rs`) and profiling.
+///
+/// ```text
+/// Stages::vertex ─▶ for each batch of BATCH triangles:
+///     Stages::setup_batch (= per CHUNK: Stages::setup ─▶ Stages::bin) ─▶ Stages::raster
+/// ```
+pub struct Stages<'a, S: Shader> {
+    shader: &'a S,
+    verts: Vec<Vert<S::Vertex>>,
+    planes: ClipPlanes,
+    width: i32,
+    height: i32,
+    tiles_x: i32,
+    tile_count: usize,
+    cull: bool,
+    mirroring: bool,
+}
+
+impl<'a, S: Shader> Stages<'a, S> {
+    /// The vertex stage of `p.mesh` for a draw into `fb` (its size and tiling): every vertex
+    /// transformed, classified against the clip planes, projected and shaded once.
+    pub fn vertex(fb: &Framebuffer, shader: &'a S, p: &DrawParams) -> Stages<'a, S> {
+        let (w, h) = (fb.width, fb.height);
+        let planes = ClipPlanes::new(2.0 * GUARD_PIXELS / w as f32, 2.0 * GUARD_PIXELS / h as f32);
+        let verts = vertex_stage(shader, p.mesh, p.transform, p.clip_from_world, &planes, w, h);
+        Stages {
+            shader,
+            verts,
+            planes,
+            width: w,
+            height: h,
+            tiles_x: fb.tiles_x,
+            tile_count: fb.tiles.len(),
+            cull: p.cull_back_faces,
+            mirroring: p.transform.is_mirroring(),
+        }
+    }
+
+    fn context(&self) -> SetupContext<'_, S::Vertex> {
+        SetupContext {
+            verts: &self.verts,
+            planes: self.planes,
+            width: self.width,
+            height: self.height,
+            tiles_x: self.tiles_x,
+            tile_count: self.tile_count,
+            cull: self.cull,
+            mirroring: self.mirroring,
+        }
+    }
+
+    /// Triangle setup of one chunk of triangles (at most [`CHUNK`] for the sizes the
+    /// pipeline uses; any number works): trivial reject, culling, clipping, fixed-point edge
+    /// functions, the shader's per-triangle stage, and the tiles each one touches.
+    pub fn setup(&self, tris: &[[u32; 3]]) -> Unbinned<S> {
+        setup_triangles(self.shader, &self.context(), tris)
+    }
+
+    /// Binning of one set-up chunk: its triangles sorted into per-tile lists.
+    pub fn bin(&self, u: Unbinned<S>) -> Chunk<S> {
+        bin(self.tile_count, u)
+    }
+
+    /// Setup and binning of one batch (at most [`BATCH`] triangles), chunk by chunk in
+    /// parallel.
+    pub fn setup_batch(&self, tris: &[[u32; 3]]) -> Vec<Chunk<S>> {
+        let ctx = self.context();
+        tris.par_chunks(CHUNK).map(|t| setup_chunk(self.shader, &ctx, t)).collect()
+    }
+
+    /// The tile raster of set-up chunks into `fb` (which must be the framebuffer, or one of
+    /// the same size, that [`Stages::vertex`] was given): per tile in parallel, edge tests,
+    /// depth test and the shader's fragment stage, with `opacity` as in [`DrawParams`].
+    pub fn raster(&self, fb: &mut Framebuffer, chunks: &[Chunk<S>], opacity: f32) {
+        self.raster_with::<true>(fb, chunks, opacity, &Progress::new(0, None));
+    }
+
+    fn raster_with<const SIMD: bool>(
+        &self,
+        fb: &mut Framebuffer,
+        chunks: &[Chunk<S>],
+        opacity: f32,
+        progress: &Progress,
+    ) {
+        assert_eq!(fb.tiles.len(), self.tile_count, "the framebuffer the stages were set up for");
+        let shader = self.shader;
+        fb.tiles.par_iter_mut().enumerate().for_each(|(index, tile)| {
+            if tile.blank.is_some() && chunks.iter().any(|c| !c.bin(index).is_empty()) {
+                tile.blank = None;
+            }
+            if SIMD {
+                raster_tile(shader, tile, index, chunks, opacity);
+            } else {
+                raster_tile_scalar(shader, tile, index, chunks, opacity);
+            }
+            progress.tick();
+        });
     }
 }
 
@@ -165,27 +243,46 @@ type Projected = ([i64; 2], f32, f32);
 
 /// The vertex stage, in parallel: each vertex is transformed, classified and projected
 /// once, however many triangles share it.
-fn vertex_stage<V: Send>(
+fn vertex_stage<S: Shader>(
+    shader: &S,
     mesh: &Mesh,
     t: &Transform,
     clip_from_world: Mat4,
     planes: &ClipPlanes,
     width: i32,
     height: i32,
-    shade: impl Fn(glam::Vec3, glam::Vec3) -> V + Sync,
-) -> Vec<Vert<V>> {
+) -> Vec<Vert<S::Vertex>> {
     let normals = mesh.normals.as_deref();
-    let mut verts = Vec::with_capacity(mesh.positions.len());
-    mesh.positions
-        .par_iter()
-        .enumerate()
-        .map(|(i, &pos)| {
-            let world = t.point(pos);
-            let normal = normals.map_or(glam::Vec3::ZERO, |n| t.normal(n[i]).normalize_or_zero());
-            let clip = clip_from_world * world.extend(1.0);
-            let code = planes.outcode(clip);
-            let projected = if code == 0 { project(clip, width, height) } else { ([0; 2], 0.0, 0.0) };
-            Vert { clip, code, projected, out: shade(world, normal) }
+    let world = |i: usize| {
+        let normal = normals.map_or(glam::Vec3::ZERO, |n| t.normal(n[i]).normalize_or_zero());
+        (t.point(mesh.positions[i]), normal)
+    };
+    let vert = |world: glam::Vec3, out: S::Vertex| {
+        let clip = clip_from_world * world.extend(1.0);
+        let code = planes.outcode(clip);
+        let projected = if code == 0 { project(clip, width, height) } else { ([0; 2], 0.0, 0.0) };
+        Vert { clip, code, projected, out }
+    };
+    let n = mesh.positions.len();
+    if S::VERTEX_BATCHED {
+        // Groups of LANES vertices; a short last group repeats its last vertex.
+        return (0..n.div_ceil(LANES))
+            .into_par_iter()
+            .flat_map_iter(|g| {
+                let at = |k: usize| (g * LANES + k).min(n - 1);
+                let w: [(glam::Vec3, glam::Vec3); LANES] = std::array::from_fn(|k| world(at(k)));
+                let out = shader.vertices(w.map(|w| w.0), w.map(|w| w.1));
+                let count = (n - g * LANES).min(LANES);
+                (0..count).map(move |k| vert(w[k].0, out[k]))
+            })
+            .collect();
+    }
+    let mut verts = Vec::with_capacity(n);
+    (0..n)
+        .into_par_iter()
+        .map(|i| {
+            let (world, normal) = world(i);
+            vert(world, shader.vertex(world, normal))
         })
         .collect_into_vec(&mut verts);
     verts
@@ -213,6 +310,37 @@ fn project(v: Vec4, width: i32, height: i32) -> Projected {
 }
 
 fn setup_chunk<S: Shader>(shader: &S, ctx: &SetupContext<S::Vertex>, tris: &[[u32; 3]]) -> Chunk<S> {
+    bin(ctx.tile_count, setup_triangles(shader, ctx, tris))
+}
+
+/// Set-up triangles of one chunk, each with the tiles its bounding box touches, in
+/// submission order: what [`bin`] sorts into a [`Chunk`].
+pub struct Unbinned<S: Shader> {
+    setups: Vec<Setup<S>>,
+    /// (tile, setup index) pairs.
+    pairs: Vec<(u32, u32)>,
+}
+
+impl<S: Shader> Unbinned<S> {
+    /// Set-up triangles (after culling and clipping).
+    pub fn len(&self) -> usize {
+        self.setups.len()
+    }
+
+    /// Whether no triangle survived culling and clipping.
+    pub fn is_empty(&self) -> bool {
+        self.setups.is_empty()
+    }
+
+    /// (triangle, tile) pairs: how many bin entries the chunk makes.
+    pub fn bin_entries(&self) -> usize {
+        self.pairs.len()
+    }
+}
+
+/// Triangle setup of one chunk: trivial reject, culling, clipping, edge functions, the
+/// shader's per-triangle stage, and the tiles each triangle touches.
+fn setup_triangles<S: Shader>(shader: &S, ctx: &SetupContext<S::Vertex>, tris: &[[u32; 3]]) -> Unbinned<S> {
     let mut setups = Vec::with_capacity(tris.len());
     // (tile, setup index) pairs, sorted by tile below.
     let mut pairs: Vec<(u32, u32)> = Vec::with_capacity(tris.len() * 2);
@@ -266,16 +394,22 @@ fn setup_chunk<S: Shader>(shader: &S, ctx: &SetupContext<S::Vertex>, tris: &[[u3
             }
         }
     }
-    // Counting sort by tile; stable, so each tile keeps submission order.
-    let mut offsets = vec![0u32; ctx.tile_count + 1];
+    Unbinned { setups, pairs }
+}
+
+/// Binning: a counting sort of the chunk's (tile, triangle) pairs by tile; stable, so each
+/// tile keeps submission order.
+fn bin<S: Shader>(tile_count: usize, u: Unbinned<S>) -> Chunk<S> {
+    let Unbinned { setups, pairs } = u;
+    let mut offsets = vec![0u32; tile_count + 1];
     for &(t, _) in &pairs {
         offsets[t as usize + 1] += 1;
     }
-    for i in 0..ctx.tile_count {
+    for i in 0..tile_count {
         offsets[i + 1] += offsets[i];
     }
     let mut items = vec![0u32; pairs.len()];
-    let mut cursor: Vec<u32> = offsets[..ctx.tile_count].to_vec();
+    let mut cursor: Vec<u32> = offsets[..tile_count].to_vec();
     for &(t, i) in &pairs {
         let c = &mut cursor[t as usize];
         items[*c as usize] = i;
@@ -569,7 +703,7 @@ pub fn coverage_counts(
         }
     }
     let planes = ClipPlanes::new(2.0 * GUARD_PIXELS / width as f32, 2.0 * GUARD_PIXELS / height as f32);
-    let verts = vertex_stage(mesh, transform, clip_from_world, &planes, width, height, |_, _| ());
+    let verts = vertex_stage(&Count, mesh, transform, clip_from_world, &planes, width, height);
     let ctx = SetupContext {
         verts: &verts,
         planes,

@@ -22,8 +22,8 @@ pub struct Gouraud<'a, R> {
 /// A vertex's colours for its front and back side.
 #[derive(Clone, Copy, Debug)]
 pub struct VertexColors {
-    front: Rgb,
-    back: Rgb,
+    pub(crate) front: Rgb,
+    pub(crate) back: Rgb,
 }
 
 impl<R: ReflectionModel> Shader for Gouraud<'_, R> {

@@ -16,11 +16,13 @@
 
 mod flat;
 mod gouraud;
+mod gouraud_lanes;
 mod phong;
 mod phong_lanes;
 
 pub use flat::Flat;
-pub use gouraud::Gouraud;
+pub use gouraud::{Gouraud, VertexColors};
+pub use gouraud_lanes::GouraudLanes;
 pub use phong::{PhongShading, PositionNormal};
 pub use phong_lanes::PhongLanes;
 
@@ -64,6 +66,22 @@ pub trait Shader: Sync {
 
     /// The vertex stage, from the world-space position and unit (or zero) world normal.
     fn vertex(&self, world_position: Vec3, world_normal: Vec3) -> Self::Vertex;
+
+    /// Whether the vertex stage should hand vertices to [`Shader::vertices`],
+    /// [`LANES`](crate::simd::LANES) at a time (worth it where `vertex` is expensive).
+    const VERTEX_BATCHED: bool = false;
+
+    /// The vertex stage for [`LANES`](crate::simd::LANES) vertices at once (a short last
+    /// group repeats its last vertex). Must give what [`Shader::vertex`] gives for each, bit
+    /// for bit; the default calls it.
+    #[inline]
+    fn vertices(
+        &self,
+        world_positions: [Vec3; crate::simd::LANES],
+        world_normals: [Vec3; crate::simd::LANES],
+    ) -> [Self::Vertex; crate::simd::LANES] {
+        std::array::from_fn(|k| self.vertex(world_positions[k], world_normals[k]))
+    }
 
     /// The per-triangle stage; `front` tells whether the camera sees the front side.
     fn face(&self, corners: [&Self::Vertex; 3], front: bool) -> Self::Face;

@@ -41,7 +41,7 @@ impl<'a> PhongLanes<'a> {
 
     /// The colour at `N` pixels with interpolated positions `p` and normals `n`.
     #[inline(always)]
-    fn shade<L: Lane>(&self, p: [L; 3], n: [L; 3]) -> [L; 3] {
+    pub(crate) fn shade<L: Lane>(&self, p: [L; 3], n: [L; 3]) -> [L; 3] {
         let zero = L::splat(0.0);
         let one = L::splat(1.0);
         let eye = self.ctx.eye;

@@ -45,3 +45,42 @@ fn environment_models_transparency_and_the_prefilter_do_not_depend_on_threads() 
         assert!(one == bytes(n), "{n} threads differ from 1");
     }
 }
+
+#[test]
+fn frame_after_frame_into_one_framebuffer_gives_what_a_fresh_render_gives() {
+    // `render_into` reuses the framebuffer and clears only the tiles that were drawn into
+    // (or filled) since their last clear: a frame must not show anything of the one before,
+    // whether the camera, the background colour, the skybox or the outlines change.
+    use illume_raster::{render_into, Framebuffer, Image};
+    use illume_scene::{Background, Camera};
+    let base = Scene::showcase();
+    let settings = RenderSettings { width: 160, height: 96, samples: 1, ..RenderSettings::default() };
+    let framing = base.camera_or_framing(160.0 / 96.0);
+    let moved = Camera { eye: framing.eye + glam::Vec3::new(2.5, 0.8, 0.0), ..framing };
+    let mut frames = vec![];
+    for (camera, background, sky, cel) in [
+        (framing, settings.background, false, false),
+        (moved, settings.background, false, false),
+        (moved, illume_lighting::Rgb::new(0.3, 0.1, 0.0), false, false),
+        (framing, settings.background, true, false),
+        (moved, settings.background, false, false),
+        (framing, settings.background, false, true),
+        (moved, settings.background, false, true),
+        (framing, settings.background, false, false),
+    ] {
+        let mut scene = base.clone();
+        scene.camera = Some(camera);
+        scene.background = sky.then_some(Background::Environment);
+        if cel {
+            scene.objects[0].reflection = illume_lighting::Reflection::Cel(Default::default());
+        }
+        frames.push((scene, RenderSettings { background, ..settings }));
+    }
+    let mut fb = Framebuffer::new(0, 0, settings.background);
+    let mut image = Image { width: 0, height: 0, pixels: Vec::new() };
+    for (i, (scene, settings)) in frames.iter().enumerate() {
+        render_into(scene, settings, &mut fb, &mut image).unwrap();
+        let fresh = render(scene, settings).unwrap();
+        assert!(image == fresh, "frame {i} differs from a fresh render");
+    }
+}

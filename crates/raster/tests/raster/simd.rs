@@ -3,7 +3,8 @@
 use super::*;
 use illume_lighting::{Attenuation, Directional, Point, Spot};
 use illume_raster::pipeline::{self, DrawParams, Progress};
-use illume_raster::shading::{Flat, Gouraud, PhongLanes, PhongShading, ShadeContext, Shader};
+use illume_raster::shading::{Flat, Gouraud, GouraudLanes, PhongLanes, PhongShading, ShadeContext, Shader};
+use illume_raster::simd::LANES;
 use illume_raster::Framebuffer;
 use illume_scene::builtin;
 
@@ -92,6 +93,8 @@ fn simd_and_scalar_loops_give_the_same_bits() {
             assert!(a == b, "PhongShading {specular:?} on {}", object.name);
             let [a, b] = both(&Gouraud { ctx, two_sided: true }, object, clip_from_world, w, h);
             assert!(a == b, "Gouraud on {}", object.name);
+            let [a, b] = both(&GouraudLanes::new(ctx, true), object, clip_from_world, w, h);
+            assert!(a == b, "GouraudLanes on {}", object.name);
             let [a, b] = both(&Flat { ctx }, object, clip_from_world, w, h);
             assert!(a == b, "Flat on {}", object.name);
         }
@@ -124,15 +127,66 @@ fn lanes_match_the_lighting_crate_per_pixel() {
             eye: cam.eye,
             mirroring: false,
         };
-        let [fast, _] = both(&PhongLanes::new(ctx), &teapot, clip_from_world, w, h);
-        let [generic, _] = both(&PhongShading { ctx }, &teapot, clip_from_world, w, h);
-        let mut worst = 0.0f32;
-        for (a, b) in fast.chunks(4).zip(generic.chunks(4)) {
-            assert_eq!(a[3], b[3], "same coverage and depth");
-            for i in 0..3 {
-                worst = worst.max((f32::from_bits(a[i]) - f32::from_bits(b[i])).abs());
+        let worst = |fast: [Vec<u32>; 2], generic: [Vec<u32>; 2]| {
+            let mut worst = 0.0f32;
+            for (a, b) in fast[0].chunks(4).zip(generic[0].chunks(4)) {
+                assert_eq!(a[3], b[3], "same coverage and depth");
+                for i in 0..3 {
+                    worst = worst.max((f32::from_bits(a[i]) - f32::from_bits(b[i])).abs());
+                }
+            }
+            worst
+        };
+        let phong = worst(
+            both(&PhongLanes::new(ctx), &teapot, clip_from_world, w, h),
+            both(&PhongShading { ctx }, &teapot, clip_from_world, w, h),
+        );
+        assert!(phong < 1e-4, "Phong shading, {specular:?} p = {shininess}: worst {phong}");
+        let gouraud = worst(
+            both(&GouraudLanes::new(ctx, true), &teapot, clip_from_world, w, h),
+            both(&Gouraud { ctx, two_sided: true }, &teapot, clip_from_world, w, h),
+        );
+        assert!(gouraud < 1e-4, "Gouraud shading, {specular:?} p = {shininess}: worst {gouraud}");
+    }
+}
+
+#[test]
+fn batched_vertex_stage_matches_one_vertex_at_a_time() {
+    // GouraudLanes shades vertices eight at a time in the pipeline; its one-vertex path must
+    // give the same colours, bit for bit, front and back, whatever the group a vertex is in.
+    let lights: Vec<Light> = vec![
+        Directional::new(Vec3::new(-0.4, -1.0, -0.6), Rgb::new(0.6, 0.6, 0.5)).into(),
+        Point::new(Vec3::new(1.5, 1.0, 2.0), Rgb::new(0.3, 0.3, 0.5)).into(),
+        Spot::new(Vec3::new(0.0, 3.0, 0.5), Vec3::NEG_Y, 25f32.to_radians(), Rgb::splat(0.5)).into(),
+    ];
+    let mesh = builtin::teapot(6);
+    let normals = mesh.normals.clone().expect("the teapot has normals");
+    let m = Material { shininess: 23.0, ..Material::default() };
+    for specular in [Specular::Phong, Specular::BlinnPhong] {
+        let model = PhongIllumination { specular, terms: Terms::ALL };
+        let ctx = ShadeContext {
+            model: &model,
+            material: &m,
+            lights: &lights,
+            ambient: Rgb::splat(0.1),
+            eye: Vec3::new(0.4, 1.6, 3.2),
+            mirroring: false,
+        };
+        let shader = GouraudLanes::new(ctx, true);
+        let bits = |c: Rgb| [c.r.to_bits(), c.g.to_bits(), c.b.to_bits()];
+        let mut lit = 0;
+        for (p, n) in mesh.positions.chunks(LANES).zip(normals.chunks(LANES)) {
+            let at = |k: usize| k.min(p.len() - 1);
+            let group = shader.vertices(std::array::from_fn(|k| p[at(k)]), std::array::from_fn(|k| n[at(k)]));
+            for k in 0..p.len() {
+                let one = shader.vertex(p[k], n[k]);
+                let (a, b) = (shader.varying(&group[k], true), shader.varying(&one, true));
+                assert_eq!(bits(a), bits(b), "front colour of vertex {k} of a group");
+                let (a, b) = (shader.varying(&group[k], false), shader.varying(&one, false));
+                assert_eq!(bits(a), bits(b), "back colour of vertex {k} of a group");
+                lit += (b.r > 0.2) as usize;
             }
         }
-        assert!(worst < 1e-4, "{specular:?} p = {shininess}: worst {worst}");
+        assert!(lit > 10, "some vertices are lit");
     }
 }
