@@ -187,7 +187,11 @@ impl Framebuffer {
                     let tw = tile.width as usize;
                     for (row, src) in tile.color.chunks_exact(tw).enumerate() {
                         let at = row * w as usize + tile.x0 as usize;
-                        band[at..at + tw].copy_from_slice(src);
+                        match tile.blank {
+                            // A blank tile's colour is known: write it, reading nothing.
+                            Some(c) => band[at..at + tw].fill(c),
+                            None => band[at..at + tw].copy_from_slice(src),
+                        }
                     }
                 }
             });

@@ -54,7 +54,7 @@ use illume_lighting::{Glossy, Mirror, Reflection, ReflectionModel, Refraction};
 use illume_scene::{Background, InputError, Mesh, Object, Scene, ShadingModel};
 use pipeline::{DrawParams, Progress};
 use post::gbuffer::GBufferTargets;
-use shading::{Flat, Gouraud, GouraudLanes, PhongLanes, PhongShading, ShadeContext};
+use shading::{Flat, FlatLanes, Gouraud, GouraudLanes, PhongLanes, PhongShading, ShadeContext};
 
 /// Renders `scene` with `settings`; see [`render_with_progress`].
 pub fn render(scene: &Scene, settings: &RenderSettings) -> Result<Image, InputError> {
@@ -183,7 +183,11 @@ pub fn render_samples_into(
                 let ctx = shade_context(scene, object, model, camera.eye);
                 pipeline::draw(fb, &PhongLanes::new(ctx), &params, &progress)
             }
-            // So has Gouraud shading of it, per vertex.
+            // So have flat shading of it, per triangle, and Gouraud shading, per vertex.
+            Reflection::Phong(model) if object.shading == ShadingModel::Flat => {
+                let ctx = shade_context(scene, object, model, camera.eye);
+                pipeline::draw(fb, &FlatLanes::new(ctx), &params, &progress)
+            }
             Reflection::Phong(model) if object.shading == ShadingModel::Gouraud => {
                 let ctx = shade_context(scene, object, model, camera.eye);
                 let shader = GouraudLanes::new(ctx, !settings.cull_back_faces);

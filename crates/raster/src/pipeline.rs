@@ -344,26 +344,21 @@ fn setup_triangles<S: Shader>(shader: &S, ctx: &SetupContext<S::Vertex>, tris: &
     let mut setups = Vec::with_capacity(tris.len());
     // (tile, setup index) pairs, sorted by tile below.
     let mut pairs: Vec<(u32, u32)> = Vec::with_capacity(tris.len() * 2);
-    for tri in tris {
-        let [a, b, c] = tri.map(|i| &ctx.verts[i as usize]);
+    // Trivial reject and culling first; a shader with batched faces then gets the faces of
+    // the triangles that are left, LANES at a time.
+    let mut kept: Vec<(u32, bool)> = Vec::with_capacity(tris.len());
+    for (k, tri) in tris.iter().enumerate() {
+        if let Some(front) = kept_side(ctx, tri) {
+            kept.push((k as u32, front));
+        }
+    }
+    let faces = if S::FACE_BATCHED { batched_faces(shader, ctx, tris, &kept) } else { Vec::new() };
+    for (n, &(k, front)) in kept.iter().enumerate() {
+        let [a, b, c] = tris[k as usize].map(|i| &ctx.verts[i as usize]);
         let codes = [a.code, b.code, c.code];
-        if codes[0] & codes[1] & codes[2] != 0 {
-            continue;
-        }
         let clip = [a.clip, b.clip, c.clip];
-        // Orientation of the projected triangle from homogeneous coordinates: valid even
-        // for corners behind the eye. Positive is counter-clockwise on screen.
-        let h = clip.map(|v| glam::Vec3::new(v.x, v.y, v.w));
-        let det = h[0].dot(h[1].cross(h[2]));
-        if det == 0.0 || !det.is_finite() {
-            continue;
-        }
-        let front = (det > 0.0) != ctx.mirroring;
-        if ctx.cull && !front {
-            continue;
-        }
         let corners = [&a.out, &b.out, &c.out];
-        let mut face: Option<S::Face> = None;
+        let mut face: Option<S::Face> = if S::FACE_BATCHED { Some(faces[n]) } else { None };
         let mut out = Emit { setups: &mut setups, pairs: &mut pairs };
 
         if codes[0] | codes[1] | codes[2] == 0 {
@@ -395,6 +390,46 @@ fn setup_triangles<S: Shader>(shader: &S, ctx: &SetupContext<S::Vertex>, tris: &
         }
     }
     Unbinned { setups, pairs }
+}
+
+/// Whether triangle `tri` is drawn at all (not entirely outside one clip plane, not
+/// degenerate, not culled), and if so whether the camera sees its front.
+#[inline]
+fn kept_side<V>(ctx: &SetupContext<V>, tri: &[u32; 3]) -> Option<bool> {
+    let [a, b, c] = tri.map(|i| &ctx.verts[i as usize]);
+    if a.code & b.code & c.code != 0 {
+        return None;
+    }
+    // Orientation of the projected triangle from homogeneous coordinates: valid even for
+    // corners behind the eye. Positive is counter-clockwise on screen.
+    let h = [a.clip, b.clip, c.clip].map(|v| glam::Vec3::new(v.x, v.y, v.w));
+    let det = h[0].dot(h[1].cross(h[2]));
+    if det == 0.0 || !det.is_finite() {
+        return None;
+    }
+    let front = (det > 0.0) != ctx.mirroring;
+    if ctx.cull && !front {
+        return None;
+    }
+    Some(front)
+}
+
+/// The faces of the `kept` triangles of `tris`, through [`Shader::faces`] in groups of
+/// [`LANES`] (a short last group repeats its last triangle).
+fn batched_faces<S: Shader>(
+    shader: &S,
+    ctx: &SetupContext<S::Vertex>,
+    tris: &[[u32; 3]],
+    kept: &[(u32, bool)],
+) -> Vec<S::Face> {
+    let mut faces = Vec::with_capacity(kept.len());
+    for group in kept.chunks(LANES) {
+        let at = |j: usize| group[j.min(group.len() - 1)];
+        let corners = std::array::from_fn(|j| tris[at(j).0 as usize].map(|i| &ctx.verts[i as usize].out));
+        let out = shader.faces(corners, std::array::from_fn(|j| at(j).1));
+        faces.extend_from_slice(&out[..group.len()]);
+    }
+    faces
 }
 
 /// Binning: a counting sort of the chunk's (tile, triangle) pairs by tile; stable, so each

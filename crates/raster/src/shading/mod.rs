@@ -15,12 +15,14 @@
 //! lighting, so back faces are lit as the side they are.
 
 mod flat;
+mod flat_lanes;
 mod gouraud;
 mod gouraud_lanes;
 mod phong;
 mod phong_lanes;
 
 pub use flat::Flat;
+pub use flat_lanes::FlatLanes;
 pub use gouraud::{Gouraud, VertexColors};
 pub use gouraud_lanes::GouraudLanes;
 pub use phong::{PhongShading, PositionNormal};
@@ -85,6 +87,21 @@ pub trait Shader: Sync {
 
     /// The per-triangle stage; `front` tells whether the camera sees the front side.
     fn face(&self, corners: [&Self::Vertex; 3], front: bool) -> Self::Face;
+
+    /// Whether triangle setup should compute faces [`LANES`](crate::simd::LANES) at a time
+    /// through [`Shader::faces`] (worth it where `face` is expensive).
+    const FACE_BATCHED: bool = false;
+
+    /// The per-triangle stage for [`LANES`](crate::simd::LANES) triangles at once. Must give
+    /// what [`Shader::face`] gives for each, bit for bit; the default calls it.
+    #[inline]
+    fn faces(
+        &self,
+        corners: [[&Self::Vertex; 3]; crate::simd::LANES],
+        front: [bool; crate::simd::LANES],
+    ) -> [Self::Face; crate::simd::LANES] {
+        std::array::from_fn(|k| self.face(corners[k], front[k]))
+    }
 
     /// What one corner contributes to the interpolation.
     fn varying(&self, vertex: &Self::Vertex, front: bool) -> Self::Varying;

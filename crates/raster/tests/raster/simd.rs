@@ -3,7 +3,9 @@
 use super::*;
 use illume_lighting::{Attenuation, Directional, Point, Spot};
 use illume_raster::pipeline::{self, DrawParams, Progress};
-use illume_raster::shading::{Flat, Gouraud, GouraudLanes, PhongLanes, PhongShading, ShadeContext, Shader};
+use illume_raster::shading::{
+    Flat, FlatLanes, Gouraud, GouraudLanes, PhongLanes, PhongShading, ShadeContext, Shader,
+};
 use illume_raster::simd::LANES;
 use illume_raster::Framebuffer;
 use illume_scene::builtin;
@@ -97,6 +99,8 @@ fn simd_and_scalar_loops_give_the_same_bits() {
             assert!(a == b, "GouraudLanes on {}", object.name);
             let [a, b] = both(&Flat { ctx }, object, clip_from_world, w, h);
             assert!(a == b, "Flat on {}", object.name);
+            let [a, b] = both(&FlatLanes::new(ctx), object, clip_from_world, w, h);
+            assert!(a == b, "FlatLanes on {}", object.name);
         }
     }
 }
@@ -147,6 +151,11 @@ fn lanes_match_the_lighting_crate_per_pixel() {
             both(&Gouraud { ctx, two_sided: true }, &teapot, clip_from_world, w, h),
         );
         assert!(gouraud < 1e-4, "Gouraud shading, {specular:?} p = {shininess}: worst {gouraud}");
+        let flat = worst(
+            both(&FlatLanes::new(ctx), &teapot, clip_from_world, w, h),
+            both(&Flat { ctx }, &teapot, clip_from_world, w, h),
+        );
+        assert!(flat < 1e-4, "flat shading, {specular:?} p = {shininess}: worst {flat}");
     }
 }
 
@@ -188,5 +197,45 @@ fn batched_vertex_stage_matches_one_vertex_at_a_time() {
             }
         }
         assert!(lit > 10, "some vertices are lit");
+    }
+}
+
+#[test]
+fn batched_faces_match_one_face_at_a_time() {
+    // FlatLanes shades triangles eight at a time in triangle setup; its one-triangle path
+    // must give the same colour, bit for bit, for either side and a mirroring transform.
+    let lights: Vec<Light> = vec![
+        Directional::new(Vec3::new(-0.4, -1.0, -0.6), Rgb::new(0.6, 0.6, 0.5)).into(),
+        Point::new(Vec3::new(1.5, 1.0, 2.0), Rgb::new(0.3, 0.3, 0.5)).into(),
+        Spot::new(Vec3::new(0.0, 3.0, 0.5), Vec3::NEG_Y, 25f32.to_radians(), Rgb::splat(0.5)).into(),
+    ];
+    let mesh = builtin::teapot(6);
+    let m = Material { shininess: 23.0, ..Material::default() };
+    for (specular, mirroring) in [(Specular::Phong, false), (Specular::BlinnPhong, true)] {
+        let model = PhongIllumination { specular, terms: Terms::ALL };
+        let ctx = ShadeContext {
+            model: &model,
+            material: &m,
+            lights: &lights,
+            ambient: Rgb::splat(0.1),
+            eye: Vec3::new(0.4, 1.6, 3.2),
+            mirroring,
+        };
+        let shader = FlatLanes::new(ctx);
+        let bits = |c: Rgb| [c.r.to_bits(), c.g.to_bits(), c.b.to_bits()];
+        let corners: Vec<[&Vec3; 3]> =
+            mesh.indices.iter().map(|t| t.map(|i| &mesh.positions[i as usize])).collect();
+        let mut lit = 0;
+        for (g, group) in corners.chunks(LANES).enumerate() {
+            let at = |k: usize| group[k.min(group.len() - 1)];
+            let front = std::array::from_fn(|k| (g + k) % 3 != 0);
+            let faces = shader.faces(std::array::from_fn(at), front);
+            for k in 0..group.len() {
+                let one = shader.face(group[k], front[k]);
+                assert_eq!(bits(faces[k]), bits(one), "face {k} of group {g}");
+                lit += (one.r > 0.2) as usize;
+            }
+        }
+        assert!(lit > 10, "some faces are lit");
     }
 }
