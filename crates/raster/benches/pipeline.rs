@@ -8,17 +8,19 @@
 //! | `setup` | triangle setup (reject, cull, clip, edge functions, face stage, tile lists) of every triangle, chunk after chunk | one |
 //! | `bin` | binning (the counting sort by tile) of every set-up chunk | one |
 //! | `raster` | the tile raster of every set-up triangle into a cleared frame, per shading model | all |
-//! | `fragment` | the per-pixel shading of 4096 fragments: Phong shading of Blinn-Phong, eight at a time and one at a time, and Gouraud's colour interpolation | one |
+//! | `fragment` | the per-pixel shading of 4096 fragments: Phong shading of Blinn-Phong from queued fragments eight at a time, from packed attribute lanes (what the renderer does), and one at a time; Gouraud's colour interpolation | one |
 //! | `frame` | a whole frame, as `illume bench` times it (clear, draw, resolve) | all |
 //!
 //! Run with `cargo bench -p illume-raster`; throughputs are per triangle or per fragment.
 
 use criterion::{criterion_group, criterion_main, BatchSize, Criterion, Throughput};
 use illume_lighting::{Directional, Light, PhongIllumination, Point, Reflection, Rgb, Specular, Terms};
-use illume_raster::pipeline::{DrawParams, Stages, CHUNK};
+use illume_raster::pipeline::{Chunk, DrawParams, Stages, CHUNK};
 use illume_raster::shading::{
-    Flat, Fragment, Gouraud, PhongLanes, PhongShading, PositionNormal, ShadeContext, Shader,
+    FlatLanes, Fragment, Gouraud, GouraudLanes, LaneShader, PhongLanes, PhongShading, PositionNormal,
+    ShadeContext, Shader, ATTRIBUTES,
 };
+use illume_raster::simd::F32x8;
 use illume_raster::{render_into, render_samples, Framebuffer, Image, RenderSettings};
 use illume_scene::builtin::{self, Detail};
 use illume_scene::{Camera, Scene, ShadingModel};
@@ -116,7 +118,13 @@ impl Fixture {
 }
 
 /// The vertex stage and the tile raster of one shading model.
-fn per_shader<S: Shader>(c: &mut Criterion, f: &Fixture, name: &str, shader: &S) {
+fn per_shader<S: Shader>(
+    c: &mut Criterion,
+    f: &Fixture,
+    name: &str,
+    shader: &S,
+    raster: impl Fn(&Stages<S>, &mut Framebuffer, &[Chunk<S>]),
+) {
     let params = f.params();
     let fb = f.framebuffer();
     let vertices = params.mesh.positions.len() as u64;
@@ -137,7 +145,7 @@ fn per_shader<S: Shader>(c: &mut Criterion, f: &Fixture, name: &str, shader: &S)
             || f.framebuffer(),
             |fb| {
                 for c in &chunks {
-                    stages.raster(fb, c, 1.0);
+                    raster(&stages, fb, c);
                 }
             },
             BatchSize::PerIteration,
@@ -149,9 +157,10 @@ fn per_shader<S: Shader>(c: &mut Criterion, f: &Fixture, name: &str, shader: &S)
 fn stages(c: &mut Criterion) {
     let f = Fixture::new();
     let ctx = f.ctx();
-    per_shader(c, &f, "flat", &Flat { ctx });
-    per_shader(c, &f, "gouraud", &Gouraud { ctx, two_sided: true });
-    per_shader(c, &f, "phong", &PhongLanes::new(ctx));
+    // The shaders `illume render` uses for the Phong illumination model.
+    per_shader(c, &f, "flat", &FlatLanes::new(ctx), |s, fb, c| s.raster(fb, c, 1.0));
+    per_shader(c, &f, "gouraud", &GouraudLanes::new(ctx, true), |s, fb, c| s.raster(fb, c, 1.0));
+    per_shader(c, &f, "phong", &PhongLanes::new(ctx), |s, fb, c| s.raster_packed(fb, c, 1.0));
 
     // Setup and binning of every triangle, one thread, with the Phong shader's varyings.
     let params = f.params();
@@ -219,6 +228,27 @@ fn fragments(c: &mut Criterion) {
         b.iter(|| {
             for (fr, o) in frags.chunks(8).zip(out.chunks_mut(8)) {
                 lanes.fragments(fr, o);
+            }
+            black_box(&out);
+        })
+    });
+    // The packed path: attributes interpolated eight at a time, then shaded eight at a time.
+    let attrs: Vec<[F32x8; ATTRIBUTES]> = corners
+        .iter()
+        .flat_map(|c| {
+            weights.chunks(8).map(|w| {
+                let b = [0, 1, 2].map(|i| F32x8::new(std::array::from_fn(|k| w[k][i])));
+                lanes.attributes(&(), c, b)
+            })
+        })
+        .collect();
+    g.bench_function("phong packed lanes", |b| {
+        b.iter(|| {
+            for (a, o) in attrs.iter().zip(out.chunks_mut(8)) {
+                let c = lanes.shade_lanes(*a).map(|v| v.to_array());
+                for (k, o) in o.iter_mut().enumerate() {
+                    *o = Rgb::new(c[0][k], c[1][k], c[2][k]);
+                }
             }
             black_box(&out);
         })

@@ -187,11 +187,9 @@ impl Framebuffer {
                     let tw = tile.width as usize;
                     for (row, src) in tile.color.chunks_exact(tw).enumerate() {
                         let at = row * w as usize + tile.x0 as usize;
-                        match tile.blank {
-                            // A blank tile's colour is known: write it, reading nothing.
-                            Some(c) => band[at..at + tw].fill(c),
-                            None => band[at..at + tw].copy_from_slice(src),
-                        }
+                        // A blank tile's rows are all its first row, which stays in cache.
+                        let src = if tile.blank.is_some() { &tile.color[..tw] } else { src };
+                        band[at..at + tw].copy_from_slice(src);
                     }
                 }
             });

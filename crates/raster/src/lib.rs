@@ -181,7 +181,7 @@ pub fn render_samples_into(
             // Phong shading of the Phong illumination model has its own SIMD pixel loop.
             Reflection::Phong(model) if object.shading == ShadingModel::Phong => {
                 let ctx = shade_context(scene, object, model, camera.eye);
-                pipeline::draw(fb, &PhongLanes::new(ctx), &params, &progress)
+                pipeline::draw_lanes(fb, &PhongLanes::new(ctx), &params, &progress)
             }
             // So have flat shading of it, per triangle, and Gouraud shading, per vertex.
             Reflection::Phong(model) if object.shading == ShadingModel::Flat => {

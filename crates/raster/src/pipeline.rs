@@ -18,7 +18,7 @@
 use crate::clip::{clip_triangle, ClipPlanes, MAX_VERTICES};
 use crate::framebuffer::{Framebuffer, Tile, TILE};
 use crate::setup::{to_fixed, Edges};
-use crate::shading::{Fragment, Shader};
+use crate::shading::{Fragment, LaneShader, Shader, ATTRIBUTES};
 use crate::simd::{F32x8, I32x8, LANES};
 use glam::{Mat4, Vec4};
 use illume_lighting::Rgb;
@@ -100,26 +100,42 @@ pub fn work_units(mesh: &Mesh, fb: &Framebuffer) -> u64 {
 
 /// Draws one object with `shader` into `fb`.
 pub fn draw<S: Shader>(fb: &mut Framebuffer, shader: &S, p: &DrawParams, progress: &Progress) {
-    draw_with::<S, true>(fb, shader, p, progress)
+    draw_with(fb, shader, p, progress, |stages, fb, chunks| {
+        stages.raster_with(fb, chunks, p.opacity, progress)
+    })
+}
+
+/// [`draw`] for a [`LaneShader`]: attributes interpolated eight pixels at a time, the pixels
+/// that pass the depth test packed into full lanes and shaded eight at a time. The same
+/// image as [`draw`] and [`draw_scalar`], bit for bit (the tests check).
+pub fn draw_lanes<S: LaneShader>(fb: &mut Framebuffer, shader: &S, p: &DrawParams, progress: &Progress) {
+    draw_with(fb, shader, p, progress, |stages, fb, chunks| {
+        stages.raster_packed_with(fb, chunks, p.opacity, progress)
+    })
 }
 
 /// [`draw`] with the reference pixel loop: scalar 64-bit edge functions and one
 /// [`Shader::fragment`] call per pixel, no SIMD and no batching. It gives the same image as
 /// [`draw`], bit for bit (the tests check), and is slower.
 pub fn draw_scalar<S: Shader>(fb: &mut Framebuffer, shader: &S, p: &DrawParams, progress: &Progress) {
-    draw_with::<S, false>(fb, shader, p, progress)
+    draw_with(fb, shader, p, progress, |stages, fb, chunks| {
+        stages.for_tiles(fb, chunks, progress, |tile, index| {
+            raster_tile_scalar(shader, tile, index, chunks, p.opacity)
+        })
+    })
 }
 
-fn draw_with<S: Shader, const SIMD: bool>(
+fn draw_with<S: Shader>(
     fb: &mut Framebuffer,
     shader: &S,
     p: &DrawParams,
     progress: &Progress,
+    raster: impl Fn(&Stages<S>, &mut Framebuffer, &[Chunk<S>]),
 ) {
     let stages = Stages::vertex(fb, shader, p);
     for batch in p.mesh.indices.chunks(BATCH) {
         let chunks = stages.setup_batch(batch);
-        stages.raster_with::<SIMD>(fb, &chunks, p.opacity, progress);
+        raster(&stages, fb, &chunks);
     }
     if p.mesh.indices.is_empty() {
         for _ in 0..fb.tiles.len() {
@@ -203,28 +219,54 @@ impl<'a, S: Shader> Stages<'a, S> {
     /// the same size, that [`Stages::vertex`] was given): per tile in parallel, edge tests,
     /// depth test and the shader's fragment stage, with `opacity` as in [`DrawParams`].
     pub fn raster(&self, fb: &mut Framebuffer, chunks: &[Chunk<S>], opacity: f32) {
-        self.raster_with::<true>(fb, chunks, opacity, &Progress::new(0, None));
+        self.raster_with(fb, chunks, opacity, &Progress::new(0, None));
     }
 
-    fn raster_with<const SIMD: bool>(
+    fn raster_with(&self, fb: &mut Framebuffer, chunks: &[Chunk<S>], opacity: f32, progress: &Progress) {
+        let shader = self.shader;
+        self.for_tiles(fb, chunks, progress, |tile, index| {
+            raster_tile(shader, tile, index, chunks, opacity, &mut Fragments::new(opacity))
+        });
+    }
+
+    /// Runs `raster(tile, index)` on every tile in parallel, after marking the tiles that
+    /// something is binned into as no longer blank.
+    fn for_tiles(
+        &self,
+        fb: &mut Framebuffer,
+        chunks: &[Chunk<S>],
+        progress: &Progress,
+        raster: impl Fn(&mut Tile, usize) + Sync,
+    ) {
+        assert_eq!(fb.tiles.len(), self.tile_count, "the framebuffer the stages were set up for");
+        fb.tiles.par_iter_mut().enumerate().for_each(|(index, tile)| {
+            if tile.blank.is_some() && chunks.iter().any(|c| !c.bin(index).is_empty()) {
+                tile.blank = None;
+            }
+            raster(tile, index);
+            progress.tick();
+        });
+    }
+}
+
+impl<S: LaneShader> Stages<'_, S> {
+    /// [`Stages::raster`] as [`draw_lanes`] does it: attributes interpolated in lanes and
+    /// the pixels that pass packed into full lanes.
+    pub fn raster_packed(&self, fb: &mut Framebuffer, chunks: &[Chunk<S>], opacity: f32) {
+        self.raster_packed_with(fb, chunks, opacity, &Progress::new(0, None));
+    }
+
+    fn raster_packed_with(
         &self,
         fb: &mut Framebuffer,
         chunks: &[Chunk<S>],
         opacity: f32,
         progress: &Progress,
     ) {
-        assert_eq!(fb.tiles.len(), self.tile_count, "the framebuffer the stages were set up for");
         let shader = self.shader;
-        fb.tiles.par_iter_mut().enumerate().for_each(|(index, tile)| {
-            if tile.blank.is_some() && chunks.iter().any(|c| !c.bin(index).is_empty()) {
-                tile.blank = None;
-            }
-            if SIMD {
-                raster_tile(shader, tile, index, chunks, opacity);
-            } else {
-                raster_tile_scalar(shader, tile, index, chunks, opacity);
-            }
-            progress.tick();
+        self.for_tiles(fb, chunks, progress, |tile, index| {
+            let mut sink = Packed { attrs: [[0.0; LANES]; ATTRIBUTES], at: [0; LANES], len: 0, opacity };
+            raster_tile(shader, tile, index, chunks, opacity, &mut sink)
         });
     }
 }
@@ -569,51 +611,167 @@ fn write(color: &mut [Rgb], idx: usize, c: Rgb, opacity: f32) {
     color[idx] = if opacity >= 1.0 { c } else { c * opacity + color[idx] * (1.0 - opacity) };
 }
 
-/// Fragments that passed the depth test, waiting to be shaded as a batch; colours are
-/// written in the order the fragments arrived, so a later triangle still wins.
-struct Queue<'a, S: Shader> {
+/// Where the fast pixel loop sends the pixels of a triangle that passed the depth test.
+trait Sink<'a, S: Shader> {
+    /// The pixels `at + k` for the bits `k` of `bits`, of triangle `s`, with
+    /// perspective-correct barycentrics `b` per lane.
+    fn span(&mut self, shader: &S, s: &'a Setup<S>, at: usize, bits: u32, b: [F32x8; 3], color: &mut [Rgb]);
+    /// One pixel `at` (the 64-bit fallback loop).
+    fn one(&mut self, shader: &S, s: &'a Setup<S>, at: usize, b: [f32; 3], color: &mut [Rgb]);
+    /// Shades and writes whatever is still waiting.
+    fn flush(&mut self, shader: &S, color: &mut [Rgb]);
+}
+
+/// Shades each pixel as it comes ([`Shader::fragment`]) or, for [`Shader::BATCHED`]
+/// shaders, queues fragments and shades them [`LANES`] at a time with
+/// [`Shader::fragments`]; colours are written in the order the fragments arrived, so a
+/// later triangle still wins.
+struct Fragments<'a, S: Shader> {
     frags: Vec<Fragment<'a, S>>,
     at: [usize; LANES],
     colors: [Rgb; LANES],
+    opacity: f32,
 }
 
-impl<'a, S: Shader> Queue<'a, S> {
+impl<'a, S: Shader> Fragments<'a, S> {
+    fn new(opacity: f32) -> Fragments<'a, S> {
+        Fragments {
+            frags: Vec::with_capacity(if S::BATCHED { LANES } else { 0 }),
+            at: [0; LANES],
+            colors: [Rgb::BLACK; LANES],
+            opacity,
+        }
+    }
+}
+
+impl<'a, S: Shader> Sink<'a, S> for Fragments<'a, S> {
     #[inline(always)]
-    fn push(&mut self, shader: &S, color: &mut [Rgb], at: usize, frag: Fragment<'a, S>, opacity: f32) {
-        self.at[self.frags.len()] = at;
-        self.frags.push(frag);
-        if self.frags.len() == LANES {
-            self.flush(shader, color, opacity);
+    fn span(&mut self, shader: &S, s: &'a Setup<S>, at: usize, bits: u32, b: [F32x8; 3], color: &mut [Rgb]) {
+        let b = b.map(|v| v.to_array());
+        let mut bits = bits;
+        while bits != 0 {
+            let k = bits.trailing_zeros() as usize;
+            bits &= bits - 1;
+            self.one(shader, s, at + k, [b[0][k], b[1][k], b[2][k]], color);
         }
     }
 
     #[inline(always)]
-    fn flush(&mut self, shader: &S, color: &mut [Rgb], opacity: f32) {
+    fn one(&mut self, shader: &S, s: &'a Setup<S>, at: usize, b: [f32; 3], color: &mut [Rgb]) {
+        if !S::BATCHED {
+            write(color, at, shader.fragment(&s.face, &s.vary, b), self.opacity);
+            return;
+        }
+        self.at[self.frags.len()] = at;
+        self.frags.push(Fragment { face: &s.face, vary: &s.vary, b });
+        if self.frags.len() == LANES {
+            self.flush(shader, color);
+        }
+    }
+
+    #[inline(always)]
+    fn flush(&mut self, shader: &S, color: &mut [Rgb]) {
         let n = self.frags.len();
         if n == 0 {
             return;
         }
         shader.fragments(&self.frags, &mut self.colors[..n]);
         for k in 0..n {
-            write(color, self.at[k], self.colors[k], opacity);
+            write(color, self.at[k], self.colors[k], self.opacity);
         }
         self.frags.clear();
     }
 }
 
+/// For [`LaneShader`]s: the attributes are interpolated eight pixels at a time, the pixels
+/// that passed are packed (from any number of triangles) into full lanes, and shaded
+/// [`LANES`] at a time; colours are written in the order the pixels arrived.
+struct Packed {
+    attrs: [[f32; LANES]; ATTRIBUTES],
+    at: [usize; LANES],
+    len: usize,
+    opacity: f32,
+}
+
+impl Packed {
+    #[inline(always)]
+    fn push_lane<S: LaneShader>(
+        &mut self,
+        shader: &S,
+        a: &[[f32; LANES]; ATTRIBUTES],
+        k: usize,
+        at: usize,
+        color: &mut [Rgb],
+    ) {
+        for (dst, src) in self.attrs.iter_mut().zip(a) {
+            dst[self.len] = src[k];
+        }
+        self.at[self.len] = at;
+        self.len += 1;
+        if self.len == LANES {
+            self.shade(shader, color);
+        }
+    }
+
+    #[inline(always)]
+    fn shade<S: LaneShader>(&mut self, shader: &S, color: &mut [Rgb]) {
+        // Spare lanes repeat the last pixel.
+        let n = self.len;
+        for a in &mut self.attrs {
+            let last = a[n - 1];
+            a[n..].fill(last);
+        }
+        let c = shader.shade_lanes(self.attrs.map(F32x8::new)).map(|v| v.to_array());
+        for (k, &at) in self.at[..n].iter().enumerate() {
+            write(color, at, Rgb::new(c[0][k], c[1][k], c[2][k]), self.opacity);
+        }
+        self.len = 0;
+    }
+}
+
+impl<'a, S: LaneShader> Sink<'a, S> for Packed {
+    #[inline(always)]
+    fn span(&mut self, shader: &S, s: &'a Setup<S>, at: usize, bits: u32, b: [F32x8; 3], color: &mut [Rgb]) {
+        let a = shader.attributes(&s.face, &s.vary, b).map(|v| v.to_array());
+        let mut bits = bits;
+        while bits != 0 {
+            let k = bits.trailing_zeros() as usize;
+            bits &= bits - 1;
+            self.push_lane(shader, &a, k, at + k, color);
+        }
+    }
+
+    #[inline(always)]
+    fn one(&mut self, shader: &S, s: &'a Setup<S>, at: usize, b: [f32; 3], color: &mut [Rgb]) {
+        let a = shader.attributes(&s.face, &s.vary, b.map(F32x8::splat)).map(|v| v.to_array());
+        self.push_lane(shader, &a, 0, at, color);
+    }
+
+    #[inline(always)]
+    fn flush(&mut self, shader: &S, color: &mut [Rgb]) {
+        if self.len > 0 {
+            self.shade(shader, color);
+        }
+    }
+}
+
 /// The fast pixel loop: rows of [`LANES`] pixels with 32-bit SIMD edge functions where the
 /// triangle's values fit (nearly always; else the 64-bit scalar loop), a SIMD depth test
-/// before any shading, and batched fragments for shaders that ask for them.
-fn raster_tile<S: Shader>(shader: &S, tile: &mut Tile, index: usize, chunks: &[Chunk<S>], opacity: f32) {
+/// before any shading, and the pixels that pass handed to `sink`.
+fn raster_tile<'a, S: Shader, K: Sink<'a, S>>(
+    shader: &S,
+    tile: &mut Tile,
+    index: usize,
+    chunks: &'a [Chunk<S>],
+    opacity: f32,
+    sink: &mut K,
+) {
     let rect = [tile.x0, tile.y0, tile.x0 + tile.width - 1, tile.y0 + tile.height - 1];
     let (tx0, ty0, tw) = (tile.x0, tile.y0, tile.width);
     let (depth, color) = (&mut tile.depth, &mut tile.color);
-    let mut queue: Queue<S> = Queue {
-        frags: Vec::with_capacity(if S::BATCHED { LANES } else { 0 }),
-        at: [0; LANES],
-        colors: [Rgb::BLACK; LANES],
-    };
     let lane_index = I32x8::new([0, 1, 2, 3, 4, 5, 6, 7]);
+    // Blended (transparent) draws test depth but do not write it.
+    let opaque = opacity >= 1.0;
     for chunk in chunks {
         for &i in chunk.bin(index) {
             let s = &chunk.setups[i as usize];
@@ -625,17 +783,6 @@ fn raster_tile<S: Shader>(shader: &S, tile: &mut Tile, index: usize, chunks: &[C
             if x0 > x1 || y0 > y1 {
                 continue;
             }
-            let mut covered = |idx: usize, z: f32, b: [f32; 3], depth: &mut [f32], color: &mut [Rgb]| {
-                // Blended (transparent) draws test depth but do not write it.
-                if opacity >= 1.0 {
-                    depth[idx] = z;
-                }
-                if S::BATCHED {
-                    queue.push(shader, color, idx, Fragment { face: &s.face, vary: &s.vary, b }, opacity);
-                } else {
-                    write(color, idx, shader.fragment(&s.face, &s.vary, b), opacity);
-                }
-            };
             // The last lane the rows reach: x0 + 8k − 1 ≥ x1.
             let x_end = x0 + ((x1 - x0) / LANES as i32 + 1) * LANES as i32 - 1;
             if !fits_i32(e, [x0, y0, x_end, y1]) {
@@ -643,7 +790,10 @@ fn raster_tile<S: Shader>(shader: &S, tile: &mut Tile, index: usize, chunks: &[C
                     let idx = ((y - ty0) * tw + (x - tx0)) as usize;
                     let (z, b) = depth_and_weights(s, l);
                     if z < depth[idx] {
-                        covered(idx, z, b, depth, color);
+                        if opaque {
+                            depth[idx] = z;
+                        }
+                        sink.one(shader, s, idx, b, color);
                     }
                 });
                 continue;
@@ -682,16 +832,18 @@ fn raster_tile<S: Shader>(shader: &S, tile: &mut Tile, index: usize, chunks: &[C
                     if pass == 0 {
                         continue;
                     }
+                    if opaque {
+                        let z = z.to_array();
+                        let mut bits = pass;
+                        while bits != 0 {
+                            let k = bits.trailing_zeros() as usize;
+                            bits &= bits - 1;
+                            depth[at + k] = z[k];
+                        }
+                    }
                     let q = [l[0] * siw[0], l[1] * siw[1], l[2] * siw[2]];
                     let inv_sum = F32x8::splat(1.0) / (q[0] + q[1] + q[2]);
-                    let b = q.map(|q| (q * inv_sum).to_array());
-                    let z = z.to_array();
-                    let mut bits = pass;
-                    while bits != 0 {
-                        let k = bits.trailing_zeros() as usize;
-                        bits &= bits - 1;
-                        covered(at + k, z[k], [b[0][k], b[1][k], b[2][k]], depth, color);
-                    }
+                    sink.span(shader, s, at, pass, q.map(|q| q * inv_sum), color);
                 }
                 row[0] += e.step_y[0];
                 row[1] += e.step_y[1];
@@ -699,7 +851,7 @@ fn raster_tile<S: Shader>(shader: &S, tile: &mut Tile, index: usize, chunks: &[C
             }
         }
     }
-    queue.flush(shader, color, opacity);
+    sink.flush(shader, color);
 }
 
 /// Whether the edge values over the rectangle `r` (inclusive) fit the 32-bit lanes: an

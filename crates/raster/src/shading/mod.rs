@@ -131,6 +131,29 @@ pub trait Shader: Sync {
     }
 }
 
+/// Floats per pixel a [`LaneShader`] interpolates.
+pub const ATTRIBUTES: usize = 6;
+
+/// A shader whose fragment stage works on lanes of interpolated attributes, for
+/// [`pipeline::draw_lanes`](crate::pipeline::draw_lanes): the rasterizer interpolates
+/// [`ATTRIBUTES`] floats per pixel eight pixels at a time, packs the pixels that pass the
+/// depth test (from any number of triangles) into full lanes, and shades them eight at a
+/// time.
+pub trait LaneShader: Shader {
+    /// The attributes at eight pixels of one triangle with perspective-correct barycentric
+    /// coordinates `b`: per lane, bit for bit, what [`Shader::fragment`] interpolates.
+    fn attributes(
+        &self,
+        face: &Self::Face,
+        corners: &[Self::Varying; 3],
+        b: [crate::simd::F32x8; 3],
+    ) -> [crate::simd::F32x8; ATTRIBUTES];
+
+    /// The colours of eight pixels from their attributes: per lane, bit for bit, what
+    /// [`Shader::fragment`] gives.
+    fn shade_lanes(&self, attributes: [crate::simd::F32x8; ATTRIBUTES]) -> [crate::simd::F32x8; 3];
+}
+
 /// A fragment waiting to be shaded: its triangle's face value and corner varyings, and its
 /// perspective-correct barycentric coordinates.
 pub struct Fragment<'a, S: Shader> {

@@ -19,7 +19,7 @@
 //! batched and the scalar path give the same colour, bit for bit.
 
 use super::phong::PositionNormal;
-use super::{Fragment, ShadeContext, Shader};
+use super::{Fragment, LaneShader, ShadeContext, Shader, ATTRIBUTES};
 use crate::simd::{pow, F32x8, Lane, LANES};
 use glam::Vec3;
 use illume_lighting::{Attenuation, Light, PhongIllumination, Rgb, Specular};
@@ -223,5 +223,20 @@ impl Shader for PhongLanes<'_> {
                 *o = Rgb::new(c[0][k], c[1][k], c[2][k]);
             }
         }
+    }
+}
+
+impl LaneShader for PhongLanes<'_> {
+    #[inline(always)]
+    fn attributes(&self, _face: &(), c: &[PositionNormal; 3], b: [F32x8; 3]) -> [F32x8; ATTRIBUTES] {
+        let splat = |v: Vec3| [F32x8::splat(v.x), F32x8::splat(v.y), F32x8::splat(v.z)];
+        let p = interpolate(|i| splat(c[i].position), b);
+        let n = interpolate(|i| splat(c[i].normal), b);
+        [p[0], p[1], p[2], n[0], n[1], n[2]]
+    }
+
+    #[inline(always)]
+    fn shade_lanes(&self, a: [F32x8; ATTRIBUTES]) -> [F32x8; 3] {
+        self.shade::<F32x8>([a[0], a[1], a[2]], [a[3], a[4], a[5]])
     }
 }

@@ -51,6 +51,34 @@ fn both_with_opacity<S: Shader>(
     [bits(true), bits(false)]
 }
 
+/// [`pipeline::draw_lanes`]'s colour and depth bits.
+fn packed_bits<S: illume_raster::shading::LaneShader>(
+    shader: &S,
+    object: &Object,
+    clip_from_world: Mat4,
+    w: i32,
+    h: i32,
+    opacity: f32,
+) -> Vec<u32> {
+    let params = DrawParams {
+        mesh: &object.mesh,
+        transform: &object.transform,
+        clip_from_world,
+        cull_back_faces: false,
+        opacity,
+    };
+    let mut fb = Framebuffer::new(w, h, Rgb::BLACK);
+    pipeline::draw_lanes(&mut fb, shader, &params, &Progress::new(0, None));
+    let mut out = vec![];
+    for y in 0..h {
+        for x in 0..w {
+            let c = fb.sample(x, y);
+            out.extend([c.r.to_bits(), c.g.to_bits(), c.b.to_bits(), fb.depth(x, y).to_bits()]);
+        }
+    }
+    out
+}
+
 #[test]
 fn simd_and_scalar_loops_give_the_same_bits() {
     let lights: Vec<Light> = vec![
@@ -87,6 +115,11 @@ fn simd_and_scalar_loops_give_the_same_bits() {
             };
             let [a, b] = both(&PhongLanes::new(ctx), object, clip_from_world, w, h);
             assert!(a == b, "PhongLanes {specular:?} on {}", object.name);
+            for opacity in [1.0, 0.4] {
+                let packed = packed_bits(&PhongLanes::new(ctx), object, clip_from_world, w, h, opacity);
+                let [_, b] = both_with_opacity(&PhongLanes::new(ctx), object, clip_from_world, w, h, opacity);
+                assert!(packed == b, "PhongLanes packed, opacity {opacity}, {specular:?} on {}", object.name);
+            }
             assert!(a.chunks(4).filter(|p| f32::from_bits(p[3]).is_finite()).count() > 2000);
             // Blended (transparent) draws: colours are blended in fragment order.
             let [a, b] = both_with_opacity(&PhongLanes::new(ctx), object, clip_from_world, w, h, 0.4);
