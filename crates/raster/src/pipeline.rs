@@ -306,20 +306,25 @@ fn vertex_stage<S: Shader>(
         Vert { clip, code, projected, out }
     };
     let n = mesh.positions.len();
-    if S::VERTEX_BATCHED {
-        // Groups of LANES vertices; a short last group repeats its last vertex.
-        return (0..n.div_ceil(LANES))
-            .into_par_iter()
-            .flat_map_iter(|g| {
-                let at = |k: usize| (g * LANES + k).min(n - 1);
-                let w: [(glam::Vec3, glam::Vec3); LANES] = std::array::from_fn(|k| world(at(k)));
-                let out = shader.vertices(w.map(|w| w.0), w.map(|w| w.1));
-                let count = (n - g * LANES).min(LANES);
-                (0..count).map(move |k| vert(w[k].0, out[k]))
-            })
-            .collect();
-    }
     let mut verts = Vec::with_capacity(n);
+    if S::VERTEX_BATCHED {
+        // The shader's outputs in groups of LANES vertices (a short last group repeats its
+        // last vertex), then the vertices; both collected in place, in order.
+        let mut groups = Vec::with_capacity(n.div_ceil(LANES));
+        (0..n.div_ceil(LANES))
+            .into_par_iter()
+            .map(|g| {
+                let w: [(glam::Vec3, glam::Vec3); LANES] =
+                    std::array::from_fn(|k| world((g * LANES + k).min(n - 1)));
+                shader.vertices(w.map(|w| w.0), w.map(|w| w.1))
+            })
+            .collect_into_vec(&mut groups);
+        (0..n)
+            .into_par_iter()
+            .map(|i| vert(t.point(mesh.positions[i]), groups[i / LANES][i % LANES]))
+            .collect_into_vec(&mut verts);
+        return verts;
+    }
     (0..n)
         .into_par_iter()
         .map(|i| {
