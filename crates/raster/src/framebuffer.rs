@@ -71,6 +71,9 @@ pub struct Framebuffer {
     /// Row-major tiles; written only inside this crate, so that which tiles are blank is
     /// known (see [`Framebuffer::tiles`]).
     pub(crate) tiles: Vec<Tile>,
+    /// What the outline pass keeps between frames rendered into this framebuffer (its
+    /// G-buffer target and marks): allocated on the first frame with outlines.
+    pub(crate) outline: Option<Box<crate::post::outline::OutlineScratch>>,
 }
 
 impl Framebuffer {
@@ -96,7 +99,7 @@ impl Framebuffer {
                 });
             }
         }
-        Framebuffer { width, height, tiles_x, tiles_y, tiles }
+        Framebuffer { width, height, tiles_x, tiles_y, tiles, outline: None }
     }
 
     /// The tiles, row-major (`ty · tiles_x + tx`), each with its samples row-major.
@@ -163,6 +166,24 @@ impl Framebuffer {
             t.color.fill(background);
             t.depth.fill(f32::INFINITY);
             t.blank = Some(background);
+        });
+    }
+
+    /// Sets each sample's depth to the next f32 above `other`'s (same size): redrawing the
+    /// geometry that left `other`'s depth, in the same order, with the strict test `z < depth`,
+    /// then passes exactly the first fragment at each sample's nearest depth, the one that
+    /// ended up visible, and no hidden one (a depth pre-pass). Colours are unchanged.
+    pub fn prime_depth(&mut self, other: &Framebuffer) {
+        assert!(self.width == other.width && self.height == other.height);
+        self.tiles.par_iter_mut().zip(&other.tiles).for_each(|(t, o)| {
+            let mut drawn = false;
+            for (d, &z) in t.depth.iter_mut().zip(&o.depth) {
+                *d = z.next_up();
+                drawn |= z < f32::INFINITY;
+            }
+            if drawn {
+                t.blank = None;
+            }
         });
     }
 

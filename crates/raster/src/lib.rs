@@ -53,7 +53,7 @@ pub use settings::RenderSettings;
 use illume_lighting::{Glossy, Mirror, Reflection, ReflectionModel, Refraction};
 use illume_scene::{Background, InputError, Mesh, Object, Scene, ShadingModel};
 use pipeline::{DrawParams, Progress};
-use post::gbuffer::GBufferTargets;
+use post::outline::OutlineScratch;
 use shading::{Flat, FlatLanes, Gouraud, GouraudLanes, PhongLanes, PhongShading, ShadeContext};
 
 /// Renders `scene` with `settings`; see [`render_with_progress`].
@@ -116,6 +116,13 @@ pub fn render_samples_into(
     let outlines = scene.objects.iter().any(|o| o.is_outlined());
     if outlines {
         scene.outline.validate()?;
+        let opaque = scene.objects.iter().filter(|o| o.material.opacity >= 1.0).count();
+        if opaque as u64 >= post::gbuffer::MAX_ID as u64 {
+            return Err(InputError::at_key(
+                "object",
+                format!("with outlines, at most {} opaque objects, not {opaque}", post::gbuffer::MAX_ID - 1),
+            ));
+        }
         let extra = settings.width as u64 * settings.height as u64 * settings.samples as u64;
         let bytes = settings.memory_needed() + extra * post::gbuffer::BYTES_PER_SAMPLE;
         if bytes > settings::MAX_BYTES {
@@ -146,12 +153,12 @@ pub fn render_samples_into(
         *fb = Framebuffer::new(w, h, background);
     }
     let fb = &mut *fb;
-    // The G-buffer passes draw the opaque objects twice more.
+    // The G-buffer pass draws the opaque objects once more.
     let total = scene
         .objects
         .iter()
         .map(|o| {
-            let passes = if outlines && o.material.opacity >= 1.0 { 3 } else { 1 };
+            let passes = if outlines && o.material.opacity >= 1.0 { 2 } else { 1 };
             passes * pipeline::work_units(&o.mesh, fb)
         })
         .sum();
@@ -166,17 +173,33 @@ pub fn render_samples_into(
             camera.eye,
         );
     }
-    let mut gbuffer = outlines.then(|| GBufferTargets::new(fb.width, fb.height, view_from_world));
+    // The outline scratch (G-buffer target, marks) is kept in `fb` from frame to frame; it is
+    // taken out while `fb` is drawn into.
+    let mut scratch = outlines.then(|| {
+        let mut s = fb.outline.take().unwrap_or_else(|| Box::new(OutlineScratch::new(fb.width, fb.height)));
+        // Gives the G-buffer `fb`'s cleared depth; `fb` gets it back, primed, below.
+        s.gbuffer.reset(fb, view_from_world);
+        s
+    });
+    let order = draw_order(scene, view_from_world);
+    let params = |object, sorted| draw_params(object, sorted, clip_from_world, settings);
     // outlined[id]: id 0 is the background, objects are numbered in draw order from 1.
     let mut outlined = vec![false];
-    for (object, sorted) in draw_order(scene, view_from_world) {
-        let params = DrawParams {
-            mesh: sorted.as_ref().unwrap_or(object.mesh.as_ref()),
-            transform: &object.transform,
-            clip_from_world,
-            cull_back_faces: settings.cull_back_faces,
-            opacity: object.material.opacity,
-        };
+    if let Some(s) = &mut scratch {
+        // The G-buffer first, as a depth pre-pass. Transparent objects stay out of it: they
+        // are not outlined and do not hide the outlines of what is seen through them.
+        for (object, sorted) in order.iter().filter(|(o, _)| o.material.opacity >= 1.0) {
+            outlined.push(object.is_outlined());
+            s.gbuffer.draw(outlined.len() as u32 - 1, &params(object, sorted), &progress);
+        }
+        // Its depth is what the opaque draws below leave, the same geometry in the same order:
+        // primed with it, the colour target's strict depth test lets through exactly the
+        // fragment that ends up visible in each sample (the first at the nearest depth), so
+        // the image is the same and hidden fragments are never shaded.
+        fb.prime_depth(&s.gbuffer.target);
+    }
+    for (object, sorted) in &order {
+        let params = params(object, sorted);
         match &object.reflection {
             // Phong shading of the Phong illumination model has its own SIMD pixel loop.
             Reflection::Phong(model) if object.shading == ShadingModel::Phong => {
@@ -219,27 +242,35 @@ pub fn render_samples_into(
                 draw_object(fb, scene, object, &model, camera.eye, settings, &params, &progress)
             }
         }
-        // Transparent objects stay out of the G-buffer: they are not outlined and do not
-        // hide the outlines of what is seen through them.
-        if let Some(g) = &mut gbuffer {
-            if object.material.opacity >= 1.0 {
-                outlined.push(object.is_outlined());
-                g.draw(outlined.len() as u32 - 1, &params, &progress);
-            }
-        }
     }
-    if let Some(g) = gbuffer {
-        let g = g.finish();
+    if let Some(mut s) = scratch {
         post::outline::draw_outlines(
             fb,
-            &g,
+            &mut s,
             &outlined,
             &scene.outline,
             camera.clip_from_view(aspect),
             settings.grid(),
         );
+        fb.outline = Some(s);
     }
     Ok(())
+}
+
+/// How `object` (with its triangles in `sorted` order, if given) is drawn.
+fn draw_params<'a>(
+    object: &'a Object,
+    sorted: &'a Option<Mesh>,
+    clip_from_world: glam::Mat4,
+    settings: &RenderSettings,
+) -> DrawParams<'a> {
+    DrawParams {
+        mesh: sorted.as_ref().unwrap_or(object.mesh.as_ref()),
+        transform: &object.transform,
+        clip_from_world,
+        cull_back_faces: settings.cull_back_faces,
+        opacity: object.material.opacity,
+    }
 }
 
 /// The order objects are drawn in: the opaque ones in scene order, then the transparent ones

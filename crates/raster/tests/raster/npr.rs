@@ -165,6 +165,52 @@ fn sphere_silhouette_is_a_ring_of_the_set_width_at_any_supersampling() {
 }
 
 #[test]
+fn a_tiny_near_plane_draws_no_false_depth_jumps() {
+    // A far sphere under a narrow field of view with the near plane 300 000 times nearer: the
+    // depth buffer's z resolves its depth only to a few percent, the G-buffer's linear depth
+    // to f32 precision, so the depth-jump test sees one smooth surface, lined only around.
+    // (Back faces are culled: at that resolution they would fight the front ones in the
+    // depth test itself.)
+    let camera = Camera {
+        eye: Vec3::new(0.0, 0.0, 30.0),
+        target: Vec3::ZERO,
+        up: Vec3::Y,
+        fov_y_deg: 5.0,
+        near: 1e-4,
+        far: 100.0,
+    };
+    let sphere = builtin::by_name("sphere", Detail::Level(64)).unwrap();
+    let lights = vec![Directional::new(Vec3::new(0.0, 0.0, -1.0), Rgb::WHITE).into()];
+    let (w, h) = (128, 128);
+    let sc = Scene {
+        objects: vec![npr_object(sphere, Transform::IDENTITY, Reflection::Cel(Toon::default()))],
+        lights,
+        camera: Some(camera),
+        outline: outline(2.0, OutlineEdges::ALL),
+        ..Scene::default()
+    };
+    let mut settings = RenderSettings { width: w, height: h, samples: 1, ..RenderSettings::default() };
+    settings.background = BACKGROUND;
+    settings.cull_back_faces = true;
+    let img = render(&sc, &settings).unwrap();
+    let half = (1.0f32 / 30.0).asin().tan() / 2.5f32.to_radians().tan();
+    let radius = half * h as f32 / 2.0;
+    let mut ring = 0;
+    for y in 0..h {
+        for x in 0..w {
+            let r = ((x as f32 + 0.5 - 64.0).powi(2) + (y as f32 + 0.5 - 64.0).powi(2)).sqrt();
+            let g = img.get(x, y).g;
+            if r < radius - 3.0 {
+                assert_eq!(g, 0.0, "green inside the sphere at ({x}, {y}), r = {r} of {radius}");
+            } else if g > 0.0 {
+                ring += 1;
+            }
+        }
+    }
+    assert!(ring as f32 > 2.0 * std::f32::consts::PI * radius, "the silhouette is drawn: {ring} pixels");
+}
+
+#[test]
 fn cube_creases_are_outlined_and_its_faces_are_not() {
     let camera = camera_at(Vec3::new(0.0, 0.0, 6.0), Vec3::ZERO);
     let transform = Transform::from_trs(Vec3::ZERO, Vec3::new(25.0, -35.0, 0.0), Vec3::ONE).unwrap();
