@@ -31,7 +31,6 @@
 //! horizontal or vertical edge this covers exactly `w` samples for an integer `w`: `w/2` on
 //! each side, or for an odd `w` the extra one on the owner's side (so a 1-pixel line at one
 //! sample per pixel lies on the occluder). A line is never thinner than one sample.
-
 //!
 //! **How** (the cost is a small part of a frame's): one pass over bands of [`TILE`] rows, in
 //! parallel, decodes the G-buffer straight from its tiles, evaluates each neighbour pair once
