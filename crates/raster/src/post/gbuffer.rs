@@ -7,7 +7,7 @@
 //! | the linear view depth `d = −z_view`, perspective-correct, and whether the camera sees the triangle's front side | `+d` (front) or `−d` (back): blue |
 //! | background | the target's depth buffer at `+∞` |
 //!
-//! It is drawn through the same [`pipeline::draw`](crate::pipeline::draw) as the colour, with
+//! It is drawn through the same [`pipeline::draw`] as the colour, with
 //! one small [`Shader`], [`GBufferPass`]: its per-triangle stage computes the packed normal
 //! and id, its fragment adds the interpolated depth, and returns them as an [`Rgb`]. Same
 //! geometry, same order, same strict depth test: each sample sees the same surface in the
