@@ -3,9 +3,11 @@
 //! Every case renders the same frame `--warmup` times untimed, then `--frames` times timed,
 //! as a viewer would: [`illume_raster::render_into`] clears the framebuffer, draws and
 //! resolves into an image, reusing both allocations (no encoding, no file). It reports the
-//! median and the minimum time per frame, megapixels and megatriangles per second at the
-//! median, the fraction of the frame the mesh covers, and the peak resident memory while
-//! the case ran (`VmHWM`, reset per case where the kernel allows it).
+//! median and the minimum time per frame, the median of the draw alone (clear and draw,
+//! without the resolve into the image: the llvmpipe anchor excludes its readback likewise),
+//! megapixels and megatriangles per second at the median, the fraction of the frame the mesh
+//! covers, and the peak resident memory while the case ran (`VmHWM`, reset per case where
+//! the kernel allows it).
 //!
 //! The standard scene follows the llvmpipe anchor of issue 6: one mesh covering about 20%
 //! of the frame (the camera is moved until it does), one directional and one point light,
@@ -18,7 +20,7 @@ use illume_lighting::{
     Directional, Gooch, Light, PhongIllumination, Point, Reflection, RefractOptions, Rgb, Specular, Terms,
     Toon,
 };
-use illume_raster::{render_into, render_samples, Framebuffer, Image, RenderSettings};
+use illume_raster::{render_into, render_samples, render_samples_into, Framebuffer, Image, RenderSettings};
 use illume_scene::builtin::{self, Detail};
 use illume_scene::{Camera, InputError, Mesh, Scene, ShadingModel};
 use std::fmt::Write as _;
@@ -54,6 +56,9 @@ struct Timing {
     coverage: f64,
     median_ms: f64,
     min_ms: f64,
+    /// Median of the draw alone (clear and draw into the framebuffer, without the resolve
+    /// into the image: llvmpipe's anchor excludes its readback the same way).
+    draw_ms: f64,
     /// Processor time (all threads, user + system) per frame, averaged.
     cpu_ms: Option<f64>,
     peak_mib: Option<f64>,
@@ -313,28 +318,32 @@ fn coverage(scene: &Scene, settings: &RenderSettings, threads: Option<usize>) ->
 fn time_case(case: &Case, warmup: u32, frames: u32) -> Result<Timing, Failure> {
     let coverage = coverage(&case.scene, &case.settings, case.threads)?;
     reset_peak_memory();
-    let (times, threads, cpu_ms) = with_threads(case.threads, || {
+    let ((times, draws), threads, cpu_ms) = with_threads(case.threads, || {
         let mut fb = Framebuffer::new(0, 0, case.settings.background);
         let mut image = Image { width: 0, height: 0, pixels: Vec::new() };
         for _ in 0..warmup {
             render_into(&case.scene, &case.settings, &mut fb, &mut image)?;
         }
         let mut times = Vec::with_capacity(frames as usize);
+        let mut draws = Vec::with_capacity(frames as usize);
         let cpu0 = cpu_seconds();
         for _ in 0..frames {
+            // render_into, in its two steps, so that the draw is timed on its own too.
             let t0 = Instant::now();
-            render_into(&case.scene, &case.settings, &mut fb, &mut image)?;
+            render_samples_into(&case.scene, &case.settings, &mut fb, None)?;
+            let t1 = Instant::now();
+            fb.resolve_into(case.settings.grid(), &mut image);
             std::hint::black_box(&image);
-            times.push(t0.elapsed().as_secs_f64() * 1e3);
+            let t2 = Instant::now();
+            times.push((t2 - t0).as_secs_f64() * 1e3);
+            draws.push((t1 - t0).as_secs_f64() * 1e3);
         }
         let cpu = cpu_seconds().zip(cpu0).map(|(b, a)| (b - a) * 1e3 / frames as f64);
-        Ok::<_, InputError>((times, rayon::current_num_threads(), cpu))
+        Ok::<_, InputError>(((times, draws), rayon::current_num_threads(), cpu))
     })?
     .map_err(flag_names)?;
-    let mut sorted = times.clone();
-    sorted.sort_by(f64::total_cmp);
-    let n = sorted.len();
-    let median = if n % 2 == 1 { sorted[n / 2] } else { 0.5 * (sorted[n / 2 - 1] + sorted[n / 2]) };
+    let (median, min) = median_and_min(times);
+    let (draw_ms, _) = median_and_min(draws);
     Ok(Timing {
         name: case.name.clone(),
         mesh: case.mesh.clone(),
@@ -344,10 +353,19 @@ fn time_case(case: &Case, warmup: u32, frames: u32) -> Result<Timing, Failure> {
         threads,
         coverage,
         median_ms: median,
-        min_ms: sorted[0],
+        min_ms: min,
+        draw_ms,
         cpu_ms,
         peak_mib: peak_memory_mib(),
     })
+}
+
+/// The median and the minimum of some times.
+fn median_and_min(mut times: Vec<f64>) -> (f64, f64) {
+    times.sort_by(f64::total_cmp);
+    let n = times.len();
+    let median = if n % 2 == 1 { times[n / 2] } else { 0.5 * (times[n / 2 - 1] + times[n / 2]) };
+    (median, times[0])
 }
 
 /// User + system time of the whole process so far, in seconds (`/proc/self/stat`, which
@@ -376,7 +394,7 @@ fn peak_memory_mib() -> Option<f64> {
 
 fn header() -> String {
     format!(
-        "{:<24} {:<7} {:>10} {:>10} {:>3} {:>6} {:>9} {:>9} {:>8} {:>8} {:>8} {:>9}",
+        "{:<24} {:<7} {:>10} {:>10} {:>3} {:>6} {:>9} {:>9} {:>8} {:>8} {:>8} {:>8} {:>9}",
         "case",
         "mesh",
         "triangles",
@@ -385,6 +403,7 @@ fn header() -> String {
         "cover",
         "median ms",
         "min ms",
+        "draw ms",
         "cpu ms",
         "Mpix/s",
         "Mtri/s",
@@ -395,7 +414,7 @@ fn header() -> String {
 fn row(t: &Timing) -> String {
     let secs = t.median_ms / 1e3;
     format!(
-        "{:<24} {:<7} {:>10} {:>10} {:>3} {:>5.1}% {:>9.2} {:>9.2} {:>8} {:>8.1} {:>8.1} {:>9}",
+        "{:<24} {:<7} {:>10} {:>10} {:>3} {:>5.1}% {:>9.2} {:>9.2} {:>8.2} {:>8} {:>8.1} {:>8.1} {:>9}",
         t.name,
         t.mesh,
         t.triangles,
@@ -404,6 +423,7 @@ fn row(t: &Timing) -> String {
         t.coverage * 100.0,
         t.median_ms,
         t.min_ms,
+        t.draw_ms,
         t.cpu_ms.map_or("-".into(), |m| format!("{m:.1}")),
         (t.width as f64 * t.height as f64) / secs / 1e6,
         t.triangles as f64 / secs / 1e6,
@@ -422,7 +442,7 @@ fn json(results: &[Timing], frames: u32) -> String {
         let _ = write!(
             s,
             "{{\"case\": {:?}, \"mesh\": {:?}, \"triangles\": {}, \"width\": {}, \"height\": {}, \
-             \"threads\": {}, \"coverage\": {:.4}, \"median_ms\": {:.3}, \"min_ms\": {:.3}, \"cpu_ms\": {}, \
+             \"threads\": {}, \"coverage\": {:.4}, \"median_ms\": {:.3}, \"min_ms\": {:.3}, \"draw_ms\": {:.3}, \"cpu_ms\": {}, \
              \"mpixel_per_s\": {:.2}, \"mtriangle_per_s\": {:.2}, \"peak_mib\": {}}}",
             t.name,
             t.mesh,
@@ -433,6 +453,7 @@ fn json(results: &[Timing], frames: u32) -> String {
             t.coverage,
             t.median_ms,
             t.min_ms,
+            t.draw_ms,
             t.cpu_ms.map_or("null".into(), |m| format!("{m:.3}")),
             (t.width as f64 * t.height as f64) / secs / 1e6,
             t.triangles as f64 / secs / 1e6,

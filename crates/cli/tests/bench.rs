@@ -35,6 +35,12 @@ fn bench_times_a_mesh_framed_to_a_fifth_of_the_frame() {
     for (m, n) in median.iter().zip(&min) {
         assert!(*n > 0.0 && n <= m, "min {n} median {m}");
     }
+    // Each frame's draw is part of its time, so the medians keep that order.
+    let draw = values(&json, "draw_ms");
+    assert_eq!(draw.len(), 3, "{json}");
+    for (d, m) in draw.iter().zip(&median) {
+        assert!(*d > 0.0 && d <= m, "draw {d} median {m}");
+    }
 }
 
 #[test]
