@@ -54,7 +54,7 @@ use illume_lighting::{Glossy, Mirror, Reflection, ReflectionModel, Refraction};
 use illume_scene::{Background, InputError, Mesh, Object, Scene, ShadingModel};
 use pipeline::{DrawParams, Progress};
 use post::outline::OutlineScratch;
-use shading::{Flat, FlatLanes, Gouraud, GouraudLanes, PhongLanes, PhongShading, ShadeContext};
+use shading::{EnvLanes, Flat, FlatLanes, Gouraud, GouraudLanes, PhongLanes, PhongShading, ShadeContext};
 
 /// Renders `scene` with `settings`; see [`render_with_progress`].
 pub fn render(scene: &Scene, settings: &RenderSettings) -> Result<Image, InputError> {
@@ -226,20 +226,22 @@ pub fn render_samples_into(
             Reflection::Toon(model) | Reflection::Cel(model) => {
                 draw_object(fb, scene, object, model, camera.eye, settings, &params, &progress)
             }
+            // The environment-mapped models: Phong shading has their Phong part in lanes.
             Reflection::Mirror(phong) => {
                 let env = scene.environment_or_procedural();
                 let model = Mirror { env: env.base(), phong: *phong };
-                draw_object(fb, scene, object, &model, camera.eye, settings, &params, &progress)
+                draw_env(fb, scene, object, &model, phong, camera.eye, settings, &params, &progress)
             }
             Reflection::Glossy(phong) => {
                 let env = scene.environment_or_procedural();
                 let model = Glossy { env: env.prefiltered(), phong: *phong };
-                draw_object(fb, scene, object, &model, camera.eye, settings, &params, &progress)
+                draw_env(fb, scene, object, &model, phong, camera.eye, settings, &params, &progress)
             }
             Reflection::Refract(options) => {
                 let env = scene.environment_or_procedural();
                 let model = Refraction { env: env.base(), options: *options };
-                draw_object(fb, scene, object, &model, camera.eye, settings, &params, &progress)
+                let phong = &options.phong;
+                draw_env(fb, scene, object, &model, phong, camera.eye, settings, &params, &progress)
             }
         }
     }
@@ -330,6 +332,28 @@ pub(crate) fn draw_object<R: ReflectionModel>(
             pipeline::draw(fb, &Gouraud { ctx, two_sided: !settings.cull_back_faces }, params, progress)
         }
         ShadingModel::Phong => pipeline::draw(fb, &PhongShading { ctx }, params, progress),
+    }
+}
+
+/// [`draw_object`] for an environment-mapped model whose ambient and direct terms are
+/// `phong`'s: Phong shading through [`EnvLanes`].
+#[allow(clippy::too_many_arguments)]
+fn draw_env<R: ReflectionModel>(
+    fb: &mut Framebuffer,
+    scene: &Scene,
+    object: &Object,
+    model: &R,
+    phong: &illume_lighting::PhongIllumination,
+    eye: glam::Vec3,
+    settings: &RenderSettings,
+    params: &DrawParams,
+    progress: &Progress,
+) {
+    if object.shading == ShadingModel::Phong {
+        let ctx = shade_context(scene, object, model, eye);
+        pipeline::draw_lanes(fb, &EnvLanes::new(ctx, phong), params, progress)
+    } else {
+        draw_object(fb, scene, object, model, eye, settings, params, progress)
     }
 }
 

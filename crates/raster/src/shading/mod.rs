@@ -14,6 +14,7 @@
 //! Two-sided lighting: when the camera sees a triangle's back, the normal is flipped before
 //! lighting, so back faces are lit as the side they are.
 
+mod env_lanes;
 mod flat;
 mod flat_lanes;
 mod gouraud;
@@ -21,6 +22,7 @@ mod gouraud_lanes;
 mod phong;
 mod phong_lanes;
 
+pub use env_lanes::EnvLanes;
 pub use flat::Flat;
 pub use flat_lanes::FlatLanes;
 pub use gouraud::{Gouraud, VertexColors};

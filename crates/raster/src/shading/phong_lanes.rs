@@ -42,6 +42,19 @@ impl<'a> PhongLanes<'a> {
     /// The colour at `N` pixels with interpolated positions `p` and normals `n`.
     #[inline(always)]
     pub(crate) fn shade<L: Lane>(&self, p: [L; 3], n: [L; 3]) -> [L; 3] {
+        let a = self.ambient;
+        self.shade_with(p, n, |_, _, _| [L::splat(a.r), L::splat(a.g), L::splat(a.b)])
+    }
+
+    /// [`PhongLanes::shade`] starting from `start(p, n, v)` (unit `n` and `v`, as
+    /// `Surface::new` makes them) instead of the ambient term, then adding each light.
+    #[inline(always)]
+    pub(crate) fn shade_with<L: Lane>(
+        &self,
+        p: [L; 3],
+        n: [L; 3],
+        start: impl Fn([L; 3], [L; 3], [L; 3]) -> [L; 3],
+    ) -> [L; 3] {
         let zero = L::splat(0.0);
         let one = L::splat(1.0);
         let eye = self.ctx.eye;
@@ -52,7 +65,7 @@ impl<'a> PhongLanes<'a> {
 
         let model = self.ctx.model;
         let m = self.ctx.material;
-        let mut c = [L::splat(self.ambient.r), L::splat(self.ambient.g), L::splat(self.ambient.b)];
+        let mut c = start(p, n, v);
         for light in self.ctx.lights {
             let (l, s, valid) = incident(light, p);
             let n_dot_l = dot(n, l);
@@ -160,7 +173,7 @@ fn incident<L: Lane>(light: &Light, p: [L; 3]) -> ([L; 3], [L; 3], L::Mask) {
 
 /// Interpolates a corner attribute: `Σ w_i a_i` in the order the scalar `blend3` uses.
 #[inline(always)]
-fn interpolate<L: Lane>(corner: impl Fn(usize) -> [L; 3], b: [L; 3]) -> [L; 3] {
+pub(crate) fn interpolate<L: Lane>(corner: impl Fn(usize) -> [L; 3], b: [L; 3]) -> [L; 3] {
     let (a0, a1, a2) = (corner(0), corner(1), corner(2));
     std::array::from_fn(|i| a0[i] * b[0] + a1[i] * b[1] + a2[i] * b[2])
 }

@@ -272,3 +272,83 @@ fn batched_faces_match_one_face_at_a_time() {
         assert!(lit > 10, "some faces are lit");
     }
 }
+
+#[test]
+fn environment_models_in_lanes_match_their_scalar_twin_and_the_lighting_crate() {
+    // EnvLanes: the packed lanes give what its one-pixel fragment gives, bit for bit, and
+    // what the generic Phong shading of the same model (the lighting crate's `shade`, with
+    // `powf`) gives, within float rounding.
+    use illume_lighting::environment::Environment;
+    use illume_lighting::{Glossy, Mirror, RefractOptions, Refraction};
+    use illume_raster::shading::EnvLanes;
+    let lights: Vec<Light> = vec![
+        Directional::new(Vec3::new(-0.4, -1.0, -0.6), Rgb::new(0.6, 0.6, 0.5)).into(),
+        Point::new(Vec3::new(1.5, 1.0, 2.0), Rgb::new(0.3, 0.3, 0.5)).into(),
+    ];
+    let env = Environment::procedural(32);
+    let teapot = Object::new("teapot", builtin::teapot(8), Transform::IDENTITY);
+    let cam = Camera { eye: Vec3::new(0.4, 1.6, 3.2), target: Vec3::new(0.0, 0.5, 0.0), ..Camera::default() };
+    let (w, h) = (120, 90);
+    let clip_from_world = cam.clip_from_world(w as f32 / h as f32);
+    let m = Material { shininess: 30.0, glossiness: 0.6, ior: 1.5, ..Material::default() };
+    let phong = PhongIllumination { specular: Specular::BlinnPhong, terms: Terms::ALL };
+    fn context<'a, R>(model: &'a R, m: &'a Material, lights: &'a [Light], eye: Vec3) -> ShadeContext<'a, R> {
+        ShadeContext { model, material: m, lights, ambient: Rgb::splat(0.1), eye, mirroring: false }
+    }
+    fn check<R: illume_lighting::ReflectionModel>(
+        name: &str,
+        lanes: &EnvLanes<R>,
+        generic: &PhongShading<R>,
+        object: &Object,
+        clip_from_world: Mat4,
+        w: i32,
+        h: i32,
+    ) {
+        let packed = packed_bits(lanes, object, clip_from_world, w, h, 1.0);
+        let [_, scalar] = both(lanes, object, clip_from_world, w, h);
+        assert!(packed == scalar, "{name}: packed lanes and one pixel at a time differ");
+        let [reference, _] = both(generic, object, clip_from_world, w, h);
+        let mut worst = 0.0f32;
+        let mut covered = 0;
+        for (a, b) in packed.chunks(4).zip(reference.chunks(4)) {
+            assert_eq!(a[3], b[3], "same coverage and depth");
+            covered += f32::from_bits(a[3]).is_finite() as usize;
+            for i in 0..3 {
+                worst = worst.max((f32::from_bits(a[i]) - f32::from_bits(b[i])).abs());
+            }
+        }
+        assert!(covered > 1000, "{name}: the teapot is drawn");
+        assert!(worst < 1e-4, "{name}: worst {worst}");
+    }
+    let mirror = Mirror { env: env.base(), phong };
+    check(
+        "mirror",
+        &EnvLanes::new(context(&mirror, &m, &lights, cam.eye), &phong),
+        &PhongShading { ctx: context(&mirror, &m, &lights, cam.eye) },
+        &teapot,
+        clip_from_world,
+        w,
+        h,
+    );
+    let glossy = Glossy { env: env.prefiltered(), phong };
+    check(
+        "glossy",
+        &EnvLanes::new(context(&glossy, &m, &lights, cam.eye), &phong),
+        &PhongShading { ctx: context(&glossy, &m, &lights, cam.eye) },
+        &teapot,
+        clip_from_world,
+        w,
+        h,
+    );
+    let options = RefractOptions { phong, ..RefractOptions::default() };
+    let refract = Refraction { env: env.base(), options };
+    check(
+        "refraction",
+        &EnvLanes::new(context(&refract, &m, &lights, cam.eye), &options.phong),
+        &PhongShading { ctx: context(&refract, &m, &lights, cam.eye) },
+        &teapot,
+        clip_from_world,
+        w,
+        h,
+    );
+}
