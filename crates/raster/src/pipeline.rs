@@ -276,8 +276,30 @@ impl<S: LaneShader> Stages<'_, S> {
 struct Vert<V> {
     clip: Vec4,
     code: u8,
-    projected: Projected,
+    projected: Stored,
     out: V,
+}
+
+/// [`Projected`] as a vertex keeps it: inside the guard band the fixed-point position fits 32
+/// bits (|x| < 2^18 pixels · 2^8 subpixels), which keeps the per-vertex state small.
+#[derive(Clone, Copy)]
+struct Stored {
+    xy: [i32; 2],
+    z: f32,
+    inv_w: f32,
+}
+
+impl Stored {
+    #[inline]
+    fn new(p: Projected) -> Stored {
+        debug_assert!(p.0.iter().all(|v| i32::try_from(*v).is_ok()), "inside the guard band");
+        Stored { xy: [p.0[0] as i32, p.0[1] as i32], z: p.1, inv_w: p.2 }
+    }
+
+    #[inline]
+    fn get(self) -> Projected {
+        ([self.xy[0] as i64, self.xy[1] as i64], self.z, self.inv_w)
+    }
 }
 
 /// Screen position (fixed point), depth and 1/w.
@@ -302,7 +324,8 @@ fn vertex_stage<S: Shader>(
     let vert = |world: glam::Vec3, out: S::Vertex| {
         let clip = clip_from_world * world.extend(1.0);
         let code = planes.outcode(clip);
-        let projected = if code == 0 { project(clip, width, height) } else { ([0; 2], 0.0, 0.0) };
+        let projected =
+            Stored::new(if code == 0 { project(clip, width, height) } else { ([0; 2], 0.0, 0.0) });
         Vert { clip, code, projected, out }
     };
     let n = mesh.positions.len();
@@ -409,7 +432,7 @@ fn setup_triangles<S: Shader>(shader: &S, ctx: &SetupContext<S::Vertex>, tris: &
         let mut out = Emit { setups: &mut setups, pairs: &mut pairs };
 
         if codes[0] | codes[1] | codes[2] == 0 {
-            let pr = [a.projected, b.projected, c.projected];
+            let pr = [a.projected.get(), b.projected.get(), c.projected.get()];
             let Some(edges) = Edges::new([pr[0].0, pr[1].0, pr[2].0], ctx.width, ctx.height) else {
                 continue;
             };
