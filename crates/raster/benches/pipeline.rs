@@ -8,7 +8,7 @@
 //! | `setup` | triangle setup (reject, cull, clip, edge functions, face stage, tile lists) of every triangle, chunk after chunk | one |
 //! | `bin` | binning (the counting sort by tile) of every set-up chunk | one |
 //! | `raster` | the tile raster of every set-up triangle into a cleared frame, per shading model | all |
-//! | `fragment` | the per-pixel shading of 4096 fragments: Phong shading of Blinn-Phong from queued fragments eight at a time, from packed attribute lanes (what the renderer does), and one at a time; Gouraud's colour interpolation | one |
+//! | `fragment` | the per-pixel shading of 4096 fragments: Phong shading of Blinn-Phong from packed attribute lanes (what the renderer does) and one at a time; Gouraud's colour interpolation | one |
 //! | `frame` | a whole frame, as `illume bench` times it (clear, draw, resolve) | all |
 //!
 //! Run with `cargo bench -p illume-raster`; throughputs are per triangle or per fragment.
@@ -17,8 +17,8 @@ use criterion::{criterion_group, criterion_main, BatchSize, Criterion, Throughpu
 use illume_lighting::{Directional, Light, PhongIllumination, Point, Reflection, Rgb, Specular, Terms};
 use illume_raster::pipeline::{Chunk, DrawParams, Stages, CHUNK};
 use illume_raster::shading::{
-    FlatLanes, Fragment, Gouraud, GouraudLanes, LaneShader, PhongLanes, PhongShading, PositionNormal,
-    ShadeContext, Shader, ATTRIBUTES,
+    FlatLanes, Gouraud, GouraudLanes, LaneShader, PhongLanes, PhongShading, PositionNormal, ShadeContext,
+    Shader, ATTRIBUTES,
 };
 use illume_raster::simd::F32x8;
 use illume_raster::{render_into, render_samples, Framebuffer, Image, RenderSettings};
@@ -216,22 +216,11 @@ fn fragments(c: &mut Criterion) {
         })
         .collect();
     let lanes = PhongLanes::new(ctx);
-    let frags: Vec<Fragment<PhongLanes>> = corners
-        .iter()
-        .flat_map(|c| weights.iter().map(move |&b| Fragment { face: &(), vary: c, b }))
-        .collect();
-    let mut out = vec![Rgb::BLACK; frags.len()];
+    let count = corners.len() * weights.len();
+    let mut out = vec![Rgb::BLACK; count];
 
     let mut g = c.benchmark_group("fragment");
-    g.throughput(Throughput::Elements(frags.len() as u64));
-    g.bench_function("phong lanes", |b| {
-        b.iter(|| {
-            for (fr, o) in frags.chunks(8).zip(out.chunks_mut(8)) {
-                lanes.fragments(fr, o);
-            }
-            black_box(&out);
-        })
-    });
+    g.throughput(Throughput::Elements(count as u64));
     // The packed path: attributes interpolated eight at a time, then shaded eight at a time.
     let attrs: Vec<[F32x8; ATTRIBUTES]> = corners
         .iter()
@@ -256,8 +245,12 @@ fn fragments(c: &mut Criterion) {
     let scalar = PhongShading { ctx };
     g.bench_function("phong scalar", |b| {
         b.iter(|| {
-            for (fr, o) in frags.iter().zip(out.iter_mut()) {
-                *o = scalar.fragment(&(), fr.vary, fr.b);
+            let mut k = 0;
+            for c in &corners {
+                for &w in &weights {
+                    out[k] = scalar.fragment(&(), c, w);
+                    k += 1;
+                }
             }
             black_box(&out);
         })

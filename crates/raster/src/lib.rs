@@ -351,7 +351,7 @@ fn draw_env<R: ReflectionModel>(
 ) {
     if object.shading == ShadingModel::Phong {
         let ctx = shade_context(scene, object, model, eye);
-        pipeline::draw_lanes(fb, &EnvLanes::new(ctx, phong), params, progress)
+        pipeline::draw_lanes(fb, &EnvLanes::with_environment(ctx, phong), params, progress)
     } else {
         draw_object(fb, scene, object, model, eye, settings, params, progress)
     }

@@ -18,7 +18,7 @@
 use crate::clip::{clip_triangle, ClipPlanes, MAX_VERTICES};
 use crate::framebuffer::{Framebuffer, Tile, TILE};
 use crate::setup::{to_fixed, Edges};
-use crate::shading::{Fragment, LaneShader, Shader, ATTRIBUTES};
+use crate::shading::{LaneShader, Shader, ATTRIBUTES};
 use crate::simd::{F32x8, I32x8, LANES};
 use glam::{Mat4, Vec4};
 use illume_lighting::Rgb;
@@ -225,7 +225,7 @@ impl<'a, S: Shader> Stages<'a, S> {
     fn raster_with(&self, fb: &mut Framebuffer, chunks: &[Chunk<S>], opacity: f32, progress: &Progress) {
         let shader = self.shader;
         self.for_tiles(fb, chunks, progress, |tile, index| {
-            raster_tile(shader, tile, index, chunks, opacity, &mut Fragments::new(opacity))
+            raster_tile(shader, tile, index, chunks, opacity, &mut PerPixel { opacity })
         });
     }
 
@@ -640,41 +640,24 @@ fn write(color: &mut [Rgb], idx: usize, c: Rgb, opacity: f32) {
 }
 
 /// Where the fast pixel loop sends the pixels of a triangle that passed the depth test.
-trait Sink<'a, S: Shader> {
+trait Sink<S: Shader> {
     /// The pixels `at + k` for the bits `k` of `bits`, of triangle `s`, with
     /// perspective-correct barycentrics `b` per lane.
-    fn span(&mut self, shader: &S, s: &'a Setup<S>, at: usize, bits: u32, b: [F32x8; 3], color: &mut [Rgb]);
+    fn span(&mut self, shader: &S, s: &Setup<S>, at: usize, bits: u32, b: [F32x8; 3], color: &mut [Rgb]);
     /// One pixel `at` (the 64-bit fallback loop).
-    fn one(&mut self, shader: &S, s: &'a Setup<S>, at: usize, b: [f32; 3], color: &mut [Rgb]);
+    fn one(&mut self, shader: &S, s: &Setup<S>, at: usize, b: [f32; 3], color: &mut [Rgb]);
     /// Shades and writes whatever is still waiting.
     fn flush(&mut self, shader: &S, color: &mut [Rgb]);
 }
 
-/// Shades each pixel as it comes ([`Shader::fragment`]) or, for [`Shader::BATCHED`]
-/// shaders, queues fragments and shades them [`LANES`] at a time with
-/// [`Shader::fragments`]; colours are written in the order the fragments arrived, so a
-/// later triangle still wins.
-struct Fragments<'a, S: Shader> {
-    frags: Vec<Fragment<'a, S>>,
-    at: [usize; LANES],
-    colors: [Rgb; LANES],
+/// Shades each pixel as it comes, with [`Shader::fragment`].
+struct PerPixel {
     opacity: f32,
 }
 
-impl<'a, S: Shader> Fragments<'a, S> {
-    fn new(opacity: f32) -> Fragments<'a, S> {
-        Fragments {
-            frags: Vec::with_capacity(if S::BATCHED { LANES } else { 0 }),
-            at: [0; LANES],
-            colors: [Rgb::BLACK; LANES],
-            opacity,
-        }
-    }
-}
-
-impl<'a, S: Shader> Sink<'a, S> for Fragments<'a, S> {
+impl<S: Shader> Sink<S> for PerPixel {
     #[inline(always)]
-    fn span(&mut self, shader: &S, s: &'a Setup<S>, at: usize, bits: u32, b: [F32x8; 3], color: &mut [Rgb]) {
+    fn span(&mut self, shader: &S, s: &Setup<S>, at: usize, bits: u32, b: [F32x8; 3], color: &mut [Rgb]) {
         let b = b.map(|v| v.to_array());
         let mut bits = bits;
         while bits != 0 {
@@ -685,30 +668,12 @@ impl<'a, S: Shader> Sink<'a, S> for Fragments<'a, S> {
     }
 
     #[inline(always)]
-    fn one(&mut self, shader: &S, s: &'a Setup<S>, at: usize, b: [f32; 3], color: &mut [Rgb]) {
-        if !S::BATCHED {
-            write(color, at, shader.fragment(&s.face, &s.vary, b), self.opacity);
-            return;
-        }
-        self.at[self.frags.len()] = at;
-        self.frags.push(Fragment { face: &s.face, vary: &s.vary, b });
-        if self.frags.len() == LANES {
-            self.flush(shader, color);
-        }
+    fn one(&mut self, shader: &S, s: &Setup<S>, at: usize, b: [f32; 3], color: &mut [Rgb]) {
+        write(color, at, shader.fragment(&s.face, &s.vary, b), self.opacity);
     }
 
     #[inline(always)]
-    fn flush(&mut self, shader: &S, color: &mut [Rgb]) {
-        let n = self.frags.len();
-        if n == 0 {
-            return;
-        }
-        shader.fragments(&self.frags, &mut self.colors[..n]);
-        for k in 0..n {
-            write(color, self.at[k], self.colors[k], self.opacity);
-        }
-        self.frags.clear();
-    }
+    fn flush(&mut self, _shader: &S, _color: &mut [Rgb]) {}
 }
 
 /// For [`LaneShader`]s: the attributes are interpolated eight pixels at a time, the pixels
@@ -757,9 +722,9 @@ impl Packed {
     }
 }
 
-impl<'a, S: LaneShader> Sink<'a, S> for Packed {
+impl<S: LaneShader> Sink<S> for Packed {
     #[inline(always)]
-    fn span(&mut self, shader: &S, s: &'a Setup<S>, at: usize, bits: u32, b: [F32x8; 3], color: &mut [Rgb]) {
+    fn span(&mut self, shader: &S, s: &Setup<S>, at: usize, bits: u32, b: [F32x8; 3], color: &mut [Rgb]) {
         let a = shader.attributes(&s.face, &s.vary, b).map(|v| v.to_array());
         let mut bits = bits;
         while bits != 0 {
@@ -770,7 +735,7 @@ impl<'a, S: LaneShader> Sink<'a, S> for Packed {
     }
 
     #[inline(always)]
-    fn one(&mut self, shader: &S, s: &'a Setup<S>, at: usize, b: [f32; 3], color: &mut [Rgb]) {
+    fn one(&mut self, shader: &S, s: &Setup<S>, at: usize, b: [f32; 3], color: &mut [Rgb]) {
         let a = shader.attributes(&s.face, &s.vary, b.map(F32x8::splat)).map(|v| v.to_array());
         self.push_lane(shader, &a, 0, at, color);
     }
@@ -786,11 +751,11 @@ impl<'a, S: LaneShader> Sink<'a, S> for Packed {
 /// The fast pixel loop: rows of [`LANES`] pixels with 32-bit SIMD edge functions where the
 /// triangle's values fit (nearly always; else the 64-bit scalar loop), a SIMD depth test
 /// before any shading, and the pixels that pass handed to `sink`.
-fn raster_tile<'a, S: Shader, K: Sink<'a, S>>(
+fn raster_tile<S: Shader, K: Sink<S>>(
     shader: &S,
     tile: &mut Tile,
     index: usize,
-    chunks: &'a [Chunk<S>],
+    chunks: &[Chunk<S>],
     opacity: f32,
     sink: &mut K,
 ) {

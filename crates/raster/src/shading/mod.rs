@@ -22,13 +22,13 @@ mod gouraud_lanes;
 mod phong;
 mod phong_lanes;
 
-pub use env_lanes::EnvLanes;
+pub use env_lanes::{EnvLanes, EnvironmentTerm};
 pub use flat::Flat;
 pub use flat_lanes::FlatLanes;
 pub use gouraud::{Gouraud, VertexColors};
 pub use gouraud_lanes::GouraudLanes;
 pub use phong::{PhongShading, PositionNormal};
-pub use phong_lanes::PhongLanes;
+pub use phong_lanes::{AmbientTerm, PhongLanes, Start};
 
 use glam::Vec3;
 use illume_lighting::{Light, Material, ReflectionModel, Rgb, Surface};
@@ -114,23 +114,6 @@ pub trait Shader: Sync {
 
     /// The colour at a pixel with perspective-correct barycentric coordinates `b`.
     fn fragment(&self, face: &Self::Face, corners: &[Self::Varying; 3], b: [f32; 3]) -> Rgb;
-
-    /// Whether the rasterizer should collect fragments that passed the depth test and shade
-    /// them in batches with [`Shader::fragments`] (worth it where `fragment` is expensive).
-    const BATCHED: bool = false;
-
-    /// The colours of a batch of fragments (up to [`LANES`](crate::simd::LANES) at a time
-    /// is what the rasterizer passes), into `out[..frags.len()]`. Must give what
-    /// [`Shader::fragment`] gives for each, bit for bit; the default calls it.
-    #[inline]
-    fn fragments(&self, frags: &[Fragment<'_, Self>], out: &mut [Rgb])
-    where
-        Self: Sized,
-    {
-        for (f, o) in frags.iter().zip(out) {
-            *o = self.fragment(f.face, f.vary, f.b);
-        }
-    }
 }
 
 /// Floats per pixel a [`LaneShader`] interpolates.
@@ -154,17 +137,6 @@ pub trait LaneShader: Shader {
     /// The colours of eight pixels from their attributes: per lane, bit for bit, what
     /// [`Shader::fragment`] gives.
     fn shade_lanes(&self, attributes: [crate::simd::F32x8; ATTRIBUTES]) -> [crate::simd::F32x8; 3];
-}
-
-/// A fragment waiting to be shaded: its triangle's face value and corner varyings, and its
-/// perspective-correct barycentric coordinates.
-pub struct Fragment<'a, S: Shader> {
-    /// The triangle's [`Shader::Face`].
-    pub face: &'a S::Face,
-    /// The triangle's corner varyings.
-    pub vary: &'a [S::Varying; 3],
-    /// Perspective-correct barycentric coordinates.
-    pub b: [f32; 3],
 }
 
 /// `Σ w_i v_i` for three vectors.

@@ -17,44 +17,63 @@
 //! [`Light::incident`](illume_lighting::Light::incident) lane by lane, so their rules live
 //! in one place. The scalar [`Shader::fragment`] runs the same code on one-pixel lanes: the
 //! batched and the scalar path give the same colour, bit for bit.
+//!
+//! What the lights are added to is a [`Start`]: the ambient term ([`AmbientTerm`]), or for
+//! the environment-mapped models ambient plus environment
+//! ([`EnvLanes`](super::EnvLanes)).
 
 use super::phong::PositionNormal;
-use super::{Fragment, LaneShader, ShadeContext, Shader, ATTRIBUTES};
+use super::{LaneShader, ShadeContext, Shader, ATTRIBUTES};
 use crate::simd::{pow, F32x8, Lane, LANES};
 use glam::Vec3;
 use illume_lighting::{Attenuation, Light, PhongIllumination, Rgb, Specular};
 
-/// Phong shading of the Phong illumination model with a batched fragment stage.
-pub struct PhongLanes<'a> {
+/// What the lights' contributions are added to, per pixel.
+pub trait Start: Sync {
+    /// The colour before the lights at `N` pixels with positions `p`, unit normals `n` and
+    /// unit view vectors `v` (as `Surface::new` makes them), given the ambient term
+    /// `M_a * S_ambient`.
+    fn start<L: Lane>(&self, ambient: Rgb, p: [L; 3], n: [L; 3], v: [L; 3]) -> [L; 3];
+}
+
+/// The Phong illumination model alone: the lights are added to the ambient term.
+#[derive(Clone, Copy, Debug)]
+pub struct AmbientTerm;
+
+impl Start for AmbientTerm {
+    #[inline(always)]
+    fn start<L: Lane>(&self, a: Rgb, _p: [L; 3], _n: [L; 3], _v: [L; 3]) -> [L; 3] {
+        [L::splat(a.r), L::splat(a.g), L::splat(a.b)]
+    }
+}
+
+/// Phong shading of the Phong illumination model, evaluated in lanes, with the lights added
+/// to `S` ([`AmbientTerm`] unless another model's terms come first).
+pub struct PhongLanes<'a, S = AmbientTerm> {
     ctx: ShadeContext<'a, PhongIllumination>,
     /// `M_a * S_ambient`, or black when the ambient term is off.
     ambient: Rgb,
+    start: S,
 }
 
 impl<'a> PhongLanes<'a> {
     /// The shader for one draw.
     pub fn new(ctx: ShadeContext<'a, PhongIllumination>) -> PhongLanes<'a> {
+        PhongLanes::starting_from(ctx, AmbientTerm)
+    }
+}
+
+impl<'a, S: Start> PhongLanes<'a, S> {
+    /// The shader for one draw, with the lights added to `start`.
+    pub fn starting_from(ctx: ShadeContext<'a, PhongIllumination>, start: S) -> PhongLanes<'a, S> {
         use illume_lighting::ReflectionModel;
         let ambient = ctx.model.ambient(ctx.material, ctx.ambient);
-        PhongLanes { ctx, ambient }
+        PhongLanes { ctx, ambient, start }
     }
 
     /// The colour at `N` pixels with interpolated positions `p` and normals `n`.
     #[inline(always)]
     pub(crate) fn shade<L: Lane>(&self, p: [L; 3], n: [L; 3]) -> [L; 3] {
-        let a = self.ambient;
-        self.shade_with(p, n, |_, _, _| [L::splat(a.r), L::splat(a.g), L::splat(a.b)])
-    }
-
-    /// [`PhongLanes::shade`] starting from `start(p, n, v)` (unit `n` and `v`, as
-    /// `Surface::new` makes them) instead of the ambient term, then adding each light.
-    #[inline(always)]
-    pub(crate) fn shade_with<L: Lane>(
-        &self,
-        p: [L; 3],
-        n: [L; 3],
-        start: impl Fn([L; 3], [L; 3], [L; 3]) -> [L; 3],
-    ) -> [L; 3] {
         let zero = L::splat(0.0);
         let one = L::splat(1.0);
         let eye = self.ctx.eye;
@@ -65,7 +84,7 @@ impl<'a> PhongLanes<'a> {
 
         let model = self.ctx.model;
         let m = self.ctx.material;
-        let mut c = start(p, n, v);
+        let mut c = self.start.start(self.ambient, p, n, v);
         for light in self.ctx.lights {
             let (l, s, valid) = incident(light, p);
             let n_dot_l = dot(n, l);
@@ -178,11 +197,10 @@ pub(crate) fn interpolate<L: Lane>(corner: impl Fn(usize) -> [L; 3], b: [L; 3]) 
     std::array::from_fn(|i| a0[i] * b[0] + a1[i] * b[1] + a2[i] * b[2])
 }
 
-impl Shader for PhongLanes<'_> {
+impl<S: Start> Shader for PhongLanes<'_, S> {
     type Vertex = PositionNormal;
     type Face = ();
     type Varying = PositionNormal;
-    const BATCHED: bool = true;
 
     #[inline]
     fn vertex(&self, position: Vec3, normal: Vec3) -> PositionNormal {
@@ -209,37 +227,9 @@ impl Shader for PhongLanes<'_> {
         let [r, g, bl] = self.shade::<f32>(p, n);
         Rgb::new(r, g, bl)
     }
-
-    #[inline]
-    fn fragments(&self, frags: &[Fragment<'_, Self>], out: &mut [Rgb]) {
-        for (group, out) in frags.chunks(LANES).zip(out.chunks_mut(LANES)) {
-            // Interpolate each fragment (the same arithmetic as one-pixel lanes), then
-            // transpose positions and normals into lanes; spare lanes repeat the last.
-            let mut pn = [[0.0f32; LANES]; 6];
-            for k in 0..LANES {
-                let f = &group[k.min(group.len() - 1)];
-                let c = f.vary;
-                let b = f.b.map(|w| [w]);
-                let [p, n] = [
-                    interpolate(|i| c[i].position.to_array(), [b[0][0], b[1][0], b[2][0]]),
-                    interpolate(|i| c[i].normal.to_array(), [b[0][0], b[1][0], b[2][0]]),
-                ];
-                for i in 0..3 {
-                    pn[i][k] = p[i];
-                    pn[3 + i][k] = n[i];
-                }
-            }
-            let lanes = pn.map(F32x8::new);
-            let c = self.shade::<F32x8>([lanes[0], lanes[1], lanes[2]], [lanes[3], lanes[4], lanes[5]]);
-            let c = c.map(|v| v.to_array());
-            for (k, o) in out.iter_mut().enumerate() {
-                *o = Rgb::new(c[0][k], c[1][k], c[2][k]);
-            }
-        }
-    }
 }
 
-impl LaneShader for PhongLanes<'_> {
+impl<S: Start> LaneShader for PhongLanes<'_, S> {
     #[inline(always)]
     fn attributes(&self, _face: &(), c: &[PositionNormal; 3], b: [F32x8; 3]) -> [F32x8; ATTRIBUTES] {
         let splat = |v: Vec3| [F32x8::splat(v.x), F32x8::splat(v.y), F32x8::splat(v.z)];

@@ -323,7 +323,7 @@ fn environment_models_in_lanes_match_their_scalar_twin_and_the_lighting_crate() 
     let mirror = Mirror { env: env.base(), phong };
     check(
         "mirror",
-        &EnvLanes::new(context(&mirror, &m, &lights, cam.eye), &phong),
+        &EnvLanes::with_environment(context(&mirror, &m, &lights, cam.eye), &phong),
         &PhongShading { ctx: context(&mirror, &m, &lights, cam.eye) },
         &teapot,
         clip_from_world,
@@ -333,7 +333,7 @@ fn environment_models_in_lanes_match_their_scalar_twin_and_the_lighting_crate() 
     let glossy = Glossy { env: env.prefiltered(), phong };
     check(
         "glossy",
-        &EnvLanes::new(context(&glossy, &m, &lights, cam.eye), &phong),
+        &EnvLanes::with_environment(context(&glossy, &m, &lights, cam.eye), &phong),
         &PhongShading { ctx: context(&glossy, &m, &lights, cam.eye) },
         &teapot,
         clip_from_world,
@@ -344,7 +344,7 @@ fn environment_models_in_lanes_match_their_scalar_twin_and_the_lighting_crate() 
     let refract = Refraction { env: env.base(), options };
     check(
         "refraction",
-        &EnvLanes::new(context(&refract, &m, &lights, cam.eye), &options.phong),
+        &EnvLanes::with_environment(context(&refract, &m, &lights, cam.eye), &options.phong),
         &PhongShading { ctx: context(&refract, &m, &lights, cam.eye) },
         &teapot,
         clip_from_world,
