@@ -154,13 +154,7 @@ fn draw_with<S: Shader>(
 pub struct Stages<'a, S: Shader> {
     shader: &'a S,
     verts: Vec<Vert<S::Vertex>>,
-    planes: ClipPlanes,
-    width: i32,
-    height: i32,
-    tiles_x: i32,
-    tile_count: usize,
-    cull: bool,
-    mirroring: bool,
+    target: Target,
 }
 
 impl<'a, S: Shader> Stages<'a, S> {
@@ -170,9 +164,7 @@ impl<'a, S: Shader> Stages<'a, S> {
         let (w, h) = (fb.width, fb.height);
         let planes = ClipPlanes::new(2.0 * GUARD_PIXELS / w as f32, 2.0 * GUARD_PIXELS / h as f32);
         let verts = vertex_stage(shader, p.mesh, p.transform, p.clip_from_world, &planes, w, h);
-        Stages {
-            shader,
-            verts,
+        let target = Target {
             planes,
             width: w,
             height: h,
@@ -180,20 +172,12 @@ impl<'a, S: Shader> Stages<'a, S> {
             tile_count: fb.tiles.len(),
             cull: p.cull_back_faces,
             mirroring: p.transform.is_mirroring(),
-        }
+        };
+        Stages { shader, verts, target }
     }
 
     fn context(&self) -> SetupContext<'_, S::Vertex> {
-        SetupContext {
-            verts: &self.verts,
-            planes: self.planes,
-            width: self.width,
-            height: self.height,
-            tiles_x: self.tiles_x,
-            tile_count: self.tile_count,
-            cull: self.cull,
-            mirroring: self.mirroring,
-        }
+        SetupContext { verts: &self.verts, target: self.target }
     }
 
     /// Triangle setup of one chunk of triangles (at most [`CHUNK`] for the sizes the
@@ -205,7 +189,7 @@ impl<'a, S: Shader> Stages<'a, S> {
 
     /// Binning of one set-up chunk: its triangles sorted into per-tile lists.
     pub fn bin(&self, u: Unbinned<S>) -> Chunk<S> {
-        bin(self.tile_count, u)
+        bin(self.target.tile_count, u)
     }
 
     /// Setup and binning of one batch (at most [`BATCH`] triangles), chunk by chunk in
@@ -238,7 +222,7 @@ impl<'a, S: Shader> Stages<'a, S> {
         progress: &Progress,
         raster: impl Fn(&mut Tile, usize) + Sync,
     ) {
-        assert_eq!(fb.tiles.len(), self.tile_count, "the framebuffer the stages were set up for");
+        assert_eq!(fb.tiles.len(), self.target.tile_count, "the framebuffer the stages were set up for");
         fb.tiles.par_iter_mut().enumerate().for_each(|(index, tile)| {
             if tile.blank.is_some() && chunks.iter().any(|c| !c.bin(index).is_empty()) {
                 tile.blank = None;
@@ -358,8 +342,9 @@ fn vertex_stage<S: Shader>(
     verts
 }
 
-struct SetupContext<'a, V> {
-    verts: &'a [Vert<V>],
+/// The render target and the draw's settings, as triangle setup needs them.
+#[derive(Clone, Copy)]
+struct Target {
     planes: ClipPlanes,
     width: i32,
     height: i32,
@@ -367,6 +352,12 @@ struct SetupContext<'a, V> {
     tile_count: usize,
     cull: bool,
     mirroring: bool,
+}
+
+/// What triangle setup reads: the vertex stage's output and the [`Target`].
+struct SetupContext<'a, V> {
+    verts: &'a [Vert<V>],
+    target: Target,
 }
 
 /// Screen position (fixed point), depth and 1/w of a clip-space vertex with w > 0.
@@ -380,7 +371,7 @@ fn project(v: Vec4, width: i32, height: i32) -> Projected {
 }
 
 fn setup_chunk<S: Shader>(shader: &S, ctx: &SetupContext<S::Vertex>, tris: &[[u32; 3]]) -> Chunk<S> {
-    bin(ctx.tile_count, setup_triangles(shader, ctx, tris))
+    bin(ctx.target.tile_count, setup_triangles(shader, ctx, tris))
 }
 
 /// Set-up triangles of one chunk, each with the tiles its bounding box touches, in
@@ -433,26 +424,29 @@ fn setup_triangles<S: Shader>(shader: &S, ctx: &SetupContext<S::Vertex>, tris: &
 
         if codes[0] | codes[1] | codes[2] == 0 {
             let pr = [a.projected.get(), b.projected.get(), c.projected.get()];
-            let Some(edges) = Edges::new([pr[0].0, pr[1].0, pr[2].0], ctx.width, ctx.height) else {
+            let Some(edges) = Edges::new([pr[0].0, pr[1].0, pr[2].0], ctx.target.width, ctx.target.height)
+            else {
                 continue;
             };
             let vary = corners.map(|v| shader.varying(v, front));
             out.push(shader, ctx, &mut face, corners, front, edges, pr, vary);
         } else {
             let vary = corners.map(|v| shader.varying(v, front));
-            let poly = clip_triangle(&ctx.planes, clip, codes);
+            let poly = clip_triangle(&ctx.target.planes, clip, codes);
             if poly.len < 3 {
                 continue;
             }
             let mut pr = [([0i64; 2], 0.0f32, 0.0f32); MAX_VERTICES];
             let mut pv = [vary[0]; MAX_VERTICES];
             for i in 0..poly.len {
-                pr[i] = project(poly.pos[i], ctx.width, ctx.height);
+                pr[i] = project(poly.pos[i], ctx.target.width, ctx.target.height);
                 pv[i] = S::blend(&vary, poly.weights[i]);
             }
             for i in 1..poly.len - 1 {
                 let p3 = [pr[0], pr[i], pr[i + 1]];
-                let Some(edges) = Edges::new([p3[0].0, p3[1].0, p3[2].0], ctx.width, ctx.height) else {
+                let Some(edges) =
+                    Edges::new([p3[0].0, p3[1].0, p3[2].0], ctx.target.width, ctx.target.height)
+                else {
                     continue;
                 };
                 out.push(shader, ctx, &mut face, corners, front, edges, p3, [pv[0], pv[i], pv[i + 1]]);
@@ -477,8 +471,8 @@ fn kept_side<V>(ctx: &SetupContext<V>, tri: &[u32; 3]) -> Option<bool> {
     if det == 0.0 || !det.is_finite() {
         return None;
     }
-    let front = (det > 0.0) != ctx.mirroring;
-    if ctx.cull && !front {
+    let front = (det > 0.0) != ctx.target.mirroring;
+    if ctx.target.cull && !front {
         return None;
     }
     Some(front)
@@ -553,12 +547,12 @@ impl<S: Shader> Emit<'_, S> {
         }
         let index = self.setups.len() as u32;
         let [x0, y0, x1, y1] = edges.bbox;
-        if ctx.tile_count == 1 {
+        if ctx.target.tile_count == 1 {
             self.pairs.push((0, index));
         } else {
             for ty in y0 / TILE..=y1 / TILE {
                 for tx in x0 / TILE..=x1 / TILE {
-                    self.pairs.push(((ty * ctx.tiles_x + tx) as u32, index));
+                    self.pairs.push(((ty * ctx.target.tiles_x + tx) as u32, index));
                 }
             }
         }
@@ -884,8 +878,7 @@ pub fn coverage_counts(
     }
     let planes = ClipPlanes::new(2.0 * GUARD_PIXELS / width as f32, 2.0 * GUARD_PIXELS / height as f32);
     let verts = vertex_stage(&Count, mesh, transform, clip_from_world, &planes, width, height);
-    let ctx = SetupContext {
-        verts: &verts,
+    let target = Target {
         planes,
         width,
         height,
@@ -895,6 +888,7 @@ pub fn coverage_counts(
         cull: false,
         mirroring: transform.is_mirroring(),
     };
+    let ctx = SetupContext { verts: &verts, target };
     let mut counts = vec![0u32; (width * height) as usize];
     for tris in mesh.indices.chunks(CHUNK) {
         let chunk = setup_chunk(&Count, &ctx, tris);
