@@ -1,7 +1,59 @@
 //! Command-line arguments.
 
+use clap::builder::{PossibleValue, PossibleValuesParser, TypedValueParser};
 use clap::{Args, Parser, Subcommand, ValueEnum};
+use illume_lighting::{Reflection, Specular, Terms};
+use illume_raster::aov::Aov;
+use illume_scene::{Named, OutlineEdges, ShadingModel};
+use std::ffi::OsStr;
+use std::marker::PhantomData;
 use std::path::PathBuf;
+
+/// Parses one of the names of `T`'s one list ([`Named`], e.g.
+/// `illume_scene::names::REFLECTION`): clap's possible values, in `--help` and in its
+/// errors, are that list with each row's description, so no flag mirrors the names.
+pub struct Choices<T>(PhantomData<fn() -> T>);
+
+impl<T> Choices<T> {
+    /// The parser.
+    pub fn new() -> Choices<T> {
+        Choices(PhantomData)
+    }
+}
+
+impl<T> Clone for Choices<T> {
+    fn clone(&self) -> Choices<T> {
+        Choices(PhantomData)
+    }
+}
+
+/// clap's possible values for `T` (the description without its final full stop, as clap
+/// shows doc comments).
+fn possible<T: Named>() -> impl Iterator<Item = PossibleValue> {
+    T::choices().iter().map(|c| {
+        let help = c.doc.strip_suffix('.').unwrap_or(c.doc);
+        PossibleValue::new(c.name).help(help).aliases(c.aliases.iter().copied())
+    })
+}
+
+impl<T: Named> TypedValueParser for Choices<T> {
+    type Value = T;
+
+    fn parse_ref(
+        &self,
+        cmd: &clap::Command,
+        arg: Option<&clap::Arg>,
+        value: &OsStr,
+    ) -> Result<T, clap::Error> {
+        // clap's own parser gives clap's own message for a name that is not listed.
+        let name = PossibleValuesParser::new(possible::<T>()).parse_ref(cmd, arg, value)?;
+        T::by_name(&name).ok_or_else(|| clap::Error::new(clap::error::ErrorKind::InvalidValue).with_cmd(cmd))
+    }
+
+    fn possible_values(&self) -> Option<Box<dyn Iterator<Item = PossibleValue> + '_>> {
+        Some(Box::new(possible::<T>()))
+    }
+}
 
 const AFTER_HELP: &str = "\
 Exit codes:
@@ -92,46 +144,6 @@ Examples:
   illume view --screenshot shot.png --frames 3       draw 3 frames, save, exit
   illume view --script session.txt                   see docs/viewer.md";
 
-/// Shading model: when the reflection model is evaluated.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
-pub enum ShadingArg {
-    /// Once per triangle (face normal at the centroid).
-    Flat,
-    /// Once per vertex, colours interpolated.
-    Gouraud,
-    /// Once per pixel, normals interpolated.
-    Phong,
-}
-
-/// Reflection model.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
-pub enum ReflectionArg {
-    /// The Phong illumination model: ambient + diffuse + specular.
-    Phong,
-    /// Gooch: a blend from a cool colour (facing away from the light) to a warm one.
-    Gooch,
-    /// Toon: diffuse in discrete bands, a hard specular band.
-    Toon,
-    /// Cel: toon bands and outlines (silhouettes, creases, object borders).
-    Cel,
-    /// Mirror: M_s * environment(reflect(V, N)), plus the Phong illumination model.
-    Mirror,
-    /// Glossy: M_s * environment pre-filtered with a cos^n lobe (n from --glossiness), plus Phong.
-    Glossy,
-    /// Refraction: M_s * environment(refract(V, N, 1/ior)) (Snell, total internal reflection),
-    /// plus Phong.
-    Refract,
-}
-
-/// Specular lobe of the Phong illumination model.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
-pub enum SpecularArg {
-    /// (v·r)^p, r the mirrored light direction.
-    Phong,
-    /// (n·h)^p, h the halfway vector.
-    BlinnPhong,
-}
-
 /// Output transfer function for PNG.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
 pub enum EncodingArg {
@@ -139,28 +151,6 @@ pub enum EncodingArg {
     Srgb,
     /// No transfer function (classic fixed-function OpenGL look).
     Linear,
-}
-
-/// A term of the Phong illumination model.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
-pub enum TermArg {
-    /// M_a * S_ambient.
-    Ambient,
-    /// M_d * S · max(0, n·l).
-    Diffuse,
-    /// M_s * S · (v·r)^p or (n·h)^p.
-    Specular,
-}
-
-/// A kind of edge that outlines are drawn along.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
-pub enum EdgeArg {
-    /// Against the background or a surface farther away, and front/back transitions.
-    Silhouettes,
-    /// Between faces of one object that meet at more than the crease angle.
-    Creases,
-    /// Between two objects.
-    Borders,
 }
 
 /// Where vertex normals come from.
@@ -194,31 +184,11 @@ pub struct RenderArgs {
     /// Also write per-term images beside the output, one per name, comma-separated:
     /// render.png gets render.ambient.png, render.diffuse.png, ... Terms are written like
     /// the image; normal, depth and n_dot_l as linear data.
-    #[arg(long, value_enum, value_delimiter = ',', value_name = "AOVS")]
-    pub aov: Vec<AovArg>,
+    #[arg(long, value_parser = Choices::<Aov>::new(), value_delimiter = ',', value_name = "AOVS")]
+    pub aov: Vec<Aov>,
     /// No progress bar.
     #[arg(long, short)]
     pub quiet: bool,
-}
-
-/// A per-term image of `render --aov`.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
-pub enum AovArg {
-    /// M_a * S_ambient.
-    Ambient,
-    /// Σ M_d * S · max(0, n·l).
-    Diffuse,
-    /// Σ M_s * S · (v·r)^p or (n·h)^p.
-    Specular,
-    /// M_s * the environment looked up (mirror, glossy, refraction).
-    Environment,
-    /// The shaded world-space normal, (n + 1) / 2.
-    Normal,
-    /// Eye distance: near white, far black.
-    Depth,
-    /// n·l of the first light: grey where lit, blue where the light is behind.
-    #[value(name = "n_dot_l", alias = "n-dot-l")]
-    NDotL,
 }
 
 /// `illume view`.
@@ -258,20 +228,20 @@ pub struct SceneArgs {
     #[arg(long, value_name = "N")]
     pub detail: Option<u32>,
     /// Shading model for every object.
-    #[arg(long, value_enum)]
-    pub shading: Option<ShadingArg>,
+    #[arg(long, value_parser = Choices::<ShadingModel>::new())]
+    pub shading: Option<ShadingModel>,
     /// Reflection model for every object.
-    #[arg(long, value_enum)]
-    pub reflection: Option<ReflectionArg>,
+    #[arg(long, value_parser = Choices::<Reflection>::new())]
+    pub reflection: Option<Reflection>,
     /// Specular lobe of the Phong illumination model.
-    #[arg(long, value_enum)]
-    pub specular: Option<SpecularArg>,
+    #[arg(long, value_parser = Choices::<Specular>::new())]
+    pub specular: Option<Specular>,
     /// Specular exponent p for every object (≥ 0; large is shiny).
     #[arg(long, value_name = "P", allow_negative_numbers = true)]
     pub shininess: Option<f32>,
     /// Which terms of the Phong illumination model to sum, comma-separated.
-    #[arg(long, value_enum, value_delimiter = ',', value_name = "TERMS")]
-    pub terms: Option<Vec<TermArg>>,
+    #[arg(long, value_parser = Choices::<Terms>::new(), value_delimiter = ',', value_name = "TERMS")]
+    pub terms: Option<Vec<Terms>>,
     /// Gooch's b, y, α, β: k_cool = (0,0,b) + α·M_d, k_warm = (y,y,0) + β·M_d
     /// (default 0.4,0.4,0.2,0.6, the paper's).
     #[arg(long, value_delimiter = ',', value_name = "B,Y,ALPHA,BETA", allow_negative_numbers = true)]
@@ -298,8 +268,8 @@ pub struct SceneArgs {
     #[arg(long, value_name = "DEGREES", allow_negative_numbers = true)]
     pub outline_crease: Option<f32>,
     /// Which edges to outline, comma-separated (default all).
-    #[arg(long, value_enum, value_delimiter = ',', value_name = "EDGES")]
-    pub outline_edges: Option<Vec<EdgeArg>>,
+    #[arg(long, value_parser = Choices::<OutlineEdges>::new(), value_delimiter = ',', value_name = "EDGES")]
+    pub outline_edges: Option<Vec<OutlineEdges>>,
     /// Vertex normals: the mesh's own, or averaged from face normals.
     #[arg(long, value_enum, default_value_t = NormalsArg::Auto)]
     pub normals: NormalsArg,

@@ -14,15 +14,13 @@
 //! Blinn-Phong highlights, no supersampling.
 
 use crate::args::{BenchArgs, BenchSuite};
-use crate::render::{apply_overrides, flag_names, load_mesh, with_threads};
+use crate::pool::with_threads;
+use crate::scene_args::{apply_overrides, flag_names, load_mesh};
 use crate::Failure;
-use illume_lighting::{
-    Directional, Gooch, Light, PhongIllumination, Point, Reflection, RefractOptions, Rgb, Specular, Terms,
-    Toon,
-};
+use illume_lighting::{Directional, Light, PhongIllumination, Point, Reflection, Rgb, Specular, Terms};
 use illume_raster::{render_into, render_samples, render_samples_into, Framebuffer, Image, RenderSettings};
 use illume_scene::builtin::{self, Detail};
-use illume_scene::{Camera, InputError, Mesh, Scene, ShadingModel};
+use illume_scene::{Camera, InputError, Mesh, Named, Overrides, Scene, ShadingModel};
 use std::fmt::Write as _;
 use std::time::Instant;
 
@@ -70,7 +68,7 @@ pub fn run(a: &BenchArgs) -> Result<(), Failure> {
         return Err(InputError::at_key("--frames", "must be at least 1").into());
     }
     // The bench builds its own scenes: no scene file gives render settings.
-    let settings = crate::render::render_settings(&a.image, &a.scene, &illume_scene::Scene::default())?;
+    let settings = crate::scene_args::render_settings(&a.image, &a.scene, &illume_scene::Scene::default())?;
     let threads = a.image.threads;
     if threads == Some(0) {
         return Err(InputError::at_key("--threads", "must be at least 1").into());
@@ -161,20 +159,21 @@ fn standard_cases(suite: BenchSuite, base: RenderSettings, threads: Option<usize
                 settings: hd,
                 threads,
             });
-            let blinn = PhongIllumination { specular: Specular::BlinnPhong, terms: Terms::ALL };
-            let models = [
-                ("phong, Gooch", Reflection::Gooch(Gooch::default())),
-                ("phong, toon", Reflection::Toon(Toon::default())),
-                ("phong, cel", Reflection::Cel(Toon::default())),
-                ("phong, mirror", Reflection::Mirror(blinn)),
-                ("phong, glossy", Reflection::Glossy(blinn)),
-                ("phong, refract", Reflection::Refract(RefractOptions::default())),
-            ];
-            for (name, model) in models {
+            // Every reflection model of the one list but Phong (timed above), with the
+            // standard scene's Blinn-Phong highlights, as `--reflection NAME --specular
+            // blinn-phong` would give them.
+            for c in Reflection::choices().iter().filter(|c| !matches!(c.value, Reflection::Phong(_))) {
+                let model = Overrides {
+                    reflection: Some(c.value),
+                    specular: Some(Specular::BlinnPhong),
+                    ..Overrides::default()
+                };
+                let mut sc = phong(&|_| {});
+                model.apply(&mut sc, &|key, m| InputError::at_key(format!("{key:?}"), m))?;
                 cases.push(Case {
-                    name: name.into(),
+                    name: format!("phong, {}", c.name),
                     mesh: "teapot".into(),
-                    scene: phong(&|s| s.objects.iter_mut().for_each(|o| o.reflection = model)),
+                    scene: sc,
                     settings: hd,
                     threads,
                 });

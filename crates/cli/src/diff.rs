@@ -73,7 +73,7 @@ pub fn run(a: &DiffArgs) -> Result<(), Failure> {
     let ia = compare::read_image(&a.a)?;
     let ib = compare::read_image(&a.b)?;
     compare::same_size(&ia, &ib, &a.a, &a.b)?;
-    let d = compare::compare(&ia, &ib);
+    let d = compare::compare(&ia, &ib).map_err(|e| e.between(&a.a, &a.b))?;
 
     if !a.quiet {
         println!("{} vs {}: {}×{}", a.a.display(), a.b.display(), ia.width, ia.height);
@@ -99,7 +99,8 @@ pub fn run(a: &DiffArgs) -> Result<(), Failure> {
         );
     }
     if let Some(out) = &a.out {
-        let heat = compare::heat_map(&ia, &ib, a.heat_scale.unwrap_or(d.max_error));
+        let heat = compare::heat_map(&ia, &ib, a.heat_scale.unwrap_or(d.max_error))
+            .map_err(|e| e.between(&a.a, &a.b))?;
         output::write_image(&heat, out, Format::Png8, Encoding::Linear)
             .map_err(|e| Failure::Other(e.to_string()))?;
         if !a.quiet {

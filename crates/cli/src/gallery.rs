@@ -1,8 +1,8 @@
 //! `illume gallery --out DIR`: every figure of the lecture as a labelled contact sheet,
 //! plus `index.html` with a caption for each, in the lecture's order.
 
+use crate::pool::with_threads;
 use crate::progress::Bar;
-use crate::render::with_threads;
 use crate::Failure;
 use clap::Args;
 use illume_gallery::{html, sheet, Options, FIGURES};
@@ -63,8 +63,7 @@ pub fn run(a: &GalleryArgs) -> Result<(), Failure> {
         Ok::<_, Failure>(written)
     })??;
     bar.finish();
-    let pending = illume_gallery::figures::PENDING;
-    let page = html::index(&written, pending);
+    let page = html::index(&written);
     let index = a.out.join("index.html");
     output::write_atomically(&index, page.as_bytes()).map_err(|e| Failure::Other(e.to_string()))?;
     if !a.quiet {
@@ -77,9 +76,6 @@ pub fn run(a: &GalleryArgs) -> Result<(), Failure> {
             index.display(),
             start.elapsed().as_secs_f64()
         );
-        for (what, why) in pending {
-            eprintln!("not yet rendered: {what} ({why})");
-        }
     }
     Ok(())
 }

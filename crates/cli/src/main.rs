@@ -4,12 +4,18 @@
 //! missing or malformed); 1 any other failure (e.g. the output cannot be written, or a
 //! threshold of `illume diff` is not met).
 
+#![forbid(unsafe_code)]
+
 mod args;
 mod bench;
 mod diff;
+#[cfg(test)]
+mod front_ends;
 mod gallery;
+mod pool;
 mod progress;
 mod render;
+mod scene_args;
 mod view;
 
 use clap::Parser;

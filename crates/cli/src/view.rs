@@ -1,7 +1,7 @@
 //! `illume view`: the scene and image flags become the window's starting state.
 
 use crate::args::{SceneArgs, ViewArgs};
-use crate::render::{build_scene, render_settings};
+use crate::scene_args::{build_scene, render_settings};
 use crate::Failure;
 use illume_scene::{builtin, InputError};
 use illume_viewer::{Options, Script, Source, ViewError};

@@ -2,9 +2,8 @@
 
 use crate::FigureSpec;
 
-/// The page for `figures`, each paired with its sheet's file name (relative to the page),
-/// plus a list of figures still `missing` (with why) at the end.
-pub fn index(figures: &[(&FigureSpec, String)], missing: &[(&str, &str)]) -> String {
+/// The page for `figures`, each paired with its sheet's file name (relative to the page).
+pub fn index(figures: &[(&FigureSpec, String)]) -> String {
     let mut s = String::from(
         "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n\
          <title>illume: the lighting lecture in pictures</title>\n<style>\n\
@@ -24,13 +23,6 @@ pub fn index(figures: &[(&FigureSpec, String)], missing: &[(&str, &str)]) -> Str
             file = escape(file),
             caption = escape(spec.caption),
         );
-    }
-    if !missing.is_empty() {
-        s += "<h2>Not yet rendered</h2>\n<ul>\n";
-        for (what, why) in missing {
-            s += &format!("<li>{}: {}</li>\n", escape(what), escape(why));
-        }
-        s += "</ul>\n";
     }
     s += "</body>\n</html>\n";
     s
@@ -59,13 +51,13 @@ mod tests {
     fn escapes_and_lists_in_order() {
         assert_eq!(escape("a < b & \"c\""), "a &lt; b &amp; &quot;c&quot;");
         let figs: Vec<_> = crate::FIGURES.iter().map(|f| (f, format!("{}.png", f.id))).collect();
-        let page = index(&figs, &[("Gooch", "pending")]);
+        let page = index(&figs);
         let mut last = 0;
         for f in crate::FIGURES {
             let at = page.find(&format!("src=\"{}.png\"", f.id)).unwrap();
             assert!(at > last, "{} out of order", f.id);
             last = at;
         }
-        assert!(page.contains("<li>Gooch: pending</li>"));
+        assert!(page.ends_with("</body>\n</html>\n"));
     }
 }

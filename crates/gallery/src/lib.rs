@@ -20,6 +20,8 @@
 //! assert!(sheet.width >= 3 * 48);
 //! ```
 
+#![forbid(unsafe_code)]
+
 pub mod figures;
 pub mod font;
 pub mod html;

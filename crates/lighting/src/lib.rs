@@ -25,6 +25,8 @@
 //! assert!((c.r - (0.08 + 0.8 + 0.5)).abs() < 1e-5);
 //! ```
 
+#![forbid(unsafe_code)]
+
 pub mod color;
 pub mod environment;
 pub mod light;

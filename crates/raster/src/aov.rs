@@ -31,7 +31,7 @@ use illume_lighting::reflection::{Glossy, Mirror, RefractOptions, Refraction};
 use illume_lighting::{
     Incident, Light, Material, PhongIllumination, Reflection, ReflectionModel, Rgb, Surface, Terms,
 };
-use illume_scene::{InputError, Object, Scene, ShadingModel};
+use illume_scene::{Choice, InputError, Named, Object, Scene, ShadingModel};
 
 /// One per-term image.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -52,24 +52,46 @@ pub enum Aov {
     NDotL,
 }
 
-impl Aov {
-    /// Every AOV, in the order of the formula, then geometry.
-    pub const ALL: [Aov; 6] =
-        [Aov::Ambient, Aov::Diffuse, Aov::Specular, Aov::Normal, Aov::Depth, Aov::NDotL];
+/// Every AOV, in the order of the formula, then geometry: the names on the command line
+/// and in file names (`render.diffuse.png`).
+pub const AOVS: &[Choice<Aov>] = &[
+    Choice { name: "ambient", aliases: &[], doc: "M_a * S_ambient.", value: Aov::Ambient },
+    Choice { name: "diffuse", aliases: &[], doc: "Σ M_d * S · max(0, n·l).", value: Aov::Diffuse },
+    Choice {
+        name: "specular", aliases: &[], doc: "Σ M_s * S · (v·r)^p or (n·h)^p.", value: Aov::Specular
+    },
+    Choice {
+        name: "environment",
+        aliases: &[],
+        doc: "M_s * the environment looked up (mirror, glossy, refraction).",
+        value: Aov::Environment,
+    },
+    Choice {
+        name: "normal",
+        aliases: &[],
+        doc: "The shaded world-space normal, (n + 1) / 2.",
+        value: Aov::Normal,
+    },
+    Choice { name: "depth", aliases: &[], doc: "Eye distance: near white, far black.", value: Aov::Depth },
+    Choice {
+        name: "n_dot_l",
+        aliases: &["n-dot-l"],
+        doc: "n·l of the first light: grey where lit, blue where the light is behind.",
+        value: Aov::NDotL,
+    },
+];
 
-    /// The name on the command line and in file names (`render.diffuse.png`).
-    pub fn name(self) -> &'static str {
-        match self {
-            Aov::Ambient => "ambient",
-            Aov::Diffuse => "diffuse",
-            Aov::Specular => "specular",
-            Aov::Environment => "environment",
-            Aov::Normal => "normal",
-            Aov::Depth => "depth",
-            Aov::NDotL => "n_dot_l",
-        }
+impl Named for Aov {
+    const WHAT: &'static str = "AOV";
+    fn choices() -> &'static [Choice<Aov>] {
+        AOVS
     }
+    fn is(&self, other: &Aov) -> bool {
+        self == other
+    }
+}
 
+impl Aov {
     /// Whether the image holds data rather than light, and is written without a transfer
     /// function (so that the stored value is the value).
     pub fn is_data(self) -> bool {
@@ -314,5 +336,39 @@ impl<P: ProbeKind> Shader for Probe<P> {
         let v = Self::blend(c, b);
         let n = if self.flat { *face } else { v.normal.normalize_or_zero() };
         self.kind.value(v.position, n, self.eye)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_aov_is_listed_once() {
+        // A new variant fails to compile here until it is listed (and has its row).
+        let all = [
+            Aov::Ambient,
+            Aov::Diffuse,
+            Aov::Specular,
+            Aov::Environment,
+            Aov::Normal,
+            Aov::Depth,
+            Aov::NDotL,
+        ]
+        .map(|a| match a {
+            Aov::Ambient
+            | Aov::Diffuse
+            | Aov::Specular
+            | Aov::Environment
+            | Aov::Normal
+            | Aov::Depth
+            | Aov::NDotL => a,
+        });
+        assert_eq!(AOVS.len(), all.len());
+        for a in all {
+            assert_eq!(AOVS.iter().filter(|c| c.value == a).count(), 1, "{a:?}");
+            assert_eq!(Aov::by_name(a.name()), Some(a));
+        }
+        assert_eq!(Aov::by_name("n-dot-l"), Some(Aov::NDotL), "the alias");
     }
 }

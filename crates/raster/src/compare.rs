@@ -47,10 +47,57 @@ pub struct Difference {
     pub differing_pixels: u64,
 }
 
-/// Compares `a` with `b`. Both must have the same size (checked by the caller; see
-/// [`same_size`]).
-pub fn compare(a: &Image, b: &Image) -> Difference {
-    debug_assert_eq!((a.width, a.height), (b.width, b.height));
+/// Two images of different sizes, which cannot be compared.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct SizeMismatch {
+    /// The first image's width and height.
+    pub a: (u32, u32),
+    /// The second image's.
+    pub b: (u32, u32),
+}
+
+impl SizeMismatch {
+    /// `Ok` if `a` and `b` have the same size.
+    pub fn check(a: &Image, b: &Image) -> Result<(), SizeMismatch> {
+        let (sa, sb) = ((a.width, a.height), (b.width, b.height));
+        if sa == sb {
+            Ok(())
+        } else {
+            Err(SizeMismatch { a: sa, b: sb })
+        }
+    }
+
+    /// The input error for the two files the images came from (it names `path_b`).
+    pub fn between(self, path_a: &Path, path_b: &Path) -> InputError {
+        InputError::in_file(
+            path_b,
+            format!(
+                "is {}×{} but {} is {}×{}: only images of the same size can be compared",
+                self.b.0,
+                self.b.1,
+                path_a.display(),
+                self.a.0,
+                self.a.1
+            ),
+        )
+    }
+}
+
+impl std::fmt::Display for SizeMismatch {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(
+            f,
+            "the images are {}×{} and {}×{}: only images of the same size can be compared",
+            self.a.0, self.a.1, self.b.0, self.b.1
+        )
+    }
+}
+
+impl std::error::Error for SizeMismatch {}
+
+/// Compares `a` with `b`; an error if their sizes differ.
+pub fn compare(a: &Image, b: &Image) -> Result<Difference, SizeMismatch> {
+    SizeMismatch::check(a, b)?;
     let mut sum_abs = 0.0f64;
     let mut sum_sq = 0.0f64;
     let mut max_error = 0.0f64;
@@ -74,34 +121,20 @@ pub fn compare(a: &Image, b: &Image) -> Difference {
     let mse = sum_sq / n;
     let psnr = if mse == 0.0 { f64::INFINITY } else { 10.0 * (1.0 / mse).log10() };
     let w = a.width.max(1) as usize;
-    Difference {
+    Ok(Difference {
         psnr,
         mse,
         max_error,
         max_at: ((max_index % w) as u32, (max_index / w) as u32),
         mean_error: sum_abs / n,
-        ssim: ssim(a, b),
+        ssim: ssim(a, b)?,
         differing_pixels: differing,
-    }
+    })
 }
 
 /// An error naming `path_b` if the two images differ in size.
 pub fn same_size(a: &Image, b: &Image, path_a: &Path, path_b: &Path) -> Result<(), InputError> {
-    if (a.width, a.height) == (b.width, b.height) {
-        Ok(())
-    } else {
-        Err(InputError::in_file(
-            path_b,
-            format!(
-                "is {}×{} but {} is {}×{}: only images of the same size can be compared",
-                b.width,
-                b.height,
-                path_a.display(),
-                a.width,
-                a.height
-            ),
-        ))
-    }
+    SizeMismatch::check(a, b).map_err(|e| e.between(path_a, path_b))
 }
 
 /// Reads a PNG or OpenEXR file as stored, without decoding the transfer function: 8-bit
@@ -118,11 +151,12 @@ pub fn read_image(path: &Path) -> Result<Image, InputError> {
 const SSIM_RADIUS: usize = 5;
 const SSIM_SIGMA: f64 = 1.5;
 
-/// Mean SSIM of the luma of `a` and `b`.
-pub fn ssim(a: &Image, b: &Image) -> f64 {
+/// Mean SSIM of the luma of `a` and `b`; an error if their sizes differ.
+pub fn ssim(a: &Image, b: &Image) -> Result<f64, SizeMismatch> {
+    SizeMismatch::check(a, b)?;
     let (w, h) = (a.width as usize, a.height as usize);
     if w == 0 || h == 0 {
-        return 1.0;
+        return Ok(1.0);
     }
     let luma = |img: &Image| -> Vec<f64> {
         img.pixels.iter().map(|p| 0.299 * p.r as f64 + 0.587 * p.g as f64 + 0.114 * p.b as f64).collect()
@@ -149,7 +183,7 @@ pub fn ssim(a: &Image, b: &Image) -> f64 {
         let cxy = mxy[i] - ux * uy;
         sum += ((2.0 * ux * uy + C1) * (2.0 * cxy + C2)) / ((ux * ux + uy * uy + C1) * (vx + vy + C2));
     }
-    sum / (w * h) as f64
+    Ok(sum / (w * h) as f64)
 }
 
 /// Separable convolution with `kernel` (odd length), cut at the borders and renormalized.
@@ -196,8 +230,9 @@ fn ramp(t: f64) -> Rgb {
 /// The error heat map: each pixel's largest channel error divided by `scale` (the error
 /// shown at full brightness; `scale ≤ 0` makes every differing pixel white), mapped
 /// through the ramp. Write it with [`Encoding::Linear`](crate::Encoding::Linear): its
-/// colours are display values.
-pub fn heat_map(a: &Image, b: &Image, scale: f64) -> Image {
+/// colours are display values. An error if the sizes differ.
+pub fn heat_map(a: &Image, b: &Image, scale: f64) -> Result<Image, SizeMismatch> {
+    SizeMismatch::check(a, b)?;
     let pixels = a
         .pixels
         .iter()
@@ -213,7 +248,7 @@ pub fn heat_map(a: &Image, b: &Image, scale: f64) -> Image {
             }
         })
         .collect();
-    Image { width: a.width, height: a.height, pixels }
+    Ok(Image { width: a.width, height: a.height, pixels })
 }
 
 #[cfg(test)]
@@ -235,13 +270,13 @@ mod tests {
     #[test]
     fn an_image_against_itself_is_exact() {
         let a = card(40, 30);
-        let d = compare(&a, &a);
+        let d = compare(&a, &a).unwrap();
         assert_eq!(d.psnr, f64::INFINITY);
         assert_eq!(d.max_error, 0.0);
         assert_eq!(d.mean_error, 0.0);
         assert_eq!(d.differing_pixels, 0);
         assert!((d.ssim - 1.0).abs() < 1e-12);
-        assert!(heat_map(&a, &a, 1.0).pixels.iter().all(|p| *p == Rgb::BLACK));
+        assert!(heat_map(&a, &a, 1.0).unwrap().pixels.iter().all(|p| *p == Rgb::BLACK));
     }
 
     #[test]
@@ -253,7 +288,7 @@ mod tests {
         for p in b.pixels.iter_mut().step_by(2) {
             p.r = (p.r * 255.0 + 10.0).min(265.0) / 255.0;
         }
-        let d = compare(&a, &b);
+        let d = compare(&a, &b).unwrap();
         let expect = 10.0 * (6.0 * 25.5f64 * 25.5).log10();
         assert!((d.psnr - expect).abs() < 1e-4, "{} vs {expect}", d.psnr);
         assert!((d.max_error - 10.0 / 255.0).abs() < 1e-6);
@@ -283,7 +318,7 @@ mod tests {
                 .collect(),
             ..a.clone()
         };
-        let (o, n) = (compare(&a, &offset), compare(&a, &noise));
+        let (o, n) = (compare(&a, &offset).unwrap(), compare(&a, &noise).unwrap());
         assert!((o.mse - n.mse).abs() < 1e-6);
         assert!(o.ssim > 0.97 && n.ssim < 0.5, "offset {} noise {}", o.ssim, n.ssim);
     }
@@ -293,7 +328,7 @@ mod tests {
         let a = Image { width: 3, height: 1, pixels: vec![Rgb::BLACK; 3] };
         let b =
             Image { width: 3, height: 1, pixels: vec![Rgb::BLACK, Rgb::new(0.0, 0.1, 0.0), Rgb::splat(0.4)] };
-        let h = heat_map(&a, &b, 0.4);
+        let h = heat_map(&a, &b, 0.4).unwrap();
         assert_eq!(h.pixels[0], Rgb::BLACK);
         assert_eq!(h.pixels[2], Rgb::WHITE);
         assert_eq!(h.pixels[1], RAMP[1]);
@@ -304,5 +339,17 @@ mod tests {
         let (a, b) = (card(4, 4), card(4, 5));
         let e = same_size(&a, &b, Path::new("a.png"), Path::new("b.png")).unwrap_err();
         assert!(e.to_string().starts_with("b.png: is 4×5 but a.png is 4×4"), "{e}");
+        // The metrics refuse them too, whatever the build (no debug_assert): the same
+        // pixel count in another shape is still an error, not a comparison of unrelated pixels.
+        let mismatch = SizeMismatch { a: (4, 4), b: (4, 5) };
+        assert_eq!(compare(&a, &b), Err(mismatch));
+        assert_eq!(ssim(&a, &b), Err(mismatch));
+        assert_eq!(heat_map(&a, &b, 1.0).map(|_| ()), Err(mismatch));
+        let (c, d) = (card(2, 8), card(8, 2));
+        assert_eq!(compare(&c, &d), Err(SizeMismatch { a: (2, 8), b: (8, 2) }));
+        assert_eq!(
+            SizeMismatch { a: (2, 8), b: (8, 2) }.between(Path::new("c.png"), Path::new("d.png")),
+            same_size(&c, &d, Path::new("c.png"), Path::new("d.png")).unwrap_err()
+        );
     }
 }

@@ -138,24 +138,6 @@ impl Framebuffer {
         out
     }
 
-    /// Sets the colour of every sample where `mask` (row-major, like [`Framebuffer::colors`])
-    /// is true; depth is unchanged.
-    pub fn fill_where(&mut self, mask: &[bool], color: Rgb) {
-        debug_assert_eq!(mask.len(), (self.width * self.height) as usize);
-        let width = self.width as usize;
-        self.tiles.par_iter_mut().for_each(|t| {
-            for y in 0..t.height {
-                let row = &mask[(t.y0 + y) as usize * width + t.x0 as usize..][..t.width as usize];
-                for (x, &m) in row.iter().enumerate() {
-                    if m {
-                        t.color[(y * t.width) as usize + x] = color;
-                        t.blank = None;
-                    }
-                }
-            }
-        });
-    }
-
     /// Clears every sample to `background` and infinite depth, keeping the allocation (for
     /// rendering frame after frame). Tiles still blank in that colour are left as they are.
     pub fn clear(&mut self, background: Rgb) {

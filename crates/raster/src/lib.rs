@@ -32,6 +32,8 @@
 //! assert_eq!(image.pixels.len(), 64 * 48);
 //! ```
 
+#![forbid(unsafe_code)]
+
 pub mod aov;
 pub mod background;
 pub mod clip;

@@ -392,11 +392,6 @@ impl<S: Shader> Unbinned<S> {
     pub fn is_empty(&self) -> bool {
         self.setups.is_empty()
     }
-
-    /// (triangle, tile) pairs: how many bin entries the chunk makes.
-    pub fn bin_entries(&self) -> usize {
-        self.pairs.len()
-    }
 }
 
 /// Triangle setup of one chunk: trivial reject, culling, clipping, edge functions, the

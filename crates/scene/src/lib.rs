@@ -5,8 +5,11 @@
 //! scene that ties objects, materials, lights, camera and environment together; the
 //! environment loader ([`environment`]: cube faces, crosses, HDR/EXR panoramas), the scene
 //! file ([`file`]), and the OBJ/MTL ([`obj`], [`mtl`]) and glTF 2.0 ([`gltf`]) loaders
-//! ([`load`]).
+//! ([`load`]); the names users pick models by ([`names`]) and the overrides every front
+//! end fills ([`overrides`]).
 //! All validation of user input happens here; what leaves this crate is valid.
+
+#![forbid(unsafe_code)]
 
 pub mod builtin;
 pub mod camera;
@@ -17,9 +20,11 @@ pub mod gltf;
 pub mod load;
 pub mod mesh;
 pub mod mtl;
+pub mod names;
 pub mod normals;
 pub mod obj;
 pub mod outline;
+pub mod overrides;
 pub mod scene;
 pub mod transform;
 
@@ -27,6 +32,8 @@ pub use camera::Camera;
 pub use error::{InputError, Location};
 pub use load::{open, Imported};
 pub use mesh::{Aabb, Mesh, MeshError};
+pub use names::{Choice, Named};
 pub use outline::{Outline, OutlineEdges};
+pub use overrides::{Key, Keys, Overrides};
 pub use scene::{Background, Object, OutputEncoding, RenderHints, Scene, ShadingModel};
 pub use transform::Transform;

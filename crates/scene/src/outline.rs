@@ -5,6 +5,7 @@
 //! finds the edges in screen space (see `illume_raster::post`) and draws them in one colour,
 //! `width` output pixels wide whatever the supersampling.
 
+use crate::overrides::{Key, Overrides};
 use crate::InputError;
 use illume_lighting::Rgb;
 
@@ -58,25 +59,21 @@ impl Default for Outline {
 }
 
 impl Outline {
-    /// Checks the values; errors name the key (`outline.width`, ...).
+    /// Checks the values (as [`Overrides::check`](crate::Overrides::check) does); errors
+    /// name the key (`outline.width`, ...).
     pub fn validate(&self) -> Result<(), InputError> {
-        let c = self.color;
-        if !(c.is_finite() && c.r >= 0.0 && c.g >= 0.0 && c.b >= 0.0) {
-            return Err(InputError::at_key("outline.color", format!("must be finite and ≥ 0, not {c:?}")));
-        }
-        if !(self.width > 0.0 && self.width <= MAX_OUTLINE_WIDTH) {
-            return Err(InputError::at_key(
-                "outline.width",
-                format!("must be in (0, {MAX_OUTLINE_WIDTH}] pixels, not {}", self.width),
-            ));
-        }
-        if !(self.crease_angle_deg > 0.0 && self.crease_angle_deg < 180.0) {
-            return Err(InputError::at_key(
-                "outline.crease_angle",
-                format!("must be in (0, 180) degrees, not {}", self.crease_angle_deg),
-            ));
-        }
-        Ok(())
+        let style = Overrides {
+            outline_width: Some(self.width),
+            outline_color: Some(self.color),
+            outline_crease: Some(self.crease_angle_deg),
+            ..Overrides::default()
+        };
+        let key = |key: Key| match key {
+            Key::OutlineWidth => "outline.width",
+            Key::OutlineColor => "outline.color",
+            _ => "outline.crease_angle",
+        };
+        style.check(&|k: Key, m: String| InputError::at_key(key(k), m))
     }
 }
 

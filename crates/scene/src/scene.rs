@@ -4,6 +4,7 @@
 use crate::builtin::{self, Detail};
 use crate::camera::Camera;
 use crate::mesh::{Aabb, Mesh};
+use crate::names::{self, Named};
 use crate::normals;
 use crate::outline::Outline;
 use crate::transform::Transform;
@@ -25,16 +26,21 @@ pub enum ShadingModel {
 }
 
 impl ShadingModel {
-    /// All shading models, in the lecture's order.
-    pub const ALL: [ShadingModel; 3] = [ShadingModel::Flat, ShadingModel::Gouraud, ShadingModel::Phong];
-
-    /// The name as the command line spells it.
-    pub fn name(self) -> &'static str {
-        match self {
-            ShadingModel::Flat => "flat",
-            ShadingModel::Gouraud => "gouraud",
-            ShadingModel::Phong => "phong",
+    /// All shading models, in the lecture's order: the values of [`names::SHADING`].
+    pub const ALL: [ShadingModel; 3] = {
+        let mut all = [ShadingModel::Phong; 3];
+        let mut i = 0;
+        while i < all.len() {
+            all[i] = names::SHADING[i].value;
+            i += 1;
         }
+        assert!(names::SHADING.len() == all.len(), "one row per shading model");
+        all
+    };
+
+    /// The name as the command line spells it (from [`names::SHADING`]).
+    pub fn name(self) -> &'static str {
+        Named::name(&self)
     }
 }
 

@@ -5,7 +5,7 @@
 //! full render takes longer than a frame should, the view is rendered at reduced resolution
 //! without anti-aliasing and shown scaled up; once input rests, the full image replaces it.
 
-use crate::controls::{self, LightControl, LightKind, Overrides};
+use crate::controls::{LightControl, LightKind, Overrides};
 use crate::orbit::Orbit;
 use crate::script::{Action, Script};
 use crate::watch::{Source, Watcher};
@@ -15,7 +15,9 @@ use eframe::egui;
 use illume_lighting::{Reflection, Specular, Terms};
 use illume_raster::output::{self, Encoding, Format};
 use illume_raster::{Image, RenderSettings};
-use illume_scene::{Background, InputError, Scene, ShadingModel};
+use illume_scene::names;
+use illume_scene::overrides::ToonBands;
+use illume_scene::{Background, InputError, Named, Scene, ShadingModel};
 use std::path::PathBuf;
 use std::sync::mpsc::{self, Receiver, Sender};
 use std::sync::{Arc, Mutex};
@@ -39,6 +41,10 @@ const ZOOM_PER_POINT: f32 = 0.998;
 const SHININESS_STEP: f32 = 1.25;
 /// Anti-aliasing choices, samples per pixel.
 const SAMPLES: [u32; 5] = [1, 4, 9, 16, 64];
+/// The keys that switch each term of [`names::TERMS`], in its order (each term's initial).
+const TERM_KEYS: [egui::Key; 3] = [egui::Key::A, egui::Key::D, egui::Key::S];
+/// The keys of the shading models of [`names::SHADING`], in its order (0 is each object's own).
+const SHADING_KEYS: [egui::Key; 3] = [egui::Key::Num1, egui::Key::Num2, egui::Key::Num3];
 
 /// Everything the window starts from.
 pub struct Options {
@@ -223,7 +229,12 @@ impl Viewer {
     /// The scene as the controls set it.
     fn scene(&self) -> Scene {
         let mut scene = (*self.base).clone();
-        self.overrides.apply(&mut scene);
+        if let Err(e) = self.overrides.apply(&mut scene) {
+            // Not reached: the controls keep their values in range and a script's are
+            // checked when it is read. Should one slip through, draw the scene as loaded.
+            eprintln!("illume view: {e}");
+            scene = (*self.base).clone();
+        }
         scene.lights = LightControl::lights(&self.lights);
         scene
     }
@@ -425,11 +436,11 @@ impl Viewer {
     /// Applies one action (from a script or a key).
     fn apply(&mut self, action: Action) -> Result<(), String> {
         match action {
-            Action::Shading(s) => self.overrides.shading = s,
-            Action::Reflection(r) => self.overrides.reflection = r,
-            Action::Specular(s) => self.overrides.specular = Some(s),
-            Action::Shininess(p) => self.overrides.shininess = Some(p),
-            Action::Terms(t) => self.overrides.terms = Some(t),
+            Action::Shading(s) => self.overrides.objects.shading = s,
+            Action::Reflection(r) => self.overrides.objects.reflection = r,
+            Action::Specular(s) => self.overrides.objects.specular = Some(s),
+            Action::Shininess(p) => self.overrides.objects.shininess = Some(p),
+            Action::Terms(t) => self.overrides.objects.terms = Some(t),
             Action::Light(n, on) => {
                 let count = self.lights.len();
                 let light = self
@@ -498,10 +509,10 @@ impl Viewer {
     fn first_object<T>(&self, f: impl Fn(&illume_scene::Object) -> T) -> Option<T> {
         let mut scene_objects = self.base.objects.iter().map(|o| {
             let mut o = o.clone();
-            if let Some(s) = self.overrides.shading {
+            if let Some(s) = self.overrides.objects.shading {
                 o.shading = s;
             }
-            if let Some(r) = self.overrides.reflection {
+            if let Some(r) = self.overrides.objects.reflection {
                 o.reflection = r;
             }
             o
@@ -511,20 +522,27 @@ impl Viewer {
 
     fn phong_settings(&self) -> (Specular, Terms) {
         let from_scene = self
-            .first_object(|o| match o.reflection {
-                Reflection::Phong(m) | Reflection::Mirror(m) | Reflection::Glossy(m) => (m.specular, m.terms),
-                Reflection::Refract(r) => (r.phong.specular, r.phong.terms),
-                Reflection::Gooch(g) => (g.highlight.unwrap_or_default(), Terms::ALL),
-                Reflection::Toon(t) | Reflection::Cel(t) => {
+            .first_object(|o| match (o.reflection.phong(), o.reflection) {
+                (Some(m), _) => (m.specular, m.terms),
+                (None, Reflection::Gooch(g)) => (g.highlight.unwrap_or_default(), Terms::ALL),
+                (None, Reflection::Toon(t) | Reflection::Cel(t)) => {
                     (t.specular.map(|s| s.lobe).unwrap_or_default(), Terms::ALL)
                 }
+                (None, _) => (Specular::default(), Terms::ALL),
             })
             .unwrap_or((Specular::Phong, Terms::ALL));
-        (self.overrides.specular.unwrap_or(from_scene.0), self.overrides.terms.unwrap_or(from_scene.1))
+        (
+            self.overrides.objects.specular.unwrap_or(from_scene.0),
+            self.overrides.objects.terms.unwrap_or(from_scene.1),
+        )
     }
 
     fn shininess(&self) -> f32 {
-        self.overrides.shininess.or_else(|| self.first_object(|o| o.material.shininess)).unwrap_or(0.0)
+        self.overrides
+            .objects
+            .shininess
+            .or_else(|| self.first_object(|o| o.material.shininess))
+            .unwrap_or(0.0)
     }
 
     fn keys(&mut self, ui: &egui::Ui) {
@@ -533,42 +551,31 @@ impl Viewer {
         }
         let pressed = |k: egui::Key| ui.input(|i| i.key_pressed(k));
         let mut actions = Vec::new();
-        for (key, model) in [
-            (egui::Key::Num0, None),
-            (egui::Key::Num1, Some(ShadingModel::Flat)),
-            (egui::Key::Num2, Some(ShadingModel::Gouraud)),
-            (egui::Key::Num3, Some(ShadingModel::Phong)),
-        ] {
+        let shading = SHADING_KEYS.into_iter().zip(ShadingModel::ALL.map(Some));
+        for (key, model) in [(egui::Key::Num0, None)].into_iter().chain(shading) {
             if pressed(key) {
                 actions.push(Action::Shading(model));
             }
         }
         if pressed(egui::Key::R) {
-            let models = controls::reflection_models();
-            let current = self.overrides.reflection.map(|r| r.name());
-            let next = match current.and_then(|n| models.iter().position(|(m, _)| *m == n)) {
-                Some(i) if i + 1 < models.len() => Some(models[i + 1].1),
+            let models = Reflection::choices();
+            let current = self.overrides.objects.reflection;
+            let next = match current.and_then(|r| models.iter().position(|c| r.is(&c.value))) {
+                Some(i) if i + 1 < models.len() => Some(models[i + 1].value),
                 Some(_) => None,
-                None => Some(models[0].1),
+                None => Some(models[0].value),
             };
             actions.push(Action::Reflection(next));
         }
         let (specular, terms) = self.phong_settings();
         if pressed(egui::Key::B) {
-            actions.push(Action::Specular(match specular {
-                Specular::Phong => Specular::BlinnPhong,
-                Specular::BlinnPhong => Specular::Phong,
-            }));
+            let lobes = Specular::choices();
+            let i = lobes.iter().position(|c| c.value == specular).map_or(0, |i| i + 1);
+            actions.push(Action::Specular(lobes[i % lobes.len()].value));
         }
-        for (key, which) in [(egui::Key::A, 0), (egui::Key::D, 1), (egui::Key::S, 2)] {
+        for (key, term) in TERM_KEYS.into_iter().zip(Terms::choices()) {
             if pressed(key) {
-                let mut t = terms;
-                match which {
-                    0 => t.ambient = !t.ambient,
-                    1 => t.diffuse = !t.diffuse,
-                    _ => t.specular = !t.specular,
-                }
-                actions.push(Action::Terms(t));
+                actions.push(Action::Terms(names::toggle_terms(terms, term.value)));
             }
         }
         if pressed(egui::Key::OpenBracket) {
@@ -627,31 +634,31 @@ impl Viewer {
             ui.heading("illume");
             ui.separator();
             ui.label("Shading model (0–3)");
-            let mut shading = self.overrides.shading;
+            let mut shading = self.overrides.objects.shading;
             ui.horizontal(|ui| {
                 ui.selectable_value(&mut shading, None, "scene");
                 for m in ShadingModel::ALL {
                     ui.selectable_value(&mut shading, Some(m), m.name());
                 }
             });
-            if shading != self.overrides.shading {
-                self.overrides.shading = shading;
+            if shading != self.overrides.objects.shading {
+                self.overrides.objects.shading = shading;
                 self.changed();
             }
 
             ui.label("Reflection model (R)");
-            let mut reflection = self.overrides.reflection.map(|r| r.name());
+            let mut reflection = self.overrides.objects.reflection.map(|r| r.name());
             egui::ComboBox::from_id_salt("reflection").selected_text(reflection.unwrap_or("scene")).show_ui(
                 ui,
                 |ui| {
                     ui.selectable_value(&mut reflection, None, "scene");
-                    for (name, _) in controls::reflection_models() {
-                        ui.selectable_value(&mut reflection, Some(name), name);
+                    for c in Reflection::choices() {
+                        ui.selectable_value(&mut reflection, Some(c.name), c.name).on_hover_text(c.doc);
                     }
                 },
             );
-            if reflection != self.overrides.reflection.map(|r| r.name()) {
-                self.overrides.reflection = reflection.and_then(controls::reflection_by_name);
+            if reflection != self.overrides.objects.reflection.map(|r| r.name()) {
+                self.overrides.objects.reflection = reflection.and_then(Reflection::by_name);
                 self.changed();
             }
 
@@ -659,20 +666,28 @@ impl Viewer {
             let before = (specular, terms);
             ui.label("Specular lobe (B)");
             ui.horizontal(|ui| {
-                ui.selectable_value(&mut specular, Specular::Phong, "Phong (v·r)^p");
-                ui.selectable_value(&mut specular, Specular::BlinnPhong, "Blinn-Phong (n·h)^p");
+                for c in Specular::choices() {
+                    ui.selectable_value(&mut specular, c.value, c.name).on_hover_text(c.doc);
+                }
             });
             ui.horizontal(|ui| {
-                ui.checkbox(&mut terms.ambient, "ambient (A)");
-                ui.checkbox(&mut terms.diffuse, "diffuse (D)");
-                ui.checkbox(&mut terms.specular, "specular (S)");
+                for c in Terms::choices() {
+                    let mut on = names::terms_in(terms).any(|t| t.name == c.name);
+                    if ui
+                        .checkbox(&mut on, format!("{} ({})", c.name, c.name[..1].to_uppercase()))
+                        .on_hover_text(c.doc)
+                        .changed()
+                    {
+                        terms = names::toggle_terms(terms, c.value);
+                    }
+                }
             });
             if specular != before.0 {
-                self.overrides.specular = Some(specular);
+                self.overrides.objects.specular = Some(specular);
                 self.changed();
             }
             if terms != before.1 {
-                self.overrides.terms = Some(terms);
+                self.overrides.objects.terms = Some(terms);
                 self.changed();
             }
             let current = self.first_object(|o| o.reflection);
@@ -682,14 +697,17 @@ impl Viewer {
                     Some(Reflection::Toon(t) | Reflection::Cel(t)) => t.specular.is_some(),
                     _ => false,
                 };
-                let mut h = self.overrides.highlight.unwrap_or(has);
+                let mut h = self.overrides.objects.highlight.unwrap_or(has);
                 if ui.checkbox(&mut h, "highlight (Gooch, toon)").changed() {
-                    self.overrides.highlight = Some(h);
+                    self.overrides.objects.highlight = Some(h);
                     self.changed();
                 }
             }
             if let Some(Reflection::Toon(t) | Reflection::Cel(t)) = current {
-                let mut n = self.overrides.toon_bands.unwrap_or(t.levels().len());
+                let mut n = match self.overrides.objects.toon_bands {
+                    Some(ToonBands::Even(n)) => n,
+                    _ => t.levels().len(),
+                };
                 if ui
                     .add(
                         egui::Slider::new(&mut n, 1..=illume_lighting::reflection::MAX_BANDS)
@@ -697,30 +715,34 @@ impl Viewer {
                     )
                     .changed()
                 {
-                    self.overrides.toon_bands = Some(n);
+                    self.overrides.objects.toon_bands = Some(ToonBands::Even(n));
                     self.changed();
                 }
             }
             if let Some(Reflection::Glossy(_)) = current {
-                let g0 = self.overrides.glossiness.or_else(|| self.first_object(|o| o.material.glossiness));
+                let g0 = self
+                    .overrides
+                    .objects
+                    .glossiness
+                    .or_else(|| self.first_object(|o| o.material.glossiness));
                 let mut g = g0.unwrap_or(0.5);
                 if ui.add(egui::Slider::new(&mut g, 0.0..=1.0).text("glossiness g")).changed() {
-                    self.overrides.glossiness = Some(g);
+                    self.overrides.objects.glossiness = Some(g);
                     self.changed();
                 }
             }
             if let Some(Reflection::Refract(_)) = current {
-                let i0 = self.overrides.ior.or_else(|| self.first_object(|o| o.material.ior));
+                let i0 = self.overrides.objects.ior.or_else(|| self.first_object(|o| o.material.ior));
                 let mut ior = i0.unwrap_or(1.5);
                 if ui.add(egui::Slider::new(&mut ior, 1.0..=3.0).text("index of refraction")).changed() {
-                    self.overrides.ior = Some(ior);
+                    self.overrides.objects.ior = Some(ior);
                     self.changed();
                 }
             }
             let mut p = self.shininess();
             ui.add(egui::Slider::new(&mut p, 0.0..=1000.0).logarithmic(true).text("p ([ ])"));
             if p != self.shininess() {
-                self.overrides.shininess = Some(p.max(0.0));
+                self.overrides.objects.shininess = Some(p.max(0.0));
                 self.changed();
             }
 
@@ -743,21 +765,22 @@ impl Viewer {
             ui.label("Outlines (cel objects always)");
             ui.horizontal(|ui| {
                 let all = self.base.objects.iter().all(|o| o.outline);
-                let mut on = self.overrides.outline_all.unwrap_or(all);
+                let mut on = self.overrides.objects.outline.unwrap_or(all);
                 if ui.checkbox(&mut on, "every object").changed() {
-                    self.overrides.outline_all = Some(on);
+                    self.overrides.objects.outline = Some(on);
                     self.changed();
                 }
-                let mut w = self.overrides.outline_width.unwrap_or(self.base.outline.width);
+                let mut w = self.overrides.objects.outline_width.unwrap_or(self.base.outline.width);
                 let max = illume_scene::outline::MAX_OUTLINE_WIDTH;
                 if ui.add(egui::Slider::new(&mut w, 0.5..=max.min(16.0)).text("width (px)")).changed() {
-                    self.overrides.outline_width = Some(w);
+                    self.overrides.objects.outline_width = Some(w);
                     self.changed();
                 }
-                let c = self.overrides.outline_color.unwrap_or(self.base.outline.color);
+                let c = self.overrides.objects.outline_color.unwrap_or(self.base.outline.color);
                 let mut rgb = [c.r, c.g, c.b].map(|v| v.min(1.0));
                 if ui.color_edit_button_rgb(&mut rgb).changed() {
-                    self.overrides.outline_color = Some(illume_lighting::Rgb::new(rgb[0], rgb[1], rgb[2]));
+                    self.overrides.objects.outline_color =
+                        Some(illume_lighting::Rgb::new(rgb[0], rgb[1], rgb[2]));
                     self.changed();
                 }
             });
@@ -817,12 +840,8 @@ impl Viewer {
         reflection.dedup();
         let (specular, terms) = self.phong_settings();
         let on = self.lights.iter().filter(|l| l.enabled).count();
-        let mut t = Vec::new();
-        for (b, n) in [(terms.ambient, "a"), (terms.diffuse, "d"), (terms.specular, "s")] {
-            if b {
-                t.push(n);
-            }
-        }
+        // Each term by its initial: a+d+s.
+        let t: Vec<&str> = names::terms_in(terms).map(|c| &c.name[..1]).collect();
         let timing = match (self.full_ms, self.preview_ms) {
             (Some(f), Some(p)) => format!("{f:.0} ms/frame (preview 1/{}: {p:.0} ms)", self.preview_divisor),
             (Some(f), None) => format!("{f:.0} ms/frame"),
@@ -832,10 +851,7 @@ impl Viewer {
             "shading {} · reflection {}, {} lobe · p {} · terms {} · lights {on}/{} · {}×{} · {}× AA · {timing}{}",
             shading.join("/"),
             reflection.join("/"),
-            match specular {
-                Specular::Phong => "phong",
-                Specular::BlinnPhong => "blinn-phong",
-            },
+            specular.name(),
             (self.shininess() * 10.0).round() / 10.0,
             if t.is_empty() { "none".into() } else { t.join("+") },
             self.lights.len(),

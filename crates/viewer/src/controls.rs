@@ -7,137 +7,63 @@
 //! as a list of [`LightControl`]s, taken afresh from each reloaded scene.
 
 use glam::Vec3;
-use illume_lighting::{
-    Directional, Gooch, Light, PhongIllumination, Point, Reflection, RefractOptions, Rgb, Specular, Spot,
-    Terms, Toon, ToonSpecular,
-};
-use illume_scene::{environment, Background, Camera, Scene, ShadingModel};
+use illume_lighting::{Directional, Light, Point, Rgb, Spot};
+use illume_scene::{environment, Background, Camera, InputError, Key, Scene};
 
-/// The reflection models the viewer offers, by the name the command line uses, with the
-/// configuration each starts from.
-pub fn reflection_models() -> Vec<(&'static str, Reflection)> {
-    vec![
-        ("phong", Reflection::Phong(PhongIllumination::default())),
-        ("gooch", Reflection::Gooch(Gooch::default())),
-        ("toon", Reflection::Toon(Toon::default())),
-        ("cel", Reflection::Cel(Toon::default())),
-        ("mirror", Reflection::Mirror(PhongIllumination::default())),
-        ("glossy", Reflection::Glossy(PhongIllumination::default())),
-        ("refract", Reflection::Refract(RefractOptions::default())),
-    ]
+/// How the viewer names the values its controls set, in messages: the script's verb where
+/// there is one (`shininess`, `terms`), else the control's label.
+pub fn control_name(key: Key) -> &'static str {
+    match key {
+        Key::Shading => "shading",
+        Key::Reflection => "reflection",
+        Key::Specular => "specular",
+        Key::Terms => "terms",
+        Key::Shininess => "shininess",
+        Key::Highlight => "highlight",
+        Key::ToonBands | Key::ToonThresholds => "toon bands",
+        Key::Glossiness => "glossiness g",
+        Key::Ior => "index of refraction",
+        Key::Opacity => "opacity",
+        Key::Gooch(_) => "gooch",
+        Key::ToonSoftness => "toon softness",
+        Key::HighlightThreshold => "highlight threshold",
+        Key::Fresnel => "fresnel",
+        Key::Dispersion => "dispersion",
+        Key::Outline => "outlines: every object",
+        Key::OutlineWidth => "outlines: width",
+        Key::OutlineColor => "outlines: colour",
+        Key::OutlineCrease => "outlines: crease",
+        Key::OutlineEdges => "outlines: edges",
+    }
 }
 
-/// The reflection model called `name` (as [`reflection_models`] spells it).
-pub fn reflection_by_name(name: &str) -> Option<Reflection> {
-    reflection_models().into_iter().find(|(n, _)| *n == name).map(|(_, r)| r)
+/// The error for a bad control value, named as [`control_name`] spells it.
+pub fn control_error(key: Key, message: String) -> InputError {
+    InputError::at_key(control_name(key), message)
 }
 
-/// The overrides of the scene's objects and of the camera.
+/// The overrides of the scene: what the controls change in its objects and outline style
+/// (the scene layer's [`illume_scene::Overrides`], which the command line and scene files
+/// fill too), and what only the viewer changes: the environment, the background, the camera.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct Overrides {
-    /// Shading model for every object.
-    pub shading: Option<ShadingModel>,
-    /// Reflection model for every object.
-    pub reflection: Option<Reflection>,
-    /// The specular lobe of every model that has one (Phong; Gooch's and toon's highlight).
-    pub specular: Option<Specular>,
-    /// Whether Gooch and toon/cel models have their highlight.
-    pub highlight: Option<bool>,
-    /// Number of even bands of every toon and cel model, 1 to `MAX_BANDS`.
-    pub toon_bands: Option<usize>,
-    /// The terms of every Phong illumination model.
-    pub terms: Option<Terms>,
-    /// Specular exponent p of every material, ≥ 0.
-    pub shininess: Option<f32>,
-    /// Glossiness g of every material (the glossy model's blur), in [0, 1].
-    pub glossiness: Option<f32>,
-    /// Index of refraction of every material (the refract model), > 0.
-    pub ior: Option<f32>,
+    /// The objects' models, material values and outlines, and the outline style.
+    pub objects: illume_scene::Overrides,
     /// Use the built-in procedural environment instead of the scene's.
     pub procedural_environment: bool,
     /// Draw the environment as the background (a skybox) rather than a colour.
     pub skybox: Option<bool>,
-    /// Outline every object (cel objects are outlined either way).
-    pub outline_all: Option<bool>,
-    /// Outline width in output pixels, in (0, `MAX_OUTLINE_WIDTH`].
-    pub outline_width: Option<f32>,
-    /// Outline colour, linear RGB, ≥ 0.
-    pub outline_color: Option<Rgb>,
     /// The camera; `None` keeps the scene's (or its framing).
     pub camera: Option<Camera>,
 }
 
 impl Overrides {
-    /// Applies the overrides to `scene`'s objects and camera (lights are separate: see
-    /// [`LightControl::lights`]).
-    pub fn apply(&self, scene: &mut Scene) {
-        for o in &mut scene.objects {
-            if let Some(s) = self.shading {
-                o.shading = s;
-            }
-            if let Some(r) = self.reflection {
-                o.reflection = r;
-            }
-            match &mut o.reflection {
-                Reflection::Phong(model)
-                | Reflection::Mirror(model)
-                | Reflection::Glossy(model)
-                | Reflection::Refract(RefractOptions { phong: model, .. }) => {
-                    if let Some(s) = self.specular {
-                        model.specular = s;
-                    }
-                    if let Some(t) = self.terms {
-                        model.terms = t;
-                    }
-                }
-                Reflection::Gooch(model) => {
-                    match self.highlight {
-                        Some(false) => model.highlight = None,
-                        Some(true) if model.highlight.is_none() => model.highlight = Some(Specular::Phong),
-                        _ => {}
-                    }
-                    if let (Some(s), Some(h)) = (self.specular, &mut model.highlight) {
-                        *h = s;
-                    }
-                }
-                Reflection::Toon(model) | Reflection::Cel(model) => {
-                    if let Some(bands) = self.toon_bands.and_then(Toon::bands) {
-                        let (softness, specular) = (model.softness, model.specular);
-                        *model = bands;
-                        model.softness = softness.min(model.max_softness());
-                        model.specular = specular;
-                    }
-                    match self.highlight {
-                        Some(false) => model.specular = None,
-                        Some(true) if model.specular.is_none() => {
-                            model.specular = Some(ToonSpecular::default())
-                        }
-                        _ => {}
-                    }
-                    if let (Some(s), Some(spec)) = (self.specular, &mut model.specular) {
-                        spec.lobe = s;
-                    }
-                }
-            }
-            if let Some(p) = self.shininess {
-                o.material.shininess = p;
-            }
-            if let Some(g) = self.glossiness {
-                o.material.glossiness = g;
-            }
-            if let Some(ior) = self.ior {
-                o.material.ior = ior;
-            }
-            if let Some(on) = self.outline_all {
-                o.outline = on;
-            }
-        }
-        if let Some(w) = self.outline_width {
-            scene.outline.width = w.clamp(0.1, illume_scene::outline::MAX_OUTLINE_WIDTH);
-        }
-        if let Some(c) = self.outline_color {
-            scene.outline.color = c;
-        }
+    /// Applies the overrides to `scene`'s objects, outline style, environment, background
+    /// and camera (lights are separate: see [`LightControl::lights`]). An error (a value
+    /// out of range) names the control; the controls keep their values in range, and the
+    /// script's are checked when it is read.
+    pub fn apply(&self, scene: &mut Scene) -> Result<(), InputError> {
+        self.objects.apply(scene, &control_error)?;
         if self.procedural_environment {
             scene.environment = Some(environment::procedural());
         }
@@ -149,6 +75,7 @@ impl Overrides {
         if let Some(c) = self.camera {
             scene.camera = Some(c);
         }
+        Ok(())
     }
 }
 
@@ -268,12 +195,15 @@ impl LightControl {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use illume_lighting::{Reflection, Specular, Terms};
+    use illume_scene::overrides::ToonBands;
+    use illume_scene::{Named, ShadingModel};
 
     #[test]
     fn no_overrides_leave_the_scene_as_it_is() {
         let scene = Scene::showcase();
         let mut copy = scene.clone();
-        Overrides::default().apply(&mut copy);
+        Overrides::default().apply(&mut copy).unwrap();
         assert_eq!(copy.camera, scene.camera);
         for (a, b) in copy.objects.iter().zip(&scene.objects) {
             assert_eq!((a.shading, a.reflection, a.material), (b.shading, b.reflection, b.material));
@@ -285,14 +215,14 @@ mod tests {
     #[test]
     fn overrides_reach_every_object() {
         let mut scene = Scene::showcase();
-        let o = Overrides {
+        let objects = illume_scene::Overrides {
             shading: Some(ShadingModel::Flat),
             specular: Some(Specular::BlinnPhong),
             terms: Some(Terms { ambient: false, diffuse: true, specular: false }),
             shininess: Some(7.0),
-            ..Overrides::default()
+            ..Default::default()
         };
-        o.apply(&mut scene);
+        Overrides { objects, ..Overrides::default() }.apply(&mut scene).unwrap();
         for obj in &scene.objects {
             assert_eq!(obj.shading, ShadingModel::Flat);
             assert_eq!(obj.material.shininess, 7.0);
@@ -305,29 +235,32 @@ mod tests {
     #[test]
     fn toon_overrides_set_bands_highlight_and_lobe() {
         let mut scene = Scene::showcase();
-        let o = Overrides {
-            reflection: reflection_by_name("cel"),
-            toon_bands: Some(5),
+        let objects = illume_scene::Overrides {
+            reflection: Reflection::by_name("cel"),
+            toon_bands: Some(ToonBands::Even(5)),
             specular: Some(Specular::BlinnPhong),
-            ..Overrides::default()
+            ..Default::default()
         };
-        o.apply(&mut scene);
+        Overrides { objects, ..Overrides::default() }.apply(&mut scene).unwrap();
         let Reflection::Cel(t) = scene.objects[0].reflection else { panic!("cel") };
         assert_eq!(t.levels().len(), 5);
         assert_eq!(t.specular.unwrap().lobe, Specular::BlinnPhong);
         let mut scene = Scene::showcase();
-        let o = Overrides {
-            reflection: reflection_by_name("gooch"),
+        let objects = illume_scene::Overrides {
+            reflection: Reflection::by_name("gooch"),
             highlight: Some(false),
-            ..Overrides::default()
+            ..Default::default()
         };
-        o.apply(&mut scene);
+        Overrides { objects, ..Overrides::default() }.apply(&mut scene).unwrap();
         let Reflection::Gooch(g) = scene.objects[1].reflection else { panic!("gooch") };
         assert_eq!(g.highlight, None);
-        assert_eq!(reflection_models().len(), 7, "phong, gooch, toon, cel, mirror, glossy, refract");
-        for (name, r) in reflection_models() {
-            assert_eq!(r.name(), name);
-        }
+    }
+
+    #[test]
+    fn a_bad_value_names_the_control() {
+        let objects = illume_scene::Overrides { outline_width: Some(0.0), ..Default::default() };
+        let e = Overrides { objects, ..Overrides::default() }.apply(&mut Scene::showcase()).unwrap_err();
+        assert!(e.to_string().starts_with("'outlines: width': must be in (0, 64] pixels"), "{e}");
     }
 
     #[test]

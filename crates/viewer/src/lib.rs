@@ -13,6 +13,8 @@
 //! - [`script`]: scripted sessions for tests (`--script`, `--screenshot`);
 //! - [`app`]: the window (eframe/egui with OpenGL through glow).
 
+#![forbid(unsafe_code)]
+
 pub mod app;
 pub mod controls;
 pub mod orbit;

@@ -4,9 +4,8 @@
 //! Each action runs once the view shows the finished (full-quality) image of the state
 //! before it, so a script sees every state it sets, as a person would.
 
-use crate::controls;
 use illume_lighting::{Reflection, Specular, Terms};
-use illume_scene::{InputError, ShadingModel};
+use illume_scene::{names, InputError, Named, Overrides, ShadingModel};
 use std::path::{Path, PathBuf};
 
 /// One step of a script.
@@ -89,6 +88,11 @@ impl Script {
     }
 }
 
+/// The member of `T` called `name`, or `unknown shading model 'x' (flat, gouraud, phong, scene)`.
+fn by_name<T: Named>(name: &str) -> Result<T, String> {
+    T::by_name(name).ok_or_else(|| format!("unknown {} '{name}' ({}, scene)", T::WHAT, T::names().join(", ")))
+}
+
 fn parse_action(line: &str) -> Result<Action, String> {
     let mut words = line.split_whitespace();
     let verb = words.next().unwrap_or_default();
@@ -108,54 +112,46 @@ fn parse_action(line: &str) -> Result<Action, String> {
             want(1)?;
             Action::Shading(match args[0] {
                 "scene" => None,
-                name => Some(ShadingModel::ALL.into_iter().find(|m| m.name() == name).ok_or_else(|| {
-                    format!("unknown shading model '{name}' (flat, gouraud, phong, scene)")
-                })?),
+                name => Some(by_name::<ShadingModel>(name)?),
             })
         }
         "reflection" => {
             want(1)?;
             Action::Reflection(match args[0] {
                 "scene" => None,
-                name => Some(controls::reflection_by_name(name).ok_or_else(|| {
-                    let names: Vec<_> = controls::reflection_models().iter().map(|(n, _)| *n).collect();
-                    format!("unknown reflection model '{name}' ({}, scene)", names.join(", "))
-                })?),
+                name => Some(by_name::<Reflection>(name)?),
             })
         }
         "specular" => {
             want(1)?;
-            Action::Specular(match args[0] {
-                "phong" => Specular::Phong,
-                "blinn-phong" => Specular::BlinnPhong,
-                s => return Err(format!("unknown specular lobe '{s}' (phong, blinn-phong)")),
-            })
+            let s = args[0];
+            Action::Specular(
+                Specular::by_name(s).ok_or_else(|| {
+                    format!("unknown specular lobe '{s}' ({})", Specular::names().join(", "))
+                })?,
+            )
         }
         "shininess" => {
             want(1)?;
             let p = number(args[0])?;
-            if p < 0.0 {
-                return Err(format!("the exponent p must be ≥ 0, not {p}"));
-            }
+            // Checked as every front end's overrides are, named by this verb.
+            let check = Overrides { shininess: Some(p), ..Overrides::default() };
+            check
+                .check(&|_key, m: String| InputError::new(format!("'{verb}': {m}")))
+                .map_err(|e| e.message)?;
             Action::Shininess(p)
         }
         "terms" => {
             want(1)?;
-            let mut t = Terms { ambient: false, diffuse: false, specular: false };
+            let mut list = Vec::new();
             if args[0] != "none" {
                 for term in args[0].split(',') {
-                    match term {
-                        "ambient" => t.ambient = true,
-                        "diffuse" => t.diffuse = true,
-                        "specular" => t.specular = true,
-                        _ => {
-                            return Err(format!(
-                                "unknown term '{term}' (ambient, diffuse, specular, or none)"
-                            ))
-                        }
-                    }
+                    list.push(Terms::by_name(term).ok_or_else(|| {
+                        format!("unknown term '{term}' ({}, or none)", Terms::names().join(", "))
+                    })?);
                 }
             }
+            let t = names::union_terms(&list);
             Action::Terms(t)
         }
         "light" => {

@@ -43,9 +43,6 @@ pub const ALL: [FigureSpec; 13] = [
     shading::TRANSFORMING_NORMALS,
 ];
 
-/// Figures of the lecture that illume cannot render yet, with the reason.
-pub const PENDING: &[(&str, &str)] = &[];
-
 /// The render settings of a panel.
 pub fn settings(opts: &Options) -> RenderSettings {
     RenderSettings {

@@ -60,6 +60,7 @@ fn clamped_and_unclamped_differ_exactly_where_n_dot_l_is_negative() {
                     &illume_raster::Image { width: 1, height: 1, pixels: vec![clamped.pixels[i]] },
                     &illume_raster::Image { width: 1, height: 1, pixels: vec![unclamped.pixels[i]] },
                 )
+                .unwrap()
                 .max_error
                     < 1e-3
             );
@@ -113,7 +114,7 @@ fn blinn_phong_at_four_p_is_closer_to_phong_than_at_p() {
     let phong = beauty(&phong::blinn_scene(Specular::Phong, p), &opts).unwrap();
     let blinn = beauty(&phong::blinn_scene(Specular::BlinnPhong, p), &opts).unwrap();
     let blinn4 = beauty(&phong::blinn_scene(Specular::BlinnPhong, 4.0 * p), &opts).unwrap();
-    let (same_p, four_p) = (compare(&phong, &blinn), compare(&phong, &blinn4));
+    let (same_p, four_p) = (compare(&phong, &blinn).unwrap(), compare(&phong, &blinn4).unwrap());
     assert!(same_p.max_error > 0.05, "equal p should differ visibly: {same_p:?}");
     assert!(four_p.mse < same_p.mse * 0.5, "4p {} vs p {}", four_p.mse, same_p.mse);
 }
@@ -125,8 +126,8 @@ fn normals_by_inverse_transpose_match_the_core_and_by_m_do_not() {
     let reference = beauty(&ellipsoid_reference(), &opts).unwrap();
     let right = beauty(&ellipsoid_scene(NormalTransform::InverseTranspose), &opts).unwrap();
     let wrong = beauty(&ellipsoid_scene(NormalTransform::M), &opts).unwrap();
-    let r = compare(&reference, &right);
-    let w = compare(&reference, &wrong);
+    let r = compare(&reference, &right).unwrap();
+    let w = compare(&reference, &wrong).unwrap();
     assert!(r.max_error < 1e-3, "{r:?}");
     assert!(w.max_error > 0.2 && w.psnr < 30.0, "{w:?}");
     // Only the shading differs: the silhouettes are the same.
@@ -152,7 +153,7 @@ fn glossier_is_closer_to_the_mirror() {
     let mirror = render(Reflection::Mirror(phong), 1.0);
     let errors: Vec<f64> = environment::GLOSSINESS
         .iter()
-        .map(|&g| compare(&mirror, &render(Reflection::Glossy(phong), g)).mse)
+        .map(|&g| compare(&mirror, &render(Reflection::Glossy(phong), g)).unwrap().mse)
         .collect();
     // GLOSSINESS runs from sharp to dull: the error to the mirror grows.
     assert!(errors.windows(2).all(|w| w[1] > w[0]), "{errors:?}");

@@ -134,22 +134,6 @@ pub fn draw_outlines(
     paint(fb, &scratch.marks, &scratch.rows, discs, style.color, &scratch.distances);
 }
 
-/// Which samples of the G-buffer in `scratch` are on a line (see [`draw_outlines`]),
-/// row-major: drawn into a black target in white and read back.
-pub fn outline_mask(
-    scratch: &mut OutlineScratch,
-    outlined: &[bool],
-    style: &Outline,
-    clip_from_view: Mat4,
-    grid: u32,
-) -> Vec<bool> {
-    let (w, h) = (scratch.gbuffer.target.width, scratch.gbuffer.target.height);
-    let mut fb = Framebuffer::new(w, h, Rgb::BLACK);
-    let style = Outline { color: Rgb::WHITE, ..*style };
-    draw_outlines(&mut fb, scratch, outlined, &style, clip_from_view, grid);
-    fb.colors().iter().map(|c| c.r > 0.0).collect()
-}
-
 /// A decoded G-buffer sample.
 #[derive(Clone, Copy)]
 struct Texel {

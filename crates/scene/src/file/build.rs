@@ -5,15 +5,13 @@ use super::schema::*;
 use crate::camera::Camera;
 use crate::error::InputError;
 use crate::load::{self, Imported};
-use crate::outline::{Outline, OutlineEdges, MAX_OUTLINE_WIDTH};
-use crate::scene::{Background, Object, OutputEncoding, RenderHints, Scene, ShadingModel};
+use crate::names::{union_edges, union_terms};
+use crate::outline::Outline;
+use crate::overrides::{in_range, valid_color, Key, Overrides, ToonBands};
+use crate::scene::{Background, Object, OutputEncoding, RenderHints, Scene};
 use crate::transform::Transform;
 use glam::{Mat4, Vec3};
-use illume_lighting::reflection::MAX_BANDS;
-use illume_lighting::{
-    Attenuation, Directional, Gooch, Light, Material, PhongIllumination, Point, Reflection, RefractOptions,
-    Rgb, Specular, Spot, Terms, Toon,
-};
+use illume_lighting::{Attenuation, Directional, Light, Point, Reflection, Rgb, Spot};
 use std::ops::Range;
 use std::path::Path;
 
@@ -40,7 +38,7 @@ impl Ctx<'_> {
         }
     }
 
-    /// A finite number in `[lo, hi]` (open at an end where `open_lo`/`open_hi`).
+    /// A finite number in `[lo, hi]` (open at an end where `open.0` / `open.1`).
     fn ranged(
         &self,
         v: &S<f32>,
@@ -50,16 +48,7 @@ impl Ctx<'_> {
         open: (bool, bool),
         unit: &str,
     ) -> Result<f32, InputError> {
-        let x = self.finite(v, key)?;
-        let lo_ok = if open.0 { x > lo } else { x >= lo };
-        let hi_ok = if open.1 { x < hi } else { x <= hi };
-        if lo_ok && hi_ok {
-            return Ok(x);
-        }
-        let l = if open.0 { "(" } else { "[" };
-        let r = if open.1 { ")" } else { "]" };
-        let hi_text = if hi == f32::INFINITY { "∞".to_string() } else { hi.to_string() };
-        Err(self.err(v.span(), key, format!("must be in {l}{lo}, {hi_text}{r}{unit}, not {x}")))
+        in_range(*v.get_ref(), lo, hi, open, unit).map_err(|m| self.err(v.span(), key, m))
     }
 
     fn vec3(&self, v: &S<Vec3Def>, key: &str) -> Result<Vec3, InputError> {
@@ -77,16 +66,7 @@ impl Ctx<'_> {
     }
 
     fn color(&self, v: &S<ColorDef>, key: &str) -> Result<Rgb, InputError> {
-        let [r, g, b] = v.get_ref().0;
-        if [r, g, b].iter().all(|c| c.is_finite() && *c >= 0.0) {
-            Ok(Rgb::new(r, g, b))
-        } else {
-            Err(self.err(
-                v.span(),
-                key,
-                format!("a colour's channels must be finite and ≥ 0, not {:?}", [r, g, b]),
-            ))
-        }
+        valid_color(v.get_ref().0).map_err(|m| self.err(v.span(), key, m))
     }
 
     /// An error for a key that does not apply, e.g. `angle` on a point light.
@@ -176,27 +156,34 @@ pub fn scene(def: SceneDef, cx: &Ctx) -> Result<Scene, InputError> {
 
 fn outline_style(o: &S<OutlineDef>, cx: &Ctx) -> Result<Outline, InputError> {
     let def = o.get_ref();
-    let mut style = Outline::default();
-    if let Some(c) = &def.color {
-        style.color = cx.color(c, "outline.color")?;
-    }
-    if let Some(w) = &def.width {
-        style.width = cx.ranged(w, "outline.width", 0.0, MAX_OUTLINE_WIDTH, (true, false), " pixels")?;
-    }
-    if let Some(a) = &def.crease_angle {
-        style.crease_angle_deg =
-            cx.ranged(a, "outline.crease_angle", 0.0, 180.0, (true, true), " degrees")?;
-    }
-    if let Some(e) = &def.edges {
-        let e = e.get_ref();
-        style.edges = OutlineEdges {
-            silhouettes: e.contains(&EdgeName::Silhouettes),
-            creases: e.contains(&EdgeName::Creases),
-            borders: e.contains(&EdgeName::Borders),
+    let over = Overrides {
+        outline_color: def.color.as_ref().map(|c| cx.color(c, "outline.color")).transpose()?,
+        outline_width: def.width.as_ref().map(|w| *w.get_ref()),
+        outline_crease: def.crease_angle.as_ref().map(|a| *a.get_ref()),
+        outline_edges: def
+            .edges
+            .as_ref()
+            .map(|e| union_edges(&e.get_ref().iter().map(|n| n.0).collect::<Vec<_>>())),
+        ..Overrides::default()
+    };
+    let keys = |key: Key, message: String| {
+        let (name, span) = match key {
+            Key::OutlineWidth => ("width", span(&def.width)),
+            Key::OutlineCrease => ("crease_angle", span(&def.crease_angle)),
+            Key::OutlineEdges => ("edges", span(&def.edges)),
+            _ => ("color", span(&def.color)),
         };
-    }
-    style.validate().map_err(|e| cx.err(o.span(), "outline", e.message))?;
+        cx.err(span.unwrap_or_else(|| o.span()), &format!("outline.{name}"), message)
+    };
+    over.check(&keys)?;
+    let mut style = Outline::default();
+    over.apply_style(&mut style);
     Ok(style)
+}
+
+/// Where a value is, if it is given.
+fn span<T>(v: &Option<S<T>>) -> Option<Range<usize>> {
+    v.as_ref().map(|v| v.span())
 }
 
 fn camera(c: &S<CameraDef>, cx: &Ctx) -> Result<Camera, InputError> {
@@ -403,17 +390,14 @@ fn transform(t: &S<TransformDef>, key: &str, cx: &Ctx) -> Result<Transform, Inpu
     })
 }
 
-/// The object's material on top of `base` (the mesh file's own, or the default), and its
-/// reflection model with the model's parameters. Keys of other models are refused.
-fn material(
-    m: &S<MaterialDef>,
-    base: Material,
-    key: &str,
-    cx: &Ctx,
-) -> Result<(Material, Reflection), InputError> {
+/// The object's material colours, then its reflection model with the model's parameters
+/// and the material values, as [`Overrides`] named by this file's keys. Keys of other
+/// models are refused.
+fn material(m: &S<MaterialDef>, obj: &mut Object, key: &str, cx: &Ctx) -> Result<(), InputError> {
+    let span_all = m.span();
     let m = m.get_ref();
     let k = |name: &str| format!("{key}.{name}");
-    let mut material = base;
+    let material = &mut obj.material;
     if let Some(c) = &m.color {
         let c = cx.color(c, &k("color"))?;
         material.ambient = c;
@@ -428,150 +412,67 @@ fn material(
     if let Some(c) = &m.specular {
         material.specular = cx.color(c, &k("specular"))?;
     }
-    if let Some(p) = &m.shininess {
-        material.shininess = cx.ranged(p, &k("shininess"), 0.0, f32::INFINITY, (false, true), "")?;
-    }
-    if let Some(v) = &m.ior {
-        material.ior = cx.ranged(v, &k("ior"), 0.0, f32::INFINITY, (true, true), "")?;
-    }
-    if let Some(v) = &m.opacity {
-        material.opacity = cx.ranged(v, &k("opacity"), 0.0, 1.0, (false, false), "")?;
-    }
-    if let Some(v) = &m.glossiness {
-        material.glossiness = cx.ranged(v, &k("glossiness"), 0.0, 1.0, (false, false), "")?;
-    }
-    let model = m.model.as_ref().map_or(ModelName::Phong, |m| *m.get_ref());
-    let what = format!("the {} model", model.name());
-    let lobe = m.lobe.as_ref().map(|l| match *l.get_ref() {
-        LobeName::BlinnPhong => Specular::BlinnPhong,
-        LobeName::Phong => Specular::Phong,
-    });
-    let phong_family =
-        matches!(model, ModelName::Phong | ModelName::Mirror | ModelName::Glossy | ModelName::Refract);
-    let toon_family = matches!(model, ModelName::Toon | ModelName::Cel);
-    if !phong_family {
-        cx.not_for(&m.terms, &k("terms"), &what)?;
-    }
-    if model != ModelName::Gooch {
-        for (v, name) in [(&m.blue, "blue"), (&m.yellow, "yellow"), (&m.alpha, "alpha"), (&m.beta, "beta")] {
-            cx.not_for(v, &k(name), &what)?;
+    let number = |v: &Option<S<f32>>| v.as_ref().map(|v| *v.get_ref());
+    let toon_bands = match (&m.bands, &m.thresholds, &m.levels) {
+        (Some(b), None, None) => Some(ToonBands::Even(*b.get_ref())),
+        (None, Some(t), Some(l)) => {
+            Some(ToonBands::Custom { thresholds: t.get_ref().clone(), levels: l.get_ref().clone() })
         }
-    }
-    if !toon_family {
-        cx.not_for(&m.bands, &k("bands"), &what)?;
-        cx.not_for(&m.thresholds, &k("thresholds"), &what)?;
-        cx.not_for(&m.levels, &k("levels"), &what)?;
-        cx.not_for(&m.softness, &k("softness"), &what)?;
-        cx.not_for(&m.highlight_threshold, &k("highlight_threshold"), &what)?;
-    }
-    if phong_family {
-        cx.not_for(&m.highlight, &k("highlight"), &what)?;
-    }
-    if model != ModelName::Refract {
-        cx.not_for(&m.fresnel, &k("fresnel"), &what)?;
-        cx.not_for(&m.dispersion, &k("dispersion"), &what)?;
-    }
-    let phong = PhongIllumination {
-        specular: lobe.unwrap_or_default(),
-        terms: match &m.terms {
-            Some(t) => {
-                let t = t.get_ref();
-                Terms {
-                    ambient: t.contains(&TermName::Ambient),
-                    diffuse: t.contains(&TermName::Diffuse),
-                    specular: t.contains(&TermName::Specular),
-                }
-            }
-            None => Terms::ALL,
-        },
+        (None, None, None) => None,
+        (Some(b), _, _) => {
+            return Err(cx.err(b.span(), &k("bands"), "give either bands or thresholds and levels, not both"))
+        }
+        (None, Some(t), None) => return Err(cx.err(t.span(), &k("levels"), "thresholds need levels")),
+        (None, None, Some(l)) => return Err(cx.err(l.span(), &k("thresholds"), "levels need thresholds")),
     };
-    let highlight = m.highlight.as_ref().is_none_or(|h| *h.get_ref());
-    let reflection = match model {
-        ModelName::Phong => Reflection::Phong(phong),
-        ModelName::Mirror => Reflection::Mirror(phong),
-        ModelName::Glossy => Reflection::Glossy(phong),
-        ModelName::Refract => {
-            let dispersion = match &m.dispersion {
-                Some(d) => {
-                    let x = cx.ranged(d, &k("dispersion"), 0.0, f32::INFINITY, (false, true), "")?;
-                    if material.ior - x <= 0.0 {
-                        return Err(cx.err(
-                            d.span(),
-                            &k("dispersion"),
-                            format!("the red channel's index ior − δ = {} − {x} must stay > 0", material.ior),
-                        ));
-                    }
-                    x
-                }
-                None => 0.0,
-            };
-            let fresnel = m.fresnel.as_ref().is_some_and(|f| *f.get_ref());
-            Reflection::Refract(RefractOptions { phong, fresnel, dispersion })
-        }
-        ModelName::Gooch => {
-            let d = Gooch::default();
-            let unit = |v: &Option<S<f32>>, name: &str, default: f32| match v {
-                Some(v) => cx.ranged(v, &k(name), 0.0, 1.0, (false, false), ""),
-                None => Ok(default),
-            };
-            Reflection::Gooch(Gooch {
-                blue: unit(&m.blue, "blue", d.blue)?,
-                yellow: unit(&m.yellow, "yellow", d.yellow)?,
-                alpha: unit(&m.alpha, "alpha", d.alpha)?,
-                beta: unit(&m.beta, "beta", d.beta)?,
-                highlight: highlight.then(|| lobe.unwrap_or(d.highlight.unwrap_or_default())),
-            })
-        }
-        ModelName::Toon | ModelName::Cel => {
-            let mut toon = match (&m.bands, &m.thresholds, &m.levels) {
-                (Some(b), None, None) => Toon::bands(*b.get_ref()).ok_or_else(|| {
-                    cx.err(
-                        b.span(),
-                        &k("bands"),
-                        format!("must be between 1 and {MAX_BANDS}, not {}", b.get_ref()),
-                    )
-                })?,
-                (None, Some(t), Some(l)) => {
-                    Toon::new(t.get_ref(), l.get_ref()).map_err(|e| cx.err(t.span(), &k("thresholds"), e))?
-                }
-                (None, None, None) => Toon::default(),
-                (Some(b), _, _) => {
-                    return Err(cx.err(
-                        b.span(),
-                        &k("bands"),
-                        "give either bands or thresholds and levels, not both",
-                    ))
-                }
-                (None, Some(t), None) => {
-                    return Err(cx.err(t.span(), &k("levels"), "thresholds need levels"))
-                }
-                (None, None, Some(l)) => {
-                    return Err(cx.err(l.span(), &k("thresholds"), "levels need thresholds"))
-                }
-            };
-            if let Some(w) = &m.softness {
-                let max = toon.max_softness();
-                toon.softness =
-                    cx.ranged(w, &k("softness"), 0.0, max, (false, false), " (the gap between band edges)")?;
-            }
-            if !highlight {
-                toon.specular = None;
-            } else if let Some(spec) = &mut toon.specular {
-                if let Some(l) = lobe {
-                    spec.lobe = l;
-                }
-                if let Some(t) = &m.highlight_threshold {
-                    spec.threshold = cx.ranged(t, &k("highlight_threshold"), 0.0, 1.0, (true, false), "")?;
-                }
-            }
-            if model == ModelName::Cel {
-                Reflection::Cel(toon)
-            } else {
-                Reflection::Toon(toon)
-            }
-        }
+    let model = m.model.as_ref().map_or_else(Reflection::default, |r| r.get_ref().0);
+    let over = Overrides {
+        reflection: Some(model),
+        specular: m.lobe.as_ref().map(|l| l.get_ref().0),
+        terms: m.terms.as_ref().map(|t| union_terms(&t.get_ref().iter().map(|n| n.0).collect::<Vec<_>>())),
+        highlight: m.highlight.as_ref().map(|h| *h.get_ref()),
+        shininess: number(&m.shininess),
+        glossiness: number(&m.glossiness),
+        ior: number(&m.ior),
+        opacity: number(&m.opacity),
+        gooch: [number(&m.blue), number(&m.yellow), number(&m.alpha), number(&m.beta)],
+        toon_bands,
+        toon_softness: number(&m.softness),
+        highlight_threshold: number(&m.highlight_threshold),
+        fresnel: m.fresnel.as_ref().map(|f| *f.get_ref()),
+        dispersion: number(&m.dispersion),
+        ..Overrides::default()
     };
-    Ok((material, reflection))
+    // This file's name and place for each value an override sets.
+    let keys = |key: Key, message: String| {
+        let (name, span) = match key {
+            Key::Reflection => ("model", span(&m.model)),
+            Key::Specular => ("lobe", span(&m.lobe)),
+            Key::Terms => ("terms", span(&m.terms)),
+            Key::Highlight => ("highlight", span(&m.highlight)),
+            Key::Shininess => ("shininess", span(&m.shininess)),
+            Key::Glossiness => ("glossiness", span(&m.glossiness)),
+            Key::Ior => ("ior", span(&m.ior)),
+            Key::Opacity => ("opacity", span(&m.opacity)),
+            Key::Gooch(0) => ("blue", span(&m.blue)),
+            Key::Gooch(1) => ("yellow", span(&m.yellow)),
+            Key::Gooch(2) => ("alpha", span(&m.alpha)),
+            Key::Gooch(_) => ("beta", span(&m.beta)),
+            Key::ToonBands => ("bands", span(&m.bands)),
+            Key::ToonThresholds => ("thresholds", span(&m.thresholds)),
+            Key::ToonSoftness => ("softness", span(&m.softness)),
+            Key::HighlightThreshold => ("highlight_threshold", span(&m.highlight_threshold)),
+            Key::Fresnel => ("fresnel", span(&m.fresnel)),
+            Key::Dispersion => ("dispersion", span(&m.dispersion)),
+            _ => ("model", None),
+        };
+        cx.err(span.unwrap_or_else(|| span_all.clone()), &k(name), message)
+    };
+    over.check(&keys)?;
+    if let Some(key) = over.given().into_iter().find(|key| !key.applies_to(&model)) {
+        return Err(keys(key, format!("does not apply to the {} model", model.name())));
+    }
+    over.apply_to(obj, &keys)
 }
 
 fn object(o: &S<ObjectDef>, index: usize, cx: &Ctx) -> Result<Vec<Object>, InputError> {
@@ -599,11 +500,7 @@ fn object(o: &S<ObjectDef>, index: usize, cx: &Ctx) -> Result<Vec<Object>, Input
     }
     let Imported { objects, .. } = imported;
     let outer = o.transform.as_ref().map(|t| transform(t, &k("transform"), cx)).transpose()?;
-    let shading = o.shading.map(|s| match s {
-        ShadingName::Flat => ShadingModel::Flat,
-        ShadingName::Gouraud => ShadingModel::Gouraud,
-        ShadingName::Phong => ShadingModel::Phong,
-    });
+    let shading = o.shading.map(|s| s.0);
     let name = o.name.clone().unwrap_or_else(|| spec.clone());
     let count = objects.len();
     let mut out = Vec::with_capacity(count);
@@ -619,7 +516,7 @@ fn object(o: &S<ObjectDef>, index: usize, cx: &Ctx) -> Result<Vec<Object>, Input
             })?;
         }
         if let Some(m) = &o.material {
-            (obj.material, obj.reflection) = material(m, obj.material, &k("material"), cx)?;
+            material(m, &mut obj, &k("material"), cx)?;
         }
         if let Some(s) = shading {
             obj.shading = s;

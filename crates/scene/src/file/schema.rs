@@ -5,10 +5,15 @@
 //! out of range is reported at its own line. What each key means, its unit, default and
 //! valid range are in `docs/scene-format.md`; the checks are in [`super::build`].
 //!
-//! Adding a reflection model: one variant in [`ModelName`], its parameters as optional
-//! fields of [`MaterialDef`], and one arm in `build::reflection` (which also rejects the
-//! parameters of other models).
+//! Names (`model = "glossy"`, `shading = "flat"`, `lobe`, `terms`, `edges`) are read by
+//! [`ByName`] from the one list in [`crate::names`]. Adding a reflection model's parameter:
+//! an optional field of [`MaterialDef`] filling its [`Overrides`](crate::Overrides) field
+//! in `build::material`.
 
+use crate::names::ByName;
+use crate::outline::OutlineEdges;
+use crate::scene::ShadingModel;
+use illume_lighting::{Reflection, Specular, Terms};
 use serde::de::{self, Deserializer, SeqAccess, Visitor};
 use serde::Deserialize;
 use std::fmt;
@@ -70,19 +75,7 @@ pub struct OutlineDef {
     /// Crease angle, degrees.
     pub crease_angle: Option<S<f32>>,
     /// Which edges.
-    pub edges: Option<S<Vec<EdgeName>>>,
-}
-
-/// An entry of `outline.edges`.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Deserialize)]
-#[serde(rename_all = "kebab-case")]
-pub enum EdgeName {
-    /// Silhouettes.
-    Silhouettes,
-    /// Creases.
-    Creases,
-    /// Borders between objects.
-    Borders,
+    pub edges: Option<S<Vec<ByName<OutlineEdges>>>>,
 }
 
 /// `[render]`.
@@ -201,25 +194,13 @@ pub struct ObjectDef {
     /// Level of detail of a built-in mesh.
     pub detail: Option<S<u32>>,
     /// Shading model.
-    pub shading: Option<ShadingName>,
+    pub shading: Option<ByName<ShadingModel>>,
     /// Object to world.
     pub transform: Option<S<TransformDef>>,
     /// Material and reflection model.
     pub material: Option<S<MaterialDef>>,
     /// Draw outlines around it.
     pub outline: Option<bool>,
-}
-
-/// `object.shading`.
-#[derive(Clone, Copy, Debug, Deserialize)]
-#[serde(rename_all = "kebab-case")]
-pub enum ShadingName {
-    /// Per face.
-    Flat,
-    /// Per vertex.
-    Gouraud,
-    /// Per pixel.
-    Phong,
 }
 
 /// `object.transform`: translate / rotate / scale, or a matrix.
@@ -236,70 +217,13 @@ pub struct TransformDef {
     pub matrix: Option<S<[[f32; 4]; 4]>>,
 }
 
-/// `object.material.model`: the reflection model.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Deserialize)]
-#[serde(rename_all = "kebab-case")]
-pub enum ModelName {
-    /// The Phong illumination model.
-    Phong,
-    /// Gooch's cool-to-warm tones.
-    Gooch,
-    /// Banded diffuse and a specular band.
-    Toon,
-    /// Toon bands with outlines.
-    Cel,
-    /// The environment in the mirror direction, plus Phong.
-    Mirror,
-    /// The pre-filtered environment, plus Phong.
-    Glossy,
-    /// The environment through the surface, plus Phong.
-    Refract,
-}
-
-impl ModelName {
-    /// The name as the file spells it.
-    pub fn name(self) -> &'static str {
-        match self {
-            ModelName::Phong => "phong",
-            ModelName::Gooch => "gooch",
-            ModelName::Toon => "toon",
-            ModelName::Cel => "cel",
-            ModelName::Mirror => "mirror",
-            ModelName::Glossy => "glossy",
-            ModelName::Refract => "refract",
-        }
-    }
-}
-
-/// `object.material.lobe`.
-#[derive(Clone, Copy, Debug, Deserialize)]
-#[serde(rename_all = "kebab-case")]
-pub enum LobeName {
-    /// (v·r)^p.
-    Phong,
-    /// (n·h)^p.
-    BlinnPhong,
-}
-
-/// An entry of `object.material.terms`.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Deserialize)]
-#[serde(rename_all = "kebab-case")]
-pub enum TermName {
-    /// M_a * S_ambient.
-    Ambient,
-    /// Lambert.
-    Diffuse,
-    /// The specular lobe.
-    Specular,
-}
-
 /// `[object.material]`: the material colours and the reflection model with its
 /// parameters. Flat: `build` checks which keys apply to `model`.
 #[derive(Debug, Default, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct MaterialDef {
     /// The reflection model.
-    pub model: Option<S<ModelName>>,
+    pub model: Option<S<ByName<Reflection>>>,
     /// Sets both M_a and M_d.
     pub color: Option<S<ColorDef>>,
     /// M_a.
@@ -311,9 +235,9 @@ pub struct MaterialDef {
     /// p.
     pub shininess: Option<S<f32>>,
     /// The specular lobe (of the highlight, for Gooch, toon and cel).
-    pub lobe: Option<S<LobeName>>,
+    pub lobe: Option<S<ByName<Specular>>>,
     /// Phong, mirror, glossy, refract: the Phong terms summed.
-    pub terms: Option<S<Vec<TermName>>>,
+    pub terms: Option<S<Vec<ByName<Terms>>>>,
     /// Index of refraction.
     pub ior: Option<S<f32>>,
     /// Opacity.

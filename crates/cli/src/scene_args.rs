@@ -1,0 +1,309 @@
+//! From flags to a scene: INPUT or `--mesh`, the overrides of its objects, and the render
+//! settings (flags over the scene file's `[render]` over the defaults). Shared by every
+//! command that renders (`render`, `view`, `bench`).
+
+use crate::args::{ImageArgs, NormalsArg, SceneArgs};
+use illume_lighting::Rgb;
+use illume_raster::RenderSettings;
+use illume_scene::builtin::{self, Detail};
+use illume_scene::names::{union_edges, union_terms};
+use illume_scene::normals::{self, NormalOptions};
+use illume_scene::overrides::ToonBands;
+use illume_scene::{Background, InputError, Key, Mesh, Overrides, Scene};
+use std::path::Path;
+use std::sync::Arc;
+
+/// Image defaults when neither a flag nor the scene file gives a value.
+pub const DEFAULT_WIDTH: u32 = 960;
+/// See [`DEFAULT_WIDTH`].
+pub const DEFAULT_HEIGHT: u32 = 720;
+/// See [`DEFAULT_WIDTH`].
+pub const DEFAULT_SAMPLES: u32 = 4;
+
+/// The scene the arguments describe: INPUT (a scene file, a mesh file or a built-in mesh),
+/// `--mesh` alone, or the showcase; with the flags' overrides applied. A scene file's
+/// `[render]` settings travel in [`Scene::render`]; [`render_settings`] merges them.
+pub fn build_scene(a: &SceneArgs) -> Result<Scene, InputError> {
+    let mut scene = match (&a.input, &a.mesh) {
+        (Some(_), Some(_)) => {
+            return Err(InputError::at_key("--mesh", "give either INPUT or --mesh, not both"));
+        }
+        (Some(input), None) => illume_scene::open(input, a.detail)?,
+        (None, Some(m)) if builtin::NAMES.contains(&m.as_str()) => Scene::single(m, load_mesh(m, a.detail)?),
+        (None, Some(m)) => {
+            if illume_scene::load::FileKind::of(Path::new(m)) == Some(illume_scene::load::FileKind::Scene) {
+                return Err(InputError::at_key("--mesh", format!("'{m}' is a scene file: give it as INPUT")));
+            }
+            illume_scene::open(m, a.detail).map_err(|e| {
+                if e.path.is_none() && e.location.is_none() {
+                    InputError::at_key("--mesh", e.message)
+                } else {
+                    e
+                }
+            })?
+        }
+        (None, None) => Scene::showcase(),
+    };
+    apply_overrides(&mut scene, a)?;
+    Ok(scene)
+}
+
+/// The render settings: each value from its flag, else the scene file's `[render]`, else
+/// the default; validated, with errors naming the flag, or the scene file and its key.
+pub fn render_settings(
+    image: &ImageArgs,
+    a: &SceneArgs,
+    scene: &Scene,
+) -> Result<RenderSettings, InputError> {
+    let hints = &scene.render;
+    let settings = RenderSettings {
+        width: image.width.or(hints.width).unwrap_or(DEFAULT_WIDTH),
+        height: image.height.or(hints.height).unwrap_or(DEFAULT_HEIGHT),
+        samples: image.samples.or(hints.samples).unwrap_or(DEFAULT_SAMPLES),
+        cull_back_faces: a.cull_back_faces || hints.cull_back_faces.unwrap_or(false),
+        ..RenderSettings::default()
+    };
+    settings.validate().map_err(|e| {
+        let from_flag = match &e.location {
+            Some(illume_scene::Location::Key(k)) => match k.as_str() {
+                "render.width" => image.width.is_some() || hints.width.is_none(),
+                "render.height" => image.height.is_some() || hints.height.is_none(),
+                "render.samples" => image.samples.is_some() || hints.samples.is_none(),
+                _ => true,
+            },
+            _ => true,
+        };
+        match (&hints.source, from_flag) {
+            (Some(path), false) => e.with_path(path),
+            _ => flag_names(e),
+        }
+    })?;
+    Ok(settings)
+}
+
+/// Renames settings keys to the flags that set them.
+pub fn flag_names(mut e: InputError) -> InputError {
+    if let Some(illume_scene::Location::Key(k)) = &e.location {
+        let flag = match k.as_str() {
+            "render.width" => Some("--width"),
+            "render.height" => Some("--height"),
+            "render.samples" => Some("--samples"),
+            _ => None,
+        };
+        if let Some(f) = flag {
+            e.location = Some(illume_scene::Location::Key(f.into()));
+        }
+    }
+    e
+}
+
+/// A built-in mesh by name, or an OBJ file as one mesh (its materials ignored).
+pub fn load_mesh(spec: &str, detail: Option<u32>) -> Result<Mesh, InputError> {
+    let detail = detail.map_or(Detail::Default, Detail::Level);
+    if let Some(mesh) = builtin::by_name(spec, detail) {
+        return Ok(mesh);
+    }
+    let path = Path::new(spec);
+    let ext = path.extension().and_then(|e| e.to_str()).map(|e| e.to_ascii_lowercase());
+    match ext.as_deref() {
+        Some("obj") => illume_scene::obj::load_obj(path),
+        _ => Err(InputError::at_key(
+            "--mesh",
+            format!("'{spec}' is neither a built-in mesh ({}) nor a .obj file", builtin::NAMES.join(", ")),
+        )),
+    }
+}
+
+/// `--background`: `environment`, `#rrggbb` (sRGB), `r,g,b` (linear) or one linear grey.
+fn parse_background(s: &str) -> Result<Background, InputError> {
+    let bad = || {
+        InputError::at_key(
+            "--background",
+            format!("'{s}' is not `environment`, #rrggbb, r,g,b or a grey value (finite, ≥ 0)"),
+        )
+    };
+    if s == "environment" {
+        return Ok(Background::Environment);
+    }
+    let color = if let Some(hex) = s.strip_prefix('#') {
+        if hex.len() != 6 || !hex.is_ascii() {
+            return Err(bad());
+        }
+        let byte = |i: usize| u8::from_str_radix(&hex[i..i + 2], 16).map_err(|_| bad());
+        let srgb = |v: u8| {
+            let c = v as f32 / 255.0;
+            if c <= 0.04045 {
+                c / 12.92
+            } else {
+                ((c + 0.055) / 1.055).powf(2.4)
+            }
+        };
+        Rgb::new(srgb(byte(0)?), srgb(byte(2)?), srgb(byte(4)?))
+    } else {
+        let v: Vec<f32> =
+            s.split(',').map(|p| p.trim().parse::<f32>().map_err(|_| bad())).collect::<Result<_, _>>()?;
+        match v[..] {
+            [g] => Rgb::splat(g),
+            [r, g, b] => Rgb::new(r, g, b),
+            _ => return Err(bad()),
+        }
+    };
+    if !color.is_finite() || color.r < 0.0 || color.g < 0.0 || color.b < 0.0 {
+        return Err(bad());
+    }
+    Ok(Background::Color(color))
+}
+
+/// How the command line names each override: the flag that sets it.
+fn flag(a: &SceneArgs, key: Key) -> &'static str {
+    match key {
+        Key::Shading => "--shading",
+        Key::Reflection => "--reflection",
+        Key::Specular => "--specular",
+        Key::Terms => "--terms",
+        Key::Highlight => "--no-highlight",
+        Key::Shininess => "--shininess",
+        Key::Glossiness => "--glossiness",
+        Key::Ior if a.ior.is_none() && a.eta.is_some() => "--eta",
+        Key::Ior => "--ior",
+        Key::Opacity => "--opacity",
+        Key::Gooch(_) => "--gooch",
+        Key::ToonBands | Key::ToonThresholds => "--toon-bands",
+        Key::ToonSoftness => "--toon-softness",
+        Key::HighlightThreshold => "--no-highlight",
+        Key::Fresnel => "--fresnel",
+        Key::Dispersion => "--dispersion",
+        Key::Outline => "--outline",
+        Key::OutlineWidth => "--outline-width",
+        Key::OutlineColor => "--outline-color",
+        Key::OutlineCrease => "--outline-crease",
+        Key::OutlineEdges => "--outline-edges",
+    }
+}
+
+/// The overrides the flags give (values are checked when they are applied). Only the
+/// command line's own spellings are read here: `--eta` for `1/ior`, four numbers in
+/// `--gooch`, three in `--outline-color`.
+pub fn overrides(a: &SceneArgs) -> Result<Overrides, InputError> {
+    if let Some(eta) = a.eta {
+        if !(eta > 0.0 && eta.is_finite()) {
+            return Err(InputError::at_key("--eta", format!("must be finite and > 0, not {eta}")));
+        }
+    }
+    let gooch = match &a.gooch {
+        None => [None; 4],
+        Some(v) => match <[f32; 4]>::try_from(v.as_slice()) {
+            Ok(p) => p.map(Some),
+            Err(_) => {
+                return Err(InputError::at_key(
+                    "--gooch",
+                    format!("needs four values b,y,alpha,beta, not {}", v.len()),
+                ))
+            }
+        },
+    };
+    let outline_color = match &a.outline_color {
+        None => None,
+        Some(c) => match <[f32; 3]>::try_from(c.as_slice()) {
+            Ok([r, g, b]) => Some(Rgb::new(r, g, b)),
+            Err(_) => {
+                return Err(InputError::at_key(
+                    "--outline-color",
+                    format!("needs three values R,G,B, not {}", c.len()),
+                ))
+            }
+        },
+    };
+    Ok(Overrides {
+        shading: a.shading,
+        reflection: a.reflection,
+        specular: a.specular,
+        terms: a.terms.as_deref().map(union_terms),
+        highlight: a.no_highlight.then_some(false),
+        shininess: a.shininess,
+        glossiness: a.glossiness,
+        ior: a.ior.or(a.eta.map(|eta| 1.0 / eta)),
+        opacity: a.opacity,
+        gooch,
+        toon_bands: a.toon_bands.map(ToonBands::Even),
+        toon_softness: a.toon_softness,
+        highlight_threshold: None,
+        fresnel: a.fresnel.then_some(true),
+        dispersion: a.dispersion,
+        outline: a.outline.then_some(true),
+        outline_width: a.outline_width,
+        outline_color,
+        outline_crease: a.outline_crease,
+        outline_edges: a.outline_edges.as_deref().map(union_edges),
+    })
+}
+
+/// Applies the flags that override the scene: the environment, the background, vertex
+/// normals, and the [`overrides`] of its objects and outline style.
+pub fn apply_overrides(scene: &mut Scene, a: &SceneArgs) -> Result<(), InputError> {
+    let over = overrides(a)?;
+    let keys = |key: Key, message: String| InputError::at_key(flag(a, key), message);
+    over.check(&keys)?;
+    if let Some(c) = a.crease_angle {
+        if !(0.0..=180.0).contains(&c) {
+            return Err(InputError::at_key(
+                "--crease-angle",
+                format!("must be between 0 and 180 degrees, not {c}"),
+            ));
+        }
+    }
+    // --environment-size alone re-bakes the procedural environment at that size.
+    let spec = a
+        .environment
+        .as_deref()
+        .or((a.environment_size != illume_scene::environment::DEFAULT_SIZE).then_some("procedural"));
+    if let Some(spec) = spec {
+        let env = illume_scene::environment::load(spec, a.environment_size).map_err(|mut e| {
+            if e.path.is_none() {
+                e.location = Some(illume_scene::Location::Key("--environment-size".into()));
+            }
+            e
+        })?;
+        scene.environment = Some(env);
+    }
+    if let Some(b) = &a.background {
+        scene.background = Some(parse_background(b)?);
+    }
+    if a.normals == NormalsArg::Average || a.weld || a.crease_angle.is_some() {
+        let opts = NormalOptions { weld: a.weld, crease_angle_deg: a.crease_angle };
+        for o in &mut scene.objects {
+            o.mesh = Arc::new(normals::compute_vertex_normals(&o.mesh, &opts));
+        }
+    }
+    over.apply(scene, &keys)?;
+    // A model's parameters for no object of that model are a mistake worth saying.
+    let uses = |key: Key| scene.objects.iter().any(|o| key.applies_to(&o.reflection));
+    if a.gooch.is_some() && !uses(Key::Gooch(0)) {
+        return Err(InputError::at_key("--gooch", "no object uses the Gooch model (add --reflection gooch)"));
+    }
+    for (key, given) in
+        [(Key::ToonBands, a.toon_bands.is_some()), (Key::ToonSoftness, a.toon_softness.is_some())]
+    {
+        if given && !uses(key) {
+            return Err(InputError::at_key(
+                flag(a, key),
+                "no object uses the toon or cel model (add --reflection toon or --reflection cel)",
+            ));
+        }
+    }
+    let style = [
+        ("--outline-width", a.outline_width.is_some()),
+        ("--outline-color", a.outline_color.is_some()),
+        ("--outline-crease", a.outline_crease.is_some()),
+        ("--outline-edges", a.outline_edges.is_some()),
+    ];
+    if let Some((flag, _)) = style.iter().find(|(_, g)| *g) {
+        if !scene.objects.iter().any(|o| o.is_outlined()) {
+            return Err(InputError::at_key(
+                *flag,
+                "no object is outlined: add --outline or --reflection cel",
+            ));
+        }
+    }
+    Ok(())
+}
