@@ -112,7 +112,7 @@ fn a_bad_value_names_the_key_of_its_front_end() {
     let a = Cli::try_parse_from(["illume", "render", "--reflection", "gooch", "--gooch", "0.4,2,0.2,0.6"])
         .unwrap();
     let Command::Render(r) = a.command else { panic!("render") };
-    assert_eq!(build_scene(&r.scene).unwrap_err().to_string(), "'--gooch': must be in [0, 1], not 2");
+    assert_eq!(build_scene(&r.scene).unwrap_err().to_string(), "'--gooch': y must be in [0, 1], not 2");
     let e = scene_file("material = { model = \"gooch\", yellow = 2 }").unwrap_err().to_string();
     assert_eq!(e, "s.toml:3: 'object[0].material.yellow': must be in [0, 1], not 2");
     // A model's key on another model: refused by the file, at the key.

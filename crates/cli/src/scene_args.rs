@@ -242,7 +242,14 @@ pub fn overrides(a: &SceneArgs) -> Result<Overrides, InputError> {
 /// normals, and the [`overrides`] of its objects and outline style.
 pub fn apply_overrides(scene: &mut Scene, a: &SceneArgs) -> Result<(), InputError> {
     let over = overrides(a)?;
-    let keys = |key: Key, message: String| InputError::at_key(flag(a, key), message);
+    let keys = |key: Key, message: String| match key {
+        // One flag holds Gooch's four values: say which one is wrong.
+        Key::Gooch(i) => {
+            let name = ["b", "y", "alpha", "beta"].get(i).copied().unwrap_or("each value");
+            InputError::at_key("--gooch", format!("{name} {message}"))
+        }
+        _ => InputError::at_key(flag(a, key), message),
+    };
     over.check(&keys)?;
     if let Some(c) = a.crease_angle {
         if !(0.0..=180.0).contains(&c) {
