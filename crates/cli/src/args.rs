@@ -4,7 +4,7 @@ use clap::builder::{PossibleValue, PossibleValuesParser, TypedValueParser};
 use clap::{Args, Parser, Subcommand, ValueEnum};
 use illume_lighting::{Reflection, Specular, Terms};
 use illume_raster::aov::Aov;
-use illume_scene::{Named, OutlineEdges, ShadingModel};
+use illume_scene::{Named, OutlineEdges, OutputEncoding, ShadingModel};
 use std::ffi::OsStr;
 use std::marker::PhantomData;
 use std::path::PathBuf;
@@ -144,15 +144,6 @@ Examples:
   illume view --screenshot shot.png --frames 3       draw 3 frames, save, exit
   illume view --script session.txt                   see docs/viewer.md";
 
-/// Output transfer function for PNG.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
-pub enum EncodingArg {
-    /// The sRGB curve (what displays expect).
-    Srgb,
-    /// No transfer function (classic fixed-function OpenGL look).
-    Linear,
-}
-
 /// Where vertex normals come from.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
 pub enum NormalsArg {
@@ -176,8 +167,8 @@ pub struct RenderArgs {
     pub out: PathBuf,
     /// PNG transfer function; OpenEXR output is always linear. Default: the scene file's
     /// render.encoding, else srgb.
-    #[arg(long, value_enum)]
-    pub encoding: Option<EncodingArg>,
+    #[arg(long, value_parser = Choices::<OutputEncoding>::new())]
+    pub encoding: Option<OutputEncoding>,
     /// PNG bits per channel: 8 or 16. Default: the scene file's render.bit_depth, else 8.
     #[arg(long, value_name = "BITS")]
     pub bit_depth: Option<u8>,

@@ -7,7 +7,7 @@ use clap::{CommandFactory, Parser};
 use illume_lighting::{Reflection, Specular, Terms};
 use illume_raster::aov::Aov;
 use illume_scene::file::parse_scene;
-use illume_scene::{Named, OutlineEdges, Scene, ShadingModel};
+use illume_scene::{Named, OutlineEdges, OutputEncoding, Scene, ShadingModel};
 use illume_viewer::{Action, Script};
 use std::path::Path;
 
@@ -40,6 +40,7 @@ fn every_front_end_offers_the_one_list() {
     assert_eq!(cli_values("terms"), names::<Terms>());
     assert_eq!(cli_values("outline-edges"), names::<OutlineEdges>());
     assert_eq!(cli_values("aov"), names::<Aov>());
+    assert_eq!(cli_values("encoding"), names::<OutputEncoding>());
     assert_eq!(names::<Reflection>(), ["phong", "gooch", "toon", "cel", "mirror", "glossy", "refract"]);
     // Every reflection model by name: the flag, the scene file's `model`, the viewer's
     // script all give that model.

@@ -1,6 +1,6 @@
 //! `illume render`: build the scene from INPUT and the flags, render it, write the image.
 
-use crate::args::{EncodingArg, RenderArgs};
+use crate::args::RenderArgs;
 use crate::pool::with_threads;
 use crate::progress::Bar;
 use crate::scene_args::{build_scene, flag_names, render_settings};
@@ -25,13 +25,9 @@ pub fn run(a: &RenderArgs) -> Result<(), Failure> {
     })?
     .map_err(flag_names)?;
     bar.finish();
-    let encoding = match a.encoding {
-        Some(EncodingArg::Srgb) => Encoding::Srgb,
-        Some(EncodingArg::Linear) => Encoding::Linear,
-        None => match scene.render.encoding {
-            Some(OutputEncoding::Linear) => Encoding::Linear,
-            Some(OutputEncoding::Srgb) | None => Encoding::Srgb,
-        },
+    let encoding = match a.encoding.or(scene.render.encoding) {
+        Some(OutputEncoding::Linear) => Encoding::Linear,
+        Some(OutputEncoding::Srgb) | None => Encoding::Srgb,
     };
     output::write_image(&image, &a.out, format, encoding).map_err(|e| Failure::Other(e.to_string()))?;
     if !a.quiet {

@@ -1,12 +1,12 @@
 //! The names of the lecture's choices, listed once.
 //!
 //! Every closed set a user picks from by name (shading models, reflection models, specular
-//! lobes, Phong terms, outline edges; the renderer adds its AOVs) has one table here of
+//! lobes, Phong terms, outline edges, output encodings; the renderer adds its AOVs) has one table here of
 //! [`Choice`]s: the name, any aliases, a one-line description and the value. Everything
 //! that spells the names is derived from that table:
 //!
-//! - the command line's values and their help (`illume_cli`'s `Choices` value parser builds
-//!   clap's possible values from [`Named::choices`]),
+//! - the command line's values and their help (the `illume` binary's `args::Choices` value
+//!   parser hands clap [`Named::choices`] as its possible values),
 //! - the scene file's keys (`model = "glossy"`, `shading = "flat"`, read by [`ByName`]),
 //! - the viewer's menus and its script verbs,
 //! - the benchmark's cases (one per reflection model),
@@ -19,7 +19,7 @@
 //! union ([`union_terms`], [`union_edges`]), so no second enum mirrors the flags.
 
 use crate::outline::OutlineEdges;
-use crate::scene::ShadingModel;
+use crate::scene::{OutputEncoding, ShadingModel};
 use illume_lighting::{Gooch, PhongIllumination, Reflection, RefractOptions, Specular, Terms, Toon};
 use serde::de::{self, Deserializer, Visitor};
 use serde::Deserialize;
@@ -291,6 +291,32 @@ pub fn union_edges(list: &[OutlineEdges]) -> OutlineEdges {
     })
 }
 
+/// The transfer functions of PNG output (`--encoding`, `render.encoding`).
+pub const ENCODINGS: &[Choice<OutputEncoding>] = &[
+    Choice {
+        name: "srgb",
+        aliases: &[],
+        doc: "The sRGB curve (what displays expect).",
+        value: OutputEncoding::Srgb,
+    },
+    Choice {
+        name: "linear",
+        aliases: &[],
+        doc: "No transfer function (classic fixed-function OpenGL look).",
+        value: OutputEncoding::Linear,
+    },
+];
+
+impl Named for OutputEncoding {
+    const WHAT: &'static str = "encoding";
+    fn choices() -> &'static [Choice<OutputEncoding>] {
+        ENCODINGS
+    }
+    fn is(&self, other: &OutputEncoding) -> bool {
+        self == other
+    }
+}
+
 /// A member of a [`Named`] set as a scene file gives it: a string, one of the names.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct ByName<T>(pub T);
@@ -374,6 +400,10 @@ mod tests {
         assert_eq!(union_terms(&TERMS.iter().map(|c| c.value).collect::<Vec<_>>()), Terms::ALL);
         assert_eq!(union_edges(&EDGES.iter().map(|c| c.value).collect::<Vec<_>>()), OutlineEdges::ALL);
         listed_once(&EDGES.iter().map(|c| c.value).collect::<Vec<_>>());
+        let encoding = |e: OutputEncoding| match e {
+            OutputEncoding::Srgb | OutputEncoding::Linear => e,
+        };
+        listed_once(&[OutputEncoding::Srgb, OutputEncoding::Linear].map(encoding));
     }
 
     #[test]

@@ -8,7 +8,7 @@ use crate::load::{self, Imported};
 use crate::names::{union_edges, union_terms};
 use crate::outline::Outline;
 use crate::overrides::{in_range, valid_color, Key, Overrides, ToonBands};
-use crate::scene::{Background, Object, OutputEncoding, RenderHints, Scene};
+use crate::scene::{Background, Object, RenderHints, Scene};
 use crate::transform::Transform;
 use glam::{Mat4, Vec3};
 use illume_lighting::{Attenuation, Directional, Light, Point, Reflection, Rgb, Spot};
@@ -246,10 +246,7 @@ fn render(r: &S<RenderDef>, cx: &Ctx) -> Result<RenderHints, InputError> {
         width: r.width.as_ref().map(|v| *v.get_ref()),
         height: r.height.as_ref().map(|v| *v.get_ref()),
         samples: r.samples.as_ref().map(|v| *v.get_ref()),
-        encoding: r.encoding.map(|e| match e {
-            EncodingName::Srgb => OutputEncoding::Srgb,
-            EncodingName::Linear => OutputEncoding::Linear,
-        }),
+        encoding: r.encoding.map(|e| e.0),
         bit_depth,
         cull_back_faces: r.cull_back_faces,
     })

@@ -12,7 +12,7 @@
 
 use crate::names::ByName;
 use crate::outline::OutlineEdges;
-use crate::scene::ShadingModel;
+use crate::scene::{OutputEncoding, ShadingModel};
 use illume_lighting::{Reflection, Specular, Terms};
 use serde::de::{self, Deserializer, SeqAccess, Visitor};
 use serde::Deserialize;
@@ -91,21 +91,11 @@ pub struct RenderDef {
     /// Background: a colour (linear RGB) or `"environment"`.
     pub background: Option<S<BackgroundDef>>,
     /// PNG transfer function.
-    pub encoding: Option<EncodingName>,
+    pub encoding: Option<ByName<OutputEncoding>>,
     /// PNG bits per channel.
     pub bit_depth: Option<S<u8>>,
     /// Skip back faces.
     pub cull_back_faces: Option<bool>,
-}
-
-/// `render.encoding`.
-#[derive(Clone, Copy, Debug, Deserialize)]
-#[serde(rename_all = "kebab-case")]
-pub enum EncodingName {
-    /// sRGB.
-    Srgb,
-    /// Linear.
-    Linear,
 }
 
 /// `light.type`.
