@@ -1,7 +1,8 @@
 //! The names of the lecture's choices, listed once.
 //!
 //! Every closed set a user picks from by name (shading models, reflection models, specular
-//! lobes, Phong terms, outline edges, output encodings; the renderer adds its AOVs) has one table here of
+//! lobes, Phong terms, outline edges, light types, output encodings; the renderer adds its
+//! AOVs) has one table here of
 //! [`Choice`]s: the name, any aliases, a one-line description and the value. Everything
 //! that spells the names is derived from that table:
 //!
@@ -291,6 +292,62 @@ pub fn union_edges(list: &[OutlineEdges]) -> OutlineEdges {
     })
 }
 
+/// A kind of light source, as scene files (`type = "spot"`) and the viewer's light
+/// controls name it.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum LightKind {
+    /// Parallel rays along a direction.
+    Directional,
+    /// From a position in all directions.
+    Point,
+    /// From a position into a cone around a direction.
+    Spot,
+}
+
+/// The kinds of light.
+pub const LIGHTS: &[Choice<LightKind>] = &[
+    Choice {
+        name: "directional",
+        aliases: &[],
+        doc: "Parallel rays along `direction`.",
+        value: LightKind::Directional,
+    },
+    Choice {
+        name: "point",
+        aliases: &[],
+        doc: "From `position` in all directions.",
+        value: LightKind::Point,
+    },
+    Choice {
+        name: "spot",
+        aliases: &[],
+        doc: "From `position` into a cone around `direction`.",
+        value: LightKind::Spot,
+    },
+];
+
+impl Named for LightKind {
+    const WHAT: &'static str = "light type";
+    fn choices() -> &'static [Choice<LightKind>] {
+        LIGHTS
+    }
+    fn is(&self, other: &LightKind) -> bool {
+        self == other
+    }
+}
+
+impl LightKind {
+    /// Every kind, in the order of [`LIGHTS`].
+    pub fn all() -> impl Iterator<Item = LightKind> {
+        LIGHTS.iter().map(|c| c.value)
+    }
+
+    /// The kind's name (from [`LIGHTS`]).
+    pub fn name(self) -> &'static str {
+        Named::name(&self)
+    }
+}
+
 /// The transfer functions of PNG output (`--encoding`, `render.encoding`).
 pub const ENCODINGS: &[Choice<OutputEncoding>] = &[
     Choice {
@@ -400,6 +457,10 @@ mod tests {
         assert_eq!(union_terms(&TERMS.iter().map(|c| c.value).collect::<Vec<_>>()), Terms::ALL);
         assert_eq!(union_edges(&EDGES.iter().map(|c| c.value).collect::<Vec<_>>()), OutlineEdges::ALL);
         listed_once(&EDGES.iter().map(|c| c.value).collect::<Vec<_>>());
+        let light = |k: LightKind| match k {
+            LightKind::Directional | LightKind::Point | LightKind::Spot => k,
+        };
+        listed_once(&[LightKind::Directional, LightKind::Point, LightKind::Spot].map(light));
         let encoding = |e: OutputEncoding| match e {
             OutputEncoding::Srgb | OutputEncoding::Linear => e,
         };

@@ -941,7 +941,7 @@ fn light_controls(ui: &mut egui::Ui, i: usize, l: &mut LightControl) -> bool {
             edited |= ui.checkbox(&mut l.enabled, format!("on (F{})", i + 1)).changed();
             let mut kind = l.kind;
             ui.horizontal(|ui| {
-                for k in LightKind::ALL {
+                for k in LightKind::all() {
                     ui.selectable_value(&mut kind, k, k.name());
                 }
             });

@@ -79,30 +79,8 @@ impl Overrides {
     }
 }
 
-/// The kinds of light, as the light controls offer them.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum LightKind {
-    /// Parallel light from a direction.
-    Directional,
-    /// Light from a point, in all directions.
-    Point,
-    /// Light from a point, within a cone.
-    Spot,
-}
-
-impl LightKind {
-    /// All kinds.
-    pub const ALL: [LightKind; 3] = [LightKind::Directional, LightKind::Point, LightKind::Spot];
-
-    /// The kind's name.
-    pub fn name(self) -> &'static str {
-        match self {
-            LightKind::Directional => "directional",
-            LightKind::Point => "point",
-            LightKind::Spot => "spot",
-        }
-    }
-}
+/// The kinds of light the light controls offer: the scene layer's one list.
+pub use illume_scene::names::LightKind;
 
 /// One light as the controls edit it: the light itself, and the editable values it is
 /// rebuilt from when one of them changes (so an untouched light stays bit for bit the one

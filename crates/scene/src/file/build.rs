@@ -5,7 +5,7 @@ use super::schema::*;
 use crate::camera::Camera;
 use crate::error::InputError;
 use crate::load::{self, Imported};
-use crate::names::{union_edges, union_terms};
+use crate::names::{union_edges, union_terms, LightKind};
 use crate::outline::Outline;
 use crate::overrides::{in_range, valid_color, Key, Overrides, ToonBands};
 use crate::scene::{Background, Object, RenderHints, Scene};
@@ -255,7 +255,7 @@ fn render(r: &S<RenderDef>, cx: &Ctx) -> Result<RenderHints, InputError> {
 fn light(l: &S<LightDef>, key: &str, cx: &Ctx) -> Result<Light, InputError> {
     let span = l.span();
     let l = l.get_ref();
-    let kind = *l.kind.get_ref();
+    let kind = l.kind.get_ref().0;
     let k = |name: &str| format!("{key}.{name}");
     let what = format!("a {} light", kind.name());
     let mut color = match &l.color {

@@ -10,7 +10,7 @@
 //! an optional field of [`MaterialDef`] filling its [`Overrides`](crate::Overrides) field
 //! in `build::material`.
 
-use crate::names::ByName;
+use crate::names::{ByName, LightKind};
 use crate::outline::OutlineEdges;
 use crate::scene::{OutputEncoding, ShadingModel};
 use illume_lighting::{Reflection, Specular, Terms};
@@ -98,36 +98,13 @@ pub struct RenderDef {
     pub cull_back_faces: Option<bool>,
 }
 
-/// `light.type`.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Deserialize)]
-#[serde(rename_all = "kebab-case")]
-pub enum LightKind {
-    /// Parallel rays along `direction`.
-    Directional,
-    /// From `position` in all directions.
-    Point,
-    /// From `position` into a cone around `direction`.
-    Spot,
-}
-
-impl LightKind {
-    /// The name as the file spells it.
-    pub fn name(self) -> &'static str {
-        match self {
-            LightKind::Directional => "directional",
-            LightKind::Point => "point",
-            LightKind::Spot => "spot",
-        }
-    }
-}
-
 /// `[[light]]`: one struct for every kind; `build` checks that each key fits the kind.
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct LightDef {
     /// The kind.
     #[serde(rename = "type")]
-    pub kind: S<LightKind>,
+    pub kind: S<ByName<LightKind>>,
     /// Light colour S, linear RGB.
     pub color: Option<S<ColorDef>>,
     /// Multiplies `color`.
