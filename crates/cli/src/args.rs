@@ -1,6 +1,7 @@
 //! Command-line arguments.
 
 use clap::{Args, Parser, Subcommand, ValueEnum};
+use illume_lighting::ToneMap;
 use std::path::PathBuf;
 
 const AFTER_HELP: &str = "\
@@ -191,6 +192,19 @@ pub struct RenderArgs {
     /// PNG bits per channel: 8 or 16. Default: the scene file's render.bit_depth, else 8.
     #[arg(long, value_name = "BITS")]
     pub bit_depth: Option<u8>,
+    /// Exposure in stops, applied before the tone curve: colours × 2^EV. Default: the scene
+    /// file's render.exposure, else 0. Not applied to OpenEXR output unless --tonemap-exr.
+    #[arg(long, value_name = "EV", allow_negative_numbers = true)]
+    pub exposure: Option<f32>,
+    /// Tone-mapping operator, after the exposure, before the PNG transfer function: none
+    /// (the lecture's clamp), reinhard, aces, khronos-neutral or agx (formulas in
+    /// docs/scene-format.md). Default: the scene file's render.tonemap, else none.
+    #[arg(long, value_name = "OPERATOR", value_parser = tone_map_parser())]
+    pub tonemap: Option<ToneMap>,
+    /// Apply the exposure and tone curve to OpenEXR output too (otherwise EXR stays the
+    /// linear, unclamped render).
+    #[arg(long)]
+    pub tonemap_exr: bool,
     /// Also write per-term images beside the output, one per name, comma-separated:
     /// render.png gets render.ambient.png, render.diffuse.png, ... Terms are written like
     /// the image; normal, depth and n_dot_l as linear data.
@@ -405,4 +419,11 @@ pub struct BenchArgs {
     /// Print the results as JSON on stdout instead of a table on stderr.
     #[arg(long)]
     pub json: bool,
+}
+
+/// The `--tonemap` values: the operators' own names ([`ToneMap::name`]), listed once there.
+pub fn tone_map_parser() -> impl clap::builder::TypedValueParser<Value = ToneMap> {
+    use clap::builder::TypedValueParser as _;
+    clap::builder::PossibleValuesParser::new(ToneMap::ALL.map(ToneMap::name))
+        .map(|name| ToneMap::from_name(&name).expect("one of the possible values"))
 }

@@ -7,6 +7,7 @@
 mod args;
 mod bench;
 mod diff;
+mod display;
 mod gallery;
 mod progress;
 mod render;

@@ -29,6 +29,7 @@ pub fn run(a: &RenderArgs) -> Result<(), Failure> {
     let scene = build_scene(&a.scene)?;
     let format = output_format(a, &scene)?;
     let settings = render_settings(&a.image, &a.scene, &scene)?;
+    let display = crate::display::display_of(a, &scene)?;
 
     let bar = Bar::new("rendering", a.quiet);
     let report = |done: u64, total: u64| bar.update(done, total);
@@ -45,6 +46,7 @@ pub fn run(a: &RenderArgs) -> Result<(), Failure> {
             Some(OutputEncoding::Srgb) | None => Encoding::Srgb,
         },
     };
+    let image = crate::display::displayed(image, display, format, a.tonemap_exr);
     output::write_image(&image, &a.out, format, encoding).map_err(|e| Failure::Other(e.to_string()))?;
     if !a.quiet {
         eprintln!("wrote {} ({}×{})", a.out.display(), image.width, image.height);
@@ -76,7 +78,13 @@ pub fn run(a: &RenderArgs) -> Result<(), Failure> {
             .map_err(flag_names)?;
         bar.finish();
         let path = aov_path(&a.out, aov);
-        let enc = if aov.is_data() { Encoding::Linear } else { encoding };
+        let (enc, image) = if aov.is_data() {
+            (Encoding::Linear, image)
+        } else {
+            // Colour terms are shown as the image is: same exposure and tone curve (they add
+            // up to the image only in linear output, e.g. EXR).
+            (encoding, crate::display::displayed(image, display, format, a.tonemap_exr))
+        };
         output::write_image(&image, &path, format, enc).map_err(|e| Failure::Other(e.to_string()))?;
         if !a.quiet {
             eprintln!("wrote {}", path.display());

@@ -31,6 +31,7 @@ pub mod light;
 pub mod material;
 pub mod reflection;
 pub mod surface;
+pub mod tonemap;
 
 pub use color::Rgb;
 pub use environment::{CubeMap, Environment};
@@ -41,3 +42,4 @@ pub use reflection::{
     Specular, Terms, Toon, ToonSpecular,
 };
 pub use surface::Surface;
+pub use tonemap::{Display, ToneMap};

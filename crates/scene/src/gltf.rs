@@ -20,10 +20,17 @@
 //!   `KHR_materials_ior` gives the index of refraction (default 1.5, glTF's too). A primitive without a material gets
 //!   glTF's default (white, m = 1, r = 1).
 //! - **Lights** (`KHR_lights_punctual`), at the node's world position, pointing along its
-//!   world −z: the light colour is `S = color · intensity` (so intensity 1 is S = color;
-//!   candela for point and spot lights and lux for directional lights are taken as 1 per
-//!   unit of S); point and spot lights fall off as `1/d²`, cut off smoothly at `range`
-//!   when given ([`Attenuation::InverseSquare`]); a spot's `outerConeAngle` is θ and its
+//!   world −z, in the file's photometric units converted to the lecture's `S` as the
+//!   Khronos glTF sample viewer does: `S = color · intensity / π`. glTF's intensity is lux
+//!   (lm/m²) for directional lights and candela (lm/sr) for point and spot lights; the
+//!   sample viewer multiplies it into a Lambertian BRDF `c_diff / π`, where the lecture's
+//!   diffuse term is `M_d · S · (n·l)` with no `1/π`, so the `1/π` moves into `S`: a
+//!   white (`M_d = 1`) surface facing a 1-lux sun has linear radiance `1/π ≈ 0.318` here
+//!   and there. Point and spot lights fall off as `1/d²`, cut off at `range` by glTF's
+//!   window `clamp(1 − (d/range)⁴, 0, 1)` when given ([`Attenuation::InverseSquare`]),
+//!   which is the sample viewer's too (three.js squares the window). Real light levels go
+//!   far beyond 1: render such files with an exposure and a tone curve
+//!   ([`illume_lighting::tonemap`]). A spot's `outerConeAngle` is θ and its
 //!   `innerConeAngle` (default 0) θ_i, glTF's own soft edge ([`Spot::with_inner_angle`]).
 //! - **Camera**: the first perspective camera met in the walk, at the node's world position,
 //!   looking along its world −z with its world +y up; `yfov` is the vertical field of view,
@@ -443,7 +450,8 @@ fn punctual(light: &::gltf::khr_lights_punctual::Light, world: Mat4) -> Result<L
     if !(intensity.is_finite() && intensity >= 0.0) {
         return Err(format!("intensity must be finite and ≥ 0, not {intensity}"));
     }
-    let color = Rgb::new(c[0], c[1], c[2]) * intensity;
+    // Photometric units to the lecture's S (module docs).
+    let color = Rgb::new(c[0], c[1], c[2]) * (intensity * std::f32::consts::FRAC_1_PI);
     let range = match light.range() {
         Some(r) if !(r.is_finite() && r > 0.0) => return Err(format!("range must be > 0, not {r}")),
         r => r,

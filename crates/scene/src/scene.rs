@@ -151,6 +151,10 @@ pub struct RenderHints {
     pub bit_depth: Option<u8>,
     /// `render.cull_back_faces`.
     pub cull_back_faces: Option<bool>,
+    /// `render.exposure`, stops.
+    pub exposure: Option<f32>,
+    /// `render.tonemap`.
+    pub tone_map: Option<illume_lighting::ToneMap>,
 }
 
 impl Scene {

@@ -8,6 +8,7 @@
 //! | Gooch, toon and cel | [`npr`] | Phong for reference, Gooch, toon, cel |
 //! | environment mapping | [`environment`] | a sphere: mirror, glossy at 3 levels, refraction at 3 ratios and with Fresnel; the teapot: mirror, glossy, refraction, glass |
 //! | flat / Gouraud / Phong, vertex normals, transforming normals | [`shading`] | whole and close-up; normals as lines; M vs (M^T)^-1 |
+//! | exposure and tone mapping | [`tonemap`] | one bright scene under each operator |
 //!
 //! Every panel is an ordinary illume render ([`illume_raster::render`], per-term
 //! [`aov`](illume_raster::aov) passes, or a [`passes`](illume_raster::passes) pass with a
@@ -19,6 +20,7 @@ pub mod lights;
 pub mod npr;
 pub mod phong;
 pub mod shading;
+pub mod tonemap;
 
 use crate::{FigureSpec, Options, Panel};
 use glam::Vec3;
@@ -27,7 +29,7 @@ use illume_raster::{passes, Image, RenderSettings};
 use illume_scene::{Camera, InputError, Scene};
 
 /// Every figure, in the lecture's order.
-pub const ALL: [FigureSpec; 13] = [
+pub const ALL: [FigureSpec; 14] = [
     color::COLOR_MULTIPLICATION,
     lights::LIGHT_SOURCES,
     lights::SPOT_ANGLE,
@@ -41,6 +43,7 @@ pub const ALL: [FigureSpec; 13] = [
     shading::SHADING_MODELS,
     shading::VERTEX_NORMALS,
     shading::TRANSFORMING_NORMALS,
+    tonemap::TONE_MAPPING,
 ];
 
 /// Figures of the lecture that illume cannot render yet, with the reason.

@@ -67,7 +67,9 @@ fn shading_models_side_by_side_differ_as_the_lecture_says() {
 
 /// The expected colour of the glTF's floor at world point `q` seen from `eye`: its
 /// material (base colour 0.8, metallic 0, roughness 1) maps to M_a = M_d = 0.8, M_s = 0.04,
-/// p = 0, so the specular term is M_s * S wherever n·l > 0. Lights as the file says.
+/// p = 0, so the specular term is M_s * S wherever n·l > 0. Lights as the file says, in
+/// photometric units: S = colour · intensity / π (the file's intensities are π times the
+/// S values below).
 fn floor_colour(q: Vec3) -> Rgb {
     let (ma, md, ms) = (0.8, 0.8, 0.04);
     let mut c = Rgb::splat(ma * 0.1); // S_ambient = 0.1 for a glTF with lights

@@ -14,6 +14,7 @@ use illume_lighting::{
     Attenuation, Directional, Gooch, Light, Material, PhongIllumination, Point, Reflection, RefractOptions,
     Rgb, Specular, Spot, Terms, Toon,
 };
+use illume_lighting::{Display, ToneMap};
 use std::ops::Range;
 use std::path::Path;
 
@@ -254,8 +255,32 @@ fn render(r: &S<RenderDef>, cx: &Ctx) -> Result<RenderHints, InputError> {
             }
         }
     }
+    let exposure = match &r.exposure {
+        Some(e) => Some(cx.ranged(
+            e,
+            "render.exposure",
+            -Display::MAX_EXPOSURE,
+            Display::MAX_EXPOSURE,
+            (false, false),
+            " stops",
+        )?),
+        None => None,
+    };
+    let tone_map = match &r.tonemap {
+        Some(t) => Some(ToneMap::from_name(t.get_ref()).ok_or_else(|| {
+            let names: Vec<_> = ToneMap::ALL.iter().map(|t| t.name()).collect();
+            cx.err(
+                t.span(),
+                "render.tonemap",
+                format!("must be one of {}, not {:?}", names.join(", "), t.get_ref()),
+            )
+        })?),
+        None => None,
+    };
     Ok(RenderHints {
         source: None,
+        exposure,
+        tone_map,
         width: r.width.as_ref().map(|v| *v.get_ref()),
         height: r.height.as_ref().map(|v| *v.get_ref()),
         samples: r.samples.as_ref().map(|v| *v.get_ref()),

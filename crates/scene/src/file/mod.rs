@@ -100,6 +100,8 @@ background = 0.5
 encoding = "linear"
 bit_depth = 16
 cull_back_faces = true
+exposure = -1.5
+tonemap = "khronos-neutral"
 
 [[light]]
 type = "directional"
@@ -150,6 +152,7 @@ opacity = 0.5
         assert_eq!(s.background, Some(crate::Background::Color(Rgb::splat(0.5))));
         assert_eq!(r.encoding, Some(crate::OutputEncoding::Linear));
         assert_eq!((r.bit_depth, r.cull_back_faces), (Some(16), Some(true)));
+        assert_eq!((r.exposure, r.tone_map), (Some(-1.5), Some(illume_lighting::ToneMap::KhronosNeutral)));
         assert_eq!(r.source.as_deref(), Some(Path::new("s.toml")));
         assert_eq!(s.lights.len(), 3);
         match s.lights[0] {
@@ -267,6 +270,8 @@ opacity = 0.5
             (format!("{obj}transform = {{ scale = [1, 0, 1] }}\n"), 3, "object[0].transform.scale"),
             (format!("[render]\nwidth = 0\n{obj}"), 2, "render.width"),
             (format!("[render]\nbit_depth = 12\n{obj}"), 2, "render.bit_depth"),
+            (format!("[render]\nexposure = 100\n{obj}"), 2, "render.exposure"),
+            (format!("[render]\n\ntonemap = \"filmic\"\n{obj}"), 3, "render.tonemap"),
             ("[[object]]\nmesh = \"nothing.obj\"\n".to_string(), 2, "object[0].mesh"),
             ("[[object]]\nmesh = \"hexagon\"\n".to_string(), 2, "object[0].mesh"),
         ] {

@@ -103,6 +103,10 @@ pub struct RenderDef {
     pub bit_depth: Option<S<u8>>,
     /// Skip back faces.
     pub cull_back_faces: Option<bool>,
+    /// Exposure in stops (colours × 2^exposure before the tone curve).
+    pub exposure: Option<S<f32>>,
+    /// The tone-mapping operator, by name (`illume_lighting::ToneMap::name`).
+    pub tonemap: Option<S<String>>,
 }
 
 /// `render.encoding`.
