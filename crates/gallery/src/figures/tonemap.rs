@@ -1,5 +1,5 @@
-//! Exposure and tone mapping: one scene lit far beyond 1 (a sun of 6 and a warm point light
-//! of 40 at inverse-square falloff, as a glTF in real units gives), encoded for the display by
+//! Exposure and tone mapping: one scene lit far beyond 1 (a sun of 3 and a warm point light
+//! of 20 at inverse-square falloff, as a glTF in real units gives), encoded for the display by
 //! each operator of [`illume_lighting::tonemap`].
 //!
 //! ```text
@@ -24,7 +24,7 @@ pub const TONE_MAPPING: FigureSpec = FigureSpec {
     id: "tone-mapping",
     title: "Exposure and tone mapping",
     caption: "Shading is linear and unbounded; a display is not. The same scene, lit far beyond 1 \
-              (a sun of 6 and a point light of 40 falling off as 1/d^2, as real light units give), \
+              (a sun of 3 and a point light of 20 falling off as 1/d^2, as real light units give), \
               encoded by each operator: none (the lecture's clamp, at exposure 0 and -2 EV), \
               Reinhard c/(1+c), the ACES fit, Khronos PBR Neutral and AgX.",
     columns: 3,
@@ -43,10 +43,10 @@ pub const PANELS: [(&str, f32, ToneMap); 6] = [
 ];
 
 fn build(opts: &Options, tick: &dyn Fn()) -> Result<Vec<Panel>, InputError> {
-    let sun = Directional::new(Vec3::new(0.45, -1.0, -0.55), Rgb::splat(6.0));
+    let sun = Directional::new(Vec3::new(0.45, -1.0, -0.55), Rgb::splat(3.0));
     let lamp = Point {
         attenuation: Attenuation::InverseSquare { range: None },
-        ..Point::new(Vec3::new(1.5, 1.5, 1.4), Rgb::new(40.0, 28.0, 16.0))
+        ..Point::new(Vec3::new(1.5, 1.5, 1.4), Rgb::new(20.0, 14.0, 8.0))
     };
     let linear = beauty(&stage(vec![sun.into(), lamp.into()]), opts)?;
     Ok(PANELS
