@@ -9,6 +9,7 @@
 mod args;
 mod bench;
 mod diff;
+mod display;
 #[cfg(test)]
 mod front_ends;
 mod gallery;

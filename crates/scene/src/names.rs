@@ -21,7 +21,7 @@
 
 use crate::outline::OutlineEdges;
 use crate::scene::{OutputEncoding, ShadingModel};
-use illume_lighting::{Gooch, PhongIllumination, Reflection, RefractOptions, Specular, Terms, Toon};
+use illume_lighting::{Gooch, PhongIllumination, Reflection, RefractOptions, Specular, Terms, ToneMap, Toon};
 use serde::de::{self, Deserializer, Visitor};
 use serde::Deserialize;
 use std::fmt;
@@ -370,6 +370,41 @@ impl Named for OutputEncoding {
         ENCODINGS
     }
     fn is(&self, other: &OutputEncoding) -> bool {
+        self == other
+    }
+}
+
+/// The tone-mapping operators (`--tonemap`, `render.tonemap`; formulas in
+/// [`illume_lighting::tonemap`]).
+pub const TONE_MAPS: &[Choice<ToneMap>] = &[
+    Choice {
+        name: "none",
+        aliases: &[],
+        doc: "Clamp to [0, 1]: the lecture's output.",
+        value: ToneMap::None,
+    },
+    Choice { name: "reinhard", aliases: &[], doc: "c / (1 + c) per channel.", value: ToneMap::Reinhard },
+    Choice {
+        name: "aces",
+        aliases: &[],
+        doc: "Stephen Hill's ACES fit, as three.js's ACESFilmicToneMapping.",
+        value: ToneMap::Aces,
+    },
+    Choice {
+        name: "khronos-neutral",
+        aliases: &[],
+        doc: "The Khronos PBR Neutral operator.",
+        value: ToneMap::KhronosNeutral,
+    },
+    Choice { name: "agx", aliases: &[], doc: "AgX, as Blender and three.js ship it.", value: ToneMap::Agx },
+];
+
+impl Named for ToneMap {
+    const WHAT: &'static str = "tone-mapping operator";
+    fn choices() -> &'static [Choice<ToneMap>] {
+        TONE_MAPS
+    }
+    fn is(&self, other: &ToneMap) -> bool {
         self == other
     }
 }

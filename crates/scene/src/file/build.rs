@@ -5,13 +5,13 @@ use super::schema::*;
 use crate::camera::Camera;
 use crate::error::InputError;
 use crate::load::{self, Imported};
-use crate::names::{union_edges, union_terms, LightKind};
+use crate::names::{union_edges, union_terms, LightKind, Named};
 use crate::outline::Outline;
 use crate::overrides::{in_range, valid_color, Key, Overrides, ToonBands};
 use crate::scene::{Background, Object, RenderHints, Scene};
 use crate::transform::Transform;
 use glam::{Mat4, Vec3};
-use illume_lighting::{Attenuation, Directional, Light, Point, Reflection, Rgb, Spot};
+use illume_lighting::{Attenuation, Directional, Display, Light, Point, Reflection, Rgb, Spot, ToneMap};
 use std::ops::Range;
 use std::path::Path;
 
@@ -241,8 +241,28 @@ fn render(r: &S<RenderDef>, cx: &Ctx) -> Result<RenderHints, InputError> {
             }
         }
     }
+    let exposure = match &r.exposure {
+        Some(e) => Some(cx.ranged(
+            e,
+            "render.exposure",
+            -Display::MAX_EXPOSURE,
+            Display::MAX_EXPOSURE,
+            (false, false),
+            " stops",
+        )?),
+        None => None,
+    };
+    let tone_map = match &r.tonemap {
+        Some(t) => Some(ToneMap::by_name(t.get_ref()).ok_or_else(|| {
+            let names = ToneMap::names().join(", ");
+            cx.err(t.span(), "render.tonemap", format!("must be one of {names}, not {:?}", t.get_ref()))
+        })?),
+        None => None,
+    };
     Ok(RenderHints {
         source: None,
+        exposure,
+        tone_map,
         width: r.width.as_ref().map(|v| *v.get_ref()),
         height: r.height.as_ref().map(|v| *v.get_ref()),
         samples: r.samples.as_ref().map(|v| *v.get_ref()),
