@@ -27,7 +27,8 @@
 //! v = acos(y)/π; each cube texel is the mean of 2×2 bilinear lookups.
 //!
 //! Colours are linear: float images (hdr, exr) are taken as they are; 8- and 16-bit images
-//! are decoded from sRGB. Negative values are clamped to 0; a non-finite value is an error.
+//! are decoded from sRGB. Values are clamped to [0, 10⁶] ([`crate::limits::MAX_COLOR`]); a
+//! non-finite value is an error.
 
 use crate::InputError;
 use glam::Vec3;
@@ -66,23 +67,61 @@ pub fn load(spec: &str, size: usize) -> Result<Arc<Environment>, InputError> {
     Ok(Arc::new(Environment::new(load_cube(spec, size)?)))
 }
 
+/// The environment a scene file in folder `base` names: [`load`] with `spec` relative to
+/// `base` and every file it reads confined to `base` ([`crate::confine`]).
+pub fn load_in(spec: &str, size: usize, base: &Path) -> Result<Arc<Environment>, InputError> {
+    // The procedural environment and a size out of range are what `load` says.
+    if spec == "procedural" || !(1..=MAX_SIZE).contains(&size) {
+        return load(spec, size);
+    }
+    Ok(Arc::new(Environment::new(cube(spec, size, Some(base))?)))
+}
+
 /// The cube map in the file(s) `spec` names (see the module).
 pub fn load_cube(spec: &str, size: usize) -> Result<CubeMap, InputError> {
+    cube(spec, size, None)
+}
+
+/// The file `rel` names: as it is, or in `base` and confined to it.
+fn locate(rel: &str, base: Option<&Path>) -> Result<PathBuf, InputError> {
+    match base {
+        None => Ok(PathBuf::from(rel)),
+        Some(b) => {
+            crate::confine::resolve(b, rel).map_err(InputError::new)?;
+            Ok(b.join(rel))
+        }
+    }
+}
+
+fn cube(spec: &str, size: usize, base: Option<&Path>) -> Result<CubeMap, InputError> {
     if spec.contains("{face}") {
-        let paths = Face::ALL.map(|f| PathBuf::from(spec.replace("{face}", f.name())));
+        let mut paths = Vec::with_capacity(6);
+        for f in Face::ALL {
+            paths.push(locate(&spec.replace("{face}", f.name()), base)?);
+        }
+        let paths: [PathBuf; 6] = paths.try_into().expect("six faces");
         return six_faces(&paths);
     }
-    let path = Path::new(spec);
+    let path = match base {
+        Some(b) => b.join(spec),
+        None => PathBuf::from(spec),
+    };
     if path.is_dir() {
-        let paths = Face::ALL.map(|f| find_face(path, f.name()));
+        locate(spec, base)?;
         let mut found = Vec::new();
-        for p in paths {
-            found.push(p?);
+        for f in Face::ALL {
+            let p = find_face(&path, f.name())?;
+            if let Some(b) = base {
+                let rel = p.strip_prefix(b).unwrap_or(&p).to_string_lossy().into_owned();
+                locate(&rel, Some(b))?;
+            }
+            found.push(p);
         }
         let paths: [PathBuf; 6] = found.try_into().expect("six faces");
         return six_faces(&paths);
     }
-    let image = read_linear(path)?;
+    locate(spec, base)?;
+    let image = read_linear(&path)?;
     let (w, h) = (image.width, image.height);
     if w == 2 * h {
         Ok(from_equirect(&image, size))
@@ -92,7 +131,7 @@ pub fn load_cube(spec: &str, size: usize) -> Result<CubeMap, InputError> {
         Ok(from_cross(&image, w / 3, true))
     } else {
         Err(InputError::in_file(
-            path,
+            &path,
             format!(
                 "a {w}×{h} image is neither an equirectangular panorama (width = 2 × height) nor a \
                  horizontal (4:3) or vertical (3:4) cube cross"
@@ -137,10 +176,14 @@ fn srgb_to_linear(c: f32) -> f32 {
 }
 
 fn read_linear(path: &Path) -> Result<Linear, InputError> {
-    let reader = image::ImageReader::open(path)
-        .map_err(|e| InputError::in_file(path, format!("cannot open: {e}")))?
-        .with_guessed_format()
-        .map_err(|e| InputError::in_file(path, format!("cannot read: {e}")))?;
+    // A regular file only, opened without blocking (a FIFO or a device is refused).
+    let file = crate::confine::open_regular(path, false).map_err(|m| InputError::in_file(path, m))?;
+    let mut reader = image::ImageReader::new(std::io::BufReader::new(file));
+    if let Ok(format) = image::ImageFormat::from_path(path) {
+        reader.set_format(format);
+    }
+    let reader =
+        reader.with_guessed_format().map_err(|e| InputError::in_file(path, format!("cannot read: {e}")))?;
     let img = reader.decode().map_err(|e| InputError::in_file(path, format!("not a readable image: {e}")))?;
     let float = matches!(img.color(), image::ColorType::Rgb32F | image::ColorType::Rgba32F);
     let (width, height) = (img.width() as usize, img.height() as usize);
@@ -157,7 +200,8 @@ fn read_linear(path: &Path) -> Result<Linear, InputError> {
                 format!("pixel ({}, {}) is not finite", k % width.max(1), k / width.max(1)),
             ));
         }
-        pixels.push(Rgb::new(c[0].max(0.0), c[1].max(0.0), c[2].max(0.0)));
+        let max = crate::limits::MAX_COLOR;
+        pixels.push(Rgb::new(c[0].clamp(0.0, max), c[1].clamp(0.0, max), c[2].clamp(0.0, max)));
     }
     if width == 0 || height == 0 {
         return Err(InputError::in_file(path, "the image is empty"));

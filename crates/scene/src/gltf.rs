@@ -34,6 +34,7 @@
 //! `meshes[0].primitives[1].indices`).
 
 use crate::camera::Camera;
+use crate::confine;
 use crate::error::InputError;
 use crate::load::Imported;
 use crate::mesh::Mesh;
@@ -51,12 +52,12 @@ use std::path::Path;
 /// Reads the glTF (`.gltf`) or binary glTF (`.glb`) file at `path`; buffers in other files
 /// are read relative to its folder.
 pub fn load_gltf(path: &Path) -> Result<Imported, InputError> {
-    let bytes = std::fs::read(path).map_err(|e| InputError::in_file(path, format!("cannot read: {e}")))?;
+    let bytes = confine::read_named(path).map_err(|m| InputError::in_file(path, m))?;
     parse_gltf(&bytes, path)
 }
 
 /// Parses glTF or binary glTF `bytes` as if read from `path` (external buffers are read
-/// relative to its folder).
+/// relative to its folder, confined to it: see [`crate::confine`]).
 pub fn parse_gltf(bytes: &[u8], path: &Path) -> Result<Imported, InputError> {
     let file_err = |m: String| InputError::in_file(path, m);
     let binary = path.extension().is_some_and(|e| e.eq_ignore_ascii_case("glb"));
@@ -94,7 +95,7 @@ pub fn parse_gltf(bytes: &[u8], path: &Path) -> Result<Imported, InputError> {
     }
     let gltf = ::gltf::Gltf::from_slice(bytes).map_err(|e| file_err(format!("not valid glTF 2.0: {e}")))?;
     let doc = &gltf.document;
-    let dir = path.parent().unwrap_or(Path::new(""));
+    let dir = confine::folder_of(path);
     let buffers = load_buffers(doc, gltf.blob.as_deref(), dir, path)?;
     let key_err = |key: String, m: String| InputError::at_key(key, m).with_path(path);
 
@@ -202,7 +203,9 @@ pub fn parse_gltf(bytes: &[u8], path: &Path) -> Result<Imported, InputError> {
     Ok(out)
 }
 
-/// The data of every buffer: the GLB's binary chunk, a `data:` URI or a file.
+/// The data of every buffer: the GLB's binary chunk, a `data:` URI or a file in the glTF's
+/// folder ([`crate::confine`]), each checked to hold at least its `byteLength` and cut to it;
+/// a file is never read beyond it.
 fn load_buffers(
     doc: &::gltf::Document,
     blob: Option<&[u8]>,
@@ -213,7 +216,9 @@ fn load_buffers(
     for buffer in doc.buffers() {
         let key = format!("buffers[{}]", buffer.index());
         let err = |m: String| InputError::at_key(key.clone(), m).with_path(path);
-        let data = match buffer.source() {
+        let declared = buffer.length();
+        let short = |held: usize| format!("holds {held} bytes, fewer than its byteLength {declared}");
+        let mut data = match buffer.source() {
             ::gltf::buffer::Source::Bin => {
                 blob.ok_or_else(|| err("refers to the binary chunk, but the file has none".into()))?.to_vec()
             }
@@ -221,26 +226,48 @@ fn load_buffers(
                 let (_, payload) = uri
                     .split_once(";base64,")
                     .ok_or_else(|| err("a data URI must be base64 (data:...;base64,...)".into()))?;
+                // Every 4 characters are 3 bytes (less the padding): check before decoding.
+                let most = payload.len() / 4 * 3 + 2;
+                if most < declared {
+                    return Err(err(short(most)));
+                }
                 base64::engine::general_purpose::STANDARD
                     .decode(payload)
                     .map_err(|e| err(format!("its data URI is not valid base64: {e}")))?
             }
             ::gltf::buffer::Source::Uri(uri) => {
-                let file = dir.join(uri.replace("%20", " "));
-                std::fs::read(&file)
-                    .map_err(|e| err(format!("cannot read its file {}: {e}", file.display())))?
+                if confine::has_scheme(uri) {
+                    return Err(err(format!(
+                        "'{uri}': only data: URIs and relative file paths are read, not other schemes"
+                    )));
+                }
+                let name = confine::percent_decode(uri)
+                    .ok_or_else(|| err(format!("'{uri}' is not a valid URI (a bad % escape)")))?;
+                let file = confine::resolve(dir, &name).map_err(&err)?;
+                read_buffer_file(&file, declared).map_err(|m| err(format!("'{uri}': {m}")))?
             }
         };
-        if data.len() < buffer.length() {
-            return Err(err(format!(
-                "holds {} bytes, fewer than its byteLength {}",
-                data.len(),
-                buffer.length()
-            )));
+        if data.len() < declared {
+            return Err(err(short(data.len())));
         }
+        data.truncate(declared);
         out.push(data);
     }
     Ok(out)
+}
+
+/// The first `declared` bytes of the regular file `file`: a shorter file is refused before it
+/// is read, and nothing past `declared` is read.
+fn read_buffer_file(file: &Path, declared: usize) -> Result<Vec<u8>, String> {
+    use std::io::Read as _;
+    let handle = confine::open_regular(file, true)?;
+    let len = handle.metadata().map_err(|e| format!("cannot be read: {e}"))?.len();
+    if len < declared as u64 {
+        return Err(format!("it holds {len} bytes, fewer than its byteLength {declared}"));
+    }
+    let mut data = Vec::with_capacity(declared);
+    handle.take(declared as u64).read_to_end(&mut data).map_err(|e| format!("cannot be read: {e}"))?;
+    Ok(data)
 }
 
 /// A problem in a primitive: the key below the primitive (e.g. `.indices`) and the message.
@@ -435,13 +462,14 @@ fn finite_or(x: f32, default: f32) -> f32 {
 
 /// A `KHR_lights_punctual` light placed by its node's world matrix (module docs).
 fn punctual(light: &::gltf::khr_lights_punctual::Light, world: Mat4) -> Result<Light, String> {
+    use crate::limits::{MAX_COLOR, MAX_INTENSITY};
     let c = light.color();
-    if c.iter().any(|x| !x.is_finite() || *x < 0.0) {
-        return Err(format!("color must be finite and ≥ 0, not {c:?}"));
+    if c.iter().any(|x| !(0.0..=MAX_COLOR).contains(x)) {
+        return Err(format!("color must be finite, ≥ 0 and ≤ {MAX_COLOR:e}, not {c:?}"));
     }
     let intensity = light.intensity();
-    if !(intensity.is_finite() && intensity >= 0.0) {
-        return Err(format!("intensity must be finite and ≥ 0, not {intensity}"));
+    if !(0.0..=MAX_INTENSITY).contains(&intensity) {
+        return Err(format!("intensity must be finite, ≥ 0 and ≤ {MAX_INTENSITY:e}, not {intensity}"));
     }
     let color = Rgb::new(c[0], c[1], c[2]) * intensity;
     let range = match light.range() {

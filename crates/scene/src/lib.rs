@@ -6,14 +6,17 @@
 //! environment loader ([`environment`]: cube faces, crosses, HDR/EXR panoramas), the scene
 //! file ([`file`]), and the OBJ/MTL ([`obj`], [`mtl`]) and glTF 2.0 ([`gltf`]) loaders
 //! ([`load`]).
-//! All validation of user input happens here; what leaves this crate is valid.
+//! All validation of user input happens here; what leaves this crate is valid. What a file
+//! may make illume read is confined to its own folder ([`confine`]).
 
 pub mod builtin;
 pub mod camera;
+pub mod confine;
 pub mod environment;
 pub mod error;
 pub mod file;
 pub mod gltf;
+pub mod limits;
 pub mod load;
 pub mod mesh;
 pub mod mtl;

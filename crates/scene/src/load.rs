@@ -106,7 +106,8 @@ pub fn scene_of(imported: Imported) -> Scene {
 }
 
 /// The objects a scene file's `mesh = "..."` names: a built-in mesh (one object with the
-/// default material), or a mesh file relative to `base_dir`. Lights and cameras of the file
+/// default material), or a mesh file relative to `base_dir` and inside it
+/// ([`crate::confine`]). Lights and cameras of the file
 /// are returned too; the scene file ignores them.
 pub fn mesh_objects(spec: &str, detail: Option<u32>, base_dir: &Path) -> Result<Imported, InputError> {
     if let Some(mesh) = builtin::by_name(spec, detail.map_or(Detail::Default, Detail::Level)) {
@@ -118,9 +119,11 @@ pub fn mesh_objects(spec: &str, detail: Option<u32>, base_dir: &Path) -> Result<
     let path: PathBuf = base_dir.join(spec);
     match FileKind::of(&path) {
         Some(FileKind::Obj) | Some(FileKind::Gltf) => {
-            if !path.is_file() {
+            if !path.exists() {
                 return Err(InputError::new(format!("{}: no such file", path.display())));
             }
+            // Only a regular file in the scene file's folder (see `crate::confine`).
+            crate::confine::resolve(base_dir, spec).map_err(InputError::new)?;
             load_file(&path)
         }
         Some(FileKind::Scene) => Err(InputError::new("a scene file cannot be used as a mesh")),

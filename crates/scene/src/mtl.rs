@@ -31,8 +31,14 @@ pub struct MtlMaterial {
 
 /// Reads the MTL file at `path`.
 pub fn load_mtl(path: &Path) -> Result<Vec<MtlMaterial>, InputError> {
-    let bytes = std::fs::read(path).map_err(|e| InputError::in_file(path, format!("cannot read: {e}")))?;
-    let text = std::str::from_utf8(&bytes).map_err(|e| {
+    let bytes = crate::confine::read_named(path).map_err(|m| InputError::in_file(path, m))?;
+    parse_mtl_bytes(&bytes, path)
+}
+
+/// Parses the raw contents of an MTL file read from `path` (for messages); they must be
+/// UTF-8.
+pub fn parse_mtl_bytes(bytes: &[u8], path: &Path) -> Result<Vec<MtlMaterial>, InputError> {
+    let text = std::str::from_utf8(bytes).map_err(|e| {
         let line = bytes[..e.valid_up_to()].iter().filter(|&&b| b == b'\n').count() + 1;
         InputError::at_line(path, line, "this is not text (invalid UTF-8); is it really an MTL file?")
     })?;
@@ -170,8 +176,9 @@ fn color(words: &[&str]) -> Result<Rgb, String> {
         [r, g, b] => [number(r)?, number(g)?, number(b)?],
         _ => return Err(format!("needs r g b (or one number for a grey), found {} value(s)", words.len())),
     };
-    if c.iter().any(|x| *x < 0.0) {
-        return Err(format!("a reflectance must be ≥ 0, not {c:?}"));
+    let max = crate::limits::MAX_COLOR;
+    if c.iter().any(|x| !(0.0..=max).contains(x)) {
+        return Err(format!("a reflectance must be ≥ 0 and ≤ {max:e}, not {c:?}"));
     }
     Ok(Rgb::new(c[0], c[1], c[2]))
 }

@@ -18,31 +18,38 @@
 //! shows after loading (an empty mesh, say) as `path: message`. No input makes this panic.
 
 use std::borrow::Cow;
+use std::collections::HashMap;
 use std::path::Path;
 
 use glam::{Vec2, Vec3};
 
+use crate::confine;
 use crate::error::InputError;
 use crate::load::Imported;
 use crate::mesh::Mesh;
-use crate::mtl::{load_mtl, MtlMaterial};
+use crate::mtl::{parse_mtl_bytes as load_mtl_bytes, MtlMaterial};
 use crate::scene::Object;
 use crate::transform::Transform;
+use illume_lighting::Material;
 
 /// Reads and parses the OBJ file at `path`; see the module docs. Errors name the file and,
 /// where the problem is on one line, the line.
 pub fn load_obj(path: &Path) -> Result<Mesh, InputError> {
-    let bytes = std::fs::read(path).map_err(|e| InputError::in_file(path, format!("cannot read: {e}")))?;
+    let bytes = confine::read_named(path).map_err(|m| InputError::in_file(path, m))?;
     parse_obj_bytes(&bytes, path)
 }
 
 /// [`parse_obj`] for raw file contents, which must be UTF-8.
 fn parse_obj_bytes(bytes: &[u8], path: &Path) -> Result<Mesh, InputError> {
-    let text = std::str::from_utf8(bytes).map_err(|e| {
+    parse_obj(utf8(bytes, path)?, path)
+}
+
+/// The text of an OBJ file's bytes, or an error at the first line that is not UTF-8.
+fn utf8<'a>(bytes: &'a [u8], path: &Path) -> Result<&'a str, InputError> {
+    std::str::from_utf8(bytes).map_err(|e| {
         let line = bytes[..e.valid_up_to()].iter().filter(|&&b| b == b'\n').count() + 1;
         InputError::at_line(path, line, "this is not text (invalid UTF-8); is it really an OBJ file?")
-    })?;
-    parse_obj(text, path)
+    })
 }
 
 /// Parses OBJ `text` as if read from `path` (used in error messages only; material libraries
@@ -57,47 +64,55 @@ pub fn parse_obj(text: &str, path: &Path) -> Result<Mesh, InputError> {
 /// Reads the OBJ file at `path` with its materials: one [`Object`] per material used
 /// (faces without a material share one with [`Scene::single_material`]'s colours), each
 /// with the Phong material its MTL entry maps to ([`crate::mtl`]). Every `mtllib` must
-/// exist (relative to the OBJ's folder) and, when the file has any, every `usemtl` must name
-/// a material they define; both are reported at their line.
+/// name files in the OBJ's folder ([`crate::confine`]) and, when the file has any, every
+/// `usemtl` must name a material they define; both are reported at their line.
 ///
 /// [`Scene::single_material`]: crate::Scene::single_material
 pub fn load_obj_objects(path: &Path) -> Result<Imported, InputError> {
-    let bytes = std::fs::read(path).map_err(|e| InputError::in_file(path, format!("cannot read: {e}")))?;
-    let text = std::str::from_utf8(&bytes).map_err(|e| {
-        let line = bytes[..e.valid_up_to()].iter().filter(|&&b| b == b'\n').count() + 1;
-        InputError::at_line(path, line, "this is not text (invalid UTF-8); is it really an OBJ file?")
-    })?;
-    parse_obj_objects(text, path)
+    let bytes = confine::read_named(path).map_err(|m| InputError::in_file(path, m))?;
+    parse_obj_objects(utf8(&bytes, path)?, path)
 }
 
 /// [`load_obj_objects`] for OBJ `text` read from `path` (material libraries are looked up
-/// relative to its folder).
+/// in its folder).
 pub fn parse_obj_objects(text: &str, path: &Path) -> Result<Imported, InputError> {
-    let dir = path.parent().unwrap_or(Path::new(""));
-    // The libraries, read first so that a missing or broken one is reported at its line.
+    let dir = confine::folder_of(path);
+    // The libraries, read first so that a missing or broken one is reported at its line:
+    // (what follows `mtllib`, as `tobj` hands it back; the materials of its files).
     let mut libraries: Vec<(String, Vec<MtlMaterial>)> = Vec::new();
     for (i, line) in text.lines().enumerate() {
         if line.split_whitespace().next() == Some("mtllib") {
-            let name = line.split_once(' ').map_or("", |(_, n)| n.trim());
-            if name.is_empty() {
-                return Err(InputError::at_line(path, i + 1, "'mtllib' needs a file name"));
+            let err = |m: String| InputError::at_line(path, i + 1, m);
+            let rest = line.split_once(' ').map_or("", |(_, n)| n.trim());
+            if rest.is_empty() {
+                return Err(err("'mtllib' needs a file name".into()));
             }
-            let file = dir.join(name);
-            if !file.is_file() {
-                return Err(InputError::at_line(
-                    path,
-                    i + 1,
-                    format!("the material library {} does not exist", file.display()),
-                ));
+            // One file whose name has spaces, or several names (`mtllib a.mtl b.mtl`).
+            let names: Vec<&str> = if confine::resolve(dir, rest).is_ok() {
+                vec![rest]
+            } else {
+                rest.split_whitespace().collect()
+            };
+            let mut materials = Vec::new();
+            for name in names {
+                let (_, bytes) = confine::read_referenced(dir, name)
+                    .map_err(|m| err(format!("the material library {m}")))?;
+                materials.extend(load_mtl_bytes(&bytes, &dir.join(name))?);
             }
-            libraries.push((name.to_string(), load_mtl(&file)?));
+            libraries.push((rest.to_string(), materials));
         }
+    }
+    // Each material by name, looked up in constant time (a file may have 100 000 of them):
+    // the last library that defines a name wins, and within it the first definition.
+    let mut by_name: HashMap<&str, &Material> = HashMap::new();
+    for m in libraries.iter().rev().flat_map(|(_, l)| l.iter()) {
+        by_name.entry(m.name.as_str()).or_insert(&m.material);
     }
     if !libraries.is_empty() {
         for (i, line) in text.lines().enumerate() {
             if line.split_whitespace().next() == Some("usemtl") {
                 let name = line.split_once(' ').map_or("", |(_, n)| n.trim());
-                if !name.is_empty() && !libraries.iter().any(|(_, l)| l.iter().any(|m| m.name == name)) {
+                if !name.is_empty() && !by_name.contains_key(name) {
                     let files: Vec<&str> = libraries.iter().map(|(f, _)| f.as_str()).collect();
                     return Err(InputError::at_line(
                         path,
@@ -111,12 +126,14 @@ pub fn parse_obj_objects(text: &str, path: &Path) -> Result<Imported, InputError
     let (models, materials) = parse_models(text, path, &libraries)?;
     // Group the models by material, in order of first use.
     let mut groups: Vec<(Option<usize>, Vec<&tobj::Mesh>)> = Vec::new();
+    let mut group_of: HashMap<Option<usize>, usize> = HashMap::new();
     for m in models.iter().filter(|m| !m.mesh.indices.is_empty()) {
         let id = m.mesh.material_id;
-        match groups.iter_mut().find(|(g, _)| *g == id) {
-            Some((_, list)) => list.push(&m.mesh),
-            None => groups.push((id, vec![&m.mesh])),
-        }
+        let g = *group_of.entry(id).or_insert_with(|| {
+            groups.push((id, Vec::new()));
+            groups.len() - 1
+        });
+        groups[g].1.push(&m.mesh);
     }
     if groups.is_empty() {
         return Err(InputError::in_file(
@@ -129,13 +146,11 @@ pub fn parse_obj_objects(text: &str, path: &Path) -> Result<Imported, InputError
         let mesh = merge(meshes.into_iter(), path)?;
         mesh.validate().map_err(|e| InputError::in_file(path, e.to_string()))?;
         let name = id.and_then(|i| materials.get(i)).map(|m| m.name.clone());
-        let found = name
-            .as_ref()
-            .and_then(|n| libraries.iter().rev().flat_map(|(_, l)| l.iter()).find(|m| &m.name == n));
+        let found = name.as_deref().and_then(|n| by_name.get(n));
         let mut object =
             Object::new(name.clone().unwrap_or_else(|| "default".into()), mesh, Transform::IDENTITY);
         match found {
-            Some(m) => object.material = m.material,
+            Some(m) => object.material = **m,
             None => object.material = crate::Scene::single_material(),
         }
         objects.push(object);

@@ -61,8 +61,12 @@ impl Outline {
     /// Checks the values; errors name the key (`outline.width`, ...).
     pub fn validate(&self) -> Result<(), InputError> {
         let c = self.color;
-        if !(c.is_finite() && c.r >= 0.0 && c.g >= 0.0 && c.b >= 0.0) {
-            return Err(InputError::at_key("outline.color", format!("must be finite and ≥ 0, not {c:?}")));
+        let max = crate::limits::MAX_COLOR;
+        if !c.to_array().iter().all(|x| (0.0..=max).contains(x)) {
+            return Err(InputError::at_key(
+                "outline.color",
+                format!("must be finite, ≥ 0 and ≤ {max:e}, not {c:?}"),
+            ));
         }
         if !(self.width > 0.0 && self.width <= MAX_OUTLINE_WIDTH) {
             return Err(InputError::at_key(

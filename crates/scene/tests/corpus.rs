@@ -42,7 +42,7 @@ fn every_broken_file_is_refused_with_file_and_line_or_key() {
         ("nan-vertex.obj", At::Line(2), "'nan' is not a finite number"),
         ("empty.obj", At::File, "no faces"),
         ("binary.obj", At::Line(1), "not text"),
-        ("missing-mtl.obj", At::Line(1), "nothing-here.mtl does not exist"),
+        ("missing-mtl.obj", At::Line(1), "'nothing-here.mtl': no such file"),
         ("unknown-material.obj", At::Line(5), "no material 'nosuch'"),
         ("broken-mtl.obj", At::Line(2), "'Kd': needs r g b"),
         // glTF and binary glTF.
@@ -56,6 +56,18 @@ fn every_broken_file_is_refused_with_file_and_line_or_key() {
         ("points-only.gltf", At::File, "no triangles"),
         ("singular-node.gltf", At::Key("nodes[0]"), "singular"),
         ("spot-cone-too-wide.gltf", At::Key("extensions.KHR_lights_punctual.lights[0]"), "outerConeAngle"),
+        // Confinement: files may only refer to regular files in their own folder.
+        ("buffer-dev-zero.gltf", At::Key("buffers[0]"), "'/dev/zero' is an absolute path"),
+        ("buffer-etc-passwd.gltf", At::Key("buffers[0]"), "'/etc/passwd' is an absolute path"),
+        ("buffer-outside.gltf", At::Key("buffers[0]"), "'../corpus.rs' lies outside the folder"),
+        ("buffer-file-scheme.gltf", At::Key("buffers[0]"), "not other schemes"),
+        ("buffer-folder.gltf", At::Key("buffers[0]"), "it is a folder, not a regular file"),
+        ("buffer-too-short.gltf", At::Key("buffers[0]"), "fewer than its byteLength 100000"),
+        ("buffer-data-too-short.gltf", At::Key("buffers[0]"), "fewer than its byteLength 44"),
+        ("mtllib-outside.obj", At::Line(1), "lies outside the folder"),
+        ("mtllib-absolute.obj", At::Line(1), "'/etc/passwd' is an absolute path"),
+        ("mesh-outside.toml", At::Line(2), "lies outside the folder"),
+        ("environment-device.toml", At::Line(1), "'/dev/zero' is an absolute path"),
     ];
     for (name, at, fragment) in cases {
         let path = corpus(name);
@@ -86,7 +98,7 @@ fn every_broken_file_is_refused_with_file_and_line_or_key() {
 fn the_corpus_is_all_listed() {
     // Every broken file has a case above; the valid ones are used by the property tests.
     let n = std::fs::read_dir(corpus("")).unwrap().count();
-    assert_eq!(n, 29 + 3, "valid-triangle.gltf, good.mtl and broken.mtl are not cases");
+    assert_eq!(n, 40 + 3, "valid-triangle.gltf, good.mtl and broken.mtl are not cases");
 }
 
 /// A binary glTF with the same content as a `.gltf` whose one buffer is a `data:` URI.
@@ -307,4 +319,63 @@ proptest! {
         check_gltf_bytes(&mutate(text.as_bytes(), &e), "f.gltf");
         check_gltf_bytes(&mutate(&glb_of(&text), &e), "f.glb");
     }
+}
+
+/// A folder of its own under the system's temporary folder.
+fn scratch(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("illume-corpus-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+/// The corpus's missing-buffer.gltf with its buffer `uri` replaced.
+fn gltf_with_uri(uri: &str) -> String {
+    std::fs::read_to_string(corpus("missing-buffer.gltf")).unwrap().replace("nothing-here.bin", uri)
+}
+
+#[cfg(unix)]
+#[test]
+fn links_fifos_and_devices_inside_the_folder_are_refused_without_blocking() {
+    let d = scratch("links");
+    let secret = d.join("secret.bin");
+    std::fs::write(&secret, b"root:x:0:0:root:/root:/bin/bash\n").unwrap();
+    let inner = d.join("model");
+    std::fs::create_dir_all(&inner).unwrap();
+    std::os::unix::fs::symlink(&secret, inner.join("out.bin")).unwrap();
+    std::os::unix::fs::symlink("/dev/zero", inner.join("zero.bin")).unwrap();
+    let fifo = inner.join("fifo.bin");
+    assert!(std::process::Command::new("mkfifo").arg(&fifo).status().unwrap().success());
+    for (uri, needle) in [
+        ("out.bin", "lies outside the folder"),
+        ("zero.bin", "lies outside the folder"),
+        ("fifo.bin", "it is a FIFO (named pipe), not a regular file"),
+        ("..%2Fsecret.bin", "lies outside the folder"),
+    ] {
+        let path = inner.join("m.gltf");
+        std::fs::write(&path, gltf_with_uri(uri)).unwrap();
+        let e = bounded(|| gltf::load_gltf(&path)).unwrap_err();
+        let shown = e.to_string();
+        assert_eq!(e.location, Some(Location::Key("buffers[0]".into())), "{uri}: {shown}");
+        assert!(shown.contains(needle), "{uri}: {shown}");
+        assert!(!shown.contains("root"), "{uri}: the message shows the file's bytes: {shown}");
+    }
+    // A link that stays inside the folder is followed.
+    std::fs::write(inner.join("real.bin"), [0u8; 44]).unwrap();
+    std::os::unix::fs::symlink("real.bin", inner.join("alias.bin")).unwrap();
+    let path = inner.join("m.gltf");
+    std::fs::write(&path, gltf_with_uri("alias.bin")).unwrap();
+    // (All zero bytes: a degenerate but valid triangle, so it loads.)
+    assert!(gltf::load_gltf(&path).is_ok());
+    // A FIFO as a material library or as a scene's mesh: refused, not waited on.
+    std::fs::write(inner.join("m.obj"), "mtllib fifo.bin\nv 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n").unwrap();
+    let e = bounded(|| obj::load_obj_objects(&inner.join("m.obj"))).unwrap_err();
+    assert!(e.to_string().contains("FIFO"), "{e}");
+    let mkfifo = |p: &Path| assert!(std::process::Command::new("mkfifo").arg(p).status().unwrap().success());
+    mkfifo(&inner.join("pipe.obj"));
+    let scene = inner.join("s.toml");
+    std::fs::write(&scene, "[[object]]\nmesh = \"pipe.obj\"\n").unwrap();
+    let e = bounded(|| file::load_scene(&scene)).unwrap_err();
+    assert!(e.to_string().contains("FIFO"), "{e}");
+    std::fs::remove_dir_all(&d).unwrap();
 }

@@ -4,6 +4,7 @@ use super::line_of;
 use super::schema::*;
 use crate::camera::Camera;
 use crate::error::InputError;
+use crate::limits::{MAX_COLOR, MAX_INTENSITY};
 use crate::load::{self, Imported};
 use crate::outline::{Outline, OutlineEdges, MAX_OUTLINE_WIDTH};
 use crate::scene::{Background, Object, OutputEncoding, RenderHints, Scene, ShadingModel};
@@ -78,13 +79,13 @@ impl Ctx<'_> {
 
     fn color(&self, v: &S<ColorDef>, key: &str) -> Result<Rgb, InputError> {
         let [r, g, b] = v.get_ref().0;
-        if [r, g, b].iter().all(|c| c.is_finite() && *c >= 0.0) {
+        if [r, g, b].iter().all(|c| (0.0..=MAX_COLOR).contains(c)) {
             Ok(Rgb::new(r, g, b))
         } else {
             Err(self.err(
                 v.span(),
                 key,
-                format!("a colour's channels must be finite and ≥ 0, not {:?}", [r, g, b]),
+                format!("a colour's channels must be finite, ≥ 0 and ≤ {MAX_COLOR:e}, not {:?}", [r, g, b]),
             ))
         }
     }
@@ -132,13 +133,8 @@ pub fn scene(def: SceneDef, cx: &Ctx) -> Result<Scene, InputError> {
     };
     let environment = match &def.environment {
         Some(e) => {
-            let spec = e.get_ref();
-            let spec = if spec == "procedural" {
-                spec.clone()
-            } else {
-                cx.path.parent().unwrap_or(Path::new("")).join(spec).to_string_lossy().into_owned()
-            };
-            let env = crate::environment::load(&spec, size).map_err(|err| {
+            let base = crate::confine::folder_of(cx.path);
+            let env = crate::environment::load_in(e.get_ref(), size, base).map_err(|err| {
                 let line = line_of(cx.text, e.span().start);
                 if err.path.is_none() {
                     InputError::at_line(cx.path, line, format!("'environment': {}", err.message))
@@ -279,7 +275,7 @@ fn light(l: &S<LightDef>, key: &str, cx: &Ctx) -> Result<Light, InputError> {
         None => Rgb::WHITE,
     };
     if let Some(i) = &l.intensity {
-        color *= cx.ranged(i, &k("intensity"), 0.0, f32::INFINITY, (false, true), "")?;
+        color *= cx.ranged(i, &k("intensity"), 0.0, MAX_INTENSITY, (false, false), "")?;
     }
     let required = |v: &Option<S<Vec3Def>>, name: &str| -> Result<S<Vec3Def>, InputError> {
         v.clone().ok_or_else(|| cx.err(span.clone(), &k(name), format!("{what} needs a {name}")))

@@ -25,7 +25,8 @@
 //! Parsing is two steps: serde reads the text into [`schema`]'s structs (syntax errors,
 //! unknown keys and wrong types are reported there, with toml's byte span turned into a
 //! line), then [`build`] checks every value and makes the [`Scene`], reporting problems as
-//! `file:line: 'key': message`. Mesh paths are relative to the scene file.
+//! `file:line: 'key': message`. Mesh and environment paths are relative to the scene file and
+//! confined to its folder ([`crate::confine`]).
 
 mod build;
 pub mod schema;
@@ -36,7 +37,7 @@ use std::path::Path;
 
 /// Reads and checks the scene file at `path`, loading the meshes it refers to.
 pub fn load_scene(path: &Path) -> Result<Scene, InputError> {
-    let bytes = std::fs::read(path).map_err(|e| InputError::in_file(path, format!("cannot read: {e}")))?;
+    let bytes = crate::confine::read_named(path).map_err(|m| InputError::in_file(path, m))?;
     let text = std::str::from_utf8(&bytes).map_err(|e| {
         let line = bytes[..e.valid_up_to()].iter().filter(|&&b| b == b'\n').count() + 1;
         InputError::at_line(path, line, "this is not text (invalid UTF-8); is it really a scene file?")
