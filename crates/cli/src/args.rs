@@ -199,6 +199,11 @@ pub struct RenderArgs {
     /// No progress bar.
     #[arg(long, short)]
     pub quiet: bool,
+    /// Replace a symbolic link or a special file (device, FIFO) at --out or an --aov path with
+    /// the image (the link itself is replaced, never written through). Without it they are
+    /// refused (exit 2); a folder always is.
+    #[arg(long)]
+    pub force: bool,
 }
 
 /// A per-term image of `render --aov`.
@@ -274,7 +279,7 @@ pub struct SceneArgs {
     pub terms: Option<Vec<TermArg>>,
     /// Gooch's b, y, α, β: k_cool = (0,0,b) + α·M_d, k_warm = (y,y,0) + β·M_d
     /// (default 0.4,0.4,0.2,0.6, the paper's).
-    #[arg(long, value_delimiter = ',', value_name = "B,Y,ALPHA,BETA", allow_negative_numbers = true)]
+    #[arg(long, value_delimiter = ',', value_name = "B,Y,ALPHA,BETA", allow_hyphen_values = true)]
     pub gooch: Option<Vec<f32>>,
     /// Toon and cel: the number of even diffuse bands (1 to 16; default 3).
     #[arg(long, value_name = "N")]
@@ -292,7 +297,7 @@ pub struct SceneArgs {
     #[arg(long, value_name = "PIXELS", allow_negative_numbers = true)]
     pub outline_width: Option<f32>,
     /// Outline colour, linear R,G,B ≥ 0 (default 0.01,0.01,0.01).
-    #[arg(long, value_delimiter = ',', value_name = "R,G,B", allow_negative_numbers = true)]
+    #[arg(long, value_delimiter = ',', value_name = "R,G,B", allow_hyphen_values = true)]
     pub outline_color: Option<Vec<f32>>,
     /// Outline creases where face normals differ by more than this many degrees (default 40).
     #[arg(long, value_name = "DEGREES", allow_negative_numbers = true)]
@@ -323,7 +328,7 @@ pub struct SceneArgs {
     pub environment_size: usize,
     /// Background: `environment` (a skybox) or a colour: #rrggbb (sRGB), r,g,b (linear) or
     /// one linear grey value.
-    #[arg(long, value_name = "environment|COLOUR")]
+    #[arg(long, value_name = "environment|COLOUR", allow_hyphen_values = true)]
     pub background: Option<String>,
     /// Glossiness g in [0, 1] of the glossy model for every object: lobe exponent n = 4^(7g).
     #[arg(long, value_name = "G", allow_negative_numbers = true)]
@@ -343,6 +348,11 @@ pub struct SceneArgs {
     /// Opacity α in [0, 1] for every object: below 1 objects are blended over what is behind.
     #[arg(long, value_name = "ALPHA", allow_negative_numbers = true)]
     pub opacity: Option<f32>,
+    /// Let files refer to files outside their own folder (absolute paths, `..`, links that
+    /// lead out). Without it a scene, glTF or OBJ file may only name regular files in its
+    /// folder; devices, FIFOs and folders are refused either way.
+    #[arg(long)]
+    pub allow_outside: bool,
 }
 
 /// Image size, sampling and threads: shared by every command that renders. Sizes and
@@ -350,17 +360,18 @@ pub struct SceneArgs {
 #[derive(Args, Debug, Clone)]
 pub struct ImageArgs {
     /// Image width in pixels (1 to 16384) [default: 960].
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     pub width: Option<u32>,
     /// Image height in pixels (1 to 16384) [default: 720].
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     pub height: Option<u32>,
     /// Supersampling anti-aliasing: samples per pixel, a square number (1, 4, 9, 16, ..., 64)
     /// [default: 4].
-    #[arg(long, value_name = "N")]
+    #[arg(long, value_name = "N", allow_negative_numbers = true)]
     pub samples: Option<u32>,
-    /// Worker threads (default: one per core). The image is the same at any count.
-    #[arg(long, value_name = "N")]
+    /// Worker threads, 1 to 4 × the cores (default: one per core). The image is the same at
+    /// any count.
+    #[arg(long, value_name = "N", allow_negative_numbers = true)]
     pub threads: Option<usize>,
 }
 

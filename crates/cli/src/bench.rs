@@ -117,7 +117,7 @@ pub fn run(a: &BenchArgs) -> Result<(), Failure> {
         }
     }
     if a.json {
-        println!("{}", json(&results, a.frames));
+        crate::print_stdout(&format!("{}\n", json(&results, a.frames)))?;
     }
     Ok(())
 }

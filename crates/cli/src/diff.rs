@@ -7,7 +7,7 @@
 //! | exit code | meaning |
 //! |---|---|
 //! | 0 | every threshold given is met (or none given) |
-//! | 1 | a threshold failed (or the heat map cannot be written) |
+//! | 1 | a threshold failed (or the heat map cannot be written); a NaN or infinite pixel in either image fails every threshold |
 //! | 2 | bad input: a file missing or unreadable, sizes differ, a bad flag value |
 
 use crate::Failure;
@@ -76,38 +76,58 @@ pub fn run(a: &DiffArgs) -> Result<(), Failure> {
     let d = compare::compare(&ia, &ib);
 
     if !a.quiet {
-        println!("{} vs {}: {}×{}", a.a.display(), a.b.display(), ia.width, ia.height);
+        let mut r = vec![format!("{} vs {}: {}×{}", a.a.display(), a.b.display(), ia.width, ia.height)];
         if d.psnr.is_finite() {
-            println!("PSNR        {:.3} dB", d.psnr);
+            r.push(format!("PSNR        {:.3} dB", d.psnr));
         } else {
-            println!("PSNR        inf (identical)");
+            r.push("PSNR        inf (identical)".into());
         }
-        println!(
+        r.push(format!(
             "max error   {:.6} ({:.1}/255) at ({}, {})",
             d.max_error,
             d.max_error * 255.0,
             d.max_at.0,
             d.max_at.1
-        );
-        println!("mean error  {:.6} ({:.3}/255)", d.mean_error, d.mean_error * 255.0);
-        println!("SSIM        {:.6}", d.ssim);
+        ));
+        r.push(format!("mean error  {:.6} ({:.3}/255)", d.mean_error, d.mean_error * 255.0));
+        r.push(format!("SSIM        {:.6}", d.ssim));
+        if let Some((x, y)) = d.non_finite_at {
+            r.push(format!(
+                "not finite  {} pixels (NaN or infinity), the first at ({x}, {y}); left out above",
+                d.non_finite_pixels
+            ));
+        }
         let total = ia.pixels.len().max(1) as f64;
-        println!(
+        r.push(format!(
             "differing   {} pixels ({:.2} %)",
             d.differing_pixels,
             100.0 * d.differing_pixels as f64 / total
-        );
+        ));
+        crate::print_stdout(&(r.join("\n") + "\n"))?;
     }
     if let Some(out) = &a.out {
         let heat = compare::heat_map(&ia, &ib, a.heat_scale.unwrap_or(d.max_error));
         output::write_image(&heat, out, Format::Png8, Encoding::Linear)
             .map_err(|e| Failure::Other(e.to_string()))?;
         if !a.quiet {
-            println!("wrote {}", out.display());
+            crate::print_stdout(&format!("wrote {}\n", out.display()))?;
         }
     }
 
     let mut failed = Vec::new();
+    let given = a.max_error.is_some() || a.min_psnr.is_some() || a.min_ssim.is_some();
+    if let Some((x, y)) = d.non_finite_at {
+        let what = format!(
+            "{} pixels are NaN or infinite (the first at ({x}, {y})) in {}",
+            d.non_finite_pixels,
+            if ia.pixels.iter().all(|p| p.is_finite()) { a.b.display() } else { a.a.display() }
+        );
+        if given {
+            failed.push(format!("{what}: every threshold fails"));
+        } else {
+            eprintln!("illume: warning: {what}");
+        }
+    }
     if let Some(e) = a.max_error {
         if d.max_error > e {
             failed.push(format!("max error {:.6} > --max-error {e}", d.max_error));

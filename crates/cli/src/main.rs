@@ -2,7 +2,8 @@
 //!
 //! Exit codes: 0 success; 2 bad input or usage (a flag, a value out of range, a file that is
 //! missing or malformed); 1 any other failure (e.g. the output cannot be written, or a
-//! threshold of `illume diff` is not met).
+//! threshold of `illume diff` is not met); 130 interrupted (Ctrl-C, SIGTERM), with no
+//! temporary file left behind.
 
 mod args;
 mod bench;
@@ -32,8 +33,35 @@ impl From<illume_scene::InputError> for Failure {
     }
 }
 
+/// Writes `text` to standard output. A closed pipe (`illume diff a b | head -1`) is not an
+/// error: the reader wanted no more, so the rest is dropped quietly; any other failure
+/// (`> /dev/full`) is one.
+pub fn print_stdout(text: &str) -> Result<(), Failure> {
+    use std::io::Write;
+    let mut out = std::io::stdout().lock();
+    match out.write_all(text.as_bytes()).and_then(|()| out.flush()) {
+        Ok(()) => Ok(()),
+        Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => Ok(()),
+        Err(e) => Err(Failure::Other(format!("cannot write to standard output: {e}"))),
+    }
+}
+
 fn main() -> ExitCode {
+    // Ctrl-C, SIGTERM or SIGHUP: remove the outputs' temporary files, then end as an
+    // interrupted program does (exit code 130).
+    let _ = ctrlc::set_handler(|| {
+        illume_raster::output::remove_pending();
+        std::process::exit(130);
+    });
     let cli = args::Cli::parse();
+    // What files may refer to, for the whole run (see illume_scene::confine).
+    let scene = match &cli.command {
+        args::Command::Render(a) => Some(&a.scene),
+        args::Command::Bench(a) => Some(&a.scene),
+        args::Command::View(a) => Some(&a.scene),
+        args::Command::Diff(_) | args::Command::Gallery(_) => None,
+    };
+    illume_scene::confine::set_allow_outside(scene.is_some_and(|s| s.allow_outside));
     let result = match cli.command {
         args::Command::Render(a) => render::run(&a),
         args::Command::Diff(a) => diff::run(&a),

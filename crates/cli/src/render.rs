@@ -45,10 +45,11 @@ pub fn run(a: &RenderArgs) -> Result<(), Failure> {
             Some(OutputEncoding::Srgb) | None => Encoding::Srgb,
         },
     };
-    output::write_image(&image, &a.out, format, encoding).map_err(|e| Failure::Other(e.to_string()))?;
-    if !a.quiet {
-        eprintln!("wrote {} ({}×{})", a.out.display(), image.width, image.height);
-    }
+    // Every output goes to a temporary file first; all are renamed into place only when all
+    // were written, so a failure leaves every old output as it was.
+    let mut staged = vec![stage(&image, &a.out, format, encoding, a.force)?];
+    let size = (image.width, image.height);
+    drop(image);
     let terms = a
         .aov
         .iter()
@@ -77,12 +78,30 @@ pub fn run(a: &RenderArgs) -> Result<(), Failure> {
         bar.finish();
         let path = aov_path(&a.out, aov);
         let enc = if aov.is_data() { Encoding::Linear } else { encoding };
-        output::write_image(&image, &path, format, enc).map_err(|e| Failure::Other(e.to_string()))?;
-        if !a.quiet {
-            eprintln!("wrote {}", path.display());
+        staged.push(stage(&image, &path, format, enc, a.force)?);
+    }
+    let written: Vec<PathBuf> = staged.iter().map(|s| s.target().to_path_buf()).collect();
+    output::commit_all(staged).map_err(|e| Failure::Other(e.to_string()))?;
+    if !a.quiet {
+        eprintln!("wrote {} ({}×{})", a.out.display(), size.0, size.1);
+        for p in &written[1..] {
+            eprintln!("wrote {}", p.display());
         }
     }
     Ok(())
+}
+
+/// `image` encoded and written to a temporary file beside `path` (see [`output::Staged`]).
+fn stage(
+    image: &illume_raster::Image,
+    path: &Path,
+    format: Format,
+    encoding: Encoding,
+    force: bool,
+) -> Result<output::Staged, Failure> {
+    let bytes = output::encode(image, format, encoding)
+        .map_err(|m| Failure::Other(format!("{}: cannot encode: {m}", path.display())))?;
+    output::Staged::new(path, &bytes, force).map_err(|e| Failure::Other(e.to_string()))
 }
 
 fn aov_of(a: AovArg) -> Aov {
@@ -165,11 +184,22 @@ pub fn render_settings(
     Ok(settings)
 }
 
-/// Runs `f` on a pool of `threads` workers, or on the global pool.
+/// The most worker threads `--threads` may ask for: 4 × the cores (threads beyond the cores
+/// only wait, and thousands of them exhaust the system).
+pub fn max_threads() -> usize {
+    4 * std::thread::available_parallelism().map_or(1, |n| n.get())
+}
+
+/// Runs `f` on a pool of `threads` workers (1 to [`max_threads`]), or on the global pool.
 pub fn with_threads<T: Send>(threads: Option<usize>, f: impl FnOnce() -> T + Send) -> Result<T, Failure> {
     match threads {
         None => Ok(f()),
         Some(0) => Err(InputError::at_key("--threads", "must be at least 1").into()),
+        Some(n) if n > max_threads() => Err(InputError::at_key(
+            "--threads",
+            format!("must be at most {} (4 × the {} cores), not {n}", max_threads(), max_threads() / 4),
+        )
+        .into()),
         Some(n) => {
             let pool = rayon::ThreadPoolBuilder::new()
                 .num_threads(n)
@@ -228,6 +258,12 @@ fn check_output_path(a: &RenderArgs) -> Result<(), InputError> {
     if a.out.is_dir() {
         return Err(InputError::at_key("--out", format!("{} is a directory", a.out.display())));
     }
+    // Every file the run writes: what stands there must be replaceable.
+    let aovs = a.aov.iter().map(|&x| ("--aov", aov_path(&a.out, aov_of(x))));
+    for (flag, path) in std::iter::once(("--out", a.out.clone())).chain(aovs) {
+        output::check_target(&path, a.force)
+            .map_err(|m| InputError::at_key(flag, format!("{}: {m}", path.display())))?;
+    }
     Ok(())
 }
 
@@ -253,7 +289,10 @@ fn parse_background(s: &str) -> Result<Background, InputError> {
     let bad = || {
         InputError::at_key(
             "--background",
-            format!("'{s}' is not `environment`, #rrggbb, r,g,b or a grey value (finite, ≥ 0)"),
+            format!(
+                "'{s}' is not `environment`, #rrggbb, r,g,b or a grey value (finite, ≥ 0, ≤ {:e})",
+                illume_scene::limits::MAX_COLOR
+            ),
         )
     };
     if s == "environment" {
@@ -282,7 +321,7 @@ fn parse_background(s: &str) -> Result<Background, InputError> {
             _ => return Err(bad()),
         }
     };
-    if !color.is_finite() || color.r < 0.0 || color.g < 0.0 || color.b < 0.0 {
+    if !color.to_array().iter().all(|c| (0.0..=illume_scene::limits::MAX_COLOR).contains(c)) {
         return Err(bad());
     }
     Ok(Background::Color(color))

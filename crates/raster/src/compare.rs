@@ -20,7 +20,9 @@
 //! SSIM(x, y) = (2 μx μy + C1)(2 σxy + C2) / ((μx² + μy² + C1)(σx² + σy² + C2))
 //! ```
 //!
-//! 1 means identical; it falls towards 0 as structure is lost. The heat map shows each
+//! 1 means identical; it falls towards 0 as structure is lost. A pixel with a NaN or infinite
+//! channel in either image is counted apart and left out of the numbers (as black for
+//! SSIM); `illume diff` fails every threshold when there is any. The heat map shows each
 //! pixel's largest channel error on a black → purple → red → yellow → white ramp.
 
 use crate::Image;
@@ -45,6 +47,12 @@ pub struct Difference {
     pub ssim: f64,
     /// Pixels with any channel different.
     pub differing_pixels: u64,
+    /// Pixels with a NaN or infinite channel in either image. They are left out of every
+    /// number above (so those describe the rest); a comparison with any must fail every
+    /// threshold (`illume diff` does).
+    pub non_finite_pixels: u64,
+    /// The first such pixel (column, row).
+    pub non_finite_at: Option<(u32, u32)>,
 }
 
 /// Compares `a` with `b`. Both must have the same size (checked by the caller; see
@@ -56,7 +64,14 @@ pub fn compare(a: &Image, b: &Image) -> Difference {
     let mut max_error = 0.0f64;
     let mut max_index = 0usize;
     let mut differing = 0u64;
+    let mut non_finite = 0u64;
+    let mut non_finite_index = None;
     for (i, (pa, pb)) in a.pixels.iter().zip(&b.pixels).enumerate() {
+        if !(pa.is_finite() && pb.is_finite()) {
+            non_finite += 1;
+            non_finite_index.get_or_insert(i);
+            continue;
+        }
         let mut any = false;
         for (ca, cb) in pa.to_array().into_iter().zip(pb.to_array()) {
             let e = (ca as f64 - cb as f64).abs();
@@ -82,6 +97,8 @@ pub fn compare(a: &Image, b: &Image) -> Difference {
         mean_error: sum_abs / n,
         ssim: ssim(a, b),
         differing_pixels: differing,
+        non_finite_pixels: non_finite,
+        non_finite_at: non_finite_index.map(|i| ((i % w) as u32, (i / w) as u32)),
     }
 }
 
@@ -124,10 +141,22 @@ pub fn ssim(a: &Image, b: &Image) -> f64 {
     if w == 0 || h == 0 {
         return 1.0;
     }
-    let luma = |img: &Image| -> Vec<f64> {
-        img.pixels.iter().map(|p| 0.299 * p.r as f64 + 0.587 * p.g as f64 + 0.114 * p.b as f64).collect()
+    // A pixel that is not finite in either image counts as black in both (see
+    // `Difference::non_finite_pixels`), so it cannot spread over its neighbours' windows.
+    let luma = |img: &Image, other: &Image| -> Vec<f64> {
+        img.pixels
+            .iter()
+            .zip(&other.pixels)
+            .map(|(p, q)| {
+                if p.is_finite() && q.is_finite() {
+                    0.299 * p.r as f64 + 0.587 * p.g as f64 + 0.114 * p.b as f64
+                } else {
+                    0.0
+                }
+            })
+            .collect()
     };
-    let (x, y) = (luma(a), luma(b));
+    let (x, y) = (luma(a, b), luma(b, a));
     let xx: Vec<f64> = x.iter().map(|v| v * v).collect();
     let yy: Vec<f64> = y.iter().map(|v| v * v).collect();
     let xy: Vec<f64> = x.iter().zip(&y).map(|(p, q)| p * q).collect();
@@ -195,7 +224,7 @@ fn ramp(t: f64) -> Rgb {
 
 /// The error heat map: each pixel's largest channel error divided by `scale` (the error
 /// shown at full brightness; `scale ≤ 0` makes every differing pixel white), mapped
-/// through the ramp. Write it with [`Encoding::Linear`](crate::Encoding::Linear): its
+/// through the ramp; a pixel that is NaN or infinite in either image is white. Write it with [`Encoding::Linear`](crate::Encoding::Linear): its
 /// colours are display values.
 pub fn heat_map(a: &Image, b: &Image, scale: f64) -> Image {
     let pixels = a
@@ -203,6 +232,9 @@ pub fn heat_map(a: &Image, b: &Image, scale: f64) -> Image {
         .iter()
         .zip(&b.pixels)
         .map(|(pa, pb)| {
+            if !(pa.is_finite() && pb.is_finite()) {
+                return Rgb::WHITE;
+            }
             let e = (*pa - *pb).to_array().iter().fold(0.0f64, |m, c| m.max(c.abs() as f64));
             if e == 0.0 {
                 Rgb::BLACK

@@ -11,12 +11,14 @@
 //! after clamping to [0, 1]. [`Encoding::Linear`] writes the clamped linear values as they
 //! are, which is what classic fixed-function OpenGL output looks like. OpenEXR keeps the
 //! unclamped linear floats. Files are written to a temporary file beside the target and
-//! renamed over it, so a failed or interrupted write never leaves half a file.
+//! renamed over it, so a failed or interrupted write never leaves half a file; see
+//! [`Staged`] for how that file is made so that nothing planted can redirect it.
 
 use crate::Image;
 use std::fs;
 use std::io::{self, BufWriter, Write};
 use std::path::{Path, PathBuf};
+use std::sync::Mutex;
 
 /// The transfer function applied before quantizing to PNG.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
@@ -121,19 +123,36 @@ pub enum WriteError {
         /// What the encoder said.
         message: String,
     },
+    /// What stands at the target is not a file illume replaces ([`check_target`]).
+    #[error("{path}: {message}")]
+    Target {
+        /// The target file.
+        path: PathBuf,
+        /// What is there, in words.
+        message: String,
+    },
 }
 
-/// Writes `image` to `path` in `format`, through a temporary file renamed into place.
+/// Writes `image` to `path` in `format`, through a temporary file renamed into place
+/// ([`Staged`]); refuses a link or a special file at `path` ([`check_target`]).
 pub fn write_image(image: &Image, path: &Path, format: Format, encoding: Encoding) -> Result<(), WriteError> {
     let bytes = encode(image, format, encoding)
         .map_err(|message| WriteError::Encode { path: path.into(), message })?;
     write_atomically(path, &bytes)
 }
 
-/// The encoded file contents.
+/// The encoded file contents. An image with a NaN or infinite value is refused, whatever
+/// the format: it is a bug (validated input keeps every value finite), never written.
 pub fn encode(image: &Image, format: Format, encoding: Encoding) -> Result<Vec<u8>, String> {
     use image::{ImageBuffer, ImageFormat, Rgb as Px};
     let (w, h) = (image.width, image.height);
+    if let Some(i) = image.pixels.iter().position(|p| !p.is_finite()) {
+        let (x, y) = (i % w.max(1) as usize, i / w.max(1) as usize);
+        return Err(format!(
+            "pixel ({x}, {y}) is {:?}, not finite: the image is not written",
+            image.pixels[i].to_array()
+        ));
+    }
     let mut out = io::Cursor::new(Vec::new());
     let result = match format {
         Format::Png8 => ImageBuffer::<Px<u8>, _>::from_raw(w, h, to_rgb8(image, encoding))
@@ -153,25 +172,208 @@ pub fn encode(image: &Image, format: Format, encoding: Encoding) -> Result<Vec<u
     Ok(out.into_inner())
 }
 
-/// Writes `bytes` to a temporary file next to `path`, then renames it over `path`.
+/// Writes `bytes` to a temporary file next to `path`, then renames it over `path`
+/// ([`Staged`]); refuses a link or a special file at `path` ([`check_target`]).
 pub fn write_atomically(path: &Path, bytes: &[u8]) -> Result<(), WriteError> {
-    let io_err = |source| WriteError::Io { path: path.into(), source };
-    let dir = match path.parent() {
-        Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
-        _ => PathBuf::from("."),
+    Staged::new(path, bytes, false)?.commit()
+}
+
+/// Checks what stands at an output path before anything is rendered: nothing, or a regular
+/// file, is fine; a folder never is; a symbolic link or a special file (a device, a FIFO, a
+/// socket) only with `force`, and then the entry itself is replaced by the new file (a link
+/// is never written through).
+pub fn check_target(path: &Path, force: bool) -> Result<(), String> {
+    let meta = match fs::symlink_metadata(path) {
+        Ok(m) => m,
+        Err(e) if e.kind() == io::ErrorKind::NotFound => return Ok(()),
+        Err(e) => return Err(format!("cannot be checked: {e}")),
     };
-    let name = path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_else(|| "output".into());
-    let tmp = dir.join(format!(".{name}.{}.tmp", std::process::id()));
-    let result = (|| {
-        let mut f = BufWriter::new(fs::File::create(&tmp)?);
-        f.write_all(bytes)?;
-        f.into_inner().map_err(|e| e.into_error())?.sync_all()?;
-        fs::rename(&tmp, path)
-    })();
-    if result.is_err() {
-        let _ = fs::remove_file(&tmp);
+    let t = meta.file_type();
+    if t.is_file() {
+        Ok(())
+    } else if t.is_dir() {
+        Err("is a folder, not a file that can be replaced".into())
+    } else if force {
+        Ok(())
+    } else if t.is_symlink() {
+        Err("is a symbolic link: illume does not write through links (--force replaces the link \
+             itself with the image)"
+            .into())
+    } else {
+        Err("is not a regular file (a device, a FIFO or a socket): --force replaces it with the image".into())
     }
-    result.map_err(io_err)
+}
+
+/// The temporary files written but not yet renamed into place, for [`remove_pending`].
+static PENDING: Mutex<Vec<PathBuf>> = Mutex::new(Vec::new());
+
+/// Removes every temporary file that is written but not yet renamed into place: for a
+/// signal handler that ends the process (a normal exit removes them on its own).
+pub fn remove_pending() {
+    let list = PENDING.lock().unwrap_or_else(|p| p.into_inner());
+    for p in list.iter() {
+        let _ = fs::remove_file(p);
+    }
+}
+
+fn forget_pending(path: &Path) {
+    let mut list = PENDING.lock().unwrap_or_else(|p| p.into_inner());
+    list.retain(|p| p != path);
+}
+
+/// The suffix of every temporary output file, after `.` + the name + `.` + 6 random
+/// characters.
+const TEMP_SUFFIX: &str = ".tmp";
+/// Random characters in a temporary file's name.
+const TEMP_RANDOM: usize = 6;
+/// The longest file name most file systems allow, in bytes.
+const NAME_MAX: usize = 255;
+
+/// `.NAME.` for a temporary file beside `NAME`, NAME shortened (at a character boundary)
+/// so that the whole temporary name stays within [`NAME_MAX`] bytes.
+fn temp_prefix(name: &str) -> String {
+    let room = NAME_MAX - 2 - TEMP_RANDOM - TEMP_SUFFIX.len();
+    let mut end = name.len().min(room);
+    while !name.is_char_boundary(end) {
+        end -= 1;
+    }
+    format!(".{}.", &name[..end])
+}
+
+/// One output written to a temporary file beside its target, not yet renamed into place:
+/// [`Staged::commit`] renames it, dropping it removes it. Several outputs of one run are
+/// staged first and committed only when all were written ([`commit_all`]), so a failure
+/// leaves every old output as it was.
+///
+/// The temporary file is created exclusively (`O_CREAT | O_EXCL`) with a random name
+/// (`.NAME.XXXXXX.tmp`) in the target's folder, so nothing planted there can redirect the
+/// write; it gets the mode (and, where allowed, the owner) of the file it replaces, or the
+/// usual mode of a new file (0666 less the umask). Until it is committed its path is
+/// registered for [`remove_pending`].
+#[derive(Debug)]
+pub struct Staged {
+    target: PathBuf,
+    temp: Option<tempfile::TempPath>,
+}
+
+impl Staged {
+    /// Writes `bytes` (flushed to disk) to a new temporary file beside `target`, after
+    /// [`check_target`]`(target, force)`.
+    pub fn new(target: &Path, bytes: &[u8], force: bool) -> Result<Staged, WriteError> {
+        check_target(target, force).map_err(|message| WriteError::Target { path: target.into(), message })?;
+        let io_err = |source| WriteError::Io { path: target.into(), source };
+        let dir = match target.parent() {
+            Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
+            _ => PathBuf::from("."),
+        };
+        let name =
+            target.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_else(|| "output".into());
+        let prefix = temp_prefix(&name);
+        remove_stale(&dir, &prefix);
+        let old = fs::symlink_metadata(target).ok().filter(|m| m.file_type().is_file());
+        let mut builder = tempfile::Builder::new();
+        builder.prefix(&prefix).suffix(TEMP_SUFFIX).rand_bytes(TEMP_RANDOM);
+        #[cfg(unix)]
+        {
+            use std::os::unix::fs::PermissionsExt;
+            builder.permissions(fs::Permissions::from_mode(0o666));
+        }
+        // Registered before the file exists, so a signal in between finds it.
+        let mut list = PENDING.lock().unwrap_or_else(|p| p.into_inner());
+        let file = builder.tempfile_in(&dir).map_err(io_err)?;
+        list.push(file.path().to_path_buf());
+        drop(list);
+        let (mut file, temp) = file.into_parts();
+        let staged = Staged { target: target.into(), temp: Some(temp) };
+        let written = (|| {
+            #[cfg(unix)]
+            if let Some(m) = &old {
+                use std::os::unix::fs::{MetadataExt, PermissionsExt};
+                file.set_permissions(fs::Permissions::from_mode(m.mode() & 0o777))?;
+                // Only root (or a member of the group) may give the file away: best effort.
+                let _ = std::os::unix::fs::fchown(&file, Some(m.uid()), Some(m.gid()));
+                let _ = std::os::unix::fs::fchown(&file, None, Some(m.gid()));
+            }
+            #[cfg(not(unix))]
+            let _ = &old;
+            let mut w = BufWriter::new(&mut file);
+            w.write_all(bytes)?;
+            w.flush()?;
+            drop(w);
+            file.sync_all()
+        })();
+        written.map_err(io_err)?;
+        Ok(staged)
+    }
+
+    /// The file this will become.
+    pub fn target(&self) -> &Path {
+        &self.target
+    }
+
+    /// Renames the temporary file over the target.
+    pub fn commit(self) -> Result<(), WriteError> {
+        commit_all(vec![self])
+    }
+}
+
+impl Drop for Staged {
+    fn drop(&mut self) {
+        if let Some(temp) = self.temp.take() {
+            let path = temp.to_path_buf();
+            drop(temp);
+            forget_pending(&path);
+        }
+    }
+}
+
+/// Renames every staged output into place, in order; after a failure the rest are removed.
+/// A signal handler calling [`remove_pending`] waits while the renames run, so an
+/// interrupted run has renamed either none of its outputs or all of them.
+pub fn commit_all(staged: Vec<Staged>) -> Result<(), WriteError> {
+    let mut list = PENDING.lock().unwrap_or_else(|p| p.into_inner());
+    let mut result = Ok(());
+    for mut s in staged {
+        let Some(temp) = s.temp.take() else { continue };
+        let path = temp.to_path_buf();
+        list.retain(|p| *p != path);
+        if result.is_ok() {
+            if let Err(e) = temp.persist(&s.target) {
+                result = Err(WriteError::Io { path: s.target.clone(), source: e.error });
+            }
+        }
+    }
+    result
+}
+
+/// Removes temporary files of this output left by a process that was killed outright
+/// (`kill -9`, a power cut): regular files named `PREFIX` + 6 characters + `.tmp` in `dir`,
+/// owned by this user, last written more than a minute ago (a live write takes far less).
+fn remove_stale(dir: &Path, prefix: &str) {
+    let Ok(entries) = fs::read_dir(dir) else { return };
+    for e in entries.flatten() {
+        let name = e.file_name();
+        let Some(name) = name.to_str() else { continue };
+        let stale_name = name.len() == prefix.len() + TEMP_RANDOM + TEMP_SUFFIX.len()
+            && name.starts_with(prefix)
+            && name.ends_with(TEMP_SUFFIX);
+        if !stale_name {
+            continue;
+        }
+        let Ok(m) = fs::symlink_metadata(e.path()) else { continue };
+        let old = m.modified().ok().and_then(|t| t.elapsed().ok()).is_some_and(|a| a.as_secs() > 60);
+        #[cfg(unix)]
+        let mine = {
+            use std::os::unix::fs::MetadataExt;
+            // SAFETY: geteuid has no preconditions and cannot fail.
+            m.uid() == unsafe { libc::geteuid() }
+        };
+        #[cfg(not(unix))]
+        let mine = true;
+        if m.file_type().is_file() && old && mine {
+            let _ = fs::remove_file(e.path());
+        }
+    }
 }
 
 #[cfg(test)]
