@@ -79,8 +79,10 @@ pub fn run(a: &DiffArgs) -> Result<(), Failure> {
         let mut r = vec![format!("{} vs {}: {}×{}", a.a.display(), a.b.display(), ia.width, ia.height)];
         if d.psnr.is_finite() {
             r.push(format!("PSNR        {:.3} dB", d.psnr));
-        } else {
+        } else if d.non_finite_pixels == 0 {
             r.push("PSNR        inf (identical)".into());
+        } else {
+            r.push("PSNR        inf (equal where both are finite)".into());
         }
         r.push(format!(
             "max error   {:.6} ({:.1}/255) at ({}, {})",

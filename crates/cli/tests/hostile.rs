@@ -273,3 +273,169 @@ fn an_interrupted_run_leaves_no_temporary_file_and_no_output() {
     }
     fs::remove_dir_all(&d).unwrap();
 }
+
+/// Every value of the EXR at `path`.
+fn exr_values(path: &Path) -> Vec<f32> {
+    image::open(path).unwrap().into_rgb32f().into_raw()
+}
+
+#[test]
+fn extreme_but_accepted_values_give_only_finite_pixels() {
+    let d = tempdir("extreme");
+    // Everything at its largest accepted value: every colour 1e6, every intensity 1e9, a
+    // point light right at the surface, every reflection and shading model.
+    let mut scene = String::from(
+        "ambient = 1e6\n[render]\nwidth = 48\nheight = 36\nsamples = 4\nbackground = 1e6\n\
+         [camera]\neye = [0, 0.5, 4]\ntarget = [0, 0, 0]\nfov = 50\n",
+    );
+    for (kind, extra) in [
+        ("directional", "direction = [0, -1, -1]"),
+        ("point", "position = [0, 0.5, 0.5]"),
+        ("point", "position = [0, 0, 1]\nattenuation = { type = \"inverse-square\" }"),
+        ("spot", "position = [0, 2, 0]\ndirection = [0, -1, 0]\nangle = 60"),
+    ] {
+        scene += &format!("[[light]]\ntype = \"{kind}\"\ncolor = 1e6\nintensity = 1e9\n{extra}\n");
+    }
+    let models = ["phong", "gooch", "toon", "mirror", "glossy", "refract"];
+    let shadings = ["flat", "gouraud", "phong"];
+    for (i, model) in models.iter().enumerate() {
+        let x = i as f32 - 2.5;
+        scene += &format!(
+            "[[object]]\nmesh = \"sphere\"\nshading = \"{}\"\ntransform = {{ translate = [{x}, 0, 0], scale = 0.5 }}\n\
+             material = {{ model = \"{model}\", color = 1e6, specular = 1e6, shininess = 0 }}\n",
+            shadings[i % 3]
+        );
+    }
+    fs::write(d.join("s.toml"), &scene).unwrap();
+    for extra in [&[][..], &["--background", "environment"], &["--opacity", "0.5"]] {
+        let mut args = vec!["render", "--quiet", "s.toml", "--out", "s.exr"];
+        args.extend_from_slice(extra);
+        let o = illume(&args, &d);
+        assert!(o.status.success(), "{extra:?}: {}", stderr(&o));
+        let v = exr_values(&d.join("s.exr"));
+        assert!(v.iter().all(|x| x.is_finite()), "{extra:?}: a pixel is not finite");
+        assert!(v.iter().any(|&x| x > 1e12), "{extra:?}: the lights are that bright");
+    }
+    // Beyond the limits: refused with the key.
+    for (from, to, key) in [
+        ("ambient = 1e6", "ambient = 3e38", "'ambient'"),
+        ("intensity = 1e9", "intensity = 3e38", "'light[0].intensity'"),
+    ] {
+        fs::write(d.join("big.toml"), scene.replacen(from, to, 1)).unwrap();
+        let o = illume(&["render", "--quiet", "big.toml", "--out", "b.exr"], &d);
+        assert_eq!(o.status.code(), Some(2), "{to}: {}", stderr(&o));
+        assert!(stderr(&o).contains(key), "{to}: {}", stderr(&o));
+    }
+    fs::remove_dir_all(&d).unwrap();
+}
+
+/// Writes a 16×8 float EXR whose pixel (3, 2) is `bad` and the rest 0.5.
+fn write_exr(path: &Path, bad: f32) {
+    let img = image::Rgb32FImage::from_fn(16, 8, |x, y| {
+        image::Rgb(if (x, y) == (3, 2) { [bad, 0.5, 0.5] } else { [0.5; 3] })
+    });
+    image::DynamicImage::ImageRgb32F(img).save(path).unwrap();
+}
+
+#[test]
+fn diff_fails_every_threshold_on_nan_or_infinity() {
+    let d = tempdir("nan");
+    write_exr(&d.join("half.exr"), 0.5);
+    write_exr(&d.join("nan.exr"), f32::NAN);
+    write_exr(&d.join("inf.exr"), f32::INFINITY);
+    for (a, b) in
+        [("half.exr", "nan.exr"), ("nan.exr", "half.exr"), ("half.exr", "inf.exr"), ("nan.exr", "nan.exr")]
+    {
+        for threshold in [["--max-error", "0.01"], ["--min-psnr", "40"], ["--min-ssim", "0.99"]] {
+            let o = illume(&["diff", a, b, threshold[0], threshold[1]], &d);
+            let e = stderr(&o);
+            assert_eq!(o.status.code(), Some(1), "{a} {b} {threshold:?}: {e}");
+            assert!(e.contains("NaN or infinite") && e.contains("(3, 2)"), "{a} {b}: {e}");
+        }
+        let out = String::from_utf8_lossy(&illume(&["diff", a, b], &d).stdout).into_owned();
+        assert!(out.contains("not finite  1 pixels") && !out.contains("(identical)"), "{out}");
+    }
+    // The heat map shows it (white) and is written.
+    let o = illume(&["diff", "half.exr", "nan.exr", "--out", "heat.png"], &d);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let heat = image::open(d.join("heat.png")).unwrap().into_rgb8();
+    assert_eq!(heat.get_pixel(3, 2).0, [255, 255, 255]);
+    assert_eq!(heat.get_pixel(0, 0).0, [0, 0, 0]);
+    fs::remove_dir_all(&d).unwrap();
+}
+
+#[test]
+fn closed_pipes_and_full_disks_end_cleanly() {
+    let d = tempdir("pipe");
+    write_exr(&d.join("a.exr"), 0.25);
+    write_exr(&d.join("b.exr"), 0.75);
+    // `| true`: the reader is gone before anything is written.
+    for args in [&["diff", "a.exr", "b.exr"][..], &["diff", "a.exr", "b.exr", "--max-error", "0.1"]] {
+        let mut child = Command::new(env!("CARGO_BIN_EXE_illume"))
+            .args(args)
+            .current_dir(&d)
+            .stdout(Stdio::piped())
+            .stderr(Stdio::piped())
+            .spawn()
+            .unwrap();
+        drop(child.stdout.take());
+        let o = child.wait_with_output().unwrap();
+        let e = stderr(&o);
+        assert!(matches!(o.status.code(), Some(0 | 1)), "{args:?}: {:?} {e}", o.status);
+        assert!(!e.contains("panicked"), "{args:?}: {e}");
+    }
+    #[cfg(target_os = "linux")]
+    {
+        let full = fs::OpenOptions::new().write(true).open("/dev/full").unwrap();
+        let o = Command::new(env!("CARGO_BIN_EXE_illume"))
+            .args([
+                "bench",
+                "--json",
+                "--mesh",
+                "cube",
+                "--shading",
+                "flat",
+                "--width",
+                "32",
+                "--height",
+                "24",
+            ])
+            .args(["--frames", "1", "--warmup", "0"])
+            .stdout(full)
+            .output()
+            .unwrap();
+        let e = stderr(&o);
+        assert_eq!(o.status.code(), Some(1), "{e}");
+        assert!(e.contains("cannot write to standard output") && !e.contains("panicked"), "{e}");
+    }
+    fs::remove_dir_all(&d).unwrap();
+}
+
+#[test]
+fn thread_counts_are_bounded_and_negative_values_reach_their_checks() {
+    let d = tempdir("flags");
+    let cores = std::thread::available_parallelism().unwrap().get();
+    let too_many = (4 * cores + 1).to_string();
+    for (args, needle) in [
+        (vec!["--threads", "100000"], "'--threads': must be at most"),
+        (vec!["--threads", &too_many], "'--threads': must be at most"),
+        (vec!["--background", "-1"], "'--background'"),
+        (vec!["--background", "-1,0,0"], "'--background'"),
+        (vec!["--outline", "--outline-color", "-1,0,0"], "'--outline-color'"),
+        (vec!["--reflection", "gooch", "--gooch", "-1,0,0,0"], "'--gooch'"),
+        (vec!["--width", "-5"], "--width"),
+    ] {
+        let mut all = SMALL.to_vec();
+        all.extend(["36", "--out", "t.png"]);
+        all.extend(args.iter().copied());
+        let o = illume(&all, &d);
+        let e = stderr(&o);
+        assert_eq!(o.status.code(), Some(2), "{args:?}: {e}");
+        assert!(e.contains(needle) && !e.contains("unexpected argument"), "{args:?}: {e}");
+    }
+    let mut all = SMALL.to_vec();
+    let most = (4 * cores).to_string();
+    all.extend(["36", "--out", "t.png", "--threads", &most]);
+    assert!(illume(&all, &d).status.success());
+    fs::remove_dir_all(&d).unwrap();
+}

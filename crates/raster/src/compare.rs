@@ -265,6 +265,20 @@ mod tests {
     }
 
     #[test]
+    fn pixels_that_are_not_finite_are_counted_apart() {
+        let a = card(20, 10);
+        let mut b = a.clone();
+        b.pixels[25] = Rgb::new(f32::NAN, 0.0, 0.0);
+        b.pixels[40] = Rgb::splat(f32::INFINITY);
+        let d = compare(&a, &b);
+        assert_eq!((d.non_finite_pixels, d.non_finite_at), (2, Some((5, 1))));
+        // The rest is equal, and every number stays a number.
+        assert_eq!((d.max_error, d.psnr), (0.0, f64::INFINITY));
+        assert!(d.ssim.is_finite() && d.mean_error == 0.0);
+        assert_eq!(compare(&a, &a).non_finite_pixels, 0);
+    }
+
+    #[test]
     fn an_image_against_itself_is_exact() {
         let a = card(40, 30);
         let d = compare(&a, &a);

@@ -403,6 +403,30 @@ mod tests {
     }
 
     #[test]
+    fn the_encoder_refuses_nan_and_infinity() {
+        for bad in [f32::NAN, f32::INFINITY, f32::NEG_INFINITY] {
+            let img = Image {
+                width: 2,
+                height: 2,
+                pixels: vec![Rgb::splat(0.5), Rgb::splat(0.5), Rgb::new(0.0, bad, 0.0), Rgb::BLACK],
+            };
+            for format in [Format::Png8, Format::Png16, Format::Exr] {
+                let e = encode(&img, format, Encoding::Linear).unwrap_err();
+                assert!(e.contains("pixel (0, 1)") && e.contains("not finite"), "{e}");
+            }
+        }
+    }
+
+    #[test]
+    fn long_names_keep_their_temporary_name_within_the_limit() {
+        let long = "é".repeat(127);
+        let p = temp_prefix(&long);
+        assert!(p.len() + TEMP_RANDOM + TEMP_SUFFIX.len() <= NAME_MAX, "{}", p.len());
+        assert!(p.starts_with(".é") && p.ends_with("é."), "cut at a character boundary");
+        assert_eq!(temp_prefix("x.png"), ".x.png.");
+    }
+
+    #[test]
     fn png_and_exr_round_trip() {
         let dir = std::env::temp_dir().join(format!("illume-out-{}", std::process::id()));
         fs::create_dir_all(&dir).unwrap();
