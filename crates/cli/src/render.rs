@@ -37,6 +37,7 @@ pub fn run(a: &RenderArgs) -> Result<(), Failure> {
     })?
     .map_err(flag_names)?;
     bar.finish();
+    warn_if_blank(&image, &scene, &settings);
     let encoding = match a.encoding {
         Some(EncodingArg::Srgb) => Encoding::Srgb,
         Some(EncodingArg::Linear) => Encoding::Linear,
@@ -102,6 +103,27 @@ fn stage(
     let bytes = output::encode(image, format, encoding)
         .map_err(|m| Failure::Other(format!("{}: cannot encode: {m}", path.display())))?;
     output::Staged::new(path, &bytes, force).map_err(|e| Failure::Other(e.to_string()))
+}
+
+/// Warns when every pixel is the background colour: nothing of the scene is in view.
+fn warn_if_blank(image: &illume_raster::Image, scene: &Scene, settings: &RenderSettings) {
+    let background = match scene.background {
+        Some(Background::Color(c)) => c,
+        Some(Background::Environment) => return,
+        None => settings.background,
+    };
+    // Averaging equal samples may round in the last bit.
+    let near = |x: f32, y: f32| (x - y).abs() <= 1e-6 * y.abs().max(1e-6);
+    let blank = image
+        .pixels
+        .iter()
+        .all(|p| near(p.r, background.r) && near(p.g, background.g) && near(p.b, background.b));
+    if blank {
+        eprintln!(
+            "illume: warning: nothing of the scene is visible: every pixel is the background \
+             (is the camera looking at the objects? are they inside its near and far planes?)"
+        );
+    }
 }
 
 fn aov_of(a: AovArg) -> Aov {

@@ -439,3 +439,31 @@ fn thread_counts_are_bounded_and_negative_values_reach_their_checks() {
     assert!(illume(&all, &d).status.success());
     fs::remove_dir_all(&d).unwrap();
 }
+
+#[test]
+fn tiny_huge_and_invisible_scenes_are_told() {
+    let d = tempdir("scale");
+    // Without a camera, a scene a millionth of a unit across is framed and drawn.
+    let tiny =
+        "[render]\nwidth = 48\nheight = 36\n[[object]]\nmesh = \"sphere\"\ntransform = { scale = 1e-6 }\n";
+    fs::write(d.join("tiny.toml"), tiny).unwrap();
+    let o = illume(&["render", "--quiet", "tiny.toml", "--out", "tiny.png"], &d);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(!stderr(&o).contains("warning"), "{}", stderr(&o));
+    let img = image::open(d.join("tiny.png")).unwrap().into_rgb8();
+    let corner = *img.get_pixel(0, 0);
+    assert!(img.pixels().any(|p| *p != corner), "the sphere is drawn");
+    // A camera looking away: drawn, but said.
+    let away = "[camera]\neye = [0, 0, 5]\ntarget = [0, 0, 10]\n[render]\nwidth = 48\nheight = 36\n\
+                [[object]]\nmesh = \"sphere\"\n";
+    fs::write(d.join("away.toml"), away).unwrap();
+    let o = illume(&["render", "--quiet", "away.toml", "--out", "away.png"], &d);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(stderr(&o).contains("warning: nothing of the scene is visible"), "{}", stderr(&o));
+    // Coordinates too large to frame: an input error naming the file.
+    fs::write(d.join("huge.obj"), "v -3e19 0 0\nv 3e19 0 0\nv 0 3e19 0\nf 1 2 3\n").unwrap();
+    let o = illume(&["render", "--quiet", "huge.obj", "--out", "huge.png"], &d);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(stderr(&o).contains("huge.obj") && stderr(&o).contains("cannot be framed"), "{}", stderr(&o));
+    fs::remove_dir_all(&d).unwrap();
+}

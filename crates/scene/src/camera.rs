@@ -91,7 +91,12 @@ impl Camera {
     /// far planes around it.
     pub fn framing(bounds: &Aabb, direction: Vec3, fov_y_deg: f32, aspect: f32) -> Camera {
         let center = if bounds.is_empty() { Vec3::ZERO } else { bounds.center() };
-        let radius = if bounds.is_empty() { 1.0 } else { bounds.radius().max(1e-3) };
+        // A point (radius 0) still needs a distance; a tiny scene is framed as it is.
+        let radius = if bounds.is_empty() {
+            1.0
+        } else {
+            bounds.radius().max(center.abs().max_element() * 1e-6).max(1e-12)
+        };
         let half_y = (fov_y_deg.to_radians() * 0.5).tan();
         let half = half_y.min(half_y * aspect).atan();
         let distance = radius / half.sin() * 1.05;

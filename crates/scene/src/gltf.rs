@@ -488,8 +488,8 @@ fn punctual(light: &::gltf::khr_lights_punctual::Light, world: Mat4) -> Result<L
             Point { attenuation, ..Point::new(position, color) }.into()
         }
         ::gltf::khr_lights_punctual::Kind::Spot { inner_cone_angle, outer_cone_angle } => {
-            let pi = std::f32::consts::PI;
-            if !(outer_cone_angle > 0.0 && outer_cone_angle < pi) {
+            // The extension's own limit: 0 < outer ≤ π/2.
+            if !(outer_cone_angle > 0.0 && outer_cone_angle <= std::f32::consts::FRAC_PI_2) {
                 return Err(format!("spot.outerConeAngle must be in (0, π/2], not {outer_cone_angle}"));
             }
             if !(inner_cone_angle >= 0.0 && inner_cone_angle < outer_cone_angle) {

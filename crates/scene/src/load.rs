@@ -57,17 +57,28 @@ pub fn open(input: &str, detail: Option<u32>) -> Result<Scene, InputError> {
         return Ok(Scene::single(input, mesh));
     }
     let path = Path::new(input);
-    match FileKind::of(path) {
-        Some(FileKind::Scene) => crate::file::load_scene(path),
-        Some(_) => {
-            let imported = load_file(path)?;
-            Ok(scene_of(imported))
-        }
+    let scene = match FileKind::of(path) {
+        Some(FileKind::Scene) => crate::file::load_scene(path)?,
+        Some(_) => scene_of(load_file(path)?),
         None => Err(InputError::new(format!(
             "'{input}' is neither a built-in mesh ({}) nor a file illume reads (.toml, .obj, .gltf, .glb)",
             builtin::NAMES.join(", ")
-        ))),
+        )))?,
+    };
+    // Without a camera the scene is framed: coordinates too large for that are the file's
+    // problem, reported with it.
+    if scene.camera.is_none() {
+        scene.camera_or_framing(1.0).validate().map_err(|e| {
+            InputError::in_file(
+                path,
+                format!(
+                    "the objects cannot be framed ({}): are its coordinates too large (beyond about ±1e18)?",
+                    e.message
+                ),
+            )
+        })?;
     }
+    Ok(scene)
 }
 
 /// The scene for a mesh file: its lights and camera when it has lights; without lights,

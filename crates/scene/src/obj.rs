@@ -1,7 +1,7 @@
 //! Wavefront OBJ meshes, read with the `tobj` crate.
 //!
-//! What is kept: positions (`v x y z [w]`, divided by w), texture coordinates (`vt u v`, as in
-//! the file: v points up), normals (`vn`, normalized) and faces (`f`, polygons fanned into
+//! What is kept: positions (`v x y z [w]`, divided by w), texture coordinates (`vt u [v]`,
+//! as in the file: v points up, 0 when not given), normals (`vn`, normalized) and faces (`f`, polygons fanned into
 //! triangles around their first vertex, in the file's winding). Every object and group (`o`,
 //! `g`) goes into one [`Mesh`] ([`load_obj`]), or into one mesh per material
 //! ([`load_obj_objects`], with the `mtllib` libraries read by [`crate::mtl`]); a vertex used
@@ -55,6 +55,7 @@ fn utf8<'a>(bytes: &'a [u8], path: &Path) -> Result<&'a str, InputError> {
 /// Parses OBJ `text` as if read from `path` (used in error messages only; material libraries
 /// are not loaded); see the module docs.
 pub fn parse_obj(text: &str, path: &Path) -> Result<Mesh, InputError> {
+    let text = without_bom(text);
     let (models, _) = parse_models(text, path, &[])?;
     let mesh = merge(models.iter().map(|m| &m.mesh), path)?;
     mesh.validate().map_err(|e| InputError::in_file(path, e.to_string()))?;
@@ -76,6 +77,7 @@ pub fn load_obj_objects(path: &Path) -> Result<Imported, InputError> {
 /// [`load_obj_objects`] for OBJ `text` read from `path` (material libraries are looked up
 /// in its folder).
 pub fn parse_obj_objects(text: &str, path: &Path) -> Result<Imported, InputError> {
+    let text = without_bom(text);
     let dir = confine::folder_of(path);
     // The libraries, read first so that a missing or broken one is reported at its line:
     // (what follows `mtllib`, as `tobj` hands it back; the materials of its files).
@@ -156,6 +158,12 @@ pub fn parse_obj_objects(text: &str, path: &Path) -> Result<Imported, InputError
         objects.push(object);
     }
     Ok(Imported { objects, ..Imported::default() })
+}
+
+/// `text` without a UTF-8 byte order mark at its start (some Windows tools write one; it
+/// would hide the first statement).
+fn without_bom(text: &str) -> &str {
+    text.strip_prefix('\u{feff}').unwrap_or(text)
 }
 
 /// The pre-scan, then `tobj`, with the materials of `libraries` (file name as written after
@@ -268,7 +276,13 @@ fn prescan<'a>(text: &'a str, path: &Path) -> Result<Cow<'a, str>, InputError> {
             }
             Some("vt") => {
                 let numbers: Vec<&str> = words.take(2).collect();
-                numbers_at(&numbers, 2, "a texture coordinate ('vt') needs u v").map_err(err)?;
+                numbers_at(&numbers, 1, "a texture coordinate ('vt') needs u [v [w]]").map_err(err)?;
+                if numbers.len() == 1 {
+                    // `vt u` is valid OBJ (v defaults to 0); `tobj` needs both.
+                    rewrite = true;
+                } else {
+                    numbers_at(&numbers, 2, "").map_err(err)?;
+                }
                 seen.vt += 1;
             }
             Some("vn") => {
@@ -303,6 +317,10 @@ fn prescan<'a>(text: &'a str, path: &Path) -> Result<Cow<'a, str>, InputError> {
         match words.next() {
             Some("l") => {}
             Some("usemtl") if usemtl_name_missing(line) => {}
+            Some("vt") if line.split_whitespace().count() == 2 => {
+                copy.push_str(line.trim_end());
+                copy.push_str(" 0");
+            }
             Some("v") if line.split_whitespace().count() == 7 => {
                 copy.push('v');
                 for word in words.take(3) {

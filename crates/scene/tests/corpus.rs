@@ -56,6 +56,7 @@ fn every_broken_file_is_refused_with_file_and_line_or_key() {
         ("points-only.gltf", At::File, "no triangles"),
         ("singular-node.gltf", At::Key("nodes[0]"), "singular"),
         ("spot-cone-too-wide.gltf", At::Key("extensions.KHR_lights_punctual.lights[0]"), "outerConeAngle"),
+        ("spot-cone-over-half-pi.gltf", At::Key("extensions.KHR_lights_punctual.lights[0]"), "(0, π/2]"),
         // Confinement: files may only refer to regular files in their own folder.
         ("buffer-dev-zero.gltf", At::Key("buffers[0]"), "'/dev/zero' is an absolute path"),
         ("buffer-etc-passwd.gltf", At::Key("buffers[0]"), "'/etc/passwd' is an absolute path"),
@@ -98,7 +99,7 @@ fn every_broken_file_is_refused_with_file_and_line_or_key() {
 fn the_corpus_is_all_listed() {
     // Every broken file has a case above; the valid ones are used by the property tests.
     let n = std::fs::read_dir(corpus("")).unwrap().count();
-    assert_eq!(n, 40 + 3, "valid-triangle.gltf, good.mtl and broken.mtl are not cases");
+    assert_eq!(n, 41 + 3, "valid-triangle.gltf, good.mtl and broken.mtl are not cases");
 }
 
 /// A binary glTF with the same content as a `.gltf` whose one buffer is a `data:` URI.
@@ -377,5 +378,53 @@ fn links_fifos_and_devices_inside_the_folder_are_refused_without_blocking() {
     std::fs::write(&scene, "[[object]]\nmesh = \"pipe.obj\"\n").unwrap();
     let e = bounded(|| file::load_scene(&scene)).unwrap_err();
     assert!(e.to_string().contains("FIFO"), "{e}");
+    std::fs::remove_dir_all(&d).unwrap();
+}
+
+#[test]
+fn a_hundred_thousand_materials_load_each_to_its_faces() {
+    // One triangle per material, each material used once: the lookups were quadratic.
+    const N: usize = 100_000;
+    let d = scratch("materials");
+    let mut mtl = String::with_capacity(N * 40);
+    let mut obj = String::from("mtllib many.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\n");
+    for i in 0..N {
+        mtl += &format!("newmtl m{i}\nKd {} 0 0\n", i as f32 / N as f32);
+        obj += &format!("usemtl m{i}\nf 1 2 3\n");
+    }
+    std::fs::write(d.join("many.mtl"), mtl).unwrap();
+    std::fs::write(d.join("many.obj"), obj).unwrap();
+    let imported = obj::load_obj_objects(&d.join("many.obj")).unwrap();
+    assert_eq!(imported.objects.len(), N);
+    for i in [0, 1, 4_321, N - 1] {
+        let o = &imported.objects[i];
+        assert_eq!(o.name, format!("m{i}"));
+        assert_eq!(o.material.diffuse.r, i as f32 / N as f32);
+        assert_eq!(o.mesh.triangle_count(), 1);
+    }
+    std::fs::remove_dir_all(&d).unwrap();
+}
+
+#[test]
+fn valid_obj_statements_are_read() {
+    let d = scratch("statements");
+    std::fs::write(d.join("a.mtl"), "newmtl red\nKd 1 0 0\n").unwrap();
+    std::fs::write(d.join("b.mtl"), "newmtl blue\nKd 0 0 1\n").unwrap();
+    std::fs::write(d.join("with space.mtl"), "newmtl grey\nKd 0.5\n").unwrap();
+    // A byte order mark, `vt u` with one coordinate, two libraries on one `mtllib` and a
+    // library whose name has a space.
+    let text = "\u{feff}v 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0.25\nvt 0.5\nvt 1\n\
+                mtllib a.mtl b.mtl\nmtllib with space.mtl\nusemtl red\nf 1/1 2/2 3/3\n\
+                usemtl blue\nf 1/1 3/3 2/2\nusemtl grey\nf 2/2 1/1 3/3\n";
+    std::fs::write(d.join("s.obj"), text).unwrap();
+    let imported = obj::load_obj_objects(&d.join("s.obj")).unwrap();
+    let names: Vec<&str> = imported.objects.iter().map(|o| o.name.as_str()).collect();
+    assert_eq!(names, ["red", "blue", "grey"]);
+    assert_eq!(imported.objects[1].material.diffuse, illume_lighting::Rgb::new(0.0, 0.0, 1.0));
+    // The first vertex is kept despite the mark, and v defaults to 0.
+    let mesh = obj::load_obj(&d.join("s.obj")).unwrap();
+    assert_eq!(mesh.positions.len(), 3);
+    let uvs = mesh.uvs.as_ref().unwrap();
+    assert!(uvs.iter().all(|uv| uv.y == 0.0) && uvs.iter().any(|uv| uv.x == 0.25), "{uvs:?}");
     std::fs::remove_dir_all(&d).unwrap();
 }

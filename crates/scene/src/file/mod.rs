@@ -49,13 +49,65 @@ pub fn load_scene(path: &Path) -> Result<Scene, InputError> {
 pub fn parse_scene(text: &str, path: &Path) -> Result<Scene, InputError> {
     let def: schema::SceneDef = toml::from_str(text).map_err(|e| {
         let line = e.span().map(|s| line_of(text, s.start));
-        let message = e.message().trim_end().to_string();
+        let mut message = e.message().trim_end().to_string();
+        // The parser names no key in a type error: find it in the text.
+        if let Some(key) = e.span().and_then(|s| key_at(text, s.start)) {
+            message = format!("'{key}': {message}");
+        }
         match line {
             Some(l) => InputError::at_line(path, l, message),
             None => InputError::in_file(path, message),
         }
     })?;
     build::scene(def, &build::Ctx { text, path })
+}
+
+/// The dotted key whose value starts at byte `offset` (`render.width`, `light[1].color`,
+/// `object[0].material.bands` inside an inline table), from the table headers above it and
+/// the `key =` before it on its line; `None` where no `=` precedes it (a key itself).
+fn key_at(text: &str, offset: usize) -> Option<String> {
+    let offset = offset.min(text.len());
+    let line_start = text[..offset].rfind('\n').map_or(0, |i| i + 1);
+    let mut table = String::new();
+    let mut counts: std::collections::HashMap<String, usize> = std::collections::HashMap::new();
+    for line in text[..line_start].lines() {
+        let t = line.split('#').next().unwrap_or("").trim();
+        if let Some(name) = t.strip_prefix("[[").and_then(|r| r.strip_suffix("]]")) {
+            let n = counts.entry(name.trim().to_string()).or_insert(0);
+            table = format!("{}[{}]", name.trim(), *n);
+            *n += 1;
+        } else if let Some(name) = t.strip_prefix('[').and_then(|r| r.strip_suffix(']')) {
+            // `[object.material]` below `[[object]]` belongs to the last object.
+            let name = name.trim();
+            let (head, rest) = name.split_once('.').unwrap_or((name, ""));
+            table = match counts.get(head) {
+                Some(n) if !rest.is_empty() => format!("{head}[{}].{rest}", n - 1),
+                _ => name.to_string(),
+            };
+        }
+    }
+    let before = text.get(line_start..offset)?;
+    let key_before = |s: &str| -> Option<String> {
+        let s = s.trim_end().strip_suffix('=')?.trim_end();
+        let start = s
+            .rfind(|c: char| !(c.is_ascii_alphanumeric() || matches!(c, '_' | '-' | '.' | '"')))
+            .map_or(0, |i| i + 1);
+        let k = s[start..].trim_matches('"');
+        (!k.is_empty()).then(|| k.to_string())
+    };
+    let inner = key_before(&before[..before.rfind('=')? + 1])?;
+    let mut parts: Vec<String> = Vec::new();
+    if !table.is_empty() {
+        parts.push(table);
+    }
+    // Inside an inline table: its own key first.
+    if let Some(brace) = before.find('{') {
+        if let Some(outer) = key_before(&before[..before[..brace].rfind('=').map_or(0, |i| i + 1)]) {
+            parts.push(outer);
+        }
+    }
+    parts.push(inner);
+    Some(parts.join("."))
 }
 
 /// The 1-based line of byte `offset` in `text`.
@@ -274,6 +326,32 @@ opacity = 0.5
             let e = parse(&text).unwrap_err();
             assert_eq!(line(&e), Some(at), "{text}\n{e}");
             assert!(e.message.contains(&format!("'{key}'")), "{text}\n{e}");
+        }
+    }
+
+    #[test]
+    fn wrong_types_name_their_key() {
+        let obj = "[[object]]\nmesh = \"cube\"\n";
+        for (text, key) in [
+            ("ambient = \"dim\"\n[[object]]\nmesh = \"cube\"\n".to_string(), "'ambient'"),
+            (format!("[render]\nwidth = \"four\"\n{obj}"), "'render.width'"),
+            (format!("[render]\nsamples = 4\ncull_back_faces = 1\n{obj}"), "'render.cull_back_faces'"),
+            (format!("[camera]\neye = [0, 1, 5]\ntarget = \"origin\"\n{obj}"), "'camera.target'"),
+            (
+                format!("{obj}[[light]]\ntype = \"point\"\n[[light]]\ntype = \"point\"\nposition = \"up\"\n"),
+                "'light[1].position'",
+            ),
+            (
+                format!(
+                    "{obj}[[object]]\nmesh = \"cube\"\nmaterial = {{ model = \"toon\", bands = \"3\" }}\n"
+                ),
+                "'object[1].material.bands'",
+            ),
+            (format!("{obj}[object.material]\nshininess = \"high\"\n"), "'object[0].material.shininess'"),
+        ] {
+            let e = parse(&text).unwrap_err();
+            assert!(e.message.starts_with(key) && e.message.contains("invalid type"), "{text}: {e}");
+            assert!(matches!(e.location, Some(crate::Location::Line(_))), "{e}");
         }
     }
 
