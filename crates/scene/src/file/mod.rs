@@ -91,7 +91,7 @@ fn key_at(text: &str, offset: usize) -> Option<String> {
         let s = s.trim_end().strip_suffix('=')?.trim_end();
         let start = s
             .rfind(|c: char| !(c.is_ascii_alphanumeric() || matches!(c, '_' | '-' | '.' | '"')))
-            .map_or(0, |i| i + 1);
+            .map_or(0, |i| i + s[i..].chars().next().map_or(1, char::len_utf8));
         let k = s[start..].trim_matches('"');
         (!k.is_empty()).then(|| k.to_string())
     };
@@ -353,6 +353,9 @@ opacity = 0.5
             assert!(e.message.starts_with(key) && e.message.contains("invalid type"), "{text}: {e}");
             assert!(matches!(e.location, Some(crate::Location::Line(_))), "{e}");
         }
+        // Found by the fuzzer: a multi-byte character right before the key.
+        assert!(parse("[[object]]\nmesh = \"s-1phg}inin\u{feff}ess = -5\n").is_err());
+        assert_eq!(key_at("é= 1", 3).as_deref(), None);
     }
 
     #[test]
