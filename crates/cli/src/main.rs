@@ -69,18 +69,24 @@ fn main() -> ExitCode {
         args::Command::Bench(a) => bench::run(&a),
         args::Command::View(a) => view::run(&a),
     };
+    // The message goes to stderr if it can (a closed stderr must not turn the exit code
+    // into a panic's 101).
+    let say = |text: String| {
+        use std::io::Write;
+        let _ = writeln!(std::io::stderr(), "{text}");
+    };
     match result {
         Ok(()) => ExitCode::SUCCESS,
         Err(Failure::Input(e)) => {
-            eprintln!("illume: error: {e}");
+            say(format!("illume: error: {e}"));
             ExitCode::from(2)
         }
         Err(Failure::Other(e)) => {
-            eprintln!("illume: error: {e}");
+            say(format!("illume: error: {e}"));
             ExitCode::from(1)
         }
         Err(Failure::Threshold(e)) => {
-            eprintln!("illume: diff failed: {e}");
+            say(format!("illume: diff failed: {e}"));
             ExitCode::from(1)
         }
     }

@@ -384,6 +384,16 @@ fn closed_pipes_and_full_disks_end_cleanly() {
         assert!(matches!(o.status.code(), Some(0 | 1)), "{args:?}: {:?} {e}", o.status);
         assert!(!e.contains("panicked"), "{args:?}: {e}");
     }
+    // A closed stderr: the exit code still tells (2: the file is missing), no panic.
+    let mut child = Command::new(env!("CARGO_BIN_EXE_illume"))
+        .args(["diff", "a.exr", "missing.exr", "--max-error", "0.1"])
+        .current_dir(&d)
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    drop(child.stderr.take());
+    assert_eq!(child.wait_with_output().unwrap().status.code(), Some(2));
     #[cfg(target_os = "linux")]
     {
         let full = fs::OpenOptions::new().write(true).open("/dev/full").unwrap();
