@@ -8,6 +8,11 @@ pub fn with_threads<T: Send>(threads: Option<usize>, f: impl FnOnce() -> T + Sen
     match threads {
         None => Ok(f()),
         Some(0) => Err(InputError::at_key("--threads", "must be at least 1").into()),
+        Some(n) if n > max_threads() => Err(InputError::at_key(
+            "--threads",
+            format!("must be at most {} (4 × the {} cores), not {n}", max_threads(), max_threads() / 4),
+        )
+        .into()),
         Some(n) => {
             let pool = rayon::ThreadPoolBuilder::new()
                 .num_threads(n)
@@ -16,4 +21,10 @@ pub fn with_threads<T: Send>(threads: Option<usize>, f: impl FnOnce() -> T + Sen
             Ok(pool.install(f))
         }
     }
+}
+
+/// The most worker threads `--threads` may ask for: 4 × the cores (threads beyond the cores
+/// only wait, and thousands of them exhaust the system).
+pub fn max_threads() -> usize {
+    4 * std::thread::available_parallelism().map_or(1, |n| n.get())
 }

@@ -7,8 +7,8 @@ use crate::scene_args::{build_scene, flag_names, render_settings};
 use crate::Failure;
 use illume_lighting::Reflection;
 use illume_raster::aov::{self, Aov};
-use illume_raster::{output, Encoding, Format};
-use illume_scene::{InputError, Named, OutputEncoding, Scene};
+use illume_raster::{output, Encoding, Format, RenderSettings};
+use illume_scene::{Background, InputError, Named, OutputEncoding, Scene};
 use std::path::{Path, PathBuf};
 
 /// Runs `illume render`.
@@ -26,15 +26,17 @@ pub fn run(a: &RenderArgs) -> Result<(), Failure> {
     })?
     .map_err(flag_names)?;
     bar.finish();
+    warn_if_blank(&image, &scene, &settings);
     let encoding = match a.encoding.or(scene.render.encoding) {
         Some(OutputEncoding::Linear) => Encoding::Linear,
         Some(OutputEncoding::Srgb) | None => Encoding::Srgb,
     };
     let image = crate::display::displayed(image, display, format, a.tonemap_exr);
-    output::write_image(&image, &a.out, format, encoding).map_err(|e| Failure::Other(e.to_string()))?;
-    if !a.quiet {
-        eprintln!("wrote {} ({}×{})", a.out.display(), image.width, image.height);
-    }
+    // Every output goes to a temporary file first; all are renamed into place only when all
+    // were written, so a failure leaves every old output as it was.
+    let mut staged = vec![stage(&image, &a.out, format, encoding, a.force)?];
+    let size = (image.width, image.height);
+    drop(image);
     let terms =
         a.aov.iter().any(|x| matches!(x, Aov::Ambient | Aov::Diffuse | Aov::Specular | Aov::Environment));
     if terms && !a.quiet {
@@ -67,12 +69,51 @@ pub fn run(a: &RenderArgs) -> Result<(), Failure> {
             // up to the image only in linear output, e.g. EXR).
             (encoding, crate::display::displayed(image, display, format, a.tonemap_exr))
         };
-        output::write_image(&image, &path, format, enc).map_err(|e| Failure::Other(e.to_string()))?;
-        if !a.quiet {
-            eprintln!("wrote {}", path.display());
+        staged.push(stage(&image, &path, format, enc, a.force)?);
+    }
+    let written: Vec<PathBuf> = staged.iter().map(|s| s.target().to_path_buf()).collect();
+    output::commit_all(staged).map_err(|e| Failure::Other(e.to_string()))?;
+    if !a.quiet {
+        eprintln!("wrote {} ({}×{})", a.out.display(), size.0, size.1);
+        for p in &written[1..] {
+            eprintln!("wrote {}", p.display());
         }
     }
     Ok(())
+}
+
+/// `image` encoded and written to a temporary file beside `path` (see [`output::Staged`]).
+fn stage(
+    image: &illume_raster::Image,
+    path: &Path,
+    format: Format,
+    encoding: Encoding,
+    force: bool,
+) -> Result<output::Staged, Failure> {
+    let bytes = output::encode(image, format, encoding)
+        .map_err(|m| Failure::Other(format!("{}: cannot encode: {m}", path.display())))?;
+    output::Staged::new(path, &bytes, force).map_err(|e| Failure::Other(e.to_string()))
+}
+
+/// Warns when every pixel is the background colour: nothing of the scene is in view.
+fn warn_if_blank(image: &illume_raster::Image, scene: &Scene, settings: &RenderSettings) {
+    let background = match scene.background {
+        Some(Background::Color(c)) => c,
+        Some(Background::Environment) => return,
+        None => settings.background,
+    };
+    // Averaging equal samples may round in the last bit.
+    let near = |x: f32, y: f32| (x - y).abs() <= 1e-6 * y.abs().max(1e-6);
+    let blank = image
+        .pixels
+        .iter()
+        .all(|p| near(p.r, background.r) && near(p.g, background.g) && near(p.b, background.b));
+    if blank {
+        eprintln!(
+            "illume: warning: nothing of the scene is visible: every pixel is the background \
+             (is the camera looking at the objects? are they inside its near and far planes?)"
+        );
+    }
 }
 
 /// `dir/name.png` → `dir/name.<aov>.png`.
@@ -113,6 +154,12 @@ fn check_output_path(a: &RenderArgs) -> Result<(), InputError> {
     }
     if a.out.is_dir() {
         return Err(InputError::at_key("--out", format!("{} is a directory", a.out.display())));
+    }
+    // Every file the run writes: what stands there must be replaceable.
+    let aovs = a.aov.iter().map(|&x| ("--aov", aov_path(&a.out, x)));
+    for (flag, path) in std::iter::once(("--out", a.out.clone())).chain(aovs) {
+        output::check_target(&path, a.force)
+            .map_err(|m| InputError::at_key(flag, format!("{}: {m}", path.display())))?;
     }
     Ok(())
 }

@@ -119,7 +119,10 @@ fn parse_background(s: &str) -> Result<Background, InputError> {
     let bad = || {
         InputError::at_key(
             "--background",
-            format!("'{s}' is not `environment`, #rrggbb, r,g,b or a grey value (finite, ≥ 0)"),
+            format!(
+                "'{s}' is not `environment`, #rrggbb, r,g,b or a grey value (finite, ≥ 0, ≤ {:e})",
+                illume_scene::limits::MAX_COLOR
+            ),
         )
     };
     if s == "environment" {
@@ -148,7 +151,7 @@ fn parse_background(s: &str) -> Result<Background, InputError> {
             _ => return Err(bad()),
         }
     };
-    if !color.is_finite() || color.r < 0.0 || color.g < 0.0 || color.b < 0.0 {
+    if !color.to_array().iter().all(|c| (0.0..=illume_scene::limits::MAX_COLOR).contains(c)) {
         return Err(bad());
     }
     Ok(Background::Color(color))

@@ -7,16 +7,19 @@
 //! file ([`file`]), and the OBJ/MTL ([`obj`], [`mtl`]) and glTF 2.0 ([`gltf`]) loaders
 //! ([`load`]); the names users pick models by ([`names`]) and the overrides every front
 //! end fills ([`overrides`]).
-//! All validation of user input happens here; what leaves this crate is valid.
+//! All validation of user input happens here; what leaves this crate is valid. What a file
+//! may make illume read is confined to its own folder ([`confine`]).
 
 #![forbid(unsafe_code)]
 
 pub mod builtin;
 pub mod camera;
+pub mod confine;
 pub mod environment;
 pub mod error;
 pub mod file;
 pub mod gltf;
+pub mod limits;
 pub mod load;
 pub mod mesh;
 pub mod mtl;

@@ -57,17 +57,28 @@ pub fn open(input: &str, detail: Option<u32>) -> Result<Scene, InputError> {
         return Ok(Scene::single(input, mesh));
     }
     let path = Path::new(input);
-    match FileKind::of(path) {
-        Some(FileKind::Scene) => crate::file::load_scene(path),
-        Some(_) => {
-            let imported = load_file(path)?;
-            Ok(scene_of(imported))
-        }
+    let scene = match FileKind::of(path) {
+        Some(FileKind::Scene) => crate::file::load_scene(path)?,
+        Some(_) => scene_of(load_file(path)?),
         None => Err(InputError::new(format!(
             "'{input}' is neither a built-in mesh ({}) nor a file illume reads (.toml, .obj, .gltf, .glb)",
             builtin::NAMES.join(", ")
-        ))),
+        )))?,
+    };
+    // Without a camera the scene is framed: coordinates too large for that are the file's
+    // problem, reported with it.
+    if scene.camera.is_none() {
+        scene.camera_or_framing(1.0).validate().map_err(|e| {
+            InputError::in_file(
+                path,
+                format!(
+                    "the objects cannot be framed ({}): are its coordinates too large (beyond about ±1e18)?",
+                    e.message
+                ),
+            )
+        })?;
     }
+    Ok(scene)
 }
 
 /// The scene for a mesh file: its lights and camera when it has lights; without lights,
@@ -106,7 +117,8 @@ pub fn scene_of(imported: Imported) -> Scene {
 }
 
 /// The objects a scene file's `mesh = "..."` names: a built-in mesh (one object with the
-/// default material), or a mesh file relative to `base_dir`. Lights and cameras of the file
+/// default material), or a mesh file relative to `base_dir` and inside it
+/// ([`crate::confine`]). Lights and cameras of the file
 /// are returned too; the scene file ignores them.
 pub fn mesh_objects(spec: &str, detail: Option<u32>, base_dir: &Path) -> Result<Imported, InputError> {
     if let Some(mesh) = builtin::by_name(spec, detail.map_or(Detail::Default, Detail::Level)) {
@@ -118,9 +130,11 @@ pub fn mesh_objects(spec: &str, detail: Option<u32>, base_dir: &Path) -> Result<
     let path: PathBuf = base_dir.join(spec);
     match FileKind::of(&path) {
         Some(FileKind::Obj) | Some(FileKind::Gltf) => {
-            if !path.is_file() {
+            if !path.exists() {
                 return Err(InputError::new(format!("{}: no such file", path.display())));
             }
+            // Only a regular file in the scene file's folder (see `crate::confine`).
+            crate::confine::resolve(base_dir, spec).map_err(InputError::new)?;
             load_file(&path)
         }
         Some(FileKind::Scene) => Err(InputError::new("a scene file cannot be used as a mesh")),

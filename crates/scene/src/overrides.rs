@@ -160,7 +160,7 @@ pub struct Overrides {
     pub outline: Option<bool>,
     /// Outline width in output pixels, in (0, [`MAX_OUTLINE_WIDTH`]].
     pub outline_width: Option<f32>,
-    /// Outline colour, linear, each channel finite and ≥ 0.
+    /// Outline colour, linear, each channel finite, ≥ 0 and ≤ [`MAX_COLOR`](crate::limits::MAX_COLOR).
     pub outline_color: Option<Rgb>,
     /// Outline crease angle in degrees, in (0, 180).
     pub outline_crease: Option<f32>,
@@ -185,12 +185,13 @@ pub fn in_range(x: f32, lo: f32, hi: f32, open: (bool, bool), unit: &str) -> Res
     Err(format!("must be in {l}{lo}, {hi_text}{r}{unit}, not {x}"))
 }
 
-/// `Ok` if every channel of `c` is finite and ≥ 0.
+/// `Ok` if every channel of `c` is finite, ≥ 0 and ≤ [`MAX_COLOR`](crate::limits::MAX_COLOR).
 pub fn valid_color(c: [f32; 3]) -> Result<Rgb, String> {
-    if c.iter().all(|v| v.is_finite() && *v >= 0.0) {
+    let max = crate::limits::MAX_COLOR;
+    if c.iter().all(|v| (0.0..=max).contains(v)) {
         Ok(Rgb::new(c[0], c[1], c[2]))
     } else {
-        Err(format!("a colour's channels must be finite and ≥ 0, not {c:?}"))
+        Err(format!("a colour's channels must be finite, ≥ 0 and ≤ {max:e}, not {c:?}"))
     }
 }
 
@@ -475,7 +476,7 @@ mod tests {
         bad(
             Overrides { outline_color: Some(Rgb::new(1.0, -1.0, 0.0)), ..Default::default() },
             "--outlinecolor",
-            "finite and ≥ 0",
+            "finite, ≥ 0 and ≤ 1e6",
         );
         // Checks that depend on the object: the red index of the showcase's materials
         // (ior 1.5), and the gaps of three even bands (1/3).

@@ -4,6 +4,7 @@ use super::line_of;
 use super::schema::*;
 use crate::camera::Camera;
 use crate::error::InputError;
+use crate::limits::MAX_INTENSITY;
 use crate::load::{self, Imported};
 use crate::names::{union_edges, union_terms, LightKind, Named};
 use crate::outline::Outline;
@@ -112,13 +113,8 @@ pub fn scene(def: SceneDef, cx: &Ctx) -> Result<Scene, InputError> {
     };
     let environment = match &def.environment {
         Some(e) => {
-            let spec = e.get_ref();
-            let spec = if spec == "procedural" {
-                spec.clone()
-            } else {
-                cx.path.parent().unwrap_or(Path::new("")).join(spec).to_string_lossy().into_owned()
-            };
-            let env = crate::environment::load(&spec, size).map_err(|err| {
+            let base = crate::confine::folder_of(cx.path);
+            let env = crate::environment::load_in(e.get_ref(), size, base).map_err(|err| {
                 let line = line_of(cx.text, e.span().start);
                 if err.path.is_none() {
                     InputError::at_line(cx.path, line, format!("'environment': {}", err.message))
@@ -283,7 +279,7 @@ fn light(l: &S<LightDef>, key: &str, cx: &Ctx) -> Result<Light, InputError> {
         None => Rgb::WHITE,
     };
     if let Some(i) = &l.intensity {
-        color *= cx.ranged(i, &k("intensity"), 0.0, f32::INFINITY, (false, true), "")?;
+        color *= cx.ranged(i, &k("intensity"), 0.0, MAX_INTENSITY, (false, false), "")?;
     }
     let required = |v: &Option<S<Vec3Def>>, name: &str| -> Result<S<Vec3Def>, InputError> {
         v.clone().ok_or_else(|| cx.err(span.clone(), &k(name), format!("{what} needs a {name}")))
