@@ -29,7 +29,7 @@ pub const TONE_MAPPING: FigureSpec = FigureSpec {
               Reinhard c/(1+c), the ACES fit, Khronos PBR Neutral and AgX.",
     columns: 3,
     panel_count: 6,
-    build: build,
+    build: build_panels,
 };
 
 /// The panels: (label, exposure in EV, operator).
@@ -42,7 +42,7 @@ pub const PANELS: [(&str, f32, ToneMap); 6] = [
     ("agx", 0.0, ToneMap::Agx),
 ];
 
-fn build(opts: &Options, tick: &dyn Fn()) -> Result<Vec<Panel>, InputError> {
+fn build_panels(opts: &Options, tick: &dyn Fn()) -> Result<Vec<Panel>, InputError> {
     let sun = Directional::new(Vec3::new(0.45, -1.0, -0.55), Rgb::splat(3.0));
     let lamp = Point {
         attenuation: Attenuation::InverseSquare { range: None },
