@@ -576,7 +576,7 @@ pub(crate) fn for_each_covered(e: &Edges, rect: [i32; 4], mut f: impl FnMut(i32,
         let mut ev = row;
         for x in x0..=x1 {
             if (ev[0] | ev[1] | ev[2]) >= 0 {
-                f(x, y, [ev[0] as f32 * e.inv_area2, ev[1] as f32 * e.inv_area2, ev[2] as f32 * e.inv_area2]);
+                f(x, y, e.weights(ev));
             }
             ev[0] += e.step_x[0];
             ev[1] += e.step_x[1];
@@ -788,6 +788,7 @@ fn raster_tile<S: Shader, K: Sink<S>>(
             let lane_step: [I32x8; 3] =
                 std::array::from_fn(|k| lane_index * I32x8::splat(e.step_x[k] as i32));
             let inv_area2 = F32x8::splat(e.inv_area2);
+            let bias = e.bias.map(I32x8::splat);
             let sz = s.z.map(F32x8::splat);
             let siw = s.inv_w.map(F32x8::splat);
             let mut row = e.at(x0, y0);
@@ -809,7 +810,8 @@ fn raster_tile<S: Shader, K: Sink<S>>(
                     if inside == 0 {
                         continue;
                     }
-                    let l = ev.map(|v| v.round_float() * inv_area2);
+                    // The fill-rule bias added back: weights that sum to one (Edges::weights).
+                    let l: [F32x8; 3] = std::array::from_fn(|k| (ev[k] + bias[k]).round_float() * inv_area2);
                     let z = l[0] * sz[0] + l[1] * sz[1] + l[2] * sz[2];
                     let d = match depth.get(at..at + LANES) {
                         Some(d) => F32x8::new(d.try_into().expect("eight lanes")),

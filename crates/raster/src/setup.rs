@@ -12,6 +12,14 @@
 //! a top or left edge (the top-left rule, as Direct3D and OpenGL implementations use): two
 //! triangles that share an edge then cover every pixel along it exactly once, with no crack
 //! and no double hit. `E_i / (E_0 + E_1 + E_2)` are the screen-space barycentric coordinates.
+//!
+//! The fill rule is folded into the stored edge values as a bias (`E_i − 1` on an edge that
+//! is neither top nor left, so that inside is `≥ 0` for every edge). The bias decides
+//! coverage only: [`Edges::weights`] adds it back before dividing by `2·area`, so the
+//! weights that interpolate depth and every attribute are the true barycentrics, which sum
+//! to one. (Weighting with the biased values would sum to `1 − k/(2·area)` for `k` such
+//! edges and pull depth towards the eye by `z·k/(2·area)`: for sub-pixel triangles enough to
+//! let thin hidden faces win the depth test.)
 
 /// Bits of sub-pixel precision.
 pub const SUBPIXEL_BITS: u32 = 8;
@@ -30,6 +38,9 @@ pub struct Edges {
     /// E_i at the centre of pixel (0, 0), with the fill-rule bias folded in: inside is
     /// `E_i ≥ 0` for every i.
     pub origin: [i64; 3],
+    /// The fill-rule bias of each edge: 1 for an edge that is neither top nor left, else 0.
+    /// `origin[i] + bias[i]` (and likewise at any pixel) is the true edge value E_i.
+    pub bias: [i32; 3],
     /// `1 / (2·area)` in fixed-point units: turns E_i into barycentric coordinates.
     pub inv_area2: f32,
     /// Inclusive pixel bounding box, clamped to the viewport: (x0, y0, x1, y1).
@@ -74,6 +85,7 @@ impl Edges {
         let mut step_x = [0; 3];
         let mut step_y = [0; 3];
         let mut origin = [0; 3];
+        let mut bias = [0; 3];
         for i in 0..3 {
             let (j, k) = ((i + 1) % 3, (i + 2) % 3);
             let dx = p[k][0] - p[j][0];
@@ -83,7 +95,8 @@ impl Edges {
             // Positive area with y down is clockwise on screen: a top edge runs right
             // (dy = 0, dx > 0), a left edge runs up (dy < 0).
             let top_left = (dy == 0 && dx > 0) || dy < 0;
-            origin[i] = if top_left { e0 } else { e0 - 1 };
+            bias[i] = i32::from(!top_left);
+            origin[i] = e0 - bias[i] as i64;
             step_x[i] = -dy * ONE;
             step_y[i] = dx * ONE;
         }
@@ -91,10 +104,23 @@ impl Edges {
             step_x,
             step_y,
             origin,
+            bias,
             inv_area2: 1.0 / area2 as f32,
             bbox: [x0 as i32, y0 as i32, x1 as i32, y1 as i32],
             swapped,
         })
+    }
+
+    /// Screen-space barycentric coordinates from the biased edge values `ev` of a pixel
+    /// ([`Edges::at`]): the bias added back, so they sum to one (up to rounding) whatever
+    /// the fill rule did, and are ≥ 0 at every covered pixel.
+    #[inline(always)]
+    pub fn weights(&self, ev: [i64; 3]) -> [f32; 3] {
+        [
+            (ev[0] + self.bias[0] as i64) as f32 * self.inv_area2,
+            (ev[1] + self.bias[1] as i64) as f32 * self.inv_area2,
+            (ev[2] + self.bias[2] as i64) as f32 * self.inv_area2,
+        ]
     }
 
     /// The (biased) edge values at the centre of pixel (x, y).

@@ -4,6 +4,7 @@
 mod analytic;
 mod aov;
 mod assets;
+mod depth;
 mod determinism;
 mod environment;
 mod golden;
