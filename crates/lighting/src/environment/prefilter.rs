@@ -12,26 +12,33 @@
 //! makes a constant environment come out exactly constant, and the mean over the sphere is
 //! kept (the lobe is symmetric and normalized).
 //!
-//! **Exponent ↔ level.** Eight levels, k = 0..7, with exponents 16384, 4096, 1024, 256, 64,
-//! 16, 4, 1: each level's lobe is twice as wide as the one before (the width goes as 1/√n),
-//! like a mip chain. A material's glossiness g ∈ [0, 1] picks the level
+//! **Exponent ↔ level.** The lod runs from 0 to 7: a material's glossiness g ∈ [0, 1] picks
 //! `lod = 7·(1 − g)`, so `n = 4^(7g)`; an exponent n picks `lod = log4(16384 / n)` clamped to
-//! [0, 7]. A fractional lod blends the two nearest levels linearly (trilinear filtering).
+//! [0, 7]. Each lod step widens the lobe twice (the width goes as 1/√n), like a mip chain.
+//! There are [`LEVELS_PER_LOD`] = 2 stored levels per lod step, 15 in all, level k for
+//! `n_k = 2^(14 − k)` (16384, 8192, …, 2, 1) at lod k/2, and a lod between two levels
+//! blends them linearly (trilinear filtering). Blending lobes four exponents apart (one
+//! level per lod) was the largest error: a mixture of the cos^64 and cos^256 results is not
+//! the cos^128 one, and on a high-contrast map it missed the brute-force sum by up to 1.4
+//! 8-bit levels on average; lobes two exponents apart, with the finer output and sampling
+//! below, stay within one level at every n up to 1024 (the tests check).
 //!
-//! **Level sizes.** A level's face has texels about as wide as its lobe's half width at half
-//! maximum θ½ = acos(0.5^(1/n)): `size_k = clamp(next_pow2(2/θ½), 8, base size)`, i.e. 256,
-//! 128, 64, 32, 16, 8, 8, 8 for a base of 256 or more; bilinear filtering of the smooth,
-//! filtered signal needs no finer grid. So the cost is bounded by the lobes, not by the
-//! base size.
+//! **Level sizes.** A level's face has two texels per half width at half maximum of its
+//! lobe, θ½ = acos(0.5^(1/n)): `size_k = clamp(next_pow2(4/θ½), 8, base size)`, i.e. 256,
+//! 256, 256, 256, 128, 128, 64, 64, 32, 32, 16, 16, 8, 8, 8 for a base of 256 or more;
+//! bilinear filtering of the filtered signal needs no finer grid (one texel per θ½ added up
+//! to a quarter of a level of error on sharp edges). So the cost is bounded by the lobes, not by the base size.
 //!
 //! **Integration.** Narrow lobes (support under 40°) are integrated on a regular grid in the
 //! plane tangent to the sphere at R: the point (a, b) of the plane at distance 1 is the
 //! direction ω = (R + aT + bB)/√(1 + a² + b²), with cos θ = 1/√(1 + a² + b²) and solid angle
 //! `dω = da db / (1 + a² + b²)^(3/2)`, so each grid point weighs `(1 + a² + b²)^(−(n+3)/2)`,
 //! the same for every R of a level: the weights are computed once per level and no power is
-//! taken per sample. The grid spacing is θ½ / 1.5, the lobe is cut where its weight drops
-//! below 1% of the peak (the weights are renormalized), and each sample is a seamless bilinear lookup into the coarsest
-//! level of the box mip chain whose texels are no wider than the spacing. Wide lobes (n ≤ 16)
+//! taken per sample. Each sample is a seamless bilinear lookup into the coarsest level of the
+//! box mip chain whose texels are no wider than θ½ / 2, and the grid spacing is θ½ / 2 or that
+//! level's texel width if smaller, so that every source texel gets a sample (a coarser grid
+//! over a finer mip aliased: up to 0.9 levels of error). The lobe is cut where its weight
+//! drops below 1% of the peak (the weights are renormalized). Wide lobes (n ≤ 16)
 //! are summed over every texel of a small mip level (16² to 32² per face), each weighted by
 //! `max(0, ω·R)^n · Ω_texel`. Levels are computed in parallel (rayon), once per environment.
 
@@ -40,25 +47,33 @@ use crate::Rgb;
 use glam::Vec3;
 use rayon::prelude::*;
 
-/// Number of pre-filtered levels.
-pub const LEVELS: usize = 8;
-/// The largest lod, `LEVELS − 1`.
-pub const MAX_LOD: f32 = (LEVELS - 1) as f32;
+/// Stored levels per lod step (per factor 4 of the exponent).
+pub const LEVELS_PER_LOD: usize = 2;
+/// The largest lod (exponent 1).
+pub const MAX_LOD: f32 = 7.0;
+/// Number of pre-filtered levels: `7 · LEVELS_PER_LOD + 1`, exponents 2^14 down to 1.
+pub const LEVELS: usize = 7 * LEVELS_PER_LOD + 1;
 /// Weights below this fraction of the lobe's peak are left out.
 const CUTOFF: f32 = 1e-2;
 /// Output texels per half width at half maximum of the lobe (at a face centre).
-const OUTPUT_TEXELS_PER_HALF_WIDTH: f32 = 1.0;
+const OUTPUT_TEXELS_PER_HALF_WIDTH: f32 = 2.0;
 /// Grid samples per half width at half maximum of the lobe.
-const SAMPLES_PER_HALF_WIDTH: f32 = 1.5;
+const SAMPLES_PER_HALF_WIDTH: f32 = 2.0;
 /// Lobes whose support is wider than this (radians) are summed over every texel.
 const WIDE: f32 = 40.0 * std::f32::consts::PI / 180.0;
 /// The range of face sizes summed over for wide lobes.
 const WIDE_SOURCE: (usize, usize) = (16, 32);
 
-/// The exponent n of level `k`: `4^(7 − k)`.
+/// The exponent n of level `k`: `2^(14 − k)` (= `4^(7 − lod)` at its lod).
 #[inline]
 pub fn level_exponent(k: usize) -> f32 {
-    4f32.powi((LEVELS - 1 - k.min(LEVELS - 1)) as i32)
+    2f32.powi((LEVELS - 1 - k.min(LEVELS - 1)) as i32)
+}
+
+/// The lod of level `k`: `k / LEVELS_PER_LOD`.
+#[inline]
+pub fn level_lod(k: usize) -> f32 {
+    k.min(LEVELS - 1) as f32 / LEVELS_PER_LOD as f32
 }
 
 /// The lod for glossiness `g` ∈ [0, 1]: `7·(1 − g)`.
@@ -103,7 +118,8 @@ impl Prefiltered {
         Prefiltered { levels }
     }
 
-    /// The pre-filtered levels.
+    /// The pre-filtered levels: level k for exponent [`level_exponent`]`(k)`, at lod
+    /// [`level_lod`]`(k)`.
     pub fn levels(&self) -> &[CubeMap] {
         &self.levels
     }
@@ -112,9 +128,9 @@ impl Prefiltered {
     /// each sampled bilinearly (seamless), blended linearly.
     #[inline]
     pub fn sample(&self, d: Vec3, lod: f32) -> Rgb {
-        let lod = lod.clamp(0.0, MAX_LOD);
-        let k = (lod as usize).min(LEVELS - 2);
-        let f = lod - k as f32;
+        let x = lod.clamp(0.0, MAX_LOD) * LEVELS_PER_LOD as f32;
+        let k = (x as usize).min(LEVELS - 2);
+        let f = x - k as f32;
         let a = self.levels[k].sample(d);
         if f <= 0.0 {
             return a;
@@ -167,7 +183,8 @@ fn prefilter_level(mips: &[CubeMap], n: f32) -> CubeMap {
     let rows: Vec<(Face, usize)> = Face::ALL.iter().flat_map(|&f| (0..size).map(move |j| (f, j))).collect();
     let texels: Vec<Vec<Rgb>> = if support <= WIDE {
         let source = mip_at_least(mips, (2.0 / spacing).ceil() as usize);
-        let kernel = tangent_kernel(n, spacing);
+        // At least one sample per source texel (a face-centre texel spans 2/size).
+        let kernel = tangent_kernel(n, spacing.min(2.0 / source.size() as f32));
         rows.par_iter()
             .map(|&(face, j)| {
                 (0..size)
@@ -279,12 +296,14 @@ mod tests {
     #[test]
     fn exponents_and_lods_correspond() {
         assert_eq!(level_exponent(0), 16384.0);
-        assert_eq!(level_exponent(7), 1.0);
+        assert_eq!(level_exponent(LEVELS - 1), 1.0);
+        assert_eq!(level_exponent(2), 4096.0);
+        assert_eq!(level_lod(LEVELS - 1), MAX_LOD);
         assert_eq!(lod_for_glossiness(1.0), 0.0);
         assert_eq!(lod_for_glossiness(0.0), 7.0);
         for k in 0..LEVELS {
-            assert!((lod_for_exponent(level_exponent(k)) - k as f32).abs() < 1e-5);
-            let g = 1.0 - k as f32 / MAX_LOD;
+            assert!((lod_for_exponent(level_exponent(k)) - level_lod(k)).abs() < 1e-5);
+            let g = 1.0 - level_lod(k) / MAX_LOD;
             assert!((exponent_for_glossiness(g) / level_exponent(k) - 1.0).abs() < 1e-4);
         }
         assert_eq!(lod_for_exponent(1e9), 0.0);
@@ -334,7 +353,7 @@ mod tests {
             let c_n = (n + 1.0) / (n + 2.0);
             for d in dirs {
                 let r = d.normalize();
-                let got = p.sample(r, k as f32);
+                let got = p.sample(r, level_lod(k));
                 let expect = Rgb::new(1.0 + c_n * r.x, 1.0 + c_n * r.y, 1.0 + c_n * r.z);
                 assert!((got - expect).max_channel().abs() < 0.01, "n = {n}, R = {r}: {got:?} vs {expect:?}");
             }
@@ -369,6 +388,67 @@ mod tests {
             let err = (m - mean).max_channel().abs() / mean.max_channel();
             assert!(err < 0.01, "level {k}: mean {m:?} vs {mean:?}");
         }
+    }
+
+    /// A high-contrast LDR map, stored in 8 bits: each face's own hue with dark lines every
+    /// 22.5° of latitude and longitude (a quarter of the brightness, a texel or two wide),
+    /// like the reference renderer's procedural test environment.
+    fn grid_map(size: usize) -> CubeMap {
+        CubeMap::from_fn(size, |d| {
+            let u = d.normalize();
+            let base = Vec3::splat(0.5) + 0.5 * u;
+            let lat = u.y.clamp(-1.0, 1.0).asin().to_degrees();
+            let lon = u.x.atan2(u.z).to_degrees();
+            let step = 22.5f32;
+            let dlat = (lat - step * (lat / step).round()).abs();
+            let dlon = (lon - step * (lon / step).round()).abs() * lat.to_radians().cos();
+            let w = (90.0 / size as f32).max(1.0);
+            let c = if dlat < w || dlon < w { 0.25 * base } else { base };
+            let q = |x: f32| (255.0 * x).round() / 255.0;
+            Rgb::new(q(c.x), q(c.y), q(c.z))
+        })
+    }
+
+    /// Directions spread evenly over the sphere (a Fibonacci lattice).
+    fn sphere_directions(count: usize) -> Vec<Vec3> {
+        let golden = std::f32::consts::PI * (3.0 - 5f32.sqrt());
+        (0..count)
+            .map(|i| {
+                let y = 1.0 - 2.0 * (i as f32 + 0.5) / count as f32;
+                let r = (1.0 - y * y).sqrt();
+                let phi = golden * i as f32;
+                Vec3::new(r * phi.cos(), y, r * phi.sin())
+            })
+            .collect()
+    }
+
+    /// The lookup against the brute-force sum over every texel of the base map, on a
+    /// high-contrast LDR map, for exponents at and between the levels up to 1024: the mean
+    /// error is at most one 8-bit level (1/255) per channel.
+    #[test]
+    fn glossy_lookups_are_within_one_level_of_brute_force_on_a_high_contrast_map() {
+        let env = Environment::new(grid_map(96));
+        let reference = LobeReference::new(env.base());
+        let p = env.prefiltered();
+        let dirs = sphere_directions(64);
+        let mut report = String::new();
+        let mut worst = 0.0f64;
+        for n in [1.0, 3.0, 8.0, 16.0, 40.0, 64.0, 100.0, 128.0, 256.0, 400.0, 512.0, 700.0, 1024.0f32] {
+            let lod = lod_for_exponent(n);
+            let errors: Vec<f64> = dirs
+                .par_iter()
+                .map(|&d| {
+                    let want = reference.integral(d, n);
+                    let got = p.sample(d, lod);
+                    (got - want).to_array().iter().map(|e| 255.0 * e.abs() as f64).sum::<f64>() / 3.0
+                })
+                .collect();
+            let mean = errors.iter().sum::<f64>() / errors.len() as f64;
+            worst = worst.max(mean);
+            report += &format!("n = {n}: mean {mean:.3} levels\n");
+        }
+        println!("{report}");
+        assert!(worst <= 1.0, "mean error above one level:\n{report}");
     }
 
     #[test]
