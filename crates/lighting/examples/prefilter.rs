@@ -3,6 +3,7 @@
 //! over the whole environment, for several exponents (at and between the levels).
 //!
 //! `cargo run --release -p illume-lighting --example prefilter [RUNS] [DIRECTIONS]`
+//! (`DIRECTIONS` 0: the pre-filter times only)
 
 use glam::Vec3;
 use illume_lighting::environment::prefilter::{lod_for_exponent, LobeReference};
@@ -36,6 +37,9 @@ fn main() {
         );
     }
 
+    if dirs == 0 {
+        return;
+    }
     // Error of the lookup against brute force: the procedural environment (hard edges: the
     // HDR sun and the grid lines), and a smooth one (no edges), both at 256².
     let smooth =

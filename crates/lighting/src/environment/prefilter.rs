@@ -15,17 +15,19 @@
 //! **Exponent ↔ level.** The lod runs from 0 to 7: a material's glossiness g ∈ [0, 1] picks
 //! `lod = 7·(1 − g)`, so `n = 4^(7g)`; an exponent n picks `lod = log4(16384 / n)` clamped to
 //! [0, 7]. Each lod step widens the lobe twice (the width goes as 1/√n), like a mip chain.
-//! There are [`LEVELS_PER_LOD`] = 2 stored levels per lod step, 15 in all, level k for
-//! `n_k = 2^(14 − k)` (16384, 8192, …, 2, 1) at lod k/2, and a lod between two levels
-//! blends them linearly (trilinear filtering). Blending lobes four exponents apart (one
-//! level per lod) was the largest error: a mixture of the cos^64 and cos^256 results is not
-//! the cos^128 one, and on a high-contrast map it missed the brute-force sum by up to 1.4
-//! 8-bit levels on average; lobes two exponents apart, with the finer output and sampling
-//! below, stay within one level at every n up to 1024 (the tests check).
+//! [`LEVELS`] = 13 levels are stored, at the lods [`LEVEL_LODS`]: one per step for the sharp
+//! lobes (n = 16384, 4096, 1024) and two per step from n = 1024 down (512, 256, …, 2, 1),
+//! level k for `n_k = 4^(7 − lod_k)`; a lod between two levels blends them linearly
+//! (trilinear filtering). Blending lobes four exponents apart was the largest error: a
+//! mixture of the cos^64 and cos^256 results is not the cos^128 one, and on a high-contrast
+//! map it missed the brute-force sum by up to 1.4 8-bit levels on average; lobes a factor 2
+//! apart, with the finer output below, stay within one level at every n up to 1024 (the
+//! tests check). Above n = 1024 (glossiness over 5/7) the lobes are a few base texels wide
+//! and their levels at the base's size dominate the cost, so they keep one level per step.
 //!
 //! **Level sizes.** A level's face has two texels per half width at half maximum of its
 //! lobe, θ½ = acos(0.5^(1/n)): `size_k = clamp(next_pow2(4/θ½), 8, base size)`, i.e. 256,
-//! 256, 256, 256, 128, 128, 64, 64, 32, 32, 16, 16, 8, 8, 8 for a base of 256 or more;
+//! 256, 128, 128, 64, 64, 32, 32, 16, 16, 8, 8, 8 for a base of 256 or more;
 //! bilinear filtering of the filtered signal needs no finer grid (one texel per θ½ added up
 //! to a quarter of a level of error on sharp edges). So the cost is bounded by the lobes, not by the base size.
 //!
@@ -35,7 +37,7 @@
 //! `dω = da db / (1 + a² + b²)^(3/2)`, so each grid point weighs `(1 + a² + b²)^(−(n+3)/2)`,
 //! the same for every R of a level: the weights are computed once per level and no power is
 //! taken per sample. Each sample is a seamless bilinear lookup into the coarsest level of the
-//! box mip chain whose texels are no wider than θ½ / 2, and the grid spacing is θ½ / 2 or that
+//! box mip chain whose texels are no wider than θ½ / 1.5, and the grid spacing is θ½ / 1.5 or that
 //! level's texel width if smaller, so that every source texel gets a sample (a coarser grid
 //! over a finer mip aliased: up to 0.9 levels of error). The lobe is cut where its weight
 //! drops below 1% of the peak (the weights are renormalized). Wide lobes (n ≤ 16)
@@ -47,33 +49,33 @@ use crate::Rgb;
 use glam::Vec3;
 use rayon::prelude::*;
 
-/// Stored levels per lod step (per factor 4 of the exponent).
-pub const LEVELS_PER_LOD: usize = 2;
 /// The largest lod (exponent 1).
 pub const MAX_LOD: f32 = 7.0;
-/// Number of pre-filtered levels: `7 · LEVELS_PER_LOD + 1`, exponents 2^14 down to 1.
-pub const LEVELS: usize = 7 * LEVELS_PER_LOD + 1;
+/// The lod of each stored level: one per step up to lod 2 (n = 1024), then two per step.
+pub const LEVEL_LODS: [f32; LEVELS] = [0.0, 1.0, 2.0, 2.5, 3.0, 3.5, 4.0, 4.5, 5.0, 5.5, 6.0, 6.5, 7.0];
+/// Number of pre-filtered levels.
+pub const LEVELS: usize = 13;
 /// Weights below this fraction of the lobe's peak are left out.
 const CUTOFF: f32 = 1e-2;
 /// Output texels per half width at half maximum of the lobe (at a face centre).
 const OUTPUT_TEXELS_PER_HALF_WIDTH: f32 = 2.0;
 /// Grid samples per half width at half maximum of the lobe.
-const SAMPLES_PER_HALF_WIDTH: f32 = 2.0;
+const SAMPLES_PER_HALF_WIDTH: f32 = 1.5;
 /// Lobes whose support is wider than this (radians) are summed over every texel.
 const WIDE: f32 = 40.0 * std::f32::consts::PI / 180.0;
 /// The range of face sizes summed over for wide lobes.
 const WIDE_SOURCE: (usize, usize) = (16, 32);
 
-/// The exponent n of level `k`: `2^(14 − k)` (= `4^(7 − lod)` at its lod).
+/// The exponent n of level `k`: `4^(7 − lod_k)` = `2^(14 − 2·lod_k)`.
 #[inline]
 pub fn level_exponent(k: usize) -> f32 {
-    2f32.powi((LEVELS - 1 - k.min(LEVELS - 1)) as i32)
+    2f32.powi(14 - (2.0 * level_lod(k)) as i32)
 }
 
-/// The lod of level `k`: `k / LEVELS_PER_LOD`.
+/// The lod of level `k` ([`LEVEL_LODS`]).
 #[inline]
 pub fn level_lod(k: usize) -> f32 {
-    k.min(LEVELS - 1) as f32 / LEVELS_PER_LOD as f32
+    LEVEL_LODS[k.min(LEVELS - 1)]
 }
 
 /// The lod for glossiness `g` ∈ [0, 1]: `7·(1 − g)`.
@@ -128,7 +130,9 @@ impl Prefiltered {
     /// each sampled bilinearly (seamless), blended linearly.
     #[inline]
     pub fn sample(&self, d: Vec3, lod: f32) -> Rgb {
-        let x = lod.clamp(0.0, MAX_LOD) * LEVELS_PER_LOD as f32;
+        // The position among the levels: one per lod up to 2, two per lod after.
+        let lod = lod.clamp(0.0, MAX_LOD);
+        let x = if lod <= 2.0 { lod } else { 2.0 + 2.0 * (lod - 2.0) };
         let k = (x as usize).min(LEVELS - 2);
         let f = x - k as f32;
         let a = self.levels[k].sample(d);
@@ -297,7 +301,8 @@ mod tests {
     fn exponents_and_lods_correspond() {
         assert_eq!(level_exponent(0), 16384.0);
         assert_eq!(level_exponent(LEVELS - 1), 1.0);
-        assert_eq!(level_exponent(2), 4096.0);
+        assert_eq!(level_exponent(1), 4096.0);
+        assert_eq!(level_exponent(3), 512.0);
         assert_eq!(level_lod(LEVELS - 1), MAX_LOD);
         assert_eq!(lod_for_glossiness(1.0), 0.0);
         assert_eq!(lod_for_glossiness(0.0), 7.0);
