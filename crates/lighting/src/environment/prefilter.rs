@@ -26,8 +26,9 @@
 //! and their levels at the base's size dominate the cost, so they keep one level per step.
 //!
 //! **Level sizes.** A level's face has two texels per half width at half maximum of its
-//! lobe, θ½ = acos(0.5^(1/n)): `size_k = clamp(next_pow2(4/θ½), 8, base size)`, i.e. 256,
-//! 256, 128, 128, 64, 64, 32, 32, 16, 16, 8, 8, 8 for a base of 256 or more;
+//! lobe, θ½ = acos(0.5^(1/n)), for n ≤ 1024, one above: `size_k = clamp(next_pow2(c/θ½), 8,
+//! base size)` with c = 4 or 2, i.e. 256, 128, 128, 128, 64, 64, 32, 32, 16, 16, 8, 8, 8 for
+//! a base of 256 or more;
 //! bilinear filtering of the filtered signal needs no finer grid (one texel per θ½ added up
 //! to a quarter of a level of error on sharp edges). So the cost is bounded by the lobes, not by the base size.
 //!
@@ -57,7 +58,7 @@ pub const LEVEL_LODS: [f32; LEVELS] = [0.0, 1.0, 2.0, 2.5, 3.0, 3.5, 4.0, 4.5, 5
 pub const LEVELS: usize = 13;
 /// Weights below this fraction of the lobe's peak are left out.
 const CUTOFF: f32 = 1e-2;
-/// Output texels per half width at half maximum of the lobe (at a face centre).
+/// Output texels per half width at half maximum of the lobe (at a face centre), for n ≤ 1024.
 const OUTPUT_TEXELS_PER_HALF_WIDTH: f32 = 2.0;
 /// Grid samples per half width at half maximum of the lobe.
 const SAMPLES_PER_HALF_WIDTH: f32 = 1.5;
@@ -101,7 +102,10 @@ fn half_width(n: f32) -> f32 {
 
 /// The face size of the level with exponent `n` for a base of `base` texels.
 fn level_size(n: f32, base: usize) -> usize {
-    let want = (OUTPUT_TEXELS_PER_HALF_WIDTH * 2.0 / half_width(n)).ceil() as usize;
+    // The sharp levels (above n = 1024, one per lod step) keep one texel per θ½: at two they
+    // would be the base's size or more and cost most of the pre-filter.
+    let per = if n > 1024.0 { 1.0 } else { OUTPUT_TEXELS_PER_HALF_WIDTH };
+    let want = (per * 2.0 / half_width(n)).ceil() as usize;
     want.next_power_of_two().max(8).min(base)
 }
 
