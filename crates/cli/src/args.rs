@@ -405,4 +405,13 @@ pub struct BenchArgs {
     /// Print the results as JSON on stdout instead of a table on stderr.
     #[arg(long)]
     pub json: bool,
+    /// Compare with Mesa's llvmpipe through glref (the path to its binary, see
+    /// shared/peers/glref and scripts/vs-llvmpipe.sh): the standard teapot and a generated
+    /// small-triangle relief in each shading model, the same scene through both, images
+    /// compared, runs interleaved; prints each median and the ratio (threads default 2).
+    #[arg(long, value_name = "GLREF")]
+    pub vs_llvmpipe: Option<PathBuf>,
+    /// With --vs-llvmpipe: rounds of alternating runs (each a median of --frames frames).
+    #[arg(long, default_value_t = 6, value_name = "N")]
+    pub rounds: u32,
 }

@@ -66,6 +66,9 @@ struct Timing {
 
 /// Runs `illume bench`.
 pub fn run(a: &BenchArgs) -> Result<(), Failure> {
+    if let Some(glref) = &a.vs_llvmpipe {
+        return crate::llvmpipe::run(a, glref);
+    }
     if a.frames == 0 {
         return Err(InputError::at_key("--frames", "must be at least 1").into());
     }
@@ -231,12 +234,12 @@ fn standard_cases(suite: BenchSuite, base: RenderSettings, threads: Option<usize
     out
 }
 
-fn teapot(triangles: u64) -> Mesh {
+pub(crate) fn teapot(triangles: u64) -> Mesh {
     builtin::by_name("teapot", Detail::Triangles(triangles)).expect("the teapot is built in")
 }
 
 /// `mesh` alone under `n` lights with Blinn-Phong highlights (the camera is set by [`frame`]).
-fn bench_scene(name: &str, mesh: Mesh, n: usize) -> Scene {
+pub(crate) fn bench_scene(name: &str, mesh: Mesh, n: usize) -> Scene {
     let mut scene = Scene::single(name, mesh);
     scene.lights = lights(n);
     set_specular(&mut scene, Specular::BlinnPhong);
@@ -279,7 +282,11 @@ fn set_specular(scene: &mut Scene, specular: Specular) {
 /// Moves the camera along its viewing direction until the mesh covers about
 /// [`TARGET_COVERAGE`] of the frame (measured on a small render; coverage scales with the
 /// inverse square of the distance).
-fn frame(scene: &mut Scene, settings: &RenderSettings, threads: Option<usize>) -> Result<(), Failure> {
+pub(crate) fn frame(
+    scene: &mut Scene,
+    settings: &RenderSettings,
+    threads: Option<usize>,
+) -> Result<(), Failure> {
     let aspect = settings.width as f32 / settings.height as f32;
     let mut camera = scene.camera_or_framing(aspect);
     let probe = RenderSettings { width: 480, height: (480.0 / aspect).round().max(1.0) as u32, ..*settings };
@@ -358,6 +365,11 @@ fn time_case(case: &Case, warmup: u32, frames: u32) -> Result<Timing, Failure> {
         cpu_ms,
         peak_mib: peak_memory_mib(),
     })
+}
+
+/// The median of some times.
+pub(crate) fn median(times: Vec<f64>) -> f64 {
+    median_and_min(times).0
 }
 
 /// The median and the minimum of some times.

@@ -8,6 +8,7 @@ mod args;
 mod bench;
 mod diff;
 mod gallery;
+mod llvmpipe;
 mod progress;
 mod render;
 mod view;

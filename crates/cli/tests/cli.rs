@@ -167,6 +167,15 @@ fn bad_input_is_refused_with_exit_code_2() {
     refused(&d, &["--eta", "-1"], "--eta");
     refused(&d, &["--ior", "1.5", "--eta", "0.7"], "--eta");
     refused(&d, &["--dispersion", "2", "--ior", "1.5"], "--dispersion");
+    // The llvmpipe comparison checks its reference and its flags before rendering anything.
+    for (args, needle) in [
+        (&["bench", "--vs-llvmpipe", "no-such-glref"][..], "no-such-glref"),
+        (&["bench", "--vs-llvmpipe", "garbage.obj", "--rounds", "0"][..], "--rounds"),
+    ] {
+        let o = illume(args, &d);
+        assert_eq!(o.status.code(), Some(2), "{args:?}: {}", stderr(&o));
+        assert!(stderr(&o).contains(needle), "{args:?}: {}", stderr(&o));
+    }
     // A bad output name is refused before rendering.
     let o = illume(&["render", "-q", "--out", "x.jpg"], &d);
     assert_eq!(o.status.code(), Some(2));
