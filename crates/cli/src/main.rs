@@ -14,6 +14,7 @@ mod display;
 #[cfg(test)]
 mod front_ends;
 mod gallery;
+mod llvmpipe;
 mod pool;
 mod progress;
 mod render;
