@@ -11,7 +11,7 @@
 //! why the lecture's diffuse term is `M * S · max(0, dot(n, l))`. Where n·l ≥ 0 it is the
 //! Phong illumination model's ambient + diffuse, computed the same way, to the bit.
 
-use illume_lighting::{Incident, Material, ReflectionModel, Rgb, Surface};
+use illume_lighting::{Incident, Lane, Material, ReflectionModel, Rgb, Surface, Vector};
 
 /// Ambient plus the unclamped Lambert term; no specular.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -23,9 +23,9 @@ impl ReflectionModel for UnclampedLambert {
         material.ambient * s_ambient
     }
 
-    #[inline]
-    fn direct(&self, material: &Material, surface: &Surface, light: &Incident) -> Rgb {
-        material.diffuse * light.color * surface.normal.dot(light.to_light)
+    #[inline(always)]
+    fn direct<L: Lane>(&self, material: &Material, surface: &Surface<L>, light: &Incident<L>) -> Rgb<L> {
+        Rgb::uniform(material.diffuse) * light.color * surface.normal.dot(light.to_light)
     }
 }
 

@@ -11,18 +11,21 @@
 //! unbounded: lighting sums may exceed 1, and clamping happens only when an image is
 //! written.
 
+use illume_lane::Lane;
 use std::ops::{Add, AddAssign, Mul, MulAssign, Sub};
 
-/// A linear RGB colour (or light colour), one `f32` per channel, unbounded.
+/// A linear RGB colour (or light colour), one `f32` per channel, unbounded; `Rgb<L>` holds
+/// one colour per lane of `L` (the lighting formulas are written once over lanes, see
+/// [`illume_lane`]).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 #[repr(C)]
-pub struct Rgb {
+pub struct Rgb<L = f32> {
     /// Red.
-    pub r: f32,
+    pub r: L,
     /// Green.
-    pub g: f32,
+    pub g: L,
     /// Blue.
-    pub b: f32,
+    pub b: L,
 }
 
 impl Rgb {
@@ -61,12 +64,6 @@ impl Rgb {
         Rgb::new(self.r.clamp(0.0, 1.0), self.g.clamp(0.0, 1.0), self.b.clamp(0.0, 1.0))
     }
 
-    /// `self·(1 - t) + other·t`.
-    #[inline]
-    pub fn lerp(self, other: Rgb, t: f32) -> Rgb {
-        self + (other - self) * t
-    }
-
     /// The largest channel.
     #[inline]
     pub fn max_channel(self) -> f32 {
@@ -78,36 +75,75 @@ impl Rgb {
     pub fn is_finite(self) -> bool {
         self.r.is_finite() && self.g.is_finite() && self.b.is_finite()
     }
+}
+
+impl<L: Lane> Rgb<L> {
+    /// `c` in every lane.
+    #[inline(always)]
+    pub fn uniform(c: Rgb) -> Rgb<L> {
+        Rgb { r: L::splat(c.r), g: L::splat(c.g), b: L::splat(c.b) }
+    }
+
+    /// Black in every lane.
+    #[inline(always)]
+    pub fn black() -> Rgb<L> {
+        Rgb::uniform(Rgb::BLACK)
+    }
+
+    /// `t` where `m`, else `f`.
+    #[inline(always)]
+    pub fn select(m: L::Mask, t: Rgb<L>, f: Rgb<L>) -> Rgb<L> {
+        Rgb { r: L::select(m, t.r, f.r), g: L::select(m, t.g, f.g), b: L::select(m, t.b, f.b) }
+    }
+
+    /// The colour of lane `i`.
+    #[inline(always)]
+    pub fn lane(self, i: usize) -> Rgb {
+        Rgb::new(self.r.lane(i), self.g.lane(i), self.b.lane(i))
+    }
+
+    /// Lane `i` from `f(i)`.
+    #[inline(always)]
+    pub fn from_fn(mut f: impl FnMut(usize) -> Rgb) -> Rgb<L> {
+        let c: [Rgb; illume_lane::LANES] = std::array::from_fn(|k| if k < L::N { f(k) } else { Rgb::BLACK });
+        Rgb { r: L::from_fn(|k| c[k].r), g: L::from_fn(|k| c[k].g), b: L::from_fn(|k| c[k].b) }
+    }
+
+    /// `self·(1 - t) + other·t`.
+    #[inline]
+    pub fn lerp(self, other: Rgb<L>, t: L) -> Rgb<L> {
+        self + (other - self) * t
+    }
 
     /// Rec. 709 relative luminance, `0.2126 R + 0.7152 G + 0.0722 B`.
     #[inline]
-    pub fn luminance(self) -> f32 {
-        0.2126 * self.r + 0.7152 * self.g + 0.0722 * self.b
+    pub fn luminance(self) -> L {
+        L::splat(0.2126) * self.r + L::splat(0.7152) * self.g + L::splat(0.0722) * self.b
     }
 }
 
 /// The lecture's colour multiplication `S * M`, channel by channel.
-impl Mul<Rgb> for Rgb {
-    type Output = Rgb;
+impl<L: Lane> Mul<Rgb<L>> for Rgb<L> {
+    type Output = Rgb<L>;
     #[inline]
-    fn mul(self, m: Rgb) -> Rgb {
-        Rgb::new(self.r * m.r, self.g * m.g, self.b * m.b)
+    fn mul(self, m: Rgb<L>) -> Rgb<L> {
+        Rgb { r: self.r * m.r, g: self.g * m.g, b: self.b * m.b }
     }
 }
 
-impl MulAssign<Rgb> for Rgb {
+impl<L: Lane> MulAssign<Rgb<L>> for Rgb<L> {
     #[inline]
-    fn mul_assign(&mut self, m: Rgb) {
+    fn mul_assign(&mut self, m: Rgb<L>) {
         *self = *self * m;
     }
 }
 
 /// Scaling by a scalar, e.g. `M * S · max(0, n·l)`.
-impl Mul<f32> for Rgb {
-    type Output = Rgb;
+impl<L: Lane> Mul<L> for Rgb<L> {
+    type Output = Rgb<L>;
     #[inline]
-    fn mul(self, s: f32) -> Rgb {
-        Rgb::new(self.r * s, self.g * s, self.b * s)
+    fn mul(self, s: L) -> Rgb<L> {
+        Rgb { r: self.r * s, g: self.g * s, b: self.b * s }
     }
 }
 
@@ -119,33 +155,33 @@ impl Mul<Rgb> for f32 {
     }
 }
 
-impl MulAssign<f32> for Rgb {
+impl<L: Lane> MulAssign<L> for Rgb<L> {
     #[inline]
-    fn mul_assign(&mut self, s: f32) {
+    fn mul_assign(&mut self, s: L) {
         *self = *self * s;
     }
 }
 
-impl Add for Rgb {
-    type Output = Rgb;
+impl<L: Lane> Add for Rgb<L> {
+    type Output = Rgb<L>;
     #[inline]
-    fn add(self, o: Rgb) -> Rgb {
-        Rgb::new(self.r + o.r, self.g + o.g, self.b + o.b)
+    fn add(self, o: Rgb<L>) -> Rgb<L> {
+        Rgb { r: self.r + o.r, g: self.g + o.g, b: self.b + o.b }
     }
 }
 
-impl AddAssign for Rgb {
+impl<L: Lane> AddAssign for Rgb<L> {
     #[inline]
-    fn add_assign(&mut self, o: Rgb) {
+    fn add_assign(&mut self, o: Rgb<L>) {
         *self = *self + o;
     }
 }
 
-impl Sub for Rgb {
-    type Output = Rgb;
+impl<L: Lane> Sub for Rgb<L> {
+    type Output = Rgb<L>;
     #[inline]
-    fn sub(self, o: Rgb) -> Rgb {
-        Rgb::new(self.r - o.r, self.g - o.g, self.b - o.b)
+    fn sub(self, o: Rgb<L>) -> Rgb<L> {
+        Rgb { r: self.r - o.r, g: self.g - o.g, b: self.b - o.b }
     }
 }
 

@@ -34,10 +34,12 @@ pub mod surface;
 
 pub use color::Rgb;
 pub use environment::{CubeMap, Environment};
-pub use light::{Attenuation, Directional, Incident, Light, Point, Spot};
+/// The lane types the formulas are written over (see [`illume_lane`]).
+pub use illume_lane::{self as lane, Lane, Vector};
+pub use light::{Attenuation, Directional, Incident, Light, Point, Reach, Spot};
 pub use material::Material;
 pub use reflection::{
     Glossy, Gooch, Mirror, PhongIllumination, Reflection, ReflectionModel, RefractOptions, Refraction,
-    Specular, Terms, Toon, ToonSpecular,
+    Specular, Terms, Toon, ToonSpecular, WithEnvironment,
 };
 pub use surface::Surface;

@@ -17,8 +17,7 @@ use criterion::{criterion_group, criterion_main, BatchSize, Criterion, Throughpu
 use illume_lighting::{Directional, Light, PhongIllumination, Point, Reflection, Rgb, Specular, Terms};
 use illume_raster::pipeline::{Chunk, DrawParams, Stages, CHUNK};
 use illume_raster::shading::{
-    FlatLanes, Gouraud, GouraudLanes, LaneShader, PhongLanes, PhongShading, PositionNormal, ShadeContext,
-    Shader, ATTRIBUTES,
+    Flat, Gouraud, LaneShader, PhongShading, PositionNormal, ShadeContext, Shader, ATTRIBUTES,
 };
 use illume_raster::simd::F32x8;
 use illume_raster::{render_into, render_samples, Framebuffer, Image, RenderSettings};
@@ -158,14 +157,14 @@ fn stages(c: &mut Criterion) {
     let f = Fixture::new();
     let ctx = f.ctx();
     // The shaders `illume render` uses for the Phong illumination model.
-    per_shader(c, &f, "flat", &FlatLanes::new(ctx), |s, fb, c| s.raster(fb, c, 1.0));
-    per_shader(c, &f, "gouraud", &GouraudLanes::new(ctx, true), |s, fb, c| s.raster(fb, c, 1.0));
-    per_shader(c, &f, "phong", &PhongLanes::new(ctx), |s, fb, c| s.raster_packed(fb, c, 1.0));
+    per_shader(c, &f, "flat", &Flat { ctx }, |s, fb, c| s.raster(fb, c, 1.0));
+    per_shader(c, &f, "gouraud", &Gouraud { ctx, two_sided: true }, |s, fb, c| s.raster(fb, c, 1.0));
+    per_shader(c, &f, "phong", &PhongShading { ctx }, |s, fb, c| s.raster_packed(fb, c, 1.0));
 
     // Setup and binning of every triangle, one thread, with the Phong shader's varyings.
     let params = f.params();
     let fb = f.framebuffer();
-    let shader = PhongLanes::new(ctx);
+    let shader = PhongShading { ctx };
     let stages = Stages::vertex(&fb, &shader, &params);
     let tris = &params.mesh.indices;
     let mut g = c.benchmark_group("setup");
@@ -206,7 +205,8 @@ fn fragments(c: &mut Criterion) {
             })
         })
         .collect();
-    let colors: Vec<[Rgb; 3]> = corners.iter().map(|c| c.map(|v| ctx.shade(v.position, v.normal))).collect();
+    let colors: Vec<[Rgb; 3]> =
+        corners.iter().map(|c| c.map(|v| ctx.shade::<f32>(v.position, v.normal))).collect();
     // Barycentric coordinates on a regular grid inside the triangle.
     let weights: Vec<[f32; 3]> = (0..64)
         .map(|k| {
@@ -215,7 +215,7 @@ fn fragments(c: &mut Criterion) {
             [1.0 - u - v, u, v]
         })
         .collect();
-    let lanes = PhongLanes::new(ctx);
+    let lanes = PhongShading { ctx };
     let count = corners.len() * weights.len();
     let mut out = vec![Rgb::BLACK; count];
 

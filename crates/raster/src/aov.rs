@@ -24,7 +24,8 @@
 //! Each AOV is an extra pass through the ordinary pipeline ([`passes`](crate::passes)).
 
 use crate::passes::{render_each, render_with_model, render_with_shader};
-use crate::shading::Shader;
+use crate::shading::{face_normal, Shader};
+use crate::simd::Lane;
 use crate::{Image, RenderSettings};
 use glam::Vec3;
 use illume_lighting::reflection::{Glossy, Mirror, RefractOptions, Refraction};
@@ -162,18 +163,20 @@ fn render_environment(
 pub struct EnvironmentOnly<R>(pub R);
 
 impl<R: ReflectionModel> ReflectionModel for EnvironmentOnly<R> {
+    const BATCHED: bool = R::BATCHED;
+
     #[inline]
     fn ambient(&self, _material: &Material, _s_ambient: Rgb) -> Rgb {
         Rgb::BLACK
     }
 
-    #[inline]
-    fn direct(&self, _material: &Material, _surface: &Surface, _light: &Incident) -> Rgb {
-        Rgb::BLACK
+    #[inline(always)]
+    fn direct<L: Lane>(&self, _material: &Material, _surface: &Surface<L>, _light: &Incident<L>) -> Rgb<L> {
+        Rgb::black()
     }
 
-    #[inline]
-    fn environment(&self, material: &Material, surface: &Surface) -> Rgb {
+    #[inline(always)]
+    fn environment<L: Lane>(&self, material: &Material, surface: &Surface<L>) -> Rgb<L> {
         self.0.environment(material, surface)
     }
 }
@@ -291,8 +294,7 @@ impl<P: ProbeKind> Shader for Probe<P> {
 
     #[inline]
     fn face(&self, p: [&ProbePoint; 3], front: bool) -> Vec3 {
-        let cross = (p[1].position - p[0].position).cross(p[2].position - p[0].position);
-        let out_of_front = if self.mirroring { -cross } else { cross };
+        let out_of_front = face_normal([p[0].position, p[1].position, p[2].position], self.mirroring);
         (if front { out_of_front } else { -out_of_front }).normalize_or_zero()
     }
 

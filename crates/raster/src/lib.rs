@@ -54,7 +54,7 @@ use illume_lighting::{Glossy, Mirror, Reflection, ReflectionModel, Refraction};
 use illume_scene::{Background, InputError, Mesh, Object, Scene, ShadingModel};
 use pipeline::{DrawParams, Progress};
 use post::outline::OutlineScratch;
-use shading::{EnvLanes, Flat, FlatLanes, Gouraud, GouraudLanes, PhongLanes, PhongShading, ShadeContext};
+use shading::{Flat, Gouraud, PhongShading, ShadeContext};
 
 /// Renders `scene` with `settings`; see [`render_with_progress`].
 pub fn render(scene: &Scene, settings: &RenderSettings) -> Result<Image, InputError> {
@@ -201,21 +201,6 @@ pub fn render_samples_into(
     for (object, sorted) in &order {
         let params = params(object, sorted);
         match &object.reflection {
-            // Phong shading of the Phong illumination model has its own SIMD pixel loop.
-            Reflection::Phong(model) if object.shading == ShadingModel::Phong => {
-                let ctx = shade_context(scene, object, model, camera.eye);
-                pipeline::draw_lanes(fb, &PhongLanes::new(ctx), &params, &progress)
-            }
-            // So have flat shading of it, per triangle, and Gouraud shading, per vertex.
-            Reflection::Phong(model) if object.shading == ShadingModel::Flat => {
-                let ctx = shade_context(scene, object, model, camera.eye);
-                pipeline::draw(fb, &FlatLanes::new(ctx), &params, &progress)
-            }
-            Reflection::Phong(model) if object.shading == ShadingModel::Gouraud => {
-                let ctx = shade_context(scene, object, model, camera.eye);
-                let shader = GouraudLanes::new(ctx, !settings.cull_back_faces);
-                pipeline::draw(fb, &shader, &params, &progress)
-            }
             Reflection::Phong(model) => {
                 draw_object(fb, scene, object, model, camera.eye, settings, &params, &progress)
             }
@@ -226,22 +211,20 @@ pub fn render_samples_into(
             Reflection::Toon(model) | Reflection::Cel(model) => {
                 draw_object(fb, scene, object, model, camera.eye, settings, &params, &progress)
             }
-            // The environment-mapped models: Phong shading has their Phong part in lanes.
             Reflection::Mirror(phong) => {
                 let env = scene.environment_or_procedural();
                 let model = Mirror { env: env.base(), phong: *phong };
-                draw_env(fb, scene, object, &model, phong, camera.eye, settings, &params, &progress)
+                draw_object(fb, scene, object, &model, camera.eye, settings, &params, &progress)
             }
             Reflection::Glossy(phong) => {
                 let env = scene.environment_or_procedural();
                 let model = Glossy { env: env.prefiltered(), phong: *phong };
-                draw_env(fb, scene, object, &model, phong, camera.eye, settings, &params, &progress)
+                draw_object(fb, scene, object, &model, camera.eye, settings, &params, &progress)
             }
             Reflection::Refract(options) => {
                 let env = scene.environment_or_procedural();
                 let model = Refraction { env: env.base(), options: *options };
-                let phong = &options.phong;
-                draw_env(fb, scene, object, &model, phong, camera.eye, settings, &params, &progress)
+                draw_object(fb, scene, object, &model, camera.eye, settings, &params, &progress)
             }
         }
     }
@@ -313,7 +296,10 @@ pub(crate) fn draw_order(scene: &Scene, view_from_world: glam::Mat4) -> Vec<(&Ob
     order
 }
 
-/// Picks the shading pipeline for one object and draws it: the one `match` per draw.
+/// Picks the shading pipeline for one object and draws it: the one `match` per draw. Phong
+/// shading of a [batched](ReflectionModel::BATCHED) model draws through the packed lanes
+/// ([`pipeline::draw_lanes`]); flat and Gouraud shading batch their per-triangle and
+/// per-vertex stages by themselves.
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn draw_object<R: ReflectionModel>(
     fb: &mut Framebuffer,
@@ -331,29 +317,10 @@ pub(crate) fn draw_object<R: ReflectionModel>(
         ShadingModel::Gouraud => {
             pipeline::draw(fb, &Gouraud { ctx, two_sided: !settings.cull_back_faces }, params, progress)
         }
+        ShadingModel::Phong if R::BATCHED => {
+            pipeline::draw_lanes(fb, &PhongShading { ctx }, params, progress)
+        }
         ShadingModel::Phong => pipeline::draw(fb, &PhongShading { ctx }, params, progress),
-    }
-}
-
-/// [`draw_object`] for an environment-mapped model whose ambient and direct terms are
-/// `phong`'s: Phong shading through [`EnvLanes`].
-#[allow(clippy::too_many_arguments)]
-fn draw_env<R: ReflectionModel>(
-    fb: &mut Framebuffer,
-    scene: &Scene,
-    object: &Object,
-    model: &R,
-    phong: &illume_lighting::PhongIllumination,
-    eye: glam::Vec3,
-    settings: &RenderSettings,
-    params: &DrawParams,
-    progress: &Progress,
-) {
-    if object.shading == ShadingModel::Phong {
-        let ctx = shade_context(scene, object, model, eye);
-        pipeline::draw_lanes(fb, &EnvLanes::with_environment(ctx, phong), params, progress)
-    } else {
-        draw_object(fb, scene, object, model, eye, settings, params, progress)
     }
 }
 

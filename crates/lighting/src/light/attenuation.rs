@@ -8,6 +8,8 @@
 //!   the range window `clamp(1 - (d / range)⁴, 0, 1)` so that the light reaches exactly zero
 //!   at `range`.
 
+use illume_lane::Lane;
+
 /// How a point or spot light's colour falls off with the distance `d` to the surface.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub enum Attenuation {
@@ -31,28 +33,24 @@ pub enum Attenuation {
 }
 
 impl Attenuation {
-    /// The factor at distance `d` (scene units, ≥ 0). Never NaN or infinite for finite
-    /// `d`: the inverse square is capped where `d` is tiny.
-    #[inline]
-    pub fn factor(&self, d: f32) -> f32 {
+    /// The factor at distance `d` (scene units, ≥ 0), per lane. Never NaN or infinite for
+    /// finite `d`: the inverse square is capped where `d` is tiny.
+    #[inline(always)]
+    pub fn factor<L: Lane>(&self, d: L) -> L {
         match *self {
-            Attenuation::None => 1.0,
+            Attenuation::None => L::splat(1.0),
             Attenuation::Polynomial { constant, linear, quadratic } => {
-                let denom = constant + linear * d + quadratic * d * d;
-                if denom > 0.0 {
-                    1.0 / denom
-                } else {
-                    1.0
-                }
+                let denom = L::splat(constant) + L::splat(linear) * d + L::splat(quadratic) * d * d;
+                L::select(denom.gt(L::splat(0.0)), L::splat(1.0) / denom, L::splat(1.0))
             }
             Attenuation::InverseSquare { range } => {
                 // 1e-4 keeps the factor finite at the light's own position.
-                let inv_sq = 1.0 / (d * d).max(1e-8);
+                let inv_sq = L::splat(1.0) / (d * d).max(L::splat(1e-8));
                 match range {
                     Some(r) => {
-                        let q = d / r;
+                        let q = d / L::splat(r);
                         let q4 = (q * q) * (q * q);
-                        inv_sq * (1.0 - q4).clamp(0.0, 1.0)
+                        inv_sq * (L::splat(1.0) - q4).clamp(0.0, 1.0)
                     }
                     None => inv_sq,
                 }
@@ -60,10 +58,13 @@ impl Attenuation {
         }
     }
 
-    /// Whether the light is cut off entirely at distance `d` (beyond a range window).
-    #[inline]
-    pub fn beyond_range(&self, d: f32) -> bool {
-        matches!(*self, Attenuation::InverseSquare { range: Some(r) } if d >= r)
+    /// Where the light reaches distance `d` at all (not beyond a range window), per lane.
+    #[inline(always)]
+    pub fn in_range<L: Lane>(&self, d: L) -> L::Mask {
+        match *self {
+            Attenuation::InverseSquare { range: Some(r) } => L::splat(r).gt(d),
+            _ => L::all_set(),
+        }
     }
 }
 
@@ -93,7 +94,7 @@ mod tests {
         assert!((w.factor(2.0) - 0.25 * 15.0 / 16.0).abs() < 1e-7);
         assert_eq!(w.factor(4.0), 0.0);
         assert_eq!(w.factor(5.0), 0.0);
-        assert!(w.beyond_range(4.0));
+        assert!(!w.in_range(4.0f32) && w.in_range(3.9f32) && a.in_range(1e30f32));
         assert!(a.factor(0.0).is_finite());
     }
 }

@@ -5,6 +5,7 @@
 use super::Incident;
 use crate::Rgb;
 use glam::Vec3;
+use illume_lane::{Lane, Vector};
 
 /// A light infinitely far away whose rays travel along `direction`.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -28,9 +29,13 @@ impl Directional {
     }
 
     /// The same for every point: `l = -dir`.
-    #[inline]
-    pub fn incident(&self) -> Incident {
-        Incident { to_light: -self.direction, color: self.color, distance: f32::INFINITY }
+    #[inline(always)]
+    pub fn incident<L: Lane>(&self) -> Incident<L> {
+        Incident {
+            to_light: L::Vec3::uniform(-self.direction),
+            color: Rgb::uniform(self.color),
+            distance: L::splat(f32::INFINITY),
+        }
     }
 }
 
@@ -40,7 +45,7 @@ mod tests {
 
     #[test]
     fn l_is_minus_dir_normalized() {
-        let l = Directional::new(Vec3::new(0.0, -2.0, 0.0), Rgb::WHITE).incident();
+        let l = Directional::new(Vec3::new(0.0, -2.0, 0.0), Rgb::WHITE).incident::<f32>();
         assert_eq!(l.to_light, Vec3::Y);
         assert_eq!(l.color, Rgb::WHITE);
     }

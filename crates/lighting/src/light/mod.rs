@@ -26,16 +26,27 @@ pub use spot::Spot;
 
 use crate::Rgb;
 use glam::Vec3;
+use illume_lane::{Lane, Vector};
 
-/// What a light delivers to one surface point.
+/// What a light delivers to one surface point (or to one point per lane of `L`).
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Incident {
+pub struct Incident<L: Lane = f32> {
     /// The lecture's l: unit vector from the surface point towards the light.
-    pub to_light: Vec3,
+    pub to_light: L::Vec3,
     /// The lecture's S at this point: the light colour after attenuation and cone factor.
-    pub color: Rgb,
+    pub color: Rgb<L>,
     /// Distance to the light (`f32::INFINITY` for a directional light).
-    pub distance: f32,
+    pub distance: L,
+}
+
+/// What [`Light::reach`] answers: the incident light, and in which lanes it reaches the
+/// point (elsewhere the incident values mean nothing).
+pub type Reach<L> = (Incident<L>, <L as Lane>::Mask);
+
+/// The one-point answer of a [`Reach`]: `None` where the light does not reach.
+#[inline]
+pub(crate) fn one((incident, reaches): Reach<f32>) -> Option<Incident> {
+    reaches.then_some(incident)
 }
 
 /// A light source of any kind. A closed set, so an enum: the per-pixel loop matches on it
@@ -53,13 +64,32 @@ pub enum Light {
 impl Light {
     /// The light arriving at `position` (world space), or `None` where this light does not
     /// reach it (outside a spot's cone, beyond a range window, or at the light's own
-    /// position).
+    /// position): [`Light::reach`] for one point.
     #[inline]
     pub fn incident(&self, position: Vec3) -> Option<Incident> {
+        one(self.reach::<f32>(position))
+    }
+
+    /// The light arriving at each lane's `position`, and where it reaches.
+    #[inline(always)]
+    pub fn reach<L: Lane>(&self, position: L::Vec3) -> Reach<L> {
         match self {
-            Light::Directional(l) => Some(l.incident()),
-            Light::Point(l) => l.incident(position),
-            Light::Spot(l) => l.incident(position),
+            Light::Directional(l) => (l.incident(), L::all_set()),
+            Light::Point(l) => l.reach(position),
+            Light::Spot(l) => l.reach(position),
+        }
+    }
+
+    /// Calls `f` with what each light delivers at `position`, for the lights that reach at
+    /// least one lane, with the lanes they reach: the one loop over lights of the
+    /// reflection models.
+    #[inline(always)]
+    pub fn each<L: Lane>(lights: &[Light], position: L::Vec3, mut f: impl FnMut(&Incident<L>, L::Mask)) {
+        for light in lights {
+            let (incident, reaches) = light.reach::<L>(position);
+            if L::any(reaches) {
+                f(&incident, reaches);
+            }
         }
     }
 
@@ -98,15 +128,13 @@ impl From<Spot> for Light {
     }
 }
 
-/// Unit vector and distance from `from` to `to`; `None` when they coincide (no direction).
-#[inline]
-pub(crate) fn direction_and_distance(from: Vec3, to: Vec3) -> Option<(Vec3, f32)> {
-    let d = to - from;
-    let len2 = d.length_squared();
-    if len2 > 0.0 && len2.is_finite() {
-        let len = len2.sqrt();
-        Some((d / len, len))
-    } else {
-        None
-    }
+/// Unit vector and distance from each lane's `from` to `to`, and where there is a
+/// direction (the points do not coincide and the distance is finite).
+#[inline(always)]
+pub(crate) fn direction_and_distance<L: Lane>(from: L::Vec3, to: Vec3) -> (L::Vec3, L, L::Mask) {
+    let d = L::Vec3::uniform(to) - from;
+    let len2 = d.dot(d);
+    let ok = L::and(len2.gt(L::splat(0.0)), len2.finite());
+    let len = len2.sqrt();
+    (d / len, len, ok)
 }

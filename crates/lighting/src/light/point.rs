@@ -3,9 +3,10 @@
 //! `l = normalize(light_pos - pos)`; `S = colour · attenuation(|light_pos - pos|)`, where the
 //! attenuation is 1 by default (the lecture's model) and optionally one of [`Attenuation`]'s.
 
-use super::{direction_and_distance, Attenuation, Incident};
+use super::{direction_and_distance, Attenuation, Incident, Reach};
 use crate::Rgb;
 use glam::Vec3;
+use illume_lane::Lane;
 
 /// A light at a position, radiating in all directions.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -24,28 +25,29 @@ impl Point {
         Point { position, color, attenuation: Attenuation::None }
     }
 
-    /// The light at `pos`; `None` at the light's own position or beyond its range.
-    #[inline]
-    pub fn incident(&self, pos: Vec3) -> Option<Incident> {
-        let (to_light, distance) = direction_and_distance(pos, self.position)?;
-        if self.attenuation.beyond_range(distance) {
-            return None;
-        }
-        Some(Incident { to_light, color: self.color * self.attenuation.factor(distance), distance })
+    /// The light at each lane's `pos`, and where it reaches (not at the light's own position,
+    /// not beyond its range).
+    #[inline(always)]
+    pub fn reach<L: Lane>(&self, pos: L::Vec3) -> Reach<L> {
+        let (to_light, distance, ok) = direction_and_distance::<L>(pos, self.position);
+        let reaches = L::and(ok, self.attenuation.in_range(distance));
+        let color = Rgb::uniform(self.color) * self.attenuation.factor(distance);
+        (Incident { to_light, color, distance }, reaches)
     }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::Light;
 
     #[test]
     fn l_points_to_the_light() {
         let p = Point::new(Vec3::new(0.0, 3.0, 4.0), Rgb::WHITE);
-        let i = p.incident(Vec3::ZERO).unwrap();
+        let i = Light::from(p).incident(Vec3::ZERO).unwrap();
         assert!((i.to_light - Vec3::new(0.0, 0.6, 0.8)).length() < 1e-6);
         assert_eq!(i.distance, 5.0);
         assert_eq!(i.color, Rgb::WHITE, "no attenuation by default");
-        assert!(p.incident(p.position).is_none());
+        assert!(Light::from(p).incident(p.position).is_none());
     }
 }

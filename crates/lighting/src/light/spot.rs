@@ -13,9 +13,10 @@
 //! `t = clamp((dot(l, -dir) - cos θ) / (cos θ_i - cos θ), 0, 1)`, the cone factor is `t²`.
 //! Distance attenuation is as for point lights.
 
-use super::{direction_and_distance, Attenuation, Incident};
+use super::{direction_and_distance, one, Attenuation, Incident, Reach};
 use crate::Rgb;
 use glam::Vec3;
+use illume_lane::{Lane, Vector};
 
 /// A light at a position that lights only a cone around its central direction.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -92,28 +93,33 @@ impl Spot {
 
     /// The cone factor for `cos_angle = dot(l, -dir)`: 0 outside the cone, 1 inside a hard
     /// cone, glTF's `t²` ramp inside a soft one.
-    #[inline]
-    pub fn cone(&self, cos_angle: f32) -> f32 {
-        if cos_angle <= self.cos_outer {
-            return 0.0;
-        }
-        if self.soft_scale == 0.0 {
-            1.0
+    #[inline(always)]
+    pub fn cone<L: Lane>(&self, cos_angle: L) -> L {
+        let inside = cos_angle.gt(L::splat(self.cos_outer));
+        let factor = if self.soft_scale == 0.0 {
+            L::splat(1.0)
         } else {
-            let t = ((cos_angle - self.cos_outer) * self.soft_scale).min(1.0);
+            let t = ((cos_angle - L::splat(self.cos_outer)) * L::splat(self.soft_scale)).min(L::splat(1.0));
             t * t
-        }
+        };
+        L::select(inside, factor, L::splat(0.0))
     }
 
     /// The light at `pos`; `None` outside the cone, at the light's position or beyond range.
     #[inline]
     pub fn incident(&self, pos: Vec3) -> Option<Incident> {
-        let (to_light, distance) = direction_and_distance(pos, self.position)?;
-        let cone = self.cone(to_light.dot(-self.direction));
-        if cone == 0.0 || self.attenuation.beyond_range(distance) {
-            return None;
-        }
-        Some(Incident { to_light, color: self.color * (cone * self.attenuation.factor(distance)), distance })
+        one(self.reach::<f32>(pos))
+    }
+
+    /// The light at each lane's `pos`, and where it reaches (inside the cone, not at the
+    /// light's position, not beyond range).
+    #[inline(always)]
+    pub fn reach<L: Lane>(&self, pos: L::Vec3) -> Reach<L> {
+        let (to_light, distance, ok) = direction_and_distance::<L>(pos, self.position);
+        let cone = self.cone(to_light.dot(L::Vec3::uniform(-self.direction)));
+        let reaches = L::and(L::and(ok, cone.gt(L::splat(0.0))), self.attenuation.in_range(distance));
+        let color = Rgb::uniform(self.color) * (cone * self.attenuation.factor(distance));
+        (Incident { to_light, color, distance }, reaches)
     }
 }
 

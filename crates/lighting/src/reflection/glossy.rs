@@ -11,36 +11,20 @@
 //! highlights keep the material's own exponent p (`shininess`); the mixing rule is the
 //! mirror's (see [`super::mirror`]).
 
-use super::mirror::reflect;
-use super::{PhongIllumination, ReflectionModel};
+use super::mirror::{Lookup, Reflected};
 use crate::environment::prefilter::{lod_for_glossiness, Prefiltered};
-use crate::{Incident, Material, Rgb, Surface};
+use crate::{Material, Rgb};
+use glam::Vec3;
 
 /// Glossy reflection: the pre-filtered environment around the reflected direction, plus the
 /// Phong illumination model.
-#[derive(Clone, Copy, Debug)]
-pub struct Glossy<'a> {
-    /// The pre-filtered environment.
-    pub env: &'a Prefiltered,
-    /// The Phong illumination model it is combined with.
-    pub phong: PhongIllumination,
-}
+pub type Glossy<'a> = Reflected<&'a Prefiltered>;
 
-impl ReflectionModel for Glossy<'_> {
+/// The level for the material's glossiness, blended between the two nearest.
+impl Lookup for &Prefiltered {
     #[inline]
-    fn ambient(&self, material: &Material, s_ambient: Rgb) -> Rgb {
-        self.phong.ambient(material, s_ambient)
-    }
-
-    #[inline]
-    fn direct(&self, material: &Material, surface: &Surface, light: &Incident) -> Rgb {
-        self.phong.direct(material, surface, light)
-    }
-
-    #[inline]
-    fn environment(&self, material: &Material, surface: &Surface) -> Rgb {
-        let r = reflect(-surface.to_eye, surface.normal);
-        material.specular * self.env.sample(r, lod_for_glossiness(material.glossiness))
+    fn lookup(&self, d: Vec3, material: &Material) -> Rgb {
+        self.sample(d, lod_for_glossiness(material.glossiness))
     }
 }
 
@@ -48,7 +32,8 @@ impl ReflectionModel for Glossy<'_> {
 mod tests {
     use super::*;
     use crate::environment::{CubeMap, Environment};
-    use crate::reflection::{Mirror, Terms};
+    use crate::reflection::{reflect, Mirror, PhongIllumination, ReflectionModel, Terms};
+    use crate::Surface;
     use glam::Vec3;
 
     #[test]

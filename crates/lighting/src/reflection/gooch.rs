@@ -31,9 +31,9 @@
 //! lights with their colours as usual; the model has no ambient term (k_cool is the unlit
 //! colour).
 
-use super::phong::{blinn_phong_lobe, phong_lobe};
 use super::{ReflectionModel, Specular};
 use crate::{Incident, Light, Material, Rgb, Surface};
+use illume_lane::{Lane, Vector};
 
 /// The Gooch cool-to-warm tone model with an optional highlight.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -72,31 +72,29 @@ impl Gooch {
     }
 
     /// The tone for blend weight `w` ∈ [0, 1]: `w·k_warm + (1 − w)·k_cool`.
-    #[inline]
-    pub fn tone(&self, kd: Rgb, w: f32) -> Rgb {
-        self.k_cool(kd).lerp(self.k_warm(kd), w)
+    #[inline(always)]
+    pub fn tone<L: Lane>(&self, kd: Rgb, w: L) -> Rgb<L> {
+        Rgb::uniform(self.k_cool(kd)).lerp(Rgb::uniform(self.k_warm(kd)), w)
     }
 
     /// The highlight one light adds (zero where n·l ≤ 0 or without a highlight).
-    #[inline]
-    fn highlight(&self, material: &Material, surface: &Surface, light: &Incident) -> Rgb {
-        let Some(lobe) = self.highlight else { return Rgb::BLACK };
+    #[inline(always)]
+    fn highlight<L: Lane>(&self, material: &Material, surface: &Surface<L>, light: &Incident<L>) -> Rgb<L> {
+        let Some(lobe) = self.highlight else { return Rgb::black() };
         let n_dot_l = surface.normal.dot(light.to_light);
-        if n_dot_l <= 0.0 {
-            return Rgb::BLACK;
+        let lit = n_dot_l.gt(L::splat(0.0));
+        if !L::any(lit) {
+            return Rgb::black();
         }
-        let s = match lobe {
-            Specular::Phong => phong_lobe(surface, light.to_light, n_dot_l, material.shininess),
-            Specular::BlinnPhong => blinn_phong_lobe(surface, light.to_light, material.shininess),
-        };
-        material.specular * light.color * s
+        let s = lobe.lobe(surface, light.to_light, n_dot_l, material.shininess);
+        Rgb::select(lit, Rgb::uniform(material.specular) * light.color * s, Rgb::black())
     }
 }
 
 /// The blend weight `w = (1 + n·l) / 2`.
-#[inline]
-pub fn blend_weight(n_dot_l: f32) -> f32 {
-    ((1.0 + n_dot_l) * 0.5).clamp(0.0, 1.0)
+#[inline(always)]
+pub fn blend_weight<L: Lane>(n_dot_l: L) -> L {
+    ((L::splat(1.0) + n_dot_l) * L::splat(0.5)).clamp(0.0, 1.0)
 }
 
 impl ReflectionModel for Gooch {
@@ -107,28 +105,25 @@ impl ReflectionModel for Gooch {
     }
 
     /// The colour under this light alone: the tone for its n·l and its highlight.
-    #[inline]
-    fn direct(&self, material: &Material, surface: &Surface, light: &Incident) -> Rgb {
+    #[inline(always)]
+    fn direct<L: Lane>(&self, material: &Material, surface: &Surface<L>, light: &Incident<L>) -> Rgb<L> {
         let w = blend_weight(surface.normal.dot(light.to_light));
         self.tone(material.diffuse, w) + self.highlight(material, surface, light)
     }
 
     /// One tone for all lights (their weights averaged by luminance, see the module doc),
     /// plus each light's highlight.
-    #[inline]
-    fn shade(&self, material: &Material, surface: &Surface, lights: &[Light], _s_ambient: Rgb) -> Rgb {
-        let mut weighted = 0.0;
-        let mut total = 0.0;
-        let mut highlights = Rgb::BLACK;
-        for light in lights {
-            if let Some(incident) = light.incident(surface.position) {
-                let y = incident.color.luminance().max(0.0);
-                weighted += y * blend_weight(surface.normal.dot(incident.to_light));
-                total += y;
-                highlights += self.highlight(material, surface, &incident);
-            }
-        }
-        let w = if total > 0.0 { weighted / total } else { 0.0 };
+    #[inline(always)]
+    fn shade<L: Lane>(&self, material: &Material, surface: &Surface<L>, lights: &[Light], _: Rgb) -> Rgb<L> {
+        let zero = L::splat(0.0);
+        let (mut weighted, mut total, mut highlights) = (zero, zero, Rgb::black());
+        Light::each::<L>(lights, surface.position, |incident, reaches| {
+            let y = L::select(reaches, incident.color.luminance().max(zero), zero);
+            weighted = weighted + y * blend_weight(surface.normal.dot(incident.to_light));
+            total = total + y;
+            highlights += Rgb::select(reaches, self.highlight(material, surface, incident), Rgb::black());
+        });
+        let w = L::select(total.gt(zero), weighted / total, zero);
         self.tone(material.diffuse, w) + highlights
     }
 }
@@ -187,7 +182,7 @@ mod tests {
             Light::from(Directional::new(Vec3::Y, Rgb::splat(0.3))),
         ];
         let c = g.shade(&m, &surface, &lights, Rgb::BLACK);
-        assert!(close(c, g.tone(m.diffuse, 0.75)), "{c:?}");
+        assert!(close(c, g.tone(m.diffuse, 0.75f32)), "{c:?}");
         // Two equal lights from above never go past k_warm.
         let two = [lights[0], lights[0]];
         assert!(close(g.shade(&m, &surface, &two, Rgb::BLACK), g.k_warm(m.diffuse)));

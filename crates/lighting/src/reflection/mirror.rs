@@ -12,47 +12,64 @@
 //! Phong illumination model's terms (each of which can be switched off), so a polished metal
 //! gets both its mirror image and the highlights of the point lights.
 
-use super::{PhongIllumination, ReflectionModel};
+use super::{PhongIllumination, WithEnvironment};
 use crate::environment::CubeMap;
-use crate::{Incident, Material, Rgb, Surface};
+use crate::{Material, Rgb, Surface};
 use glam::Vec3;
+use illume_lane::{Lane, Vector};
 
-/// `reflect(v, n) = v − 2(n·v)n`: the incident vector `v` mirrored about the unit normal `n`.
-#[inline]
-pub fn reflect(v: Vec3, n: Vec3) -> Vec3 {
-    v - 2.0 * n.dot(v) * n
+/// `reflect(v, n) = v − 2(n·v)n`: the incident vector `v` mirrored about the unit normal `n`
+/// (per lane: `V` is glam's `Vec3` or a lane vector).
+#[inline(always)]
+pub fn reflect<L: Lane, V: Vector<L>>(v: V, n: V) -> V {
+    v - n * (L::splat(2.0) * n.dot(v))
 }
 
-/// The mirror: the environment in the reflected direction, plus the Phong illumination model.
+/// The environment in the reflected direction, `M_s * L(R)`, plus a Phong illumination
+/// model: the mirror ([`Mirror`], `E` an unfiltered cube map) and glossy reflection
+/// ([`Glossy`](super::Glossy), `E` the pre-filtered levels).
 #[derive(Clone, Copy, Debug)]
-pub struct Mirror<'a> {
-    /// The environment, unfiltered.
-    pub env: &'a CubeMap,
+pub struct Reflected<E> {
+    /// The environment `L`.
+    pub env: E,
     /// The Phong illumination model it is combined with.
     pub phong: PhongIllumination,
 }
 
-impl ReflectionModel for Mirror<'_> {
+/// The mirror: the environment in the reflected direction, plus the Phong illumination model.
+pub type Mirror<'a> = Reflected<&'a CubeMap>;
+
+/// An environment that answers a direction, for a material: `L(R)`.
+pub trait Lookup: Send + Sync {
+    /// The environment seen in direction `d` from a surface of `material`.
+    fn lookup(&self, d: Vec3, material: &Material) -> Rgb;
+}
+
+impl Lookup for &CubeMap {
     #[inline]
-    fn ambient(&self, material: &Material, s_ambient: Rgb) -> Rgb {
-        self.phong.ambient(material, s_ambient)
+    fn lookup(&self, d: Vec3, _material: &Material) -> Rgb {
+        self.sample(d)
+    }
+}
+
+impl<E: Lookup> WithEnvironment for Reflected<E> {
+    #[inline(always)]
+    fn phong(&self) -> &PhongIllumination {
+        &self.phong
     }
 
-    #[inline]
-    fn direct(&self, material: &Material, surface: &Surface, light: &Incident) -> Rgb {
-        self.phong.direct(material, surface, light)
-    }
-
-    #[inline]
-    fn environment(&self, material: &Material, surface: &Surface) -> Rgb {
-        material.specular * self.env.sample(reflect(-surface.to_eye, surface.normal))
+    /// `M_s * L(R)`, `R = reflect(−v, n)` per lane; the lookups point by point.
+    #[inline(always)]
+    fn environment_term<L: Lane>(&self, material: &Material, surface: &Surface<L>) -> Rgb<L> {
+        let r = reflect(-surface.to_eye, surface.normal);
+        Rgb::uniform(material.specular) * Rgb::from_fn(|k| self.env.lookup(r.lane(k), material))
     }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::reflection::Terms;
+    use crate::reflection::{ReflectionModel, Terms};
     use crate::{Directional, Light};
 
     #[test]

@@ -18,39 +18,82 @@ mod toon;
 
 pub use glossy::Glossy;
 pub use gooch::{blend_weight, Gooch};
-pub use mirror::{reflect, Mirror};
-pub use phong::{PhongIllumination, Specular, Terms};
+pub use mirror::{reflect, Lookup, Mirror, Reflected};
+pub use phong::{blinn_phong_lobe, lambert, phong_lobe, PhongIllumination, Specular, Terms};
 pub use refract::{refract, schlick, RefractOptions, Refraction};
 pub use toon::{Toon, ToonSpecular, MAX_BANDS};
 
 use crate::{Incident, Light, Material, Rgb, Surface};
+use illume_lane::Lane;
 
-/// A reflection model: the colour of one surface point.
+/// A reflection model: the colour of a surface point, written once over [`Lane`]s so that
+/// the renderer evaluates the same code for one point (`f32`) or eight (`F32x8`).
 pub trait ReflectionModel: Send + Sync {
-    /// The ambient term for the global ambient light colour `s_ambient`.
+    /// Whether the renderer evaluates the model eight points at a time (for Phong shading,
+    /// eight pixels; Gouraud, eight vertices; flat, eight triangles). The default: every
+    /// model's lane code is the same code as its one-point instance, so batching changes no
+    /// bit, only the speed. A model whose per-point work is mostly scalar anyway (a lookup
+    /// per lane) may say `false`.
+    const BATCHED: bool = true;
+
+    /// The ambient term for the global ambient light colour `s_ambient` (the same at every
+    /// point).
     fn ambient(&self, material: &Material, s_ambient: Rgb) -> Rgb;
 
-    /// What one light contributes at the surface point.
-    fn direct(&self, material: &Material, surface: &Surface, light: &Incident) -> Rgb;
+    /// What one light contributes at each lane's surface point (where it reaches; the
+    /// caller discards the other lanes).
+    fn direct<L: Lane>(&self, material: &Material, surface: &Surface<L>, light: &Incident<L>) -> Rgb<L>;
 
-    /// What the environment contributes at the surface point (the environment-mapped
+    /// What the environment contributes at the surface points (the environment-mapped
     /// models); none by default.
-    #[inline]
-    fn environment(&self, _material: &Material, _surface: &Surface) -> Rgb {
-        Rgb::BLACK
+    #[inline(always)]
+    fn environment<L: Lane>(&self, _material: &Material, _surface: &Surface<L>) -> Rgb<L> {
+        Rgb::black()
     }
 
     /// The colour at `surface` under `lights` and ambient light `s_ambient`:
-    /// `ambient + environment + Σ_lights direct`.
-    #[inline]
-    fn shade(&self, material: &Material, surface: &Surface, lights: &[Light], s_ambient: Rgb) -> Rgb {
-        let mut color = self.ambient(material, s_ambient) + self.environment(material, surface);
-        for light in lights {
-            if let Some(incident) = light.incident(surface.position) {
-                color += self.direct(material, surface, &incident);
-            }
-        }
+    /// `ambient + environment + Σ_lights direct`, the sum over the lights that reach.
+    #[inline(always)]
+    fn shade<L: Lane>(
+        &self,
+        material: &Material,
+        surface: &Surface<L>,
+        lights: &[Light],
+        s_ambient: Rgb,
+    ) -> Rgb<L> {
+        let mut color = Rgb::uniform(self.ambient(material, s_ambient)) + self.environment(material, surface);
+        Light::each::<L>(lights, surface.position, |incident, reaches| {
+            color += Rgb::select(reaches, self.direct(material, surface, incident), Rgb::black());
+        });
         color
+    }
+}
+
+/// An environment-mapped model: a Phong illumination model plus an environment term. Its
+/// [`ReflectionModel`] is `(ambient + environment) + Σ_lights direct` with the Phong model's
+/// ambient and direct terms.
+pub trait WithEnvironment: Send + Sync {
+    /// The Phong illumination model it adds to.
+    fn phong(&self) -> &PhongIllumination;
+
+    /// What the environment contributes at the surface points.
+    fn environment_term<L: Lane>(&self, material: &Material, surface: &Surface<L>) -> Rgb<L>;
+}
+
+impl<T: WithEnvironment> ReflectionModel for T {
+    #[inline]
+    fn ambient(&self, material: &Material, s_ambient: Rgb) -> Rgb {
+        self.phong().ambient(material, s_ambient)
+    }
+
+    #[inline(always)]
+    fn direct<L: Lane>(&self, material: &Material, surface: &Surface<L>, light: &Incident<L>) -> Rgb<L> {
+        self.phong().direct(material, surface, light)
+    }
+
+    #[inline(always)]
+    fn environment<L: Lane>(&self, material: &Material, surface: &Surface<L>) -> Rgb<L> {
+        self.environment_term(material, surface)
     }
 }
 

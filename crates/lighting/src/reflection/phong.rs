@@ -17,6 +17,7 @@
 
 use super::ReflectionModel;
 use crate::{Incident, Material, Rgb, Surface};
+use illume_lane::{pow, Lane, Vector};
 
 /// Which specular lobe the model uses.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
@@ -60,24 +61,34 @@ pub struct PhongIllumination {
 }
 
 /// Lambert's cosine `max(0, n·l)`.
-#[inline]
-pub fn lambert(n_dot_l: f32) -> f32 {
-    n_dot_l.max(0.0)
+#[inline(always)]
+pub fn lambert<L: Lane>(n_dot_l: L) -> L {
+    n_dot_l.max(L::splat(0.0))
 }
 
-/// Phong's lobe `max(0, v·r)^p` with `r = 2(n·l)n − l`.
-#[inline]
-pub fn phong_lobe(surface: &Surface, to_light: glam::Vec3, n_dot_l: f32, p: f32) -> f32 {
-    let r = 2.0 * n_dot_l * surface.normal - to_light;
-    surface.to_eye.dot(r).max(0.0).powf(p)
+/// Phong's lobe `max(0, v·r)^p` with `r = 2(n·l)n − l`; `x^p` is [`pow`] (within
+/// [`POW_MAX_ERROR`](illume_lane::POW_MAX_ERROR) of `powf`).
+#[inline(always)]
+pub fn phong_lobe<L: Lane>(surface: &Surface<L>, to_light: L::Vec3, n_dot_l: L, p: f32) -> L {
+    let r = surface.normal * (L::splat(2.0) * n_dot_l) - to_light;
+    pow(surface.to_eye.dot(r).max(L::splat(0.0)), p)
 }
 
 /// Blinn-Phong's lobe `max(0, n·h)^p` with `h = (l + v) / |l + v|`; zero when l = −v.
-#[inline]
-pub fn blinn_phong_lobe(surface: &Surface, to_light: glam::Vec3, p: f32) -> f32 {
-    match (to_light + surface.to_eye).try_normalize() {
-        Some(h) => surface.normal.dot(h).max(0.0).powf(p),
-        None => 0.0,
+#[inline(always)]
+pub fn blinn_phong_lobe<L: Lane>(surface: &Surface<L>, to_light: L::Vec3, p: f32) -> L {
+    let (h, ok) = (to_light + surface.to_eye).normalized();
+    L::select(ok, pow(surface.normal.dot(h).max(L::splat(0.0)), p), L::splat(0.0))
+}
+
+impl Specular {
+    /// This lobe for the light direction `to_light` (with `n_dot_l` = n·l) and exponent `p`.
+    #[inline(always)]
+    pub fn lobe<L: Lane>(self, surface: &Surface<L>, to_light: L::Vec3, n_dot_l: L, p: f32) -> L {
+        match self {
+            Specular::Phong => phong_lobe(surface, to_light, n_dot_l, p),
+            Specular::BlinnPhong => blinn_phong_lobe(surface, to_light, p),
+        }
     }
 }
 
@@ -91,24 +102,22 @@ impl ReflectionModel for PhongIllumination {
         }
     }
 
-    #[inline]
-    fn direct(&self, material: &Material, surface: &Surface, light: &Incident) -> Rgb {
+    #[inline(always)]
+    fn direct<L: Lane>(&self, material: &Material, surface: &Surface<L>, light: &Incident<L>) -> Rgb<L> {
         let n_dot_l = surface.normal.dot(light.to_light);
-        if n_dot_l <= 0.0 {
-            return Rgb::BLACK;
+        let lit = n_dot_l.gt(L::splat(0.0));
+        if !L::any(lit) {
+            return Rgb::black();
         }
-        let mut c = Rgb::BLACK;
+        let mut c = Rgb::black();
         if self.terms.diffuse {
-            c += material.diffuse * light.color * lambert(n_dot_l);
+            c += Rgb::uniform(material.diffuse) * light.color * lambert(n_dot_l);
         }
         if self.terms.specular {
-            let lobe = match self.specular {
-                Specular::Phong => phong_lobe(surface, light.to_light, n_dot_l, material.shininess),
-                Specular::BlinnPhong => blinn_phong_lobe(surface, light.to_light, material.shininess),
-            };
-            c += material.specular * light.color * lobe;
+            let lobe = self.specular.lobe(surface, light.to_light, n_dot_l, material.shininess);
+            c += Rgb::uniform(material.specular) * light.color * lobe;
         }
-        c
+        Rgb::select(lit, c, Rgb::black())
     }
 }
 
@@ -186,11 +195,11 @@ mod tests {
         let l = Vec3::new(30f32.to_radians().sin(), 30f32.to_radians().cos(), 0.0);
         let v = Vec3::new(-(40f32.to_radians().sin()), 40f32.to_radians().cos(), 0.0);
         let surf = facing(n, v);
-        let got = phong_lobe(&surf, l, n.dot(l), 20.0);
+        let got = phong_lobe(&surf, l, n.dot(l), 20.0f32);
         let expect = 10f32.to_radians().cos().powf(20.0);
         assert!((got - expect).abs() < 1e-5);
         // Blinn-Phong: h bisects l and v, at -5° from n.
-        let got_b = blinn_phong_lobe(&surf, l, 20.0);
+        let got_b = blinn_phong_lobe::<f32>(&surf, l, 20.0);
         assert!((got_b - 5f32.to_radians().cos().powf(20.0)).abs() < 1e-5);
     }
 

@@ -20,10 +20,11 @@
 //! ([`super::mirror`]).
 
 use super::mirror::reflect;
-use super::{PhongIllumination, ReflectionModel};
+use super::{PhongIllumination, WithEnvironment};
 use crate::environment::CubeMap;
-use crate::{Incident, Material, Rgb, Surface};
+use crate::{Material, Rgb, Surface};
 use glam::Vec3;
+use illume_lane::Lane;
 
 /// `refract(v, n, η)`: the unit incident vector `v` refracted at the unit normal `n` (on the
 /// side `v` comes from, `n·v ≤ 0`) with the ratio `η = η1/η2`; `None` for total internal
@@ -98,21 +99,10 @@ impl Refraction<'_> {
             }
         }
     }
-}
 
-impl ReflectionModel for Refraction<'_> {
+    /// The environment term at one point.
     #[inline]
-    fn ambient(&self, material: &Material, s_ambient: Rgb) -> Rgb {
-        self.options.phong.ambient(material, s_ambient)
-    }
-
-    #[inline]
-    fn direct(&self, material: &Material, surface: &Surface, light: &Incident) -> Rgb {
-        self.options.phong.direct(material, surface, light)
-    }
-
-    #[inline]
-    fn environment(&self, material: &Material, surface: &Surface) -> Rgb {
+    fn environment_at(&self, material: &Material, surface: &Surface) -> Rgb {
         let v = -surface.to_eye;
         let n = surface.normal;
         let mut reflected = None;
@@ -130,10 +120,23 @@ impl ReflectionModel for Refraction<'_> {
     }
 }
 
+impl WithEnvironment for Refraction<'_> {
+    #[inline(always)]
+    fn phong(&self) -> &PhongIllumination {
+        &self.options.phong
+    }
+
+    /// Point by point: refraction is all lookups (one to four per point) and branches.
+    #[inline(always)]
+    fn environment_term<L: Lane>(&self, material: &Material, surface: &Surface<L>) -> Rgb<L> {
+        Rgb::from_fn(|k| self.environment_at(material, &surface.lane(k)))
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::reflection::Terms;
+    use crate::reflection::{ReflectionModel, Terms};
 
     fn close(a: Vec3, b: Vec3) -> bool {
         (a - b).length() < 1e-5
@@ -210,7 +213,7 @@ mod tests {
         assert_eq!(model.shade(&thin, &grazing, &[], Rgb::BLACK), Rgb::splat(1.0));
         // Dispersion: each channel refracts with its own index; with δ = 0 all agree.
         let d = Refraction { options: RefractOptions { dispersion: 0.2, ..model.options }, ..model };
-        let oblique =
+        let oblique: Surface =
             Surface { position: Vec3::ZERO, normal: Vec3::Z, to_eye: Vec3::new(0.9, 0.0, 0.45).normalize() };
         let per = |ior: f32| env.sample(refract(-oblique.to_eye, Vec3::Z, 1.0 / ior).unwrap());
         let c = d.shade(&m, &oblique, &[], Rgb::BLACK);

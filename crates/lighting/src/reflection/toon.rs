@@ -19,9 +19,9 @@
 //! `t_i − w/2 ≤ n·l ≤ t_i + w/2` (and the specular band's edge likewise over its lobe value):
 //! anti-aliased edges that do not depend on the image resolution.
 
-use super::phong::{blinn_phong_lobe, phong_lobe};
 use super::{ReflectionModel, Specular};
 use crate::{Incident, Material, Rgb, Surface};
+use illume_lane::{Lane, Vector};
 
 /// The most diffuse bands a toon model can have.
 pub const MAX_BANDS: usize = 16;
@@ -131,43 +131,63 @@ impl Toon {
     }
 
     /// The diffuse level for `n_dot_l`: L_k of its band, ramped near an edge when soft.
-    #[inline]
-    pub fn level(&self, n_dot_l: f32) -> f32 {
+    #[inline(always)]
+    pub fn level<L: Lane>(&self, n_dot_l: L) -> L {
         let t = self.thresholds();
-        let k = t.iter().take_while(|&&ti| ti <= n_dot_l).count();
-        let half = 0.5 * self.softness;
-        if half > 0.0 {
-            // Just above the edge below, or just below the edge above: ramp across it.
-            if k > 0 && n_dot_l - t[k - 1] < half {
-                let f = 0.5 + (n_dot_l - t[k - 1]) / self.softness;
-                return self.levels[k - 1] + (self.levels[k] - self.levels[k - 1]) * f;
-            }
-            if k < t.len() && t[k] - n_dot_l < half {
-                let f = 0.5 - (t[k] - n_dot_l) / self.softness;
-                return self.levels[k] + (self.levels[k + 1] - self.levels[k]) * f;
-            }
+        let lv = |k: usize| L::splat(self.levels[k]);
+        // Per lane: k, the band (how many thresholds are ≤ n·l), as L_k, and the edges
+        // t_{k−1} below and t_k above (±∞ where there is none) with the levels on each side.
+        let mut level = lv(0);
+        let (mut below, mut below_lo, mut below_hi) = (L::splat(f32::NEG_INFINITY), lv(0), lv(0));
+        for (i, &ti) in t.iter().enumerate() {
+            let passed = n_dot_l.ge(L::splat(ti));
+            level = L::select(passed, lv(i + 1), level);
+            below = L::select(passed, L::splat(ti), below);
+            below_lo = L::select(passed, lv(i), below_lo);
+            below_hi = L::select(passed, lv(i + 1), below_hi);
         }
-        self.levels[k]
+        let half = 0.5 * self.softness;
+        if half <= 0.0 {
+            return level;
+        }
+        let (mut above, mut above_lo, mut above_hi) = (L::splat(f32::INFINITY), lv(0), lv(0));
+        for (i, &ti) in t.iter().enumerate().rev() {
+            let ahead = L::splat(ti).gt(n_dot_l);
+            above = L::select(ahead, L::splat(ti), above);
+            above_lo = L::select(ahead, lv(i), above_lo);
+            above_hi = L::select(ahead, lv(i + 1), above_hi);
+        }
+        let soft = L::splat(self.softness);
+        let half = L::splat(half);
+        // Just above the edge below, or else just below the edge above: ramp across it.
+        let f = L::splat(0.5) - (above - n_dot_l) / soft;
+        let level = L::select(half.gt(above - n_dot_l), above_lo + (above_hi - above_lo) * f, level);
+        let f = L::splat(0.5) + (n_dot_l - below) / soft;
+        L::select(half.gt(n_dot_l - below), below_lo + (below_hi - below_lo) * f, level)
     }
 
     /// The specular band's weight, 0 or 1 (between the two on a soft edge).
-    #[inline]
-    fn specular_weight(&self, material: &Material, surface: &Surface, light: &Incident, n_dot_l: f32) -> f32 {
-        let Some(spec) = self.specular else { return 0.0 };
-        if n_dot_l <= 0.0 {
-            return 0.0;
+    #[inline(always)]
+    fn specular_weight<L: Lane>(
+        &self,
+        material: &Material,
+        surface: &Surface<L>,
+        light: &Incident<L>,
+        n_dot_l: L,
+    ) -> L {
+        let zero = L::splat(0.0);
+        let Some(spec) = self.specular else { return zero };
+        let lit = n_dot_l.gt(zero);
+        if !L::any(lit) {
+            return zero;
         }
-        let lobe = match spec.lobe {
-            Specular::Phong => phong_lobe(surface, light.to_light, n_dot_l, material.shininess),
-            Specular::BlinnPhong => blinn_phong_lobe(surface, light.to_light, material.shininess),
-        };
-        if self.softness > 0.0 {
-            ((lobe - spec.threshold) / self.softness + 0.5).clamp(0.0, 1.0)
-        } else if lobe >= spec.threshold {
-            1.0
+        let lobe = spec.lobe.lobe(surface, light.to_light, n_dot_l, material.shininess);
+        let weight = if self.softness > 0.0 {
+            ((lobe - L::splat(spec.threshold)) / L::splat(self.softness) + L::splat(0.5)).clamp(0.0, 1.0)
         } else {
-            0.0
-        }
+            L::select(lobe.ge(L::splat(spec.threshold)), L::splat(1.0), zero)
+        };
+        L::select(lit, weight, zero)
     }
 }
 
@@ -178,16 +198,13 @@ impl ReflectionModel for Toon {
         material.ambient * s_ambient
     }
 
-    #[inline]
-    fn direct(&self, material: &Material, surface: &Surface, light: &Incident) -> Rgb {
+    #[inline(always)]
+    fn direct<L: Lane>(&self, material: &Material, surface: &Surface<L>, light: &Incident<L>) -> Rgb<L> {
         let n_dot_l = surface.normal.dot(light.to_light);
-        let diffuse = material.diffuse * light.color * self.level(n_dot_l);
+        let diffuse = Rgb::uniform(material.diffuse) * light.color * self.level(n_dot_l);
         let spec = self.specular_weight(material, surface, light, n_dot_l);
-        if spec > 0.0 {
-            diffuse + material.specular * light.color * spec
-        } else {
-            diffuse
-        }
+        let with_band = diffuse + Rgb::uniform(material.specular) * light.color * spec;
+        Rgb::select(spec.gt(L::splat(0.0)), with_band, diffuse)
     }
 }
 
@@ -201,13 +218,13 @@ mod tests {
         let t = Toon::bands(4).unwrap();
         assert_eq!(t.thresholds(), &[0.25, 0.5, 0.75]);
         assert_eq!(t.levels(), &[0.0, 1.0 / 3.0, 2.0 / 3.0, 1.0]);
-        assert_eq!(t.level(-0.7), 0.0);
-        assert_eq!(t.level(0.2499), 0.0);
-        assert_eq!(t.level(0.25), 1.0 / 3.0);
-        assert_eq!(t.level(0.7499), 2.0 / 3.0);
-        assert_eq!(t.level(0.75), 1.0);
-        assert_eq!(t.level(1.0), 1.0);
-        assert_eq!(Toon::bands(1).unwrap().level(-1.0), 1.0);
+        assert_eq!(t.level::<f32>(-0.7), 0.0);
+        assert_eq!(t.level::<f32>(0.2499), 0.0);
+        assert_eq!(t.level::<f32>(0.25), 1.0 / 3.0);
+        assert_eq!(t.level::<f32>(0.7499), 2.0 / 3.0);
+        assert_eq!(t.level::<f32>(0.75), 1.0);
+        assert_eq!(t.level::<f32>(1.0), 1.0);
+        assert_eq!(Toon::bands(1).unwrap().level::<f32>(-1.0), 1.0);
         assert!(Toon::bands(0).is_none() && Toon::bands(MAX_BANDS + 1).is_none());
     }
 
@@ -215,15 +232,15 @@ mod tests {
     fn soft_edges_ramp_only_near_thresholds() {
         let mut t = Toon::bands(2).unwrap();
         t.softness = 0.1;
-        assert_eq!(t.level(0.44), 0.0);
-        assert_eq!(t.level(0.56), 1.0);
-        assert!((t.level(0.5) - 0.5).abs() < 1e-6);
-        assert!((t.level(0.475) - 0.25).abs() < 1e-6);
-        assert!((t.level(0.525) - 0.75).abs() < 1e-6);
+        assert_eq!(t.level::<f32>(0.44), 0.0);
+        assert_eq!(t.level::<f32>(0.56), 1.0);
+        assert!((t.level::<f32>(0.5) - 0.5).abs() < 1e-6);
+        assert!((t.level::<f32>(0.475) - 0.25).abs() < 1e-6);
+        assert!((t.level::<f32>(0.525) - 0.75).abs() < 1e-6);
         // Monotonic across the ramp.
         let mut last = 0.0;
         for i in 0..=100 {
-            let v = t.level(0.4 + 0.002 * i as f32);
+            let v = t.level::<f32>(0.4 + 0.002 * i as f32);
             assert!(v >= last);
             last = v;
         }
@@ -232,9 +249,9 @@ mod tests {
     #[test]
     fn explicit_bands_are_validated() {
         let t = Toon::new(&[0.0, 0.6], &[0.1, 0.5, 1.0]).unwrap();
-        assert_eq!(t.level(-0.5), 0.1);
-        assert_eq!(t.level(0.3), 0.5);
-        assert_eq!(t.level(0.9), 1.0);
+        assert_eq!(t.level::<f32>(-0.5), 0.1);
+        assert_eq!(t.level::<f32>(0.3), 0.5);
+        assert_eq!(t.level::<f32>(0.9), 1.0);
         assert!((t.max_softness() - 0.6).abs() < 1e-6);
         assert!(Toon::new(&[0.5], &[1.0]).is_err());
         assert!(Toon::new(&[0.6, 0.5], &[0.0, 0.5, 1.0]).is_err());
@@ -268,7 +285,7 @@ mod tests {
         // The specular band's edge: with v = n, v·r = cos θ, so the Phong lobe cos(θ)^10 ≥ 0.5
         // ⟺ θ ≤ acos(0.5^0.1) ≈ 21.5°.
         let edge = 0.5f32.powf(0.1).acos().to_degrees();
-        let spec = |deg: f32| at(deg).r - m.diffuse.r * s.r * t.level(deg.to_radians().cos());
+        let spec = |deg: f32| at(deg).r - m.diffuse.r * s.r * t.level::<f32>(deg.to_radians().cos());
         assert!((spec(edge - 0.1) - 0.5).abs() < 1e-6);
         assert_eq!(spec(edge + 0.1), 0.0);
     }

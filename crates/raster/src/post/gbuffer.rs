@@ -33,7 +33,7 @@
 
 use crate::framebuffer::Framebuffer;
 use crate::pipeline::{self, DrawParams, Progress};
-use crate::shading::Shader;
+use crate::shading::{face_normal, Shader};
 use glam::{Mat3, Mat4, Vec2, Vec3};
 use illume_lighting::Rgb;
 
@@ -126,8 +126,7 @@ impl Shader for GBufferPass {
 
     #[inline]
     fn face(&self, c: [&(Vec3, f32); 3], front: bool) -> Rgb {
-        let cross = (c[1].0 - c[0].0).cross(c[2].0 - c[0].0);
-        let out_of_front = if self.mirroring { -cross } else { cross };
+        let out_of_front = face_normal([c[0].0, c[1].0, c[2].0], self.mirroring);
         let uv = oct_encode((self.rotation * out_of_front).normalize_or_zero());
         Rgb::new(
             pack(uv.x, self.id >> ID_BITS),

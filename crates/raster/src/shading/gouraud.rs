@@ -5,9 +5,12 @@
 //! 3. the colours interpolated along the edges and scanlines (perspective-correct).
 //!
 //! With two-sided lighting each vertex is also lit with −n_v, for the triangles whose back
-//! the camera sees.
+//! the camera sees. Where the model is [batched](ReflectionModel::BATCHED), the vertex
+//! stage evaluates it for eight vertices at once ([`Shader::vertices`]), with the same code
+//! as one.
 
 use super::{blend_rgb, ShadeContext, Shader};
+use crate::simd::{F32x8, Lane, Vec3x8, Vector, LANES};
 use glam::Vec3;
 use illume_lighting::{ReflectionModel, Rgb};
 
@@ -26,16 +29,32 @@ pub struct VertexColors {
     pub(crate) back: Rgb,
 }
 
+impl<R: ReflectionModel> Gouraud<'_, R> {
+    /// Front and back colours of `L::N` vertices.
+    #[inline(always)]
+    fn colors<L: Lane>(&self, p: L::Vec3, n: L::Vec3) -> (Rgb<L>, Rgb<L>) {
+        let front = self.ctx.shade::<L>(p, n);
+        let back = if self.two_sided { self.ctx.shade::<L>(p, -n) } else { front };
+        (front, back)
+    }
+}
+
 impl<R: ReflectionModel> Shader for Gouraud<'_, R> {
     type Vertex = VertexColors;
     type Face = ();
     type Varying = Rgb;
+    const VERTEX_BATCHED: bool = R::BATCHED;
 
     #[inline]
     fn vertex(&self, world_position: Vec3, world_normal: Vec3) -> VertexColors {
-        let front = self.ctx.shade(world_position, world_normal);
-        let back = if self.two_sided { self.ctx.shade(world_position, -world_normal) } else { front };
+        let (front, back) = self.colors::<f32>(world_position, world_normal);
         VertexColors { front, back }
+    }
+
+    #[inline]
+    fn vertices(&self, p: [Vec3; LANES], n: [Vec3; LANES]) -> [VertexColors; LANES] {
+        let (f, b) = self.colors::<F32x8>(Vec3x8::from_fn(|k| p[k]), Vec3x8::from_fn(|k| n[k]));
+        std::array::from_fn(|k| VertexColors { front: f.lane(k), back: b.lane(k) })
     }
 
     #[inline]

@@ -11,25 +11,25 @@
 //! so each (shading model, reflection model) pair gets its own monomorphized pixel loop.
 //! Interpolation uses perspective-correct barycentric coordinates.
 //!
+//! Each shader is generic over the reflection model and evaluates it through
+//! [`ReflectionModel::shade`], the lighting crate's one code, over [`Lane`]s: one point at a
+//! time (`f32`) or, where the model asks for it ([`ReflectionModel::BATCHED`]), eight at a
+//! time (`F32x8`: eight triangles for flat shading, eight vertices for Gouraud, eight
+//! pixels for Phong, through [`LaneShader`]). Both are the same code, so they give the same
+//! colours, bit for bit.
+//!
 //! Two-sided lighting: when the camera sees a triangle's back, the normal is flipped before
 //! lighting, so back faces are lit as the side they are.
 
-mod env_lanes;
 mod flat;
-mod flat_lanes;
 mod gouraud;
-mod gouraud_lanes;
 mod phong;
-mod phong_lanes;
 
-pub use env_lanes::{EnvLanes, EnvironmentTerm};
 pub use flat::Flat;
-pub use flat_lanes::FlatLanes;
 pub use gouraud::{Gouraud, VertexColors};
-pub use gouraud_lanes::GouraudLanes;
 pub use phong::{PhongShading, PositionNormal};
-pub use phong_lanes::{AmbientTerm, PhongLanes, Start};
 
+use crate::simd::Lane;
 use glam::Vec3;
 use illume_lighting::{Light, Material, ReflectionModel, Rgb, Surface};
 
@@ -51,11 +51,25 @@ pub struct ShadeContext<'a, R> {
 }
 
 impl<R: ReflectionModel> ShadeContext<'_, R> {
-    /// The reflection model at a world-space point with normal `normal` (any length).
-    #[inline]
-    pub fn shade(&self, position: Vec3, normal: Vec3) -> Rgb {
-        let surface = Surface::new(position, normal, self.eye);
+    /// The reflection model at world-space points with normals `normal` (any length), one
+    /// per lane.
+    #[inline(always)]
+    pub fn shade<L: Lane>(&self, position: L::Vec3, normal: L::Vec3) -> Rgb<L> {
+        let surface = Surface::seen_from(position, normal, self.eye);
         self.model.shade(self.material, &surface, self.lights, self.ambient)
+    }
+}
+
+/// The face normal `(p1 − p0) × (p2 − p0)` of a triangle, unnormalized, out of its front
+/// side: the counter-clockwise normal, reversed where the object's transform mirrors (which
+/// reverses the winding). Flat shading, the normal AOV and the G-buffer all take it from here.
+#[inline]
+pub fn face_normal(p: [Vec3; 3], mirroring: bool) -> Vec3 {
+    let cross = (p[1] - p[0]).cross(p[2] - p[0]);
+    if mirroring {
+        -cross
+    } else {
+        cross
     }
 }
 

@@ -1,354 +1,297 @@
-//! The SIMD pixel loop against the scalar reference loop: the same image, bit for bit.
+//! One code, two widths: every reflection model under every shading model gives the same
+//! bits whether it is evaluated for one point (`f32`) or for eight (`F32x8`), and the
+//! renderer's fast path runs the model's own `ReflectionModel` code, custom models included.
 
 use super::*;
-use illume_lighting::{Attenuation, Directional, Point, Spot};
-use illume_raster::pipeline::{self, DrawParams, Progress};
-use illume_raster::shading::{
-    Flat, FlatLanes, Gouraud, GouraudLanes, PhongLanes, PhongShading, ShadeContext, Shader,
+use illume_lighting::environment::Environment;
+use illume_lighting::{
+    Attenuation, Directional, Glossy, Gooch, Incident, Lane, Mirror, Point, ReflectionModel, RefractOptions,
+    Refraction, Spot, Surface, Toon, ToonSpecular, Vector,
 };
-use illume_raster::simd::LANES;
+use illume_raster::pipeline::{self, DrawParams, Progress};
+use illume_raster::shading::{Flat, Gouraud, LaneShader, PhongShading, PositionNormal, ShadeContext, Shader};
+use illume_raster::simd::{F32x8, LANES};
 use illume_raster::Framebuffer;
 use illume_scene::builtin;
+use std::sync::atomic::{AtomicU64, Ordering};
 
-/// Draws `object` with `shader` through both pixel loops and returns the two framebuffers'
-/// colour and depth bits.
-fn both<S: Shader>(shader: &S, object: &Object, clip_from_world: Mat4, w: i32, h: i32) -> [Vec<u32>; 2] {
-    both_with_opacity(shader, object, clip_from_world, w, h, 1.0)
-}
+/// A small deterministic generator (xorshift64*), so that failures reproduce.
+struct Random(u64);
 
-fn both_with_opacity<S: Shader>(
-    shader: &S,
-    object: &Object,
-    clip_from_world: Mat4,
-    w: i32,
-    h: i32,
-    opacity: f32,
-) -> [Vec<u32>; 2] {
-    let params = DrawParams {
-        mesh: &object.mesh,
-        transform: &object.transform,
-        clip_from_world,
-        cull_back_faces: false,
-        opacity,
-    };
-    let bits = |simd: bool| {
-        let mut fb = Framebuffer::new(w, h, Rgb::BLACK);
-        let progress = Progress::new(0, None);
-        if simd {
-            pipeline::draw(&mut fb, shader, &params, &progress);
-        } else {
-            pipeline::draw_scalar(&mut fb, shader, &params, &progress);
-        }
-        let mut out = vec![];
-        for y in 0..h {
-            for x in 0..w {
-                let c = fb.sample(x, y);
-                out.extend([c.r.to_bits(), c.g.to_bits(), c.b.to_bits(), fb.depth(x, y).to_bits()]);
-            }
-        }
-        out
-    };
-    [bits(true), bits(false)]
-}
+impl Random {
+    fn unit(&mut self) -> f32 {
+        self.0 ^= self.0 >> 12;
+        self.0 ^= self.0 << 25;
+        self.0 ^= self.0 >> 27;
+        (self.0.wrapping_mul(0x2545_f491_4f6c_dd1d) >> 40) as f32 / (1u64 << 24) as f32
+    }
 
-/// [`pipeline::draw_lanes`]'s colour and depth bits.
-fn packed_bits<S: illume_raster::shading::LaneShader>(
-    shader: &S,
-    object: &Object,
-    clip_from_world: Mat4,
-    w: i32,
-    h: i32,
-    opacity: f32,
-) -> Vec<u32> {
-    let params = DrawParams {
-        mesh: &object.mesh,
-        transform: &object.transform,
-        clip_from_world,
-        cull_back_faces: false,
-        opacity,
-    };
-    let mut fb = Framebuffer::new(w, h, Rgb::BLACK);
-    pipeline::draw_lanes(&mut fb, shader, &params, &Progress::new(0, None));
-    let mut out = vec![];
-    for y in 0..h {
-        for x in 0..w {
-            let c = fb.sample(x, y);
-            out.extend([c.r.to_bits(), c.g.to_bits(), c.b.to_bits(), fb.depth(x, y).to_bits()]);
+    fn range(&mut self, lo: f32, hi: f32) -> f32 {
+        lo + (hi - lo) * self.unit()
+    }
+
+    fn vec3(&mut self, r: f32) -> Vec3 {
+        Vec3::new(self.range(-r, r), self.range(-r, r), self.range(-r, r))
+    }
+
+    /// Mostly ordinary normals, and now and then the degenerate ones `Surface::seen_from`
+    /// falls back on (zero, tiny, huge).
+    fn normal(&mut self) -> Vec3 {
+        match (self.unit() * 16.0) as u32 {
+            0 => Vec3::ZERO,
+            1 => self.vec3(1.0) * 1e-30,
+            2 => self.vec3(1.0) * 1e30,
+            _ => self.vec3(1.0),
         }
     }
-    out
 }
 
-#[test]
-fn simd_and_scalar_loops_give_the_same_bits() {
-    let lights: Vec<Light> = vec![
+/// Every kind of light, with spots and a range window so that lanes of one batch differ in
+/// whether the light reaches.
+fn lights() -> Vec<Light> {
+    vec![
         Directional::new(Vec3::new(-0.4, -1.0, -0.6), Rgb::new(0.6, 0.6, 0.5)).into(),
         Point::new(Vec3::new(1.5, 1.0, 2.0), Rgb::new(0.3, 0.3, 0.5)).into(),
         Point {
-            attenuation: Attenuation::InverseSquare { range: Some(4.0) },
+            attenuation: Attenuation::InverseSquare { range: Some(2.5) },
             ..Point::new(Vec3::new(-1.5, 0.5, 1.0), Rgb::new(0.4, 0.2, 0.1))
+        }
+        .into(),
+        Point {
+            attenuation: Attenuation::Polynomial { constant: 1.0, linear: 0.3, quadratic: 0.1 },
+            ..Point::new(Vec3::new(0.5, -1.0, 1.5), Rgb::new(0.2, 0.4, 0.2))
         }
         .into(),
         Spot::new(Vec3::new(0.0, 3.0, 0.5), Vec3::NEG_Y, 25f32.to_radians(), Rgb::splat(0.5))
             .with_inner_angle(15f32.to_radians())
             .into(),
-    ];
-    // A teapot (small triangles: the 32-bit SIMD lanes) on a big floor that crosses the
-    // near plane (clipped, with triangles too big for 32 bits: the 64-bit fallback).
-    let teapot = Object::new("teapot", builtin::teapot(8), Transform::IDENTITY);
-    let floor_t = Transform::from_trs(Vec3::ZERO, Vec3::ZERO, Vec3::splat(40.0)).unwrap();
-    let floor = Object::new("floor", builtin::plane(2), floor_t);
-    let cam = Camera { eye: Vec3::new(0.4, 1.6, 3.2), target: Vec3::new(0.0, 0.5, 0.0), ..Camera::default() };
-    let (w, h) = (173, 131);
-    let clip_from_world = cam.clip_from_world(w as f32 / h as f32);
-    let m = Material { shininess: 37.0, ..Material::default() };
-    for object in [&teapot, &floor] {
-        for specular in [Specular::Phong, Specular::BlinnPhong] {
-            let model = PhongIllumination { specular, terms: Terms::ALL };
-            let ctx = ShadeContext {
-                model: &model,
-                material: &m,
-                lights: &lights,
-                ambient: Rgb::splat(0.1),
-                eye: cam.eye,
-                mirroring: false,
-            };
-            let [a, b] = both(&PhongLanes::new(ctx), object, clip_from_world, w, h);
-            assert!(a == b, "PhongLanes {specular:?} on {}", object.name);
-            for opacity in [1.0, 0.4] {
-                let packed = packed_bits(&PhongLanes::new(ctx), object, clip_from_world, w, h, opacity);
-                let [_, b] = both_with_opacity(&PhongLanes::new(ctx), object, clip_from_world, w, h, opacity);
-                assert!(packed == b, "PhongLanes packed, opacity {opacity}, {specular:?} on {}", object.name);
+        Spot::new(Vec3::new(2.0, 0.0, 0.0), Vec3::NEG_X, 40f32.to_radians(), Rgb::splat(0.3)).into(),
+    ]
+}
+
+fn bits(c: Rgb) -> [u32; 3] {
+    c.to_array().map(f32::to_bits)
+}
+
+/// Flat: eight triangles at once against one at a time, either side, either winding.
+fn flat_faces<R: ReflectionModel>(name: &str, ctx: ShadeContext<R>, rng: &mut Random) {
+    for mirroring in [false, true] {
+        let shader = Flat { ctx: ShadeContext { mirroring, ..ctx } };
+        for _ in 0..64 {
+            let tris: [[Vec3; 3]; LANES] = std::array::from_fn(|_| {
+                let c = rng.vec3(1.5);
+                [c, c + rng.vec3(0.3), c + rng.vec3(0.3)]
+            });
+            let front: [bool; LANES] = std::array::from_fn(|_| rng.unit() < 0.7);
+            let corners = std::array::from_fn(|k| [&tris[k][0], &tris[k][1], &tris[k][2]]);
+            let eight = shader.faces(corners, front);
+            for k in 0..LANES {
+                let one = shader.face(corners[k], front[k]);
+                assert_eq!(bits(eight[k]), bits(one), "{name}, flat: triangle {k} of eight");
             }
-            assert!(a.chunks(4).filter(|p| f32::from_bits(p[3]).is_finite()).count() > 2000);
-            // Blended (transparent) draws: colours are blended in fragment order.
-            let [a, b] = both_with_opacity(&PhongLanes::new(ctx), object, clip_from_world, w, h, 0.4);
-            assert!(a == b, "PhongLanes, opacity 0.4, {specular:?} on {}", object.name);
-            let [a, b] = both(&PhongShading { ctx }, object, clip_from_world, w, h);
-            assert!(a == b, "PhongShading {specular:?} on {}", object.name);
-            let [a, b] = both(&Gouraud { ctx, two_sided: true }, object, clip_from_world, w, h);
-            assert!(a == b, "Gouraud on {}", object.name);
-            let [a, b] = both(&GouraudLanes::new(ctx, true), object, clip_from_world, w, h);
-            assert!(a == b, "GouraudLanes on {}", object.name);
-            let [a, b] = both(&Flat { ctx }, object, clip_from_world, w, h);
-            assert!(a == b, "Flat on {}", object.name);
-            let [a, b] = both(&FlatLanes::new(ctx), object, clip_from_world, w, h);
-            assert!(a == b, "FlatLanes on {}", object.name);
         }
     }
 }
 
-#[test]
-fn lanes_match_the_lighting_crate_per_pixel() {
-    // The specialised Phong-shading loop against the generic one, which calls the lighting
-    // crate's `shade` (with `powf`): the same formula, so within float rounding.
-    let lights: Vec<Light> = vec![
-        Directional::new(Vec3::new(-0.4, -1.0, -0.6), Rgb::new(0.6, 0.6, 0.5)).into(),
-        Point::new(Vec3::new(1.5, 1.0, 2.0), Rgb::new(0.3, 0.3, 0.5)).into(),
-        Spot::new(Vec3::new(0.0, 3.0, 0.5), Vec3::NEG_Y, 25f32.to_radians(), Rgb::splat(0.5)).into(),
-    ];
-    let teapot = Object::new("teapot", builtin::teapot(8), Transform::IDENTITY);
-    let cam = Camera { eye: Vec3::new(0.4, 1.6, 3.2), target: Vec3::new(0.0, 0.5, 0.0), ..Camera::default() };
-    let (w, h) = (160, 120);
+/// Gouraud: eight vertices at once against one at a time, front and back colours.
+fn gouraud_vertices<R: ReflectionModel>(name: &str, ctx: ShadeContext<R>, rng: &mut Random) {
+    let shader = Gouraud { ctx, two_sided: true };
+    for _ in 0..64 {
+        let p: [Vec3; LANES] = std::array::from_fn(|_| rng.vec3(1.5));
+        let n: [Vec3; LANES] = std::array::from_fn(|_| rng.normal());
+        let eight = shader.vertices(p, n);
+        for k in 0..LANES {
+            let one = shader.vertex(p[k], n[k]);
+            for front in [true, false] {
+                let (a, b) = (shader.varying(&eight[k], front), shader.varying(&one, front));
+                assert_eq!(bits(a), bits(b), "{name}, Gouraud: vertex {k} of eight, front {front}");
+            }
+        }
+    }
+}
+
+/// Phong: eight pixels from packed attribute lanes against one pixel's fragment.
+fn phong_pixels<R: ReflectionModel>(name: &str, ctx: ShadeContext<R>, rng: &mut Random) {
+    let shader = PhongShading { ctx };
+    for _ in 0..64 {
+        let corners: [PositionNormal; 3] =
+            std::array::from_fn(|_| PositionNormal { position: rng.vec3(1.5), normal: rng.normal() });
+        let b: [[f32; 3]; LANES] = std::array::from_fn(|_| {
+            let (u, v) = (rng.unit(), rng.unit());
+            let (u, v) = if u + v > 1.0 { (1.0 - u, 1.0 - v) } else { (u, v) };
+            [1.0 - u - v, u, v]
+        });
+        let lanes = [0, 1, 2].map(|i| F32x8::new(std::array::from_fn(|k| b[k][i])));
+        let eight = shader.shade_lanes(shader.attributes(&(), &corners, lanes)).map(|c| c.to_array());
+        for (k, b) in b.iter().enumerate() {
+            let one = shader.fragment(&(), &corners, *b);
+            let got = Rgb::new(eight[0][k], eight[1][k], eight[2][k]);
+            assert_eq!(bits(got), bits(one), "{name}, Phong: pixel {k} of eight");
+        }
+    }
+}
+
+/// A whole draw through the packed lanes against the reference pixel loop (one fragment
+/// per pixel), opaque and blended, with the model's colours and depths compared bit for bit.
+fn phong_image<R: ReflectionModel>(name: &str, ctx: ShadeContext<R>, object: &Object, cam: &Camera) {
+    let (w, h) = (128, 96);
     let clip_from_world = cam.clip_from_world(w as f32 / h as f32);
-    for (specular, shininess) in
-        [(Specular::Phong, 12.0), (Specular::BlinnPhong, 80.0), (Specular::Phong, 0.0)]
-    {
-        let m = Material { shininess, ..Material::default() };
-        let model = PhongIllumination { specular, terms: Terms::ALL };
-        let ctx = ShadeContext {
-            model: &model,
-            material: &m,
-            lights: &lights,
-            ambient: Rgb::splat(0.1),
-            eye: cam.eye,
-            mirroring: false,
+    let shader = PhongShading { ctx };
+    for opacity in [1.0, 0.4] {
+        let params = DrawParams {
+            mesh: &object.mesh,
+            transform: &object.transform,
+            clip_from_world,
+            cull_back_faces: false,
+            opacity,
         };
-        let worst = |fast: [Vec<u32>; 2], generic: [Vec<u32>; 2]| {
-            let mut worst = 0.0f32;
-            for (a, b) in fast[0].chunks(4).zip(generic[0].chunks(4)) {
-                assert_eq!(a[3], b[3], "same coverage and depth");
-                for i in 0..3 {
-                    worst = worst.max((f32::from_bits(a[i]) - f32::from_bits(b[i])).abs());
+        let draw = |packed: bool| {
+            let mut fb = Framebuffer::new(w, h, Rgb::BLACK);
+            let progress = Progress::new(0, None);
+            if packed {
+                pipeline::draw_lanes(&mut fb, &shader, &params, &progress);
+            } else {
+                pipeline::draw_scalar(&mut fb, &shader, &params, &progress);
+            }
+            let mut out = vec![];
+            for y in 0..h {
+                for x in 0..w {
+                    out.extend(bits(fb.sample(x, y)));
+                    out.push(fb.depth(x, y).to_bits());
                 }
             }
-            worst
+            out
         };
-        let phong = worst(
-            both(&PhongLanes::new(ctx), &teapot, clip_from_world, w, h),
-            both(&PhongShading { ctx }, &teapot, clip_from_world, w, h),
+        let packed = draw(true);
+        // Blended draws leave the depth alone: count the coloured samples.
+        let drawn = packed.chunks(4).filter(|p| p[..3].iter().any(|&c| c != 0)).count();
+        assert!(drawn > 1000, "{name}: {drawn} samples drawn");
+        assert!(
+            packed == draw(false),
+            "{name}, Phong: packed lanes and the reference loop, opacity {opacity}"
         );
-        assert!(phong < 1e-4, "Phong shading, {specular:?} p = {shininess}: worst {phong}");
-        let gouraud = worst(
-            both(&GouraudLanes::new(ctx, true), &teapot, clip_from_world, w, h),
-            both(&Gouraud { ctx, two_sided: true }, &teapot, clip_from_world, w, h),
-        );
-        assert!(gouraud < 1e-4, "Gouraud shading, {specular:?} p = {shininess}: worst {gouraud}");
-        let flat = worst(
-            both(&FlatLanes::new(ctx), &teapot, clip_from_world, w, h),
-            both(&Flat { ctx }, &teapot, clip_from_world, w, h),
-        );
-        assert!(flat < 1e-4, "flat shading, {specular:?} p = {shininess}: worst {flat}");
     }
 }
 
-#[test]
-fn batched_vertex_stage_matches_one_vertex_at_a_time() {
-    // GouraudLanes shades vertices eight at a time in the pipeline; its one-vertex path must
-    // give the same colours, bit for bit, front and back, whatever the group a vertex is in.
-    let lights: Vec<Light> = vec![
-        Directional::new(Vec3::new(-0.4, -1.0, -0.6), Rgb::new(0.6, 0.6, 0.5)).into(),
-        Point::new(Vec3::new(1.5, 1.0, 2.0), Rgb::new(0.3, 0.3, 0.5)).into(),
-        Spot::new(Vec3::new(0.0, 3.0, 0.5), Vec3::NEG_Y, 25f32.to_radians(), Rgb::splat(0.5)).into(),
-    ];
-    let mesh = builtin::teapot(6);
-    let normals = mesh.normals.clone().expect("the teapot has normals");
-    let m = Material { shininess: 23.0, ..Material::default() };
-    for specular in [Specular::Phong, Specular::BlinnPhong] {
-        let model = PhongIllumination { specular, terms: Terms::ALL };
-        let ctx = ShadeContext {
-            model: &model,
-            material: &m,
-            lights: &lights,
-            ambient: Rgb::splat(0.1),
-            eye: Vec3::new(0.4, 1.6, 3.2),
-            mirroring: false,
-        };
-        let shader = GouraudLanes::new(ctx, true);
-        let bits = |c: Rgb| [c.r.to_bits(), c.g.to_bits(), c.b.to_bits()];
-        let mut lit = 0;
-        for (p, n) in mesh.positions.chunks(LANES).zip(normals.chunks(LANES)) {
-            let at = |k: usize| k.min(p.len() - 1);
-            let group = shader.vertices(std::array::from_fn(|k| p[at(k)]), std::array::from_fn(|k| n[at(k)]));
-            for k in 0..p.len() {
-                let one = shader.vertex(p[k], n[k]);
-                let (a, b) = (shader.varying(&group[k], true), shader.varying(&one, true));
-                assert_eq!(bits(a), bits(b), "front colour of vertex {k} of a group");
-                let (a, b) = (shader.varying(&group[k], false), shader.varying(&one, false));
-                assert_eq!(bits(a), bits(b), "back colour of vertex {k} of a group");
-                lit += (b.r > 0.2) as usize;
-            }
-        }
-        assert!(lit > 10, "some vertices are lit");
-    }
-}
-
-#[test]
-fn batched_faces_match_one_face_at_a_time() {
-    // FlatLanes shades triangles eight at a time in triangle setup; its one-triangle path
-    // must give the same colour, bit for bit, for either side and a mirroring transform.
-    let lights: Vec<Light> = vec![
-        Directional::new(Vec3::new(-0.4, -1.0, -0.6), Rgb::new(0.6, 0.6, 0.5)).into(),
-        Point::new(Vec3::new(1.5, 1.0, 2.0), Rgb::new(0.3, 0.3, 0.5)).into(),
-        Spot::new(Vec3::new(0.0, 3.0, 0.5), Vec3::NEG_Y, 25f32.to_radians(), Rgb::splat(0.5)).into(),
-    ];
-    let mesh = builtin::teapot(6);
-    let m = Material { shininess: 23.0, ..Material::default() };
-    for (specular, mirroring) in [(Specular::Phong, false), (Specular::BlinnPhong, true)] {
-        let model = PhongIllumination { specular, terms: Terms::ALL };
-        let ctx = ShadeContext {
-            model: &model,
-            material: &m,
-            lights: &lights,
-            ambient: Rgb::splat(0.1),
-            eye: Vec3::new(0.4, 1.6, 3.2),
-            mirroring,
-        };
-        let shader = FlatLanes::new(ctx);
-        let bits = |c: Rgb| [c.r.to_bits(), c.g.to_bits(), c.b.to_bits()];
-        let corners: Vec<[&Vec3; 3]> =
-            mesh.indices.iter().map(|t| t.map(|i| &mesh.positions[i as usize])).collect();
-        let mut lit = 0;
-        for (g, group) in corners.chunks(LANES).enumerate() {
-            let at = |k: usize| group[k.min(group.len() - 1)];
-            let front = std::array::from_fn(|k| (g + k) % 3 != 0);
-            let faces = shader.faces(std::array::from_fn(at), front);
-            for k in 0..group.len() {
-                let one = shader.face(group[k], front[k]);
-                assert_eq!(bits(faces[k]), bits(one), "face {k} of group {g}");
-                lit += (one.r > 0.2) as usize;
-            }
-        }
-        assert!(lit > 10, "some faces are lit");
-    }
-}
-
-#[test]
-fn environment_models_in_lanes_match_their_scalar_twin_and_the_lighting_crate() {
-    // EnvLanes: the packed lanes give what its one-pixel fragment gives, bit for bit, and
-    // what the generic Phong shading of the same model (the lighting crate's `shade`, with
-    // `powf`) gives, within float rounding.
-    use illume_lighting::environment::Environment;
-    use illume_lighting::{Glossy, Mirror, RefractOptions, Refraction};
-    use illume_raster::shading::EnvLanes;
-    let lights: Vec<Light> = vec![
-        Directional::new(Vec3::new(-0.4, -1.0, -0.6), Rgb::new(0.6, 0.6, 0.5)).into(),
-        Point::new(Vec3::new(1.5, 1.0, 2.0), Rgb::new(0.3, 0.3, 0.5)).into(),
-    ];
-    let env = Environment::procedural(32);
-    let teapot = Object::new("teapot", builtin::teapot(8), Transform::IDENTITY);
+/// Every check above for one model.
+fn check_model<R: ReflectionModel>(name: &str, model: &R, rng: &mut Random) {
+    let lights = lights();
+    let teapot = Object::new("teapot", builtin::teapot(6), Transform::IDENTITY);
     let cam = Camera { eye: Vec3::new(0.4, 1.6, 3.2), target: Vec3::new(0.0, 0.5, 0.0), ..Camera::default() };
-    let (w, h) = (120, 90);
-    let clip_from_world = cam.clip_from_world(w as f32 / h as f32);
-    let m = Material { shininess: 30.0, glossiness: 0.6, ior: 1.5, ..Material::default() };
-    let phong = PhongIllumination { specular: Specular::BlinnPhong, terms: Terms::ALL };
-    fn context<'a, R>(model: &'a R, m: &'a Material, lights: &'a [Light], eye: Vec3) -> ShadeContext<'a, R> {
-        ShadeContext { model, material: m, lights, ambient: Rgb::splat(0.1), eye, mirroring: false }
-    }
-    fn check<R: illume_lighting::ReflectionModel>(
-        name: &str,
-        lanes: &EnvLanes<R>,
-        generic: &PhongShading<R>,
-        object: &Object,
-        clip_from_world: Mat4,
-        w: i32,
-        h: i32,
-    ) {
-        let packed = packed_bits(lanes, object, clip_from_world, w, h, 1.0);
-        let [_, scalar] = both(lanes, object, clip_from_world, w, h);
-        assert!(packed == scalar, "{name}: packed lanes and one pixel at a time differ");
-        let [reference, _] = both(generic, object, clip_from_world, w, h);
-        let mut worst = 0.0f32;
-        let mut covered = 0;
-        for (a, b) in packed.chunks(4).zip(reference.chunks(4)) {
-            assert_eq!(a[3], b[3], "same coverage and depth");
-            covered += f32::from_bits(a[3]).is_finite() as usize;
-            for i in 0..3 {
-                worst = worst.max((f32::from_bits(a[i]) - f32::from_bits(b[i])).abs());
+    let material = Material {
+        shininess: 10.0 + 60.0 * rng.unit(),
+        glossiness: rng.unit(),
+        ior: 1.1 + rng.unit(),
+        ..Material::default()
+    };
+    let ctx = || ShadeContext {
+        model,
+        material: &material,
+        lights: &lights,
+        ambient: Rgb::splat(0.1),
+        eye: cam.eye,
+        mirroring: false,
+    };
+    flat_faces(name, ctx(), rng);
+    gouraud_vertices(name, ctx(), rng);
+    phong_pixels(name, ctx(), rng);
+    phong_image(name, ctx(), &teapot, &cam);
+}
+
+#[test]
+fn every_model_gives_the_same_bits_in_lanes_and_one_at_a_time_under_every_shading_model() {
+    let mut rng = Random(0x9e37_79b9_7f4a_7c15);
+    let env = Environment::procedural(32);
+    for specular in [Specular::Phong, Specular::BlinnPhong] {
+        for terms in [Terms::ALL, Terms { ambient: false, diffuse: true, specular: false }] {
+            let phong = PhongIllumination { specular, terms };
+            check_model(&format!("Phong {specular:?} {terms:?}"), &phong, &mut rng);
+            check_model("mirror", &Mirror { env: env.base(), phong }, &mut rng);
+            check_model("glossy", &Glossy { env: env.prefiltered(), phong }, &mut rng);
+            for (fresnel, dispersion) in [(false, 0.0), (true, 0.05)] {
+                let options = RefractOptions { phong, fresnel, dispersion };
+                check_model("refraction", &Refraction { env: env.base(), options }, &mut rng);
             }
         }
-        assert!(covered > 1000, "{name}: the teapot is drawn");
-        assert!(worst < 1e-4, "{name}: worst {worst}");
+        check_model("Gooch", &Gooch { highlight: Some(specular), ..Gooch::default() }, &mut rng);
+        let spec = ToonSpecular { lobe: specular, threshold: 0.4 };
+        let mut toon = Toon::default();
+        toon.specular = Some(spec);
+        check_model("toon", &toon, &mut rng);
+        let mut soft = Toon::bands(4).expect("4 bands");
+        soft.softness = 0.1;
+        check_model("soft toon", &soft, &mut rng);
     }
-    let mirror = Mirror { env: env.base(), phong };
-    check(
-        "mirror",
-        &EnvLanes::with_environment(context(&mirror, &m, &lights, cam.eye), &phong),
-        &PhongShading { ctx: context(&mirror, &m, &lights, cam.eye) },
-        &teapot,
-        clip_from_world,
-        w,
-        h,
-    );
-    let glossy = Glossy { env: env.prefiltered(), phong };
-    check(
-        "glossy",
-        &EnvLanes::with_environment(context(&glossy, &m, &lights, cam.eye), &phong),
-        &PhongShading { ctx: context(&glossy, &m, &lights, cam.eye) },
-        &teapot,
-        clip_from_world,
-        w,
-        h,
-    );
-    let options = RefractOptions { phong, ..RefractOptions::default() };
-    let refract = Refraction { env: env.base(), options };
-    check(
-        "refraction",
-        &EnvLanes::with_environment(context(&refract, &m, &lights, cam.eye), &options.phong),
-        &PhongShading { ctx: context(&refract, &m, &lights, cam.eye) },
-        &teapot,
-        clip_from_world,
-        w,
-        h,
-    );
+    check_model("Gooch without a highlight", &Gooch { highlight: None, ..Gooch::default() }, &mut rng);
+    let (one, eight) = (AtomicU64::new(0), AtomicU64::new(0));
+    check_model("custom", &Counted { one: &one, eight: &eight }, &mut rng);
+}
+
+/// A model written outside the lighting crate through the public trait: the unclamped
+/// Lambert term plus the Phong illumination model's specular term, counting how many points
+/// each call of its `direct` evaluates.
+struct Counted<'a> {
+    one: &'a AtomicU64,
+    eight: &'a AtomicU64,
+}
+
+impl ReflectionModel for Counted<'_> {
+    fn ambient(&self, material: &Material, s_ambient: Rgb) -> Rgb {
+        material.ambient * s_ambient
+    }
+
+    fn direct<L: Lane>(&self, material: &Material, surface: &Surface<L>, light: &Incident<L>) -> Rgb<L> {
+        let counter = if L::N == LANES { self.eight } else { self.one };
+        counter.fetch_add(1, Ordering::Relaxed);
+        let n_dot_l = surface.normal.dot(light.to_light);
+        let specular = PhongIllumination {
+            terms: Terms { ambient: false, diffuse: false, specular: true },
+            ..Default::default()
+        };
+        Rgb::uniform(material.diffuse) * light.color * n_dot_l + specular.direct(material, surface, light)
+    }
+}
+
+#[test]
+fn the_renderer_evaluates_a_custom_model_through_its_trait_code_in_lanes() {
+    // A lit sphere, drawn by `render_with_model` with the custom model: the renderer's
+    // shaders call the model's own `direct`, eight points a call, under all three shading
+    // models; and the image is the model's colour, as one point at a time computes it.
+    let sphere = builtin::by_name("sphere", builtin::Detail::Triangles(2000)).expect("a built-in sphere");
+    let light = Light::from(Directional::new(Vec3::new(-0.3, -0.5, -1.0), Rgb::WHITE));
+    let cam = Camera { eye: Vec3::new(0.0, 0.0, 4.0), target: Vec3::ZERO, ..Camera::default() };
+    let settings = RenderSettings { width: 64, height: 64, ..RenderSettings::default() };
+    for shading in ShadingModel::ALL {
+        let o = object(
+            sphere.clone(),
+            Transform::IDENTITY,
+            Material::default(),
+            shading,
+            Specular::Phong,
+            Terms::ALL,
+        );
+        let s = scene(vec![o], vec![light], Rgb::splat(0.1), cam);
+        let (one, eight) = (AtomicU64::new(0), AtomicU64::new(0));
+        let model = Counted { one: &one, eight: &eight };
+        let fb = illume_raster::passes::render_with_model(
+            &s,
+            &settings,
+            |_| Counted { one: &one, eight: &eight },
+            None,
+        )
+        .expect("renders");
+        let (one, eight) = (one.load(Ordering::Relaxed), eight.load(Ordering::Relaxed));
+        assert!(eight > 20, "{shading:?}: {eight} calls for eight points, {one} for one");
+        assert!(eight > 4 * one, "{shading:?}: {eight} calls for eight points, {one} for one");
+        if shading == ShadingModel::Phong {
+            // The centre pixel is the sphere's point nearest the eye, (0, 0, 1), normal +z.
+            let image = fb.resolve(settings.grid());
+            let c = image.pixels[32 * 64 + 32];
+            let at = Vec3::new(0.0, 0.0, 1.0);
+            let want =
+                model.shade(&Material::default(), &Surface::new(at, at, cam.eye), &[light], Rgb::splat(0.1));
+            assert!((c - want).max_channel().abs() < 0.02, "{c:?} vs {want:?}");
+            assert!(c.r > 0.3, "lit");
+        }
+    }
 }

@@ -1,0 +1,520 @@
+//! # illume-lane
+//!
+//! A number per pixel, so that each formula of the lecture is written once and runs on one
+//! pixel or on eight.
+//!
+//! The lighting formulas are written over a [`Lane`]: `f32` (one pixel, the scalar path) or
+//! [`F32x8`] (eight pixels, `wide`'s portable `f32x8`: AVX when the build enables it, two
+//! SSE halves on any x86-64, plain arrays elsewhere), and over its vector type
+//! [`Lane::Vec3`] (glam's [`Vec3`] for `f32`, [`Vec3x8`] for eight). Every operation here is
+//! an IEEE operation with one rounding (add, sub, mul, div, sqrt, compare, select, floor,
+//! bit moves; never a fused multiply-add), so a lane of `F32x8` computes exactly what `f32`
+//! computes: the scalar and the SIMD path give the same image, bit for bit.
+//!
+//! [`pow`] is the specular exponent's `x^p` for all lanes at once (one polynomial code path
+//! instead of eight calls to `powf`); its error against `powf` is [`POW_MAX_ERROR`].
+
+#![forbid(unsafe_code)]
+
+use glam::Vec3;
+use std::ops::{Add, Div, Mul, Neg, Sub};
+pub use wide::{f32x8 as F32x8, i32x8 as I32x8};
+
+/// Pixels per SIMD batch.
+pub const LANES: usize = 8;
+
+/// A number per pixel: `f32` for one pixel, [`F32x8`] for eight.
+pub trait Lane:
+    Copy
+    + Send
+    + Sync
+    + Add<Output = Self>
+    + Sub<Output = Self>
+    + Mul<Output = Self>
+    + Div<Output = Self>
+    + Neg<Output = Self>
+{
+    /// Per-lane booleans.
+    type Mask: Copy;
+    /// A vector per lane: glam's [`Vec3`] for `f32`, [`Vec3x8`] for [`F32x8`].
+    type Vec3: Vector<Self>;
+    /// Lanes in one value.
+    const N: usize;
+    /// Every lane `v`.
+    fn splat(v: f32) -> Self;
+    /// Lane `i` from `f(i)`.
+    fn from_fn(f: impl FnMut(usize) -> f32) -> Self;
+    /// Lane `i`.
+    fn lane(self, i: usize) -> f32;
+    /// √x per lane.
+    fn sqrt(self) -> Self;
+    /// The larger of each pair of lanes (`self > o ? self : o`; which one where either is
+    /// NaN is not relied on).
+    fn max(self, o: Self) -> Self;
+    /// The smaller of each pair (`self < o ? self : o`).
+    fn min(self, o: Self) -> Self;
+    /// Largest integer ≤ x, for |x| < 2³¹.
+    fn floor(self) -> Self;
+    /// `self > o`.
+    fn gt(self, o: Self) -> Self::Mask;
+    /// `self ≥ o`.
+    fn ge(self, o: Self) -> Self::Mask;
+    /// Finite (not NaN, not ±∞).
+    fn finite(self) -> Self::Mask;
+    /// Every lane set.
+    fn all_set() -> Self::Mask;
+    /// Both masks.
+    fn and(a: Self::Mask, b: Self::Mask) -> Self::Mask;
+    /// `t` where `m`, else `f`.
+    fn select(m: Self::Mask, t: Self, f: Self) -> Self;
+    /// Whether any lane of `m` is set.
+    fn any(m: Self::Mask) -> bool;
+    /// `2^n` for integral `n` in [−126, 127].
+    fn exp2_int(n: Self) -> Self;
+    /// For a positive normal `x`: `(m, e)` with `x = m·2^e`, `m` in [1, 2), `e` integral.
+    fn split_exponent(self) -> (Self, Self);
+
+    /// `x` clamped to `[lo, hi]` (as `max` then `min`).
+    #[inline(always)]
+    fn clamp(self, lo: f32, hi: f32) -> Self {
+        self.max(Self::splat(lo)).min(Self::splat(hi))
+    }
+}
+
+/// A 3-vector per lane, with the operations of glam's [`Vec3`] that the lighting formulas
+/// use, each computed as glam computes it (so that `f32`'s instance is glam's result).
+pub trait Vector<L: Lane>:
+    Copy
+    + std::fmt::Debug
+    + PartialEq
+    + Add<Output = Self>
+    + Sub<Output = Self>
+    + Neg<Output = Self>
+    + Mul<L, Output = Self>
+    + Div<L, Output = Self>
+{
+    /// The vector from its components.
+    fn new(x: L, y: L, z: L) -> Self;
+    /// `v` in every lane.
+    fn uniform(v: Vec3) -> Self;
+    /// The x components.
+    fn x(self) -> L;
+    /// The y components.
+    fn y(self) -> L;
+    /// The z components.
+    fn z(self) -> L;
+    /// The vector of lane `i`.
+    #[inline(always)]
+    fn lane(self, i: usize) -> Vec3 {
+        Vec3::new(self.x().lane(i), self.y().lane(i), self.z().lane(i))
+    }
+    /// Lane `i` from `f(i)`.
+    #[inline(always)]
+    fn from_fn(mut f: impl FnMut(usize) -> Vec3) -> Self {
+        let v: [Vec3; LANES] = std::array::from_fn(|k| if k < L::N { f(k) } else { Vec3::ZERO });
+        Self::new(L::from_fn(|k| v[k].x), L::from_fn(|k| v[k].y), L::from_fn(|k| v[k].z))
+    }
+    /// `a·b = a_x b_x + a_y b_y + a_z b_z`, summed left to right.
+    #[inline(always)]
+    fn dot(self, o: Self) -> L {
+        self.x() * o.x() + self.y() * o.y() + self.z() * o.z()
+    }
+    /// `a/|a|` and whether that is finite and nonzero (glam's `try_normalize` test: the
+    /// reciprocal length finite and positive).
+    #[inline(always)]
+    fn normalized(self) -> (Self, L::Mask) {
+        let rcp = L::splat(1.0) / self.dot(self).sqrt();
+        (self * rcp, L::and(rcp.finite(), rcp.gt(L::splat(0.0))))
+    }
+    /// `a/|a|`, or `fallback` where that is not finite or zero (glam's
+    /// `try_normalize().unwrap_or(fallback)`).
+    #[inline(always)]
+    fn normalize_or(self, fallback: Self) -> Self {
+        let (u, ok) = self.normalized();
+        Self::select(ok, u, fallback)
+    }
+    /// `t` where `m`, else `f`.
+    #[inline(always)]
+    fn select(m: L::Mask, t: Self, f: Self) -> Self {
+        Self::new(L::select(m, t.x(), f.x()), L::select(m, t.y(), f.y()), L::select(m, t.z(), f.z()))
+    }
+}
+
+impl Lane for f32 {
+    type Mask = bool;
+    type Vec3 = Vec3;
+    const N: usize = 1;
+    #[inline(always)]
+    fn splat(v: f32) -> f32 {
+        v
+    }
+    #[inline(always)]
+    fn from_fn(mut f: impl FnMut(usize) -> f32) -> f32 {
+        f(0)
+    }
+    #[inline(always)]
+    fn lane(self, _i: usize) -> f32 {
+        self
+    }
+    #[inline(always)]
+    fn sqrt(self) -> f32 {
+        f32::sqrt(self)
+    }
+    #[inline(always)]
+    fn max(self, o: f32) -> f32 {
+        if self > o {
+            self
+        } else {
+            o
+        }
+    }
+    #[inline(always)]
+    fn min(self, o: f32) -> f32 {
+        if self < o {
+            self
+        } else {
+            o
+        }
+    }
+    #[inline(always)]
+    fn floor(self) -> f32 {
+        // Truncate, then step down for negatives: exact, and the same as the lanes below.
+        let t = self as i32 as f32;
+        if t > self {
+            t - 1.0
+        } else {
+            t
+        }
+    }
+    #[inline(always)]
+    fn gt(self, o: f32) -> bool {
+        self > o
+    }
+    #[inline(always)]
+    fn ge(self, o: f32) -> bool {
+        self >= o
+    }
+    #[inline(always)]
+    fn finite(self) -> bool {
+        self.is_finite()
+    }
+    #[inline(always)]
+    fn all_set() -> bool {
+        true
+    }
+    #[inline(always)]
+    fn and(a: bool, b: bool) -> bool {
+        a & b
+    }
+    #[inline(always)]
+    fn select(m: bool, t: f32, f: f32) -> f32 {
+        if m {
+            t
+        } else {
+            f
+        }
+    }
+    #[inline(always)]
+    fn any(m: bool) -> bool {
+        m
+    }
+    #[inline(always)]
+    fn exp2_int(n: f32) -> f32 {
+        f32::from_bits(((n as i32 + 127) << 23) as u32)
+    }
+    #[inline(always)]
+    fn split_exponent(self) -> (f32, f32) {
+        let bits = self.to_bits();
+        let e = ((bits >> 23) & 0xff) as i32 - 127;
+        (f32::from_bits((bits & 0x007f_ffff) | 0x3f80_0000), e as f32)
+    }
+}
+
+impl Vector<f32> for Vec3 {
+    #[inline(always)]
+    fn new(x: f32, y: f32, z: f32) -> Vec3 {
+        Vec3::new(x, y, z)
+    }
+    #[inline(always)]
+    fn uniform(v: Vec3) -> Vec3 {
+        v
+    }
+    #[inline(always)]
+    fn x(self) -> f32 {
+        self.x
+    }
+    #[inline(always)]
+    fn y(self) -> f32 {
+        self.y
+    }
+    #[inline(always)]
+    fn z(self) -> f32 {
+        self.z
+    }
+}
+
+impl Lane for F32x8 {
+    type Mask = F32x8;
+    type Vec3 = Vec3x8;
+    const N: usize = LANES;
+    #[inline(always)]
+    fn splat(v: f32) -> F32x8 {
+        F32x8::splat(v)
+    }
+    #[inline(always)]
+    fn from_fn(f: impl FnMut(usize) -> f32) -> F32x8 {
+        F32x8::new(std::array::from_fn(f))
+    }
+    #[inline(always)]
+    fn lane(self, i: usize) -> f32 {
+        self.as_array()[i]
+    }
+    #[inline(always)]
+    fn sqrt(self) -> F32x8 {
+        F32x8::sqrt(self)
+    }
+    #[inline(always)]
+    fn max(self, o: F32x8) -> F32x8 {
+        // Written as a select so that it is the same operation as `f32::max` above.
+        self.simd_gt(o).select(self, o)
+    }
+    #[inline(always)]
+    fn min(self, o: F32x8) -> F32x8 {
+        self.simd_lt(o).select(self, o)
+    }
+    #[inline(always)]
+    fn floor(self) -> F32x8 {
+        // Without SSE4.1 `f32x8::floor` calls libm per lane; truncation is one instruction.
+        let t = self.trunc_int().round_float();
+        t.simd_gt(self).select(t - F32x8::splat(1.0), t)
+    }
+    #[inline(always)]
+    fn gt(self, o: F32x8) -> F32x8 {
+        self.simd_gt(o)
+    }
+    #[inline(always)]
+    fn ge(self, o: F32x8) -> F32x8 {
+        self.simd_ge(o)
+    }
+    #[inline(always)]
+    fn finite(self) -> F32x8 {
+        self.is_finite()
+    }
+    #[inline(always)]
+    fn all_set() -> F32x8 {
+        wide::bytemuck::cast(I32x8::splat(-1))
+    }
+    #[inline(always)]
+    fn and(a: F32x8, b: F32x8) -> F32x8 {
+        a & b
+    }
+    #[inline(always)]
+    fn select(m: F32x8, t: F32x8, f: F32x8) -> F32x8 {
+        m.select(t, f)
+    }
+    #[inline(always)]
+    fn any(m: F32x8) -> bool {
+        m.any()
+    }
+    #[inline(always)]
+    fn exp2_int(n: F32x8) -> F32x8 {
+        let bits = (n.round_int() + I32x8::splat(127)) << 23;
+        wide::bytemuck::cast(bits)
+    }
+    #[inline(always)]
+    fn split_exponent(self) -> (F32x8, F32x8) {
+        let bits: I32x8 = wide::bytemuck::cast(self);
+        let e: I32x8 = ((bits >> 23) & I32x8::splat(0xff)) - I32x8::splat(127);
+        let m = (bits & I32x8::splat(0x007f_ffff)) | I32x8::splat(0x3f80_0000);
+        (wide::bytemuck::cast(m), e.round_float())
+    }
+}
+
+/// Eight 3-vectors, one per lane of [`F32x8`].
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Vec3x8 {
+    /// The x components.
+    pub x: F32x8,
+    /// The y components.
+    pub y: F32x8,
+    /// The z components.
+    pub z: F32x8,
+}
+
+impl Vector<F32x8> for Vec3x8 {
+    #[inline(always)]
+    fn new(x: F32x8, y: F32x8, z: F32x8) -> Vec3x8 {
+        Vec3x8 { x, y, z }
+    }
+    #[inline(always)]
+    fn uniform(v: Vec3) -> Vec3x8 {
+        Vec3x8 { x: F32x8::splat(v.x), y: F32x8::splat(v.y), z: F32x8::splat(v.z) }
+    }
+    #[inline(always)]
+    fn x(self) -> F32x8 {
+        self.x
+    }
+    #[inline(always)]
+    fn y(self) -> F32x8 {
+        self.y
+    }
+    #[inline(always)]
+    fn z(self) -> F32x8 {
+        self.z
+    }
+}
+
+impl Add for Vec3x8 {
+    type Output = Vec3x8;
+    #[inline(always)]
+    fn add(self, o: Vec3x8) -> Vec3x8 {
+        Vec3x8 { x: self.x + o.x, y: self.y + o.y, z: self.z + o.z }
+    }
+}
+
+impl Sub for Vec3x8 {
+    type Output = Vec3x8;
+    #[inline(always)]
+    fn sub(self, o: Vec3x8) -> Vec3x8 {
+        Vec3x8 { x: self.x - o.x, y: self.y - o.y, z: self.z - o.z }
+    }
+}
+
+impl Neg for Vec3x8 {
+    type Output = Vec3x8;
+    #[inline(always)]
+    fn neg(self) -> Vec3x8 {
+        Vec3x8 { x: -self.x, y: -self.y, z: -self.z }
+    }
+}
+
+impl Mul<F32x8> for Vec3x8 {
+    type Output = Vec3x8;
+    #[inline(always)]
+    fn mul(self, s: F32x8) -> Vec3x8 {
+        Vec3x8 { x: self.x * s, y: self.y * s, z: self.z * s }
+    }
+}
+
+impl Div<F32x8> for Vec3x8 {
+    type Output = Vec3x8;
+    #[inline(always)]
+    fn div(self, s: F32x8) -> Vec3x8 {
+        Vec3x8 { x: self.x / s, y: self.y / s, z: self.z / s }
+    }
+}
+
+/// The largest difference between [`pow`] and `powf` for `x` in [0, 1] and any exponent
+/// `p ≥ 0`, as measured by this crate's test (exponents 0.5 to 2000, 20 001 values of `x`
+/// each): well below an 8-bit step (1/255 ≈ 0.0039).
+pub const POW_MAX_ERROR: f32 = 2e-6;
+
+/// `x^p` for `x ≥ 0` and a uniform exponent `p ≥ 0`, with `0^p = 0` for `p > 0` and
+/// `x^0 = 1` (as `powf`); negative `x` gives 0. Within [`POW_MAX_ERROR`] of `powf` for `x`
+/// in [0, 1], the range of the specular lobes.
+///
+/// `x^p = 2^(p·log₂x)`: `log₂x = e + ln(m)/ln 2` with `x = m·2^e`, `m` in [√½, √2), and
+/// `ln m = 2·atanh(s)`, `s = (m−1)/(m+1)`, by its odd series to `s⁹`; then `2^t = 2^n·2^f`
+/// with `n = ⌊t⌋` and `2^f = e^(f·ln 2)` by its Taylor series to degree 7. Only IEEE
+/// operations, so every lane computes what `f32` computes.
+#[inline(always)]
+pub fn pow<L: Lane>(x: L, p: f32) -> L {
+    if p == 0.0 {
+        return L::splat(1.0);
+    }
+    let positive = x.gt(L::splat(0.0));
+    let (m, e) = x.max(L::splat(f32::MIN_POSITIVE)).split_exponent();
+    let big = m.gt(L::splat(std::f32::consts::SQRT_2));
+    let m = L::select(big, m * L::splat(0.5), m);
+    let e = L::select(big, e + L::splat(1.0), e);
+    let s = (m - L::splat(1.0)) / (m + L::splat(1.0));
+    let s2 = s * s;
+    let series = L::splat(1.0)
+        + s2 * (L::splat(1.0 / 3.0)
+            + s2 * (L::splat(1.0 / 5.0) + s2 * (L::splat(1.0 / 7.0) + s2 * L::splat(1.0 / 9.0))));
+    let log2x = e + s * series * L::splat(2.0 * std::f32::consts::LOG2_E);
+    let t = (L::splat(p) * log2x).max(L::splat(-126.0)).min(L::splat(127.0));
+    let n = t.floor();
+    let g = (t - n) * L::splat(std::f32::consts::LN_2);
+    let mut poly = L::splat(1.0 / 5040.0);
+    for c in [1.0 / 720.0, 1.0 / 120.0, 1.0 / 24.0, 1.0 / 6.0, 0.5, 1.0, 1.0] {
+        poly = poly * g + L::splat(c);
+    }
+    L::select(positive, poly * L::exp2_int(n), L::splat(0.0))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn pow_error_against_powf_is_the_documented_bound() {
+        let mut worst = 0.0f32;
+        for p in [0.5f32, 1.0, 2.0, 5.0, 20.0, 40.0, 60.0, 128.0, 500.0, 2000.0] {
+            for i in 0..=20_000 {
+                let x = i as f32 / 20_000.0;
+                worst = worst.max((pow(x, p) - x.powf(p)).abs());
+            }
+        }
+        assert!(worst <= POW_MAX_ERROR, "measured {worst}");
+        // The bound is not loose by orders of magnitude: it is the measured error, rounded up.
+        assert!(worst > POW_MAX_ERROR / 10.0, "measured {worst}");
+        assert_eq!(pow(0.0f32, 0.0), 1.0);
+        assert_eq!(pow(0.3f32, 0.0), 1.0);
+        assert_eq!(pow(0.0f32, 3.0), 0.0);
+        assert_eq!(pow(-0.5f32, 3.0), 0.0);
+        assert_eq!(pow(1.0f32, 37.0), 1.0);
+    }
+
+    #[test]
+    fn lanes_compute_what_scalars_compute() {
+        let xs: [f32; 8] = [0.0, 1e-30, 0.1, 0.5, 0.7072, 0.99, 1.0, 1.0001];
+        for p in [0.0f32, 1.0, 7.5, 40.0, 900.0] {
+            let v = pow(F32x8::new(xs), p).to_array();
+            for (x, got) in xs.iter().zip(v) {
+                assert_eq!(got.to_bits(), pow(*x, p).to_bits(), "{x}^{p}");
+            }
+        }
+        let a = F32x8::new([1.5, -2.0, 0.0, 3.0, f32::INFINITY, -0.0, 7.0, 0.25]);
+        let b = F32x8::splat(0.5);
+        for i in 0..8 {
+            let (x, y) = (a.lane(i), 0.5f32);
+            assert_eq!(Lane::max(a, b).lane(i), Lane::max(x, y));
+            assert_eq!(Lane::min(a, b).lane(i), Lane::min(x, y));
+            assert_eq!((a / b).lane(i), x / y);
+            assert_eq!(Lane::sqrt(a).lane(i).to_bits(), Lane::sqrt(x).to_bits());
+            assert_eq!(Lane::floor(a).lane(i), Lane::floor(x));
+            assert_eq!(Lane::clamp(a, 0.0, 1.0).lane(i), Lane::clamp(x, 0.0, 1.0));
+            let pick = |m: F32x8| F32x8::select(m, F32x8::splat(1.0), F32x8::splat(0.0)).lane(i) == 1.0;
+            assert_eq!(pick(a.gt(b)), x.gt(y));
+            assert_eq!(pick(a.ge(b)), x.ge(y));
+            assert_eq!(pick(a.finite()), x.finite());
+        }
+        assert!(F32x8::select(F32x8::all_set(), F32x8::splat(1.0), F32x8::splat(0.0)) == F32x8::splat(1.0));
+    }
+
+    #[test]
+    fn vectors_compute_what_glam_computes() {
+        let vs = [
+            Vec3::new(0.3, -0.4, 1.2),
+            Vec3::ZERO,
+            Vec3::new(1e-30, 0.0, 0.0),
+            Vec3::new(f32::INFINITY, 1.0, 0.0),
+            Vec3::new(3.0, 4.0, 12.0),
+            Vec3::new(-0.0, 2.0, -7.5),
+            Vec3::new(1e20, 1e20, 1e20),
+            Vec3::new(0.001, 0.002, -0.003),
+        ];
+        let w = Vec3::new(0.5, 0.25, -2.0);
+        let lanes = Vec3x8::from_fn(|k| vs[k]);
+        let bits = |v: Vec3| v.to_array().map(f32::to_bits);
+        for (k, v) in vs.iter().enumerate() {
+            assert_eq!(lanes.lane(k), *v);
+            assert_eq!(lanes.dot(Vec3x8::uniform(w)).lane(k).to_bits(), v.dot(w).to_bits());
+            let fallback = Vec3::Z;
+            let want = v.try_normalize().unwrap_or(fallback);
+            assert_eq!(bits(Vector::normalize_or(*v, fallback)), bits(want), "{v}");
+            assert_eq!(bits(lanes.normalize_or(Vec3x8::uniform(fallback)).lane(k)), bits(want), "{v}");
+        }
+    }
+}
