@@ -2,7 +2,8 @@
 //!
 //! The lighting lecture's math as pure functions, with no I/O and no allocation, so the same
 //! formulas run per pixel on the CPU, can be mirrored in a shader language, and are tested
-//! analytically:
+//! analytically. Each is written once over a [`Lane`] (`f32` for one point, `F32x8` for
+//! eight: [`illume_lane`]), and the renderer runs exactly these functions:
 //!
 //! - [`Rgb`]: linear colour with the lecture's channel-wise `*` ([`color`]);
 //! - [`light`]: directional, point and spot lights, each answering with an [`Incident`]

@@ -1,9 +1,17 @@
 //! Reflection models: how is light reflected by a surface, and what colour results?
 //!
 //! A reflection model turns a [`Surface`], its [`Material`], the light set and the ambient
-//! light colour into one colour. The loop over lights lives here, once
-//! ([`ReflectionModel::shade`]'s default); a model only says what one light contributes
-//! ([`ReflectionModel::direct`]) and what the ambient term is ([`ReflectionModel::ambient`]).
+//! light colour into one colour. The sum over lights lives here, once
+//! ([`ReflectionModel::shade`]'s default, through [`Light::each`]); a model only says what
+//! one light contributes ([`ReflectionModel::direct`]) and what the ambient term is
+//! ([`ReflectionModel::ambient`]).
+//!
+//! Every model is written once over [`Lane`]s: `direct::<f32>` is one point, and
+//! `direct::<F32x8>` eight, the same code with the same bits per lane (see
+//! [`illume_lane`]). The renderer's shaders call these very functions, eight points at a
+//! time where [`ReflectionModel::BATCHED`] says so.
+//!
+//! [`F32x8`]: illume_lane::F32x8
 //!
 //! The set of models is closed, so the configuration is the enum [`Reflection`], matched once
 //! per draw; the renderer's loops are generic over [`ReflectionModel`] and monomorphized for

@@ -13,7 +13,8 @@
 //! n·l ≤ 0 the surface faces away from the light and gets neither diffuse nor specular: a
 //! highlight never appears on a surface turned away from the light (both lobes can be
 //! positive there otherwise). Each term can be switched off ([`Terms`]), so the lecture's
-//! ambient-only, diffuse-only and specular-only images can be made.
+//! ambient-only, diffuse-only and specular-only images can be made. `x^p` is
+//! [`illume_lane::pow`], within [`POW_MAX_ERROR`](illume_lane::POW_MAX_ERROR) of `powf`.
 
 use super::ReflectionModel;
 use crate::{Incident, Material, Rgb, Surface};
