@@ -69,6 +69,8 @@ pub trait Lane:
     fn select(m: Self::Mask, t: Self, f: Self) -> Self;
     /// Whether any lane of `m` is set.
     fn any(m: Self::Mask) -> bool;
+    /// Whether every lane of `m` is set.
+    fn all(m: Self::Mask) -> bool;
     /// `2^n` for integral `n` in [−126, 127].
     fn exp2_int(n: Self) -> Self;
     /// For a positive normal `x`: `(m, e)` with `x = m·2^e`, `m` in [1, 2), `e` integral.
@@ -219,6 +221,10 @@ impl Lane for f32 {
         m
     }
     #[inline(always)]
+    fn all(m: bool) -> bool {
+        m
+    }
+    #[inline(always)]
     fn exp2_int(n: f32) -> f32 {
         f32::from_bits(((n as i32 + 127) << 23) as u32)
     }
@@ -315,6 +321,10 @@ impl Lane for F32x8 {
     #[inline(always)]
     fn any(m: F32x8) -> bool {
         m.any()
+    }
+    #[inline(always)]
+    fn all(m: F32x8) -> bool {
+        m.all()
     }
     #[inline(always)]
     fn exp2_int(n: F32x8) -> F32x8 {
@@ -491,6 +501,9 @@ mod tests {
             assert_eq!(pick(a.finite()), x.finite());
         }
         assert!(F32x8::select(F32x8::all_set(), F32x8::splat(1.0), F32x8::splat(0.0)) == F32x8::splat(1.0));
+        assert!(F32x8::all(F32x8::all_set()) && F32x8::any(F32x8::all_set()));
+        let some = a.gt(b);
+        assert!(!F32x8::all(some) && F32x8::any(some));
     }
 
     #[test]

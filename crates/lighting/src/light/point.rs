@@ -31,7 +31,11 @@ impl Point {
     pub fn reach<L: Lane>(&self, pos: L::Vec3) -> Reach<L> {
         let (to_light, distance, ok) = direction_and_distance::<L>(pos, self.position);
         let reaches = L::and(ok, self.attenuation.in_range(distance));
-        let color = Rgb::uniform(self.color) * self.attenuation.factor(distance);
+        let color = match self.attenuation {
+            // The lecture's point light: S as it is (the same bits as S · 1).
+            Attenuation::None => Rgb::uniform(self.color),
+            a => Rgb::uniform(self.color) * a.factor(distance),
+        };
         (Incident { to_light, color, distance }, reaches)
     }
 }

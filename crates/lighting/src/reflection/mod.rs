@@ -71,7 +71,9 @@ pub trait ReflectionModel: Send + Sync {
     ) -> Rgb<L> {
         let mut color = Rgb::uniform(self.ambient(material, s_ambient)) + self.environment(material, surface);
         Light::each::<L>(lights, surface.position, |incident, reaches| {
-            color += Rgb::select(reaches, self.direct(material, surface, incident), Rgb::black());
+            let direct = self.direct(material, surface, incident);
+            // Where every lane is reached (always, for a directional light) the select is moot.
+            color += if L::all(reaches) { direct } else { Rgb::select(reaches, direct, Rgb::black()) };
         });
         color
     }
