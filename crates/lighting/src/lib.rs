@@ -2,7 +2,8 @@
 //!
 //! The lighting lecture's math as pure functions, with no I/O and no allocation, so the same
 //! formulas run per pixel on the CPU, can be mirrored in a shader language, and are tested
-//! analytically:
+//! analytically. Each is written once over a [`Lane`] (`f32` for one point, `F32x8` for
+//! eight: [`illume_lane`]), and the renderer runs exactly these functions:
 //!
 //! - [`Rgb`]: linear colour with the lecture's channel-wise `*` ([`color`]);
 //! - [`light`]: directional, point and spot lights, each answering with an [`Incident`]
@@ -37,11 +38,13 @@ pub mod tonemap;
 
 pub use color::Rgb;
 pub use environment::{CubeMap, Environment};
-pub use light::{Attenuation, Directional, Incident, Light, Point, Spot};
+/// The lane types the formulas are written over (see [`illume_lane`]).
+pub use illume_lane::{self as lane, Lane, Vector};
+pub use light::{Attenuation, Directional, Incident, Light, Point, Reach, Spot};
 pub use material::Material;
 pub use reflection::{
     Glossy, Gooch, Mirror, PhongIllumination, Reflection, ReflectionModel, RefractOptions, Refraction,
-    Specular, Terms, Toon, ToonSpecular,
+    Specular, Terms, Toon, ToonSpecular, WithEnvironment,
 };
 pub use surface::Surface;
 pub use tonemap::{Display, ToneMap};
