@@ -41,7 +41,9 @@ impl Attenuation {
             Attenuation::None => L::splat(1.0),
             Attenuation::Polynomial { constant, linear, quadratic } => {
                 let denom = L::splat(constant) + L::splat(linear) * d + L::splat(quadratic) * d * d;
-                L::select(denom.gt(L::splat(0.0)), L::splat(1.0) / denom, L::splat(1.0))
+                // Capped like the inverse square (≤ 10⁸), so k_c = 0 cannot blow up next to
+                // the light: the renderer's arithmetic stays finite (scene::limits).
+                L::select(denom.gt(L::splat(0.0)), L::splat(1.0) / denom.max(L::splat(1e-8)), L::splat(1.0))
             }
             Attenuation::InverseSquare { range } => {
                 // 1e-4 keeps the factor finite at the light's own position.
@@ -83,6 +85,10 @@ mod tests {
         let a = Attenuation::Polynomial { constant: 1.0, linear: 0.5, quadratic: 0.25 };
         // 1 / (1 + 0.5·2 + 0.25·4) = 1/3
         assert!((a.factor(2.0) - 1.0 / 3.0).abs() < 1e-6);
+        // No constant term: 1/(k_l·d) next to the light is capped at 10⁸, never infinite.
+        let a = Attenuation::Polynomial { constant: 0.0, linear: 1e-3, quadratic: 0.0 };
+        assert_eq!(a.factor(1e-30), 1e8);
+        assert!((a.factor(2.0) - 500.0).abs() < 1e-3);
     }
 
     #[test]
