@@ -49,10 +49,6 @@ pub enum ToneMap {
 }
 
 impl ToneMap {
-    /// Every operator, in the order the documentation lists them.
-    pub const ALL: [ToneMap; 5] =
-        [ToneMap::None, ToneMap::Reinhard, ToneMap::Aces, ToneMap::KhronosNeutral, ToneMap::Agx];
-
     /// The display-linear colour, in [0, 1], of the (already exposed) linear colour `c`.
     pub fn apply(self, c: Rgb) -> Rgb {
         let c = Rgb::new(sanitize(c.r), sanitize(c.g), sanitize(c.b));
@@ -100,9 +96,8 @@ impl Display {
 
     /// The display-linear colour, in [0, 1], of the linear colour `c`.
     pub fn map(&self, c: Rgb) -> Rgb {
-        let s = self.scale();
-        // Scaling a sanitized channel can overflow to +∞ only; `apply` maps that to white.
-        self.tone_map.apply(Rgb::new(sanitize(c.r) * s, sanitize(c.g) * s, sanitize(c.b) * s))
+        // `apply` maps NaN to 0 and +∞ (also from an overflowing scale) to white.
+        self.tone_map.apply(c * self.scale())
     }
 
     /// Applies [`Display::map`] to every colour of `pixels`.
@@ -301,13 +296,15 @@ mod tests {
 
     #[test]
     fn every_operator_is_finite_and_in_range() {
+        const ALL: [ToneMap; 5] =
+            [ToneMap::None, ToneMap::Reinhard, ToneMap::Aces, ToneMap::KhronosNeutral, ToneMap::Agx];
         let inputs = [
             Rgb::new(f32::NAN, f32::INFINITY, f32::NEG_INFINITY),
             Rgb::splat(f32::MAX),
             Rgb::new(-5.0, 0.5, 3e38),
             Rgb::splat(1e-30),
         ];
-        for t in ToneMap::ALL {
+        for t in ALL {
             for &c in &inputs {
                 for ev in [-64.0, 0.0, 64.0] {
                     let o = Display::new(ev, t).map(c);

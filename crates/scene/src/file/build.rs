@@ -6,13 +6,13 @@ use crate::camera::Camera;
 use crate::error::InputError;
 use crate::limits::MAX_INTENSITY;
 use crate::load::{self, Imported};
-use crate::names::{union_edges, union_terms, LightKind, Named};
+use crate::names::{union_edges, union_terms, LightKind};
 use crate::outline::Outline;
 use crate::overrides::{in_range, valid_color, Key, Overrides, ToonBands};
 use crate::scene::{Background, Object, RenderHints, Scene};
 use crate::transform::Transform;
 use glam::{Mat4, Vec3};
-use illume_lighting::{Attenuation, Directional, Display, Light, Point, Reflection, Rgb, Spot, ToneMap};
+use illume_lighting::{Attenuation, Directional, Display, Light, Point, Reflection, Rgb, Spot};
 use std::ops::Range;
 use std::path::Path;
 
@@ -248,17 +248,10 @@ fn render(r: &S<RenderDef>, cx: &Ctx) -> Result<RenderHints, InputError> {
         )?),
         None => None,
     };
-    let tone_map = match &r.tonemap {
-        Some(t) => Some(ToneMap::by_name(t.get_ref()).ok_or_else(|| {
-            let names = ToneMap::names().join(", ");
-            cx.err(t.span(), "render.tonemap", format!("must be one of {names}, not {:?}", t.get_ref()))
-        })?),
-        None => None,
-    };
     Ok(RenderHints {
         source: None,
         exposure,
-        tone_map,
+        tone_map: r.tonemap.map(|t| t.0),
         width: r.width.as_ref().map(|v| *v.get_ref()),
         height: r.height.as_ref().map(|v| *v.get_ref()),
         samples: r.samples.as_ref().map(|v| *v.get_ref()),

@@ -13,7 +13,7 @@
 use crate::names::{ByName, LightKind};
 use crate::outline::OutlineEdges;
 use crate::scene::{OutputEncoding, ShadingModel};
-use illume_lighting::{Reflection, Specular, Terms};
+use illume_lighting::{Reflection, Specular, Terms, ToneMap};
 use serde::de::{self, Deserializer, SeqAccess, Visitor};
 use serde::Deserialize;
 use std::fmt;
@@ -98,8 +98,8 @@ pub struct RenderDef {
     pub cull_back_faces: Option<bool>,
     /// Exposure in stops (colours × 2^exposure before the tone curve).
     pub exposure: Option<S<f32>>,
-    /// The tone-mapping operator, by name (`illume_lighting::ToneMap::name`).
-    pub tonemap: Option<S<String>>,
+    /// The tone-mapping operator, by name (`names::TONE_MAPS`).
+    pub tonemap: Option<ByName<ToneMap>>,
 }
 
 /// `[[light]]`: one struct for every kind; `build` checks that each key fits the kind.
