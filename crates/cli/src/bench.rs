@@ -18,7 +18,7 @@ use crate::pool::with_threads;
 use crate::scene_args::{apply_overrides, flag_names, load_mesh};
 use crate::Failure;
 use illume_lighting::{Directional, Light, PhongIllumination, Point, Reflection, Rgb, Specular, Terms};
-use illume_raster::{render_into, render_samples, render_samples_into, Framebuffer, Image, RenderSettings};
+use illume_raster::{render_into, render_samples, render_samples_into, Canvas, Image, RenderSettings};
 use illume_scene::builtin::{self, Detail};
 use illume_scene::{Camera, InputError, Mesh, Named, Overrides, Scene, ShadingModel};
 use std::fmt::Write as _;
@@ -315,8 +315,8 @@ fn coverage(scene: &Scene, settings: &RenderSettings, threads: Option<usize>) ->
     let fb = with_threads(threads, || render_samples(scene, settings, None))?.map_err(flag_names)?;
     let (mut hit, mut all) = (0u64, 0u64);
     for t in fb.tiles() {
-        hit += t.depth.iter().filter(|d| d.is_finite()).count() as u64;
-        all += t.depth.len() as u64;
+        hit += t.depth().iter().filter(|d| d.is_finite()).count() as u64;
+        all += t.depth().len() as u64;
     }
     Ok(hit as f64 / all.max(1) as f64)
 }
@@ -325,7 +325,7 @@ fn time_case(case: &Case, warmup: u32, frames: u32) -> Result<Timing, Failure> {
     let coverage = coverage(&case.scene, &case.settings, case.threads)?;
     reset_peak_memory();
     let ((times, draws), threads, cpu_ms) = with_threads(case.threads, || {
-        let mut fb = Framebuffer::new(0, 0, case.settings.background);
+        let mut fb = Canvas::new();
         let mut image = Image { width: 0, height: 0, pixels: Vec::new() };
         for _ in 0..warmup {
             render_into(&case.scene, &case.settings, &mut fb, &mut image)?;
@@ -338,7 +338,7 @@ fn time_case(case: &Case, warmup: u32, frames: u32) -> Result<Timing, Failure> {
             let t0 = Instant::now();
             render_samples_into(&case.scene, &case.settings, &mut fb, None)?;
             let t1 = Instant::now();
-            fb.resolve_into(case.settings.grid(), &mut image);
+            fb.framebuffer().resolve_into(case.settings.grid(), &mut image);
             std::hint::black_box(&image);
             let t2 = Instant::now();
             times.push((t2 - t0).as_secs_f64() * 1e3);

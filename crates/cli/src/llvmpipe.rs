@@ -28,7 +28,7 @@ use crate::scene_args::flag_names;
 use crate::Failure;
 use illume_lighting::{Light, Rgb};
 use illume_raster::compare::compare;
-use illume_raster::{render_into, Framebuffer, Image, RenderSettings};
+use illume_raster::{render_into, Canvas, Image, RenderSettings};
 use illume_scene::{InputError, Mesh, Scene, ShadingModel};
 use std::fmt::Write as _;
 use std::io::Write as _;
@@ -332,7 +332,7 @@ fn glref_median(glref: &Path, args: &[String], threads: usize) -> Result<f64, Fa
 
 fn render_once(scene: &Scene, settings: &RenderSettings, threads: usize) -> Result<Image, Failure> {
     with_threads(Some(threads), || {
-        let mut fb = Framebuffer::new(0, 0, settings.background);
+        let mut fb = Canvas::new();
         let mut image = Image { width: 0, height: 0, pixels: Vec::new() };
         render_into(scene, settings, &mut fb, &mut image).map(|()| image)
     })?
@@ -348,7 +348,7 @@ fn illume_median(
     frames: u32,
 ) -> Result<f64, Failure> {
     with_threads(Some(threads), || {
-        let mut fb = Framebuffer::new(0, 0, settings.background);
+        let mut fb = Canvas::new();
         let mut image = Image { width: 0, height: 0, pixels: Vec::new() };
         for _ in 0..warmup {
             render_into(scene, settings, &mut fb, &mut image)?;

@@ -20,7 +20,7 @@ use illume_raster::shading::{
     Flat, Gouraud, LaneShader, PhongShading, PositionNormal, ShadeContext, Shader, ATTRIBUTES,
 };
 use illume_raster::simd::F32x8;
-use illume_raster::{render_into, render_samples, Framebuffer, Image, RenderSettings};
+use illume_raster::{render_into, render_samples, Canvas, Framebuffer, Image, RenderSettings};
 use illume_scene::builtin::{self, Detail};
 use illume_scene::{Camera, Scene, ShadingModel};
 use std::hint::black_box;
@@ -47,7 +47,7 @@ fn scene() -> Scene {
         scene.camera = Some(camera);
         let fb = render_samples(&scene, &probe, None).expect("the bench scene renders");
         let (hit, all) = fb.tiles().iter().fold((0usize, 0usize), |(h, a), t| {
-            (h + t.depth.iter().filter(|d| d.is_finite()).count(), a + t.depth.len())
+            (h + t.depth().iter().filter(|d| d.is_finite()).count(), a + t.depth().len())
         });
         let coverage = hit as f32 / all as f32;
         if coverage <= 0.0 || (coverage - 0.2).abs() < 0.005 {
@@ -279,7 +279,7 @@ fn frames(c: &mut Criterion) {
     for s in ShadingModel::ALL {
         let mut scene = f.scene.clone();
         scene.objects.iter_mut().for_each(|o| o.shading = s);
-        let mut fb = Framebuffer::new(0, 0, Rgb::BLACK);
+        let mut fb = Canvas::new();
         let mut image = Image { width: 0, height: 0, pixels: Vec::new() };
         g.bench_function(s.name(), |b| {
             b.iter(|| render_into(&scene, &settings, &mut fb, &mut image).expect("renders"))

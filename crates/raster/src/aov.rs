@@ -23,12 +23,13 @@
 //!
 //! Each AOV is an extra pass through the ordinary pipeline ([`passes`](crate::passes)).
 
-use crate::passes::{render_each, render_with_model, render_with_shader};
+use crate::frame::{with_model, UseModel};
+use crate::passes::{render_each, render_with_model, render_with_shader, ObjectDraw};
 use crate::shading::{face_normal, Shader};
 use crate::simd::Lane;
 use crate::{Image, RenderSettings};
 use glam::Vec3;
-use illume_lighting::reflection::{Glossy, Mirror, RefractOptions, Refraction};
+use illume_lighting::reflection::RefractOptions;
 use illume_lighting::{
     Incident, Light, Material, PhongIllumination, Reflection, ReflectionModel, Rgb, Surface, Terms,
 };
@@ -155,36 +156,38 @@ fn render_environment(
     settings: &RenderSettings,
     progress: Option<&(dyn Fn(u64, u64) + Sync)>,
 ) -> Result<crate::Framebuffer, InputError> {
-    let uses_env = scene.objects.iter().any(|o| {
-        matches!(o.reflection, Reflection::Mirror(_) | Reflection::Glossy(_) | Reflection::Refract(_))
-    });
-    // Only an environment-mapped object needs the environment (and its pre-filtering).
-    let env = uses_env.then(|| scene.environment_or_procedural());
     let none = PhongIllumination { terms: NO_TERMS, ..Default::default() };
+    /// Draws with a model's environment term alone.
+    struct Only<'d, 'p, 'a>(&'d mut ObjectDraw<'p, 'a>);
+    impl UseModel for Only<'_, '_, '_> {
+        fn with<R: ReflectionModel>(self, model: &R) {
+            self.0.with_model(&EnvironmentOnly(model));
+        }
+    }
     render_each(
         scene,
         settings,
-        |o, d| match (&o.reflection, &env) {
-            (Reflection::Mirror(_), Some(env)) => {
-                d.with_model(&EnvironmentOnly(Mirror { env: env.base(), phong: none }))
-            }
-            (Reflection::Glossy(_), Some(env)) => {
-                d.with_model(&EnvironmentOnly(Glossy { env: env.prefiltered(), phong: none }))
-            }
-            (Reflection::Refract(options), Some(env)) => d.with_model(&EnvironmentOnly(Refraction {
-                env: env.base(),
-                options: RefractOptions { phong: none, ..*options },
-            })),
-            _ => d.with_model(&none),
+        |o, d| {
+            // The object's own environment-mapped model with its Phong terms left out.
+            let own = match o.reflection {
+                Reflection::Mirror(_) => Reflection::Mirror(none),
+                Reflection::Glossy(_) => Reflection::Glossy(none),
+                Reflection::Refract(options) => {
+                    Reflection::Refract(RefractOptions { phong: none, ..options })
+                }
+                _ => return d.with_model(&none),
+            };
+            let env = d.environment();
+            with_model(env.as_deref(), &own, Only(d));
         },
         progress,
     )
 }
 
 /// A model's environment term alone: no ambient, no direct light.
-pub struct EnvironmentOnly<R>(pub R);
+pub struct EnvironmentOnly<'m, R>(pub &'m R);
 
-impl<R: ReflectionModel> ReflectionModel for EnvironmentOnly<R> {
+impl<R: ReflectionModel> ReflectionModel for EnvironmentOnly<'_, R> {
     const BATCHED: bool = R::BATCHED;
 
     #[inline]

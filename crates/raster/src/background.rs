@@ -21,12 +21,13 @@ pub fn fill_environment(fb: &mut Framebuffer, env: &CubeMap, clip_from_world: Ma
     let dx = (far(1.0, 1.0) - top_left) / fb.width as f32;
     let dy = (far(-1.0, -1.0) - top_left) / fb.height as f32;
     fb.tiles.par_iter_mut().for_each(|tile| {
-        tile.blank = None;
-        for j in 0..tile.height {
-            let y = (tile.y0 + j) as f32 + 0.5;
-            for i in 0..tile.width {
-                let x = (tile.x0 + i) as f32 + 0.5;
-                tile.color[(j * tile.width + i) as usize] = env.sample(top_left + dx * x + dy * y);
+        let (x0, y0, w, h) = (tile.x0, tile.y0, tile.width, tile.height);
+        let color = tile.samples_mut().color;
+        for j in 0..h {
+            let y = (y0 + j) as f32 + 0.5;
+            for i in 0..w {
+                let x = (x0 + i) as f32 + 0.5;
+                color[(j * w + i) as usize] = env.sample(top_left + dx * x + dy * y);
             }
         }
     });

@@ -22,14 +22,51 @@ pub struct Tile {
     /// Height in samples.
     pub height: i32,
     /// Linear colour, row-major.
-    pub color: Vec<Rgb>,
+    color: Vec<Rgb>,
     /// Depth in [0, 1] (0 at the near plane); `+inf` where nothing was drawn.
-    pub depth: Vec<f32>,
+    depth: Vec<f32>,
     /// `Some(c)` while every sample is known to hold colour `c` at infinite depth: cleared,
     /// and nothing drawn into it since. [`Framebuffer::clear`] skips such a tile when it is
     /// asked for the same colour, so frame after frame only the tiles that were drawn into
-    /// are cleared again. Whatever writes samples sets it to `None`.
-    pub(crate) blank: Option<Rgb>,
+    /// are cleared again. Kept by the type: the samples are written only through
+    /// [`Tile::samples_mut`], which clears it.
+    blank: Option<Rgb>,
+}
+
+/// A tile's samples, open for writing (see [`Tile::samples_mut`]).
+pub struct Samples<'a> {
+    /// Depth, row-major.
+    pub depth: &'a mut [f32],
+    /// Linear colour, row-major.
+    pub color: &'a mut [Rgb],
+}
+
+impl Tile {
+    /// Linear colour, row-major.
+    #[inline]
+    pub fn color(&self) -> &[Rgb] {
+        &self.color
+    }
+
+    /// Depth, row-major: in [0, 1] (0 at the near plane), `+inf` where nothing was drawn.
+    #[inline]
+    pub fn depth(&self) -> &[f32] {
+        &self.depth
+    }
+
+    /// Whether the tile is known to hold only the background at infinite depth: cleared
+    /// and not written since.
+    #[inline]
+    pub fn is_blank(&self) -> bool {
+        self.blank.is_some()
+    }
+
+    /// The samples, for writing: the tile is no longer known to be blank.
+    #[inline]
+    pub(crate) fn samples_mut(&mut self) -> Samples<'_> {
+        self.blank = None;
+        Samples { depth: &mut self.depth, color: &mut self.color }
+    }
 }
 
 /// Whether two colours are the same bit for bit (so that −0 and +0 differ, as they do in
@@ -71,9 +108,6 @@ pub struct Framebuffer {
     /// Row-major tiles; written only inside this crate, so that which tiles are blank is
     /// known (see [`Framebuffer::tiles`]).
     pub(crate) tiles: Vec<Tile>,
-    /// What the outline pass keeps between frames rendered into this framebuffer (its
-    /// G-buffer target and marks): allocated on the first frame with outlines.
-    pub(crate) outline: Option<Box<crate::post::outline::OutlineScratch>>,
 }
 
 impl Framebuffer {
@@ -99,7 +133,7 @@ impl Framebuffer {
                 });
             }
         }
-        Framebuffer { width, height, tiles_x, tiles_y, tiles, outline: None }
+        Framebuffer { width, height, tiles_x, tiles_y, tiles }
     }
 
     /// The tiles, row-major (`ty · tiles_x + tx`), each with its samples row-major.
@@ -158,13 +192,12 @@ impl Framebuffer {
     pub fn prime_depth(&mut self, other: &Framebuffer) {
         assert!(self.width == other.width && self.height == other.height);
         self.tiles.par_iter_mut().zip(&other.tiles).for_each(|(t, o)| {
-            let mut drawn = false;
-            for (d, &z) in t.depth.iter_mut().zip(&o.depth) {
-                *d = z.next_up();
-                drawn |= z < f32::INFINITY;
+            // Nothing drawn into `o`'s tile: `t`'s depth is +∞ already where it is blank.
+            if o.depth.iter().all(|&z| z == f32::INFINITY) && t.is_blank() {
+                return;
             }
-            if drawn {
-                t.blank = None;
+            for (d, &z) in t.samples_mut().depth.iter_mut().zip(&o.depth) {
+                *d = z.next_up();
             }
         });
     }
@@ -191,7 +224,7 @@ impl Framebuffer {
                     for (row, src) in tile.color.chunks_exact(tw).enumerate() {
                         let at = row * w as usize + tile.x0 as usize;
                         // A blank tile's rows are all its first row, which stays in cache.
-                        let src = if tile.blank.is_some() { &tile.color[..tw] } else { src };
+                        let src = if tile.is_blank() { &tile.color[..tw] } else { src };
                         band[at..at + tw].copy_from_slice(src);
                     }
                 }

@@ -8,52 +8,34 @@
 //! like an ordinary render. Objects are drawn in the render's order (transparent objects
 //! last, back to front, blended with their opacity), so a pass lines up with the image.
 
-use crate::pipeline::{self, DrawParams, Progress};
+use crate::frame::Frame;
+use crate::pipeline::{self, Progress};
 use crate::shading::Shader;
 use crate::{Framebuffer, RenderSettings};
-use glam::{Mat4, Vec3};
+use glam::Vec3;
+use illume_lighting::environment::Environment;
 use illume_lighting::ReflectionModel;
 use illume_scene::{InputError, Mesh, Object, Scene};
+use std::sync::Arc;
 
-/// What a pass shares across its objects.
+/// What a pass shares across its objects: its frame (on the settings' background colour, with
+/// no skybox: a pass shows the objects), its framebuffer and progress.
 struct Pass<'a> {
+    frame: Frame<'a>,
     fb: Framebuffer,
-    eye: Vec3,
-    clip_from_world: Mat4,
-    view_from_world: Mat4,
     progress: Progress<'a>,
 }
 
 impl<'a> Pass<'a> {
     fn new(
-        scene: &Scene,
-        settings: &RenderSettings,
+        scene: &'a Scene,
+        settings: &'a RenderSettings,
         report: Option<&'a (dyn Fn(u64, u64) + Sync)>,
     ) -> Result<Pass<'a>, InputError> {
-        settings.validate()?;
-        let aspect = settings.width as f32 / settings.height as f32;
-        let camera = scene.camera_or_framing(aspect);
-        camera.validate()?;
-        let s = settings.grid() as i32;
-        let fb = Framebuffer::new(settings.width as i32 * s, settings.height as i32 * s, settings.background);
-        let total = scene.objects.iter().map(|o| pipeline::work_units(&o.mesh, &fb)).sum();
-        Ok(Pass {
-            fb,
-            eye: camera.eye,
-            clip_from_world: camera.clip_from_world(aspect),
-            view_from_world: camera.view_from_world(),
-            progress: Progress::new(total, report),
-        })
-    }
-
-    fn params<'o>(&self, object: &'o Object, mesh: &'o Mesh, settings: &RenderSettings) -> DrawParams<'o> {
-        DrawParams {
-            mesh,
-            transform: &object.transform,
-            clip_from_world: self.clip_from_world,
-            cull_back_faces: settings.cull_back_faces,
-            opacity: object.material.opacity,
-        }
+        let frame = Frame::new(scene, settings)?.on_background(settings.background);
+        let fb = frame.framebuffer();
+        let progress = Progress::new(frame.work_units(&fb, |_| 1), report);
+        Ok(Pass { frame, fb, progress })
     }
 }
 
@@ -61,26 +43,21 @@ impl<'a> Pass<'a> {
 /// that each object's model can be a different type).
 pub struct ObjectDraw<'p, 'a> {
     pass: &'p mut Pass<'a>,
-    scene: &'p Scene,
     object: &'p Object,
-    params: DrawParams<'p>,
-    settings: &'p RenderSettings,
+    mesh: &'p Mesh,
 }
 
 impl ObjectDraw<'_, '_> {
     /// Draws the object with `model`, keeping its material and shading model.
     pub fn with_model<R: ReflectionModel>(&mut self, model: &R) {
         let p = &mut *self.pass;
-        crate::draw_object(
-            &mut p.fb,
-            self.scene,
-            self.object,
-            model,
-            p.eye,
-            self.settings,
-            &self.params,
-            &p.progress,
-        );
+        let params = p.frame.params(self.object, self.mesh);
+        p.frame.draw(&mut p.fb, self.object, model, &params, &p.progress);
+    }
+
+    /// The frame's environment, when an object or the background uses it.
+    pub fn environment(&self) -> Option<Arc<Environment>> {
+        self.pass.frame.environment()
     }
 }
 
@@ -94,11 +71,9 @@ pub fn render_each(
     progress: Option<&(dyn Fn(u64, u64) + Sync)>,
 ) -> Result<Framebuffer, InputError> {
     let mut pass = Pass::new(scene, settings, progress)?;
-    let view_from_world = pass.view_from_world;
-    for (object, sorted) in crate::draw_order(scene, view_from_world) {
-        let params = pass.params(object, sorted.as_ref().unwrap_or(&object.mesh), settings);
-        let mut drawer = ObjectDraw { pass: &mut pass, scene, object, params, settings };
-        draw(object, &mut drawer);
+    for (object, sorted) in pass.frame.order() {
+        let mesh = sorted.as_ref().unwrap_or(&object.mesh);
+        draw(object, &mut ObjectDraw { pass: &mut pass, object, mesh });
     }
     Ok(pass.fb)
 }
@@ -124,9 +99,9 @@ pub fn render_with_shader<S: Shader>(
     progress: Option<&(dyn Fn(u64, u64) + Sync)>,
 ) -> Result<Framebuffer, InputError> {
     let mut pass = Pass::new(scene, settings, progress)?;
-    for (object, sorted) in crate::draw_order(scene, pass.view_from_world) {
-        let shader = shader_for(object, pass.eye);
-        let params = pass.params(object, sorted.as_ref().unwrap_or(&object.mesh), settings);
+    for (object, sorted) in pass.frame.order() {
+        let shader = shader_for(object, pass.frame.camera.eye);
+        let params = pass.frame.params(object, sorted.as_ref().unwrap_or(&object.mesh));
         pipeline::draw(&mut pass.fb, &shader, &params, &pass.progress);
     }
     Ok(pass.fb)

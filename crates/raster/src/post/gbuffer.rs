@@ -166,20 +166,13 @@ impl GBufferTarget {
     }
 
     /// Makes the target empty (every sample background) for a frame the size of `fb`, seen
-    /// with `view_from_world`, keeping the allocation when the size is the same. `fb`'s depth
-    /// must be all `+∞` (just cleared): the target takes it in exchange for its own, which
-    /// holds anything, so the caller then overwrites `fb`'s depth (with
-    /// [`Framebuffer::prime_depth`] from this target once the G-buffer is drawn). Swapping
-    /// saves clearing a second depth buffer.
-    pub fn reset(&mut self, fb: &mut Framebuffer, view_from_world: Mat4) {
+    /// with `view_from_world`, keeping the allocation when the size is the same (and then
+    /// clearing only the tiles drawn into).
+    pub fn reset(&mut self, fb: &Framebuffer, view_from_world: Mat4) {
         if self.target.width != fb.width || self.target.height != fb.height {
             self.target = Framebuffer::new(fb.width, fb.height, Rgb::BLACK);
         }
-        // Both depths are all +∞ or the other's, which the caller overwrites; the colour and
-        // the `blank` marks stay true of each.
-        for (t, f) in self.target.tiles.iter_mut().zip(&mut fb.tiles) {
-            std::mem::swap(&mut t.depth, &mut f.depth);
-        }
+        self.target.clear(Rgb::BLACK);
         self.view_from_world = view_from_world;
     }
 

@@ -235,8 +235,7 @@ impl<'a> EdgeTest<'a> {
         // A tile still blank was never drawn into.
         let covered = |t: &Tile| {
             let tw = t.width as usize;
-            t.blank.is_none()
-                && t.depth[j * tw..][..tw].iter().fold(false, |any, &z| any | (z < f32::INFINITY))
+            !t.is_blank() && t.depth()[j * tw..][..tw].iter().fold(false, |any, &z| any | (z < f32::INFINITY))
         };
         let Some(first) = tiles.iter().position(covered) else {
             row.covered = (0, 0);
@@ -249,8 +248,8 @@ impl<'a> EdgeTest<'a> {
         let [hx, hy] = self.half_extent;
         for t in &tiles[first..=last] {
             let tw = t.width as usize;
-            let colors = &t.color[j * tw..][..tw];
-            let depths = &t.depth[j * tw..][..tw];
+            let colors = &t.color()[j * tw..][..tw];
+            let depths = &t.depth()[j * tw..][..tw];
             let out = &mut row.texels[t.x0 as usize..][..tw];
             let ndc_x = &self.ndc_x[t.x0 as usize..][..tw];
             for (((o, c), &z), &ndc_x) in out.iter_mut().zip(colors).zip(depths).zip(ndc_x) {
@@ -437,8 +436,7 @@ fn paint(
                     for t in &mut tiles[x0 / TILE as usize..=(x1 - 1) / TILE as usize] {
                         let (tx0, tw) = (t.x0 as usize, t.width as usize);
                         let (a, b) = (x0.max(tx0), x1.min(tx0 + tw));
-                        t.color[j * tw + a - tx0..j * tw + b - tx0].fill(color);
-                        t.blank = None;
+                        t.samples_mut().color[j * tw + a - tx0..j * tw + b - tx0].fill(color);
                     }
                 });
             }

@@ -51,7 +51,7 @@ fn frame_after_frame_into_one_framebuffer_gives_what_a_fresh_render_gives() {
     // `render_into` reuses the framebuffer and clears only the tiles that were drawn into
     // (or filled) since their last clear: a frame must not show anything of the one before,
     // whether the camera, the background colour, the skybox or the outlines change.
-    use illume_raster::{render_into, Framebuffer, Image};
+    use illume_raster::{render_into, Canvas, Image};
     use illume_scene::{Background, Camera};
     let base = Scene::showcase();
     let settings = RenderSettings { width: 160, height: 96, samples: 1, ..RenderSettings::default() };
@@ -76,7 +76,7 @@ fn frame_after_frame_into_one_framebuffer_gives_what_a_fresh_render_gives() {
         }
         frames.push((scene, RenderSettings { background, ..settings }));
     }
-    let mut fb = Framebuffer::new(0, 0, settings.background);
+    let mut fb = Canvas::new();
     let mut image = Image { width: 0, height: 0, pixels: Vec::new() };
     for (i, (scene, settings)) in frames.iter().enumerate() {
         render_into(scene, settings, &mut fb, &mut image).unwrap();

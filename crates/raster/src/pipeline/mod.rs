@@ -1,0 +1,300 @@
+//! The draw of one object: vertex stage, clipping, triangle setup, binning, tile raster.
+//!
+//! ```text
+//! vertices ──par──▶ clip position + Shader::Vertex (Gouraud lights here)
+//! triangles, in batches of BATCH, cut into chunks of CHUNK ──par──▶
+//!     outcodes ─▶ cull (homogeneous orientation) ─▶ clip (rare) ─▶ Edges ─▶ Setup,
+//!     binned into the tiles its bounding box touches
+//! tiles ──par──▶ for each chunk in order, for each of its triangles in order:
+//!     edge test (top-left rule) ─▶ depth test (less) ─▶ Shader::fragment
+//!     ─▶ write colour and depth, or (opacity α < 1) blend α·C + (1 − α)·C_dst, no depth write
+//! ```
+//!
+//! Determinism: chunk boundaries are fixed sizes (not thread counts), each tile is drawn by
+//! one thread in submission order, and the depth test is strict, so the image is the same
+//! byte for byte at any thread count. Batching bounds the memory of set-up triangles to one
+//! batch, whatever the mesh size.
+//!
+//! One module per stage: [`vertex`] (transform, outcodes, projection, the shader's vertex
+//! stage), [`setup`] (reject, cull, clip, [`edges`], the shader's face stage), [`bin`]
+//! (per-tile lists) and [`tile`] (the fast pixel loop), with [`reference`] beside it (the
+//! scalar loop it must match bit for bit).
+
+pub mod bin;
+pub mod edges;
+pub mod reference;
+pub mod setup;
+pub mod tile;
+pub mod vertex;
+
+pub use bin::Chunk;
+pub use setup::{Setup, Unbinned};
+
+use crate::clip::ClipPlanes;
+use crate::framebuffer::{Framebuffer, Tile};
+use crate::shading::{LaneShader, Shader};
+use bin::setup_chunk;
+use glam::Mat4;
+use illume_lighting::Rgb;
+use illume_scene::{Mesh, Transform};
+use rayon::prelude::*;
+use reference::{for_each_covered, raster_tile_scalar};
+use setup::{setup_triangles, SetupContext, Target};
+use tile::{raster_tile, Packed, PerPixel};
+use vertex::{vertex_stage, Vert};
+
+/// Triangles per batch: setup, binning and raster run batch after batch.
+pub const BATCH: usize = 1 << 16;
+
+/// Triangles per setup chunk (one parallel task).
+pub const CHUNK: usize = 2048;
+
+/// Guard band half-width in pixels beyond which triangles are clipped in x and y.
+pub(super) const GUARD_PIXELS: f32 = 65536.0;
+
+/// What stays fixed during one object's draw.
+pub struct DrawParams<'a> {
+    /// The object's mesh.
+    pub mesh: &'a Mesh,
+    /// Its transform.
+    pub transform: &'a Transform,
+    /// The camera's `clip_from_world`.
+    pub clip_from_world: Mat4,
+    /// Skip triangles whose back the camera sees.
+    pub cull_back_faces: bool,
+    /// α in [0, 1]: 1 draws opaquely (depth test and write); below 1 each fragment that
+    /// passes the depth test is blended over the sample, `α·C + (1 − α)·C_dst`, and depth is
+    /// not written, so the caller draws such objects last, back to front.
+    pub opacity: f32,
+}
+
+/// Counts finished work for a progress report.
+pub struct Progress<'a> {
+    done: std::sync::atomic::AtomicU64,
+    total: u64,
+    report: Option<&'a (dyn Fn(u64, u64) + Sync)>,
+}
+
+impl<'a> Progress<'a> {
+    /// A counter towards `total` units that calls `report(done, total)` after each.
+    pub fn new(total: u64, report: Option<&'a (dyn Fn(u64, u64) + Sync)>) -> Progress<'a> {
+        Progress { done: 0.into(), total, report }
+    }
+
+    fn tick(&self) {
+        let done = self.done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
+        if let Some(r) = self.report {
+            r(done, self.total);
+        }
+    }
+}
+
+/// Work units (tile passes) that drawing `mesh` into `fb` takes.
+pub fn work_units(mesh: &Mesh, fb: &Framebuffer) -> u64 {
+    (mesh.indices.len().div_ceil(BATCH).max(1) * fb.tiles.len()) as u64
+}
+
+/// Draws one object with `shader` into `fb`.
+pub fn draw<S: Shader>(fb: &mut Framebuffer, shader: &S, p: &DrawParams, progress: &Progress) {
+    draw_with(fb, shader, p, progress, |stages, fb, chunks| {
+        stages.raster_with(fb, chunks, p.opacity, progress)
+    })
+}
+
+/// [`draw`] for a [`LaneShader`]: attributes interpolated eight pixels at a time, the pixels
+/// that pass the depth test packed into full lanes and shaded eight at a time. The same
+/// image as [`draw`] and [`draw_scalar`], bit for bit (the tests check).
+pub fn draw_lanes<S: LaneShader>(fb: &mut Framebuffer, shader: &S, p: &DrawParams, progress: &Progress) {
+    draw_with(fb, shader, p, progress, |stages, fb, chunks| {
+        stages.raster_packed_with(fb, chunks, p.opacity, progress)
+    })
+}
+
+/// [`draw`] with the reference pixel loop: scalar 64-bit edge functions and one
+/// [`Shader::fragment`] call per pixel, no SIMD and no batching. It gives the same image as
+/// [`draw`], bit for bit (the tests check), and is slower.
+pub fn draw_scalar<S: Shader>(fb: &mut Framebuffer, shader: &S, p: &DrawParams, progress: &Progress) {
+    draw_with(fb, shader, p, progress, |stages, fb, chunks| {
+        stages.for_tiles(fb, chunks, progress, |tile, index| {
+            raster_tile_scalar(shader, tile, index, chunks, p.opacity)
+        })
+    })
+}
+
+fn draw_with<S: Shader>(
+    fb: &mut Framebuffer,
+    shader: &S,
+    p: &DrawParams,
+    progress: &Progress,
+    raster: impl Fn(&Stages<S>, &mut Framebuffer, &[Chunk<S>]),
+) {
+    let stages = Stages::vertex(fb, shader, p);
+    for batch in p.mesh.indices.chunks(BATCH) {
+        let chunks = stages.setup_batch(batch);
+        raster(&stages, fb, &chunks);
+    }
+    if p.mesh.indices.is_empty() {
+        for _ in 0..fb.tiles.len() {
+            progress.tick();
+        }
+    }
+}
+
+/// The stages of [`draw`], one call each: what [`draw`] runs, opened up for benchmarks
+/// (`crates/raster/benches/pipeline.rs`) and profiling.
+///
+/// ```text
+/// Stages::vertex ─▶ for each batch of BATCH triangles:
+///     Stages::setup_batch (= per CHUNK: Stages::setup ─▶ Stages::bin) ─▶ Stages::raster
+/// ```
+pub struct Stages<'a, S: Shader> {
+    shader: &'a S,
+    verts: Vec<Vert<S::Vertex>>,
+    target: Target,
+}
+
+impl<'a, S: Shader> Stages<'a, S> {
+    /// The vertex stage of `p.mesh` for a draw into `fb` (its size and tiling): every vertex
+    /// transformed, classified against the clip planes, projected and shaded once.
+    pub fn vertex(fb: &Framebuffer, shader: &'a S, p: &DrawParams) -> Stages<'a, S> {
+        let (w, h) = (fb.width, fb.height);
+        let planes = ClipPlanes::new(2.0 * GUARD_PIXELS / w as f32, 2.0 * GUARD_PIXELS / h as f32);
+        let verts = vertex_stage(shader, p.mesh, p.transform, p.clip_from_world, &planes, w, h);
+        let target = Target {
+            planes,
+            width: w,
+            height: h,
+            tiles_x: fb.tiles_x,
+            tile_count: fb.tiles.len(),
+            cull: p.cull_back_faces,
+            mirroring: p.transform.is_mirroring(),
+        };
+        Stages { shader, verts, target }
+    }
+
+    fn context(&self) -> SetupContext<'_, S::Vertex> {
+        SetupContext { verts: &self.verts, target: self.target }
+    }
+
+    /// Triangle setup of one chunk of triangles (at most [`CHUNK`] for the sizes the
+    /// pipeline uses; any number works): trivial reject, culling, clipping, fixed-point edge
+    /// functions, the shader's per-triangle stage, and the tiles each one touches.
+    pub fn setup(&self, tris: &[[u32; 3]]) -> Unbinned<S> {
+        setup_triangles(self.shader, &self.context(), tris)
+    }
+
+    /// Binning of one set-up chunk: its triangles sorted into per-tile lists.
+    pub fn bin(&self, u: Unbinned<S>) -> Chunk<S> {
+        bin::bin(self.target.tile_count, u)
+    }
+
+    /// Setup and binning of one batch (at most [`BATCH`] triangles), chunk by chunk in
+    /// parallel.
+    pub fn setup_batch(&self, tris: &[[u32; 3]]) -> Vec<Chunk<S>> {
+        let ctx = self.context();
+        tris.par_chunks(CHUNK).map(|t| setup_chunk(self.shader, &ctx, t)).collect()
+    }
+
+    /// The tile raster of set-up chunks into `fb` (which must be the framebuffer, or one of
+    /// the same size, that [`Stages::vertex`] was given): per tile in parallel, edge tests,
+    /// depth test and the shader's fragment stage, with `opacity` as in [`DrawParams`].
+    pub fn raster(&self, fb: &mut Framebuffer, chunks: &[Chunk<S>], opacity: f32) {
+        self.raster_with(fb, chunks, opacity, &Progress::new(0, None));
+    }
+
+    fn raster_with(&self, fb: &mut Framebuffer, chunks: &[Chunk<S>], opacity: f32, progress: &Progress) {
+        let shader = self.shader;
+        self.for_tiles(fb, chunks, progress, |tile, index| {
+            raster_tile(shader, tile, index, chunks, opacity, &mut PerPixel { opacity })
+        });
+    }
+
+    /// Runs `raster(tile, index)` in parallel on every tile that something is binned into.
+    fn for_tiles(
+        &self,
+        fb: &mut Framebuffer,
+        chunks: &[Chunk<S>],
+        progress: &Progress,
+        raster: impl Fn(&mut Tile, usize) + Sync,
+    ) {
+        assert_eq!(fb.tiles.len(), self.target.tile_count, "the framebuffer the stages were set up for");
+        fb.tiles.par_iter_mut().enumerate().for_each(|(index, tile)| {
+            // A tile nothing is binned into is not touched (and stays blank if it is).
+            if chunks.iter().any(|c| !c.bin(index).is_empty()) {
+                raster(tile, index);
+            }
+            progress.tick();
+        });
+    }
+}
+
+impl<S: LaneShader> Stages<'_, S> {
+    /// [`Stages::raster`] as [`draw_lanes`] does it: attributes interpolated in lanes and
+    /// the pixels that pass packed into full lanes.
+    pub fn raster_packed(&self, fb: &mut Framebuffer, chunks: &[Chunk<S>], opacity: f32) {
+        self.raster_packed_with(fb, chunks, opacity, &Progress::new(0, None));
+    }
+
+    fn raster_packed_with(
+        &self,
+        fb: &mut Framebuffer,
+        chunks: &[Chunk<S>],
+        opacity: f32,
+        progress: &Progress,
+    ) {
+        let shader = self.shader;
+        self.for_tiles(fb, chunks, progress, |tile, index| {
+            let mut sink = Packed::new(opacity);
+            raster_tile(shader, tile, index, chunks, opacity, &mut sink)
+        });
+    }
+}
+
+/// Draws `mesh` with no depth test and no culling and counts, per sample, how many
+/// triangles covered it: the rasterizer's fill rule made visible. A closed mesh seen from
+/// outside covers each pixel it hides twice (front and back); a mesh that tiles the screen
+/// once covers every pixel exactly once.
+pub fn coverage_counts(
+    mesh: &Mesh,
+    transform: &Transform,
+    clip_from_world: Mat4,
+    width: i32,
+    height: i32,
+) -> Vec<u32> {
+    struct Count;
+    impl Shader for Count {
+        type Vertex = ();
+        type Face = ();
+        type Varying = ();
+        fn vertex(&self, _p: glam::Vec3, _n: glam::Vec3) {}
+        fn face(&self, _c: [&(); 3], _front: bool) {}
+        fn varying(&self, _v: &(), _front: bool) {}
+        fn blend(_v: &[(); 3], _w: [f32; 3]) {}
+        fn fragment(&self, _f: &(), _c: &[(); 3], _b: [f32; 3]) -> illume_lighting::Rgb {
+            Rgb::BLACK
+        }
+    }
+    let planes = ClipPlanes::new(2.0 * GUARD_PIXELS / width as f32, 2.0 * GUARD_PIXELS / height as f32);
+    let verts = vertex_stage(&Count, mesh, transform, clip_from_world, &planes, width, height);
+    let target = Target {
+        planes,
+        width,
+        height,
+        // One bin for the whole target: the binning is not what is being counted.
+        tiles_x: 1,
+        tile_count: 1,
+        cull: false,
+        mirroring: transform.is_mirroring(),
+    };
+    let ctx = SetupContext { verts: &verts, target };
+    let mut counts = vec![0u32; (width * height) as usize];
+    for tris in mesh.indices.chunks(CHUNK) {
+        let chunk = setup_chunk(&Count, &ctx, tris);
+        for s in &chunk.setups {
+            for_each_covered(&s.edges, [0, 0, width - 1, height - 1], |x, y, _| {
+                counts[(y * width + x) as usize] += 1;
+            });
+        }
+    }
+    counts
+}

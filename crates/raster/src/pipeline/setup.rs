@@ -1,0 +1,200 @@
+//! Triangle setup: trivial reject, culling, clipping, the fixed-point [`Edges`], the
+//! shader's per-triangle stage, and the tiles each triangle touches.
+
+use super::edges::Edges;
+use super::vertex::{project, Projected, Vert};
+use crate::clip::{clip_triangle, ClipPlanes, MAX_VERTICES};
+use crate::framebuffer::TILE;
+use crate::shading::Shader;
+use crate::simd::LANES;
+
+/// A set-up triangle.
+pub struct Setup<S: Shader> {
+    pub(super) edges: Edges,
+    pub(super) z: [f32; 3],
+    pub(super) inv_w: [f32; 3],
+    pub(super) face: S::Face,
+    pub(super) vary: [S::Varying; 3],
+}
+
+/// The render target and the draw's settings, as triangle setup needs them.
+#[derive(Clone, Copy)]
+pub(super) struct Target {
+    pub(super) planes: ClipPlanes,
+    pub(super) width: i32,
+    pub(super) height: i32,
+    pub(super) tiles_x: i32,
+    pub(super) tile_count: usize,
+    pub(super) cull: bool,
+    pub(super) mirroring: bool,
+}
+
+/// What triangle setup reads: the vertex stage's output and the [`Target`].
+pub(super) struct SetupContext<'a, V> {
+    pub(super) verts: &'a [Vert<V>],
+    pub(super) target: Target,
+}
+
+/// Set-up triangles of one chunk, each with the tiles its bounding box touches, in
+/// submission order: what [`bin`] sorts into a [`Chunk`].
+pub struct Unbinned<S: Shader> {
+    pub(super) setups: Vec<Setup<S>>,
+    /// (tile, setup index) pairs.
+    pub(super) pairs: Vec<(u32, u32)>,
+}
+
+impl<S: Shader> Unbinned<S> {
+    /// Set-up triangles (after culling and clipping).
+    pub fn len(&self) -> usize {
+        self.setups.len()
+    }
+
+    /// Whether no triangle survived culling and clipping.
+    pub fn is_empty(&self) -> bool {
+        self.setups.is_empty()
+    }
+}
+
+/// Triangle setup of one chunk: trivial reject, culling, clipping, edge functions, the
+/// shader's per-triangle stage, and the tiles each triangle touches.
+pub(super) fn setup_triangles<S: Shader>(
+    shader: &S,
+    ctx: &SetupContext<S::Vertex>,
+    tris: &[[u32; 3]],
+) -> Unbinned<S> {
+    let mut setups = Vec::with_capacity(tris.len());
+    // (tile, setup index) pairs, sorted by tile below.
+    let mut pairs: Vec<(u32, u32)> = Vec::with_capacity(tris.len() * 2);
+    // Trivial reject and culling first; a shader with batched faces then gets the faces of
+    // the triangles that are left, LANES at a time.
+    let mut kept: Vec<(u32, bool)> = Vec::with_capacity(tris.len());
+    for (k, tri) in tris.iter().enumerate() {
+        if let Some(front) = kept_side(ctx, tri) {
+            kept.push((k as u32, front));
+        }
+    }
+    let faces = if S::FACE_BATCHED { batched_faces(shader, ctx, tris, &kept) } else { Vec::new() };
+    for (n, &(k, front)) in kept.iter().enumerate() {
+        let [a, b, c] = tris[k as usize].map(|i| &ctx.verts[i as usize]);
+        let codes = [a.code, b.code, c.code];
+        let clip = [a.clip, b.clip, c.clip];
+        let corners = [&a.out, &b.out, &c.out];
+        let mut face: Option<S::Face> = if S::FACE_BATCHED { Some(faces[n]) } else { None };
+        let mut out = Emit { setups: &mut setups, pairs: &mut pairs };
+
+        if codes[0] | codes[1] | codes[2] == 0 {
+            let pr = [a.projected.get(), b.projected.get(), c.projected.get()];
+            let Some(edges) = Edges::new([pr[0].0, pr[1].0, pr[2].0], ctx.target.width, ctx.target.height)
+            else {
+                continue;
+            };
+            let vary = corners.map(|v| shader.varying(v, front));
+            out.push(shader, ctx, &mut face, corners, front, edges, pr, vary);
+        } else {
+            let vary = corners.map(|v| shader.varying(v, front));
+            let poly = clip_triangle(&ctx.target.planes, clip, codes);
+            if poly.len < 3 {
+                continue;
+            }
+            let mut pr = [([0i64; 2], 0.0f32, 0.0f32); MAX_VERTICES];
+            let mut pv = [vary[0]; MAX_VERTICES];
+            for i in 0..poly.len {
+                pr[i] = project(poly.pos[i], ctx.target.width, ctx.target.height);
+                pv[i] = S::blend(&vary, poly.weights[i]);
+            }
+            for i in 1..poly.len - 1 {
+                let p3 = [pr[0], pr[i], pr[i + 1]];
+                let Some(edges) =
+                    Edges::new([p3[0].0, p3[1].0, p3[2].0], ctx.target.width, ctx.target.height)
+                else {
+                    continue;
+                };
+                out.push(shader, ctx, &mut face, corners, front, edges, p3, [pv[0], pv[i], pv[i + 1]]);
+            }
+        }
+    }
+    Unbinned { setups, pairs }
+}
+
+/// Whether triangle `tri` is drawn at all (not entirely outside one clip plane, not
+/// degenerate, not culled), and if so whether the camera sees its front.
+#[inline]
+pub(super) fn kept_side<V>(ctx: &SetupContext<V>, tri: &[u32; 3]) -> Option<bool> {
+    let [a, b, c] = tri.map(|i| &ctx.verts[i as usize]);
+    if a.code & b.code & c.code != 0 {
+        return None;
+    }
+    // Orientation of the projected triangle from homogeneous coordinates: valid even for
+    // corners behind the eye. Positive is counter-clockwise on screen.
+    let h = [a.clip, b.clip, c.clip].map(|v| glam::Vec3::new(v.x, v.y, v.w));
+    let det = h[0].dot(h[1].cross(h[2]));
+    if det == 0.0 || !det.is_finite() {
+        return None;
+    }
+    let front = (det > 0.0) != ctx.target.mirroring;
+    if ctx.target.cull && !front {
+        return None;
+    }
+    Some(front)
+}
+
+/// The faces of the `kept` triangles of `tris`, through [`Shader::faces`] in groups of
+/// [`LANES`] (a short last group repeats its last triangle).
+pub(super) fn batched_faces<S: Shader>(
+    shader: &S,
+    ctx: &SetupContext<S::Vertex>,
+    tris: &[[u32; 3]],
+    kept: &[(u32, bool)],
+) -> Vec<S::Face> {
+    let mut faces = Vec::with_capacity(kept.len());
+    for group in kept.chunks(LANES) {
+        let at = |j: usize| group[j.min(group.len() - 1)];
+        let corners = std::array::from_fn(|j| tris[at(j).0 as usize].map(|i| &ctx.verts[i as usize].out));
+        let out = shader.faces(corners, std::array::from_fn(|j| at(j).1));
+        faces.extend_from_slice(&out[..group.len()]);
+    }
+    faces
+}
+
+/// Where [`setup_triangles`] puts set-up triangles and their tile bins.
+pub(super) struct Emit<'a, S: Shader> {
+    pub(super) setups: &'a mut Vec<Setup<S>>,
+    pub(super) pairs: &'a mut Vec<(u32, u32)>,
+}
+
+impl<S: Shader> Emit<'_, S> {
+    #[allow(clippy::too_many_arguments)]
+    #[inline]
+    fn push(
+        &mut self,
+        shader: &S,
+        ctx: &SetupContext<S::Vertex>,
+        face: &mut Option<S::Face>,
+        corners: [&S::Vertex; 3],
+        front: bool,
+        edges: Edges,
+        pr: [Projected; 3],
+        mut vary: [S::Varying; 3],
+    ) {
+        let face = *face.get_or_insert_with(|| shader.face(corners, front));
+        let mut z = [pr[0].1, pr[1].1, pr[2].1];
+        let mut inv_w = [pr[0].2, pr[1].2, pr[2].2];
+        if edges.swapped {
+            vary.swap(1, 2);
+            z.swap(1, 2);
+            inv_w.swap(1, 2);
+        }
+        let index = self.setups.len() as u32;
+        let [x0, y0, x1, y1] = edges.bbox;
+        if ctx.target.tile_count == 1 {
+            self.pairs.push((0, index));
+        } else {
+            for ty in y0 / TILE..=y1 / TILE {
+                for tx in x0 / TILE..=x1 / TILE {
+                    self.pairs.push(((ty * ctx.target.tiles_x + tx) as u32, index));
+                }
+            }
+        }
+        self.setups.push(Setup { edges, z, inv_w, face, vary });
+    }
+}

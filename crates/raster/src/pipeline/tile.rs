@@ -1,0 +1,238 @@
+//! The fast pixel loop over one tile: SIMD edge functions, a SIMD depth test before any
+//! shading, and the pixels that pass shaded one by one ([`PerPixel`]) or packed into full
+//! lanes ([`Packed`]).
+
+use super::bin::Chunk;
+use super::edges::Edges;
+use super::reference::{depth_and_weights, for_each_covered, write};
+use super::setup::Setup;
+use crate::framebuffer::{Samples, Tile};
+use crate::shading::{LaneShader, Shader, ATTRIBUTES};
+use crate::simd::{F32x8, I32x8, LANES};
+use illume_lighting::Rgb;
+
+/// Where the fast pixel loop sends the pixels of a triangle that passed the depth test.
+pub(super) trait Sink<S: Shader> {
+    /// The pixels `at + k` for the bits `k` of `bits`, of triangle `s`, with
+    /// perspective-correct barycentrics `b` per lane.
+    fn span(&mut self, shader: &S, s: &Setup<S>, at: usize, bits: u32, b: [F32x8; 3], color: &mut [Rgb]);
+    /// One pixel `at` (the 64-bit fallback loop).
+    fn one(&mut self, shader: &S, s: &Setup<S>, at: usize, b: [f32; 3], color: &mut [Rgb]);
+    /// Shades and writes whatever is still waiting.
+    fn flush(&mut self, shader: &S, color: &mut [Rgb]);
+}
+
+/// Shades each pixel as it comes, with [`Shader::fragment`].
+pub(super) struct PerPixel {
+    pub(super) opacity: f32,
+}
+
+impl<S: Shader> Sink<S> for PerPixel {
+    #[inline(always)]
+    fn span(&mut self, shader: &S, s: &Setup<S>, at: usize, bits: u32, b: [F32x8; 3], color: &mut [Rgb]) {
+        let b = b.map(|v| v.to_array());
+        let mut bits = bits;
+        while bits != 0 {
+            let k = bits.trailing_zeros() as usize;
+            bits &= bits - 1;
+            self.one(shader, s, at + k, [b[0][k], b[1][k], b[2][k]], color);
+        }
+    }
+
+    #[inline(always)]
+    fn one(&mut self, shader: &S, s: &Setup<S>, at: usize, b: [f32; 3], color: &mut [Rgb]) {
+        write(color, at, shader.fragment(&s.face, &s.vary, b), self.opacity);
+    }
+
+    #[inline(always)]
+    fn flush(&mut self, _shader: &S, _color: &mut [Rgb]) {}
+}
+
+/// For [`LaneShader`]s: the attributes are interpolated eight pixels at a time, the pixels
+/// that passed are packed (from any number of triangles) into full lanes, and shaded
+/// [`LANES`] at a time; colours are written in the order the pixels arrived.
+pub(super) struct Packed {
+    pub(super) attrs: [[f32; LANES]; ATTRIBUTES],
+    pub(super) at: [usize; LANES],
+    pub(super) len: usize,
+    pub(super) opacity: f32,
+}
+
+impl Packed {
+    /// An empty sink for a draw with `opacity`.
+    pub(super) fn new(opacity: f32) -> Packed {
+        Packed { attrs: [[0.0; LANES]; ATTRIBUTES], at: [0; LANES], len: 0, opacity }
+    }
+
+    #[inline(always)]
+    fn push_lane<S: LaneShader>(
+        &mut self,
+        shader: &S,
+        a: &[[f32; LANES]; ATTRIBUTES],
+        k: usize,
+        at: usize,
+        color: &mut [Rgb],
+    ) {
+        for (dst, src) in self.attrs.iter_mut().zip(a) {
+            dst[self.len] = src[k];
+        }
+        self.at[self.len] = at;
+        self.len += 1;
+        if self.len == LANES {
+            self.shade(shader, color);
+        }
+    }
+
+    #[inline(always)]
+    fn shade<S: LaneShader>(&mut self, shader: &S, color: &mut [Rgb]) {
+        // Spare lanes repeat the last pixel.
+        let n = self.len;
+        for a in &mut self.attrs {
+            let last = a[n - 1];
+            a[n..].fill(last);
+        }
+        let c = shader.shade_lanes(self.attrs.map(F32x8::new)).map(|v| v.to_array());
+        for (k, &at) in self.at[..n].iter().enumerate() {
+            write(color, at, Rgb::new(c[0][k], c[1][k], c[2][k]), self.opacity);
+        }
+        self.len = 0;
+    }
+}
+
+impl<S: LaneShader> Sink<S> for Packed {
+    #[inline(always)]
+    fn span(&mut self, shader: &S, s: &Setup<S>, at: usize, bits: u32, b: [F32x8; 3], color: &mut [Rgb]) {
+        let a = shader.attributes(&s.face, &s.vary, b).map(|v| v.to_array());
+        let mut bits = bits;
+        while bits != 0 {
+            let k = bits.trailing_zeros() as usize;
+            bits &= bits - 1;
+            self.push_lane(shader, &a, k, at + k, color);
+        }
+    }
+
+    #[inline(always)]
+    fn one(&mut self, shader: &S, s: &Setup<S>, at: usize, b: [f32; 3], color: &mut [Rgb]) {
+        let a = shader.attributes(&s.face, &s.vary, b.map(F32x8::splat)).map(|v| v.to_array());
+        self.push_lane(shader, &a, 0, at, color);
+    }
+
+    #[inline(always)]
+    fn flush(&mut self, shader: &S, color: &mut [Rgb]) {
+        if self.len > 0 {
+            self.shade(shader, color);
+        }
+    }
+}
+
+/// The fast pixel loop: rows of [`LANES`] pixels with 32-bit SIMD edge functions where the
+/// triangle's values fit (nearly always; else the 64-bit scalar loop), a SIMD depth test
+/// before any shading, and the pixels that pass handed to `sink`.
+pub(super) fn raster_tile<S: Shader, K: Sink<S>>(
+    shader: &S,
+    tile: &mut Tile,
+    index: usize,
+    chunks: &[Chunk<S>],
+    opacity: f32,
+    sink: &mut K,
+) {
+    let rect = [tile.x0, tile.y0, tile.x0 + tile.width - 1, tile.y0 + tile.height - 1];
+    let (tx0, ty0, tw) = (tile.x0, tile.y0, tile.width);
+    let Samples { depth, color } = tile.samples_mut();
+    let lane_index = I32x8::new([0, 1, 2, 3, 4, 5, 6, 7]);
+    // Blended (transparent) draws test depth but do not write it.
+    let opaque = opacity >= 1.0;
+    for chunk in chunks {
+        for &i in chunk.bin(index) {
+            let s = &chunk.setups[i as usize];
+            let e = &s.edges;
+            let x0 = e.bbox[0].max(rect[0]);
+            let x1 = e.bbox[2].min(rect[2]);
+            let y0 = e.bbox[1].max(rect[1]);
+            let y1 = e.bbox[3].min(rect[3]);
+            if x0 > x1 || y0 > y1 {
+                continue;
+            }
+            // The last lane the rows reach: x0 + 8k − 1 ≥ x1.
+            let x_end = x0 + ((x1 - x0) / LANES as i32 + 1) * LANES as i32 - 1;
+            if !fits_i32(e, [x0, y0, x_end, y1]) {
+                for_each_covered(e, [x0, y0, x1, y1], |x, y, l| {
+                    let idx = ((y - ty0) * tw + (x - tx0)) as usize;
+                    let (z, b) = depth_and_weights(s, l);
+                    if z < depth[idx] {
+                        if opaque {
+                            depth[idx] = z;
+                        }
+                        sink.one(shader, s, idx, b, color);
+                    }
+                });
+                continue;
+            }
+            let lane_step: [I32x8; 3] =
+                std::array::from_fn(|k| lane_index * I32x8::splat(e.step_x[k] as i32));
+            let inv_area2 = F32x8::splat(e.inv_area2);
+            let bias = e.bias.map(I32x8::splat);
+            let sz = s.z.map(F32x8::splat);
+            let siw = s.inv_w.map(F32x8::splat);
+            let mut row = e.at(x0, y0);
+            for y in y0..=y1 {
+                let row_at = (y - ty0) * tw - tx0;
+                let mut ex = row;
+                let mut x = x0;
+                while x <= x1 {
+                    let n = ((x1 - x + 1) as usize).min(LANES);
+                    let ev: [I32x8; 3] = std::array::from_fn(|k| I32x8::splat(ex[k] as i32) + lane_step[k]);
+                    let all_ge0: F32x8 =
+                        wide::bytemuck::cast((ev[0] | ev[1] | ev[2]).simd_gt(I32x8::splat(-1)));
+                    let inside = all_ge0.to_bitmask() & ((1u32 << n) - 1);
+                    ex[0] += e.step_x[0] * LANES as i64;
+                    ex[1] += e.step_x[1] * LANES as i64;
+                    ex[2] += e.step_x[2] * LANES as i64;
+                    let at = (row_at + x) as usize;
+                    x += LANES as i32;
+                    if inside == 0 {
+                        continue;
+                    }
+                    // The fill-rule bias added back: weights that sum to one (Edges::weights).
+                    let l: [F32x8; 3] = std::array::from_fn(|k| (ev[k] + bias[k]).round_float() * inv_area2);
+                    let z = l[0] * sz[0] + l[1] * sz[1] + l[2] * sz[2];
+                    let d = match depth.get(at..at + LANES) {
+                        Some(d) => F32x8::new(d.try_into().expect("eight lanes")),
+                        None => F32x8::new(std::array::from_fn(|k| if k < n { depth[at + k] } else { 0.0 })),
+                    };
+                    let pass = inside & z.simd_lt(d).to_bitmask();
+                    if pass == 0 {
+                        continue;
+                    }
+                    if opaque {
+                        let z = z.to_array();
+                        let mut bits = pass;
+                        while bits != 0 {
+                            let k = bits.trailing_zeros() as usize;
+                            bits &= bits - 1;
+                            depth[at + k] = z[k];
+                        }
+                    }
+                    let q = [l[0] * siw[0], l[1] * siw[1], l[2] * siw[2]];
+                    let inv_sum = F32x8::splat(1.0) / (q[0] + q[1] + q[2]);
+                    sink.span(shader, s, at, pass, q.map(|q| q * inv_sum), color);
+                }
+                row[0] += e.step_y[0];
+                row[1] += e.step_y[1];
+                row[2] += e.step_y[2];
+            }
+        }
+    }
+    sink.flush(shader, color);
+}
+
+/// Whether the edge values over the rectangle `r` (inclusive) fit the 32-bit lanes: an
+/// edge function is linear, so its extremes are at the corners; 2^30 leaves room for the
+/// lane offsets `k·∂E/∂x`, differences of two such values.
+#[inline]
+pub(super) fn fits_i32(e: &Edges, r: [i32; 4]) -> bool {
+    const LIMIT: i64 = 1 << 30;
+    [(r[0], r[1]), (r[2], r[1]), (r[0], r[3]), (r[2], r[3])]
+        .iter()
+        .all(|&(x, y)| e.at(x, y).iter().all(|v| v.abs() < LIMIT))
+}

@@ -1,0 +1,107 @@
+//! The vertex stage: every vertex transformed, classified against the clip planes,
+//! projected and shaded once, however many triangles share it.
+
+use super::edges::to_fixed;
+use crate::clip::ClipPlanes;
+use crate::shading::Shader;
+use crate::simd::LANES;
+use glam::{Mat4, Vec4};
+use illume_scene::{Mesh, Transform};
+use rayon::prelude::*;
+
+/// A vertex after the vertex stage: clip position, outcode and, when it is inside every
+/// clip plane, its projection; plus the shader's output.
+pub(super) struct Vert<V> {
+    pub(super) clip: Vec4,
+    pub(super) code: u8,
+    pub(super) projected: Stored,
+    pub(super) out: V,
+}
+
+/// [`Projected`] as a vertex keeps it: inside the guard band the fixed-point position fits 32
+/// bits (|x| < 2^18 pixels · 2^8 subpixels), which keeps the per-vertex state small.
+#[derive(Clone, Copy)]
+pub(super) struct Stored {
+    pub(super) xy: [i32; 2],
+    pub(super) z: f32,
+    pub(super) inv_w: f32,
+}
+
+impl Stored {
+    #[inline]
+    pub(super) fn new(p: Projected) -> Stored {
+        debug_assert!(p.0.iter().all(|v| i32::try_from(*v).is_ok()), "inside the guard band");
+        Stored { xy: [p.0[0] as i32, p.0[1] as i32], z: p.1, inv_w: p.2 }
+    }
+
+    #[inline]
+    pub(super) fn get(self) -> Projected {
+        ([self.xy[0] as i64, self.xy[1] as i64], self.z, self.inv_w)
+    }
+}
+
+/// Screen position (fixed point), depth and 1/w.
+pub(super) type Projected = ([i64; 2], f32, f32);
+
+/// The vertex stage, in parallel: each vertex is transformed, classified and projected
+/// once, however many triangles share it.
+pub(super) fn vertex_stage<S: Shader>(
+    shader: &S,
+    mesh: &Mesh,
+    t: &Transform,
+    clip_from_world: Mat4,
+    planes: &ClipPlanes,
+    width: i32,
+    height: i32,
+) -> Vec<Vert<S::Vertex>> {
+    let normals = mesh.normals.as_deref();
+    let world = |i: usize| {
+        let normal = normals.map_or(glam::Vec3::ZERO, |n| t.normal(n[i]).normalize_or_zero());
+        (t.point(mesh.positions[i]), normal)
+    };
+    let vert = |world: glam::Vec3, out: S::Vertex| {
+        let clip = clip_from_world * world.extend(1.0);
+        let code = planes.outcode(clip);
+        let projected =
+            Stored::new(if code == 0 { project(clip, width, height) } else { ([0; 2], 0.0, 0.0) });
+        Vert { clip, code, projected, out }
+    };
+    let n = mesh.positions.len();
+    let mut verts = Vec::with_capacity(n);
+    if S::VERTEX_BATCHED {
+        // The shader's outputs in groups of LANES vertices (a short last group repeats its
+        // last vertex), then the vertices; both collected in place, in order.
+        let mut groups = Vec::with_capacity(n.div_ceil(LANES));
+        (0..n.div_ceil(LANES))
+            .into_par_iter()
+            .map(|g| {
+                let w: [(glam::Vec3, glam::Vec3); LANES] =
+                    std::array::from_fn(|k| world((g * LANES + k).min(n - 1)));
+                shader.vertices(w.map(|w| w.0), w.map(|w| w.1))
+            })
+            .collect_into_vec(&mut groups);
+        (0..n)
+            .into_par_iter()
+            .map(|i| vert(t.point(mesh.positions[i]), groups[i / LANES][i % LANES]))
+            .collect_into_vec(&mut verts);
+        return verts;
+    }
+    (0..n)
+        .into_par_iter()
+        .map(|i| {
+            let (world, normal) = world(i);
+            vert(world, shader.vertex(world, normal))
+        })
+        .collect_into_vec(&mut verts);
+    verts
+}
+
+/// Screen position (fixed point), depth and 1/w of a clip-space vertex with w > 0.
+#[inline]
+pub(super) fn project(v: Vec4, width: i32, height: i32) -> Projected {
+    let inv_w = 1.0 / v.w;
+    let x = (v.x * inv_w * 0.5 + 0.5) * width as f32;
+    let y = (0.5 - v.y * inv_w * 0.5) * height as f32;
+    let z = v.z * inv_w * 0.5 + 0.5;
+    ([to_fixed(x), to_fixed(y)], z, inv_w)
+}
