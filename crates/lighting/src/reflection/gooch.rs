@@ -15,21 +15,26 @@
 //! equation is often quoted with the weights the other way round; which colour faces the
 //! light is what matters, and the paper's figures show the warm side lit.)
 //!
-//! **Several lights** ([`Gooch::shade`]): the tone is one blend, not a sum, so that any light
-//! set stays between k_cool and k_warm. The blend weight is the mean of the lights' weights
-//! w_i = (1 + n·l_i)/2, each weighted by the luminance Y(S_i) of the light colour that reaches
-//! the point:
+//! **Several lights** ([`Gooch::shade`]): the paper lights its figures with one key light,
+//! and the tone is one blend between k_cool and k_warm, not a sum. The tone therefore comes
+//! from the **key light alone**, the scene's first light (list the light that should set
+//! the tone first):
 //!
 //! ```text
-//! w = Σ_i Y(S_i)·w_i / Σ_i Y(S_i)          (w = 0, pure k_cool, where no light reaches)
+//! w = (1 + n·l_key) / 2    where the key light reaches the point
+//! w = 0 (pure k_cool)      where it does not (outside a spot's cone, or no light at all)
 //! ```
 //!
-//! A single light of any colour therefore gives exactly the paper's formula; light colours
-//! and intensities only weigh the lights against each other (the tones replace the light
-//! colour). A light that does not reach the point (outside a spot's cone) does not count.
-//! The optional highlight is the Phong illumination model's specular term, summed over the
-//! lights with their colours as usual; the model has no ambient term (k_cool is the unlit
-//! colour).
+//! The other lights (fill, rim, spots) change no tone: they add only their highlights. A
+//! key spot light therefore draws its cone as the warm-to-cool blend inside and plain
+//! k_cool outside. The key light's colour and intensity do not enter the tone (the tones
+//! replace the light colour); they scale its highlight. The optional highlight is the Phong
+//! illumination model's specular term, summed over all the lights with their colours as
+//! usual; the model has no ambient term (k_cool is the unlit colour).
+//!
+//! (A luminance-weighted mean of every light's w, this model's former rule, left a sphere
+//! under a key, a fill and a spot almost entirely warm: the fill from the other side pulls
+//! the cool side up, which defeats the model.)
 
 use super::{ReflectionModel, Specular};
 use crate::{Incident, Light, Material, Rgb, Surface};
@@ -111,19 +116,20 @@ impl ReflectionModel for Gooch {
         self.tone(material.diffuse, w) + self.highlight(material, surface, light)
     }
 
-    /// One tone for all lights (their weights averaged by luminance, see the module doc),
-    /// plus each light's highlight.
+    /// The tone of the key light (the first; see the module doc), plus every light's
+    /// highlight.
     #[inline(always)]
     fn shade<L: Lane>(&self, material: &Material, surface: &Surface<L>, lights: &[Light], _: Rgb) -> Rgb<L> {
         let zero = L::splat(0.0);
-        let (mut weighted, mut total, mut highlights) = (zero, zero, Rgb::black());
-        Light::each::<L>(lights, surface.position, |incident, reaches| {
-            let y = L::select(reaches, incident.color.luminance().max(zero), zero);
-            weighted = weighted + y * blend_weight(surface.normal.dot(incident.to_light));
-            total = total + y;
+        let Some((key, others)) = lights.split_first() else {
+            return self.tone(material.diffuse, zero);
+        };
+        let (incident, reaches) = key.reach::<L>(surface.position);
+        let w = L::select(reaches, blend_weight(surface.normal.dot(incident.to_light)), zero);
+        let mut highlights = Rgb::select(reaches, self.highlight(material, surface, &incident), Rgb::black());
+        Light::each::<L>(others, surface.position, |incident, reaches| {
             highlights += Rgb::select(reaches, self.highlight(material, surface, incident), Rgb::black());
         });
-        let w = L::select(total.gt(zero), weighted / total, zero);
         self.tone(material.diffuse, w) + highlights
     }
 }
@@ -171,25 +177,61 @@ mod tests {
     }
 
     #[test]
-    fn several_lights_blend_by_luminance_and_stay_between_cool_and_warm() {
+    fn the_key_light_alone_sets_the_tone() {
         let m = mat();
         let g = Gooch { highlight: None, ..Gooch::default() };
         let surface = Surface { position: Vec3::ZERO, normal: Vec3::Y, to_eye: Vec3::Y };
-        // A bright light above (w = 1) and one a third as bright below (w = 0):
-        // w = (3·1 + 1·0) / 4.
-        let lights = [
-            Light::from(Directional::new(Vec3::NEG_Y, Rgb::splat(0.9))),
-            Light::from(Directional::new(Vec3::Y, Rgb::splat(0.3))),
-        ];
-        let c = g.shade(&m, &surface, &lights, Rgb::BLACK);
-        assert!(close(c, g.tone(m.diffuse, 0.75f32)), "{c:?}");
-        // Two equal lights from above never go past k_warm.
-        let two = [lights[0], lights[0]];
-        assert!(close(g.shade(&m, &surface, &two, Rgb::BLACK), g.k_warm(m.diffuse)));
-        // No light reaches (a spot pointing away): k_cool.
-        let spot = [Light::from(Spot::new(Vec3::Y, Vec3::Y, 0.3, Rgb::WHITE))];
-        assert!(close(g.shade(&m, &surface, &spot, Rgb::BLACK), g.k_cool(m.diffuse)));
+        let above = Light::from(Directional::new(Vec3::NEG_Y, Rgb::splat(0.3)));
+        let below = Light::from(Directional::new(Vec3::Y, Rgb::splat(0.9)));
+        // Key light above (w = 1), a brighter fill below: the key's tone, k_warm.
+        assert!(close(g.shade(&m, &surface, &[above, below], Rgb::BLACK), g.k_warm(m.diffuse)));
+        // The other way round: the key below (w = 0), k_cool, however bright the fill.
+        assert!(close(g.shade(&m, &surface, &[below, above], Rgb::BLACK), g.k_cool(m.diffuse)));
+        // A key spot pointing away reaches nothing: k_cool, though a second light is above.
+        let spot = Light::from(Spot::new(Vec3::Y, Vec3::Y, 0.3, Rgb::WHITE));
+        assert!(close(g.shade(&m, &surface, &[spot, above], Rgb::BLACK), g.k_cool(m.diffuse)));
         assert!(close(g.shade(&m, &surface, &[], Rgb::WHITE), g.k_cool(m.diffuse)));
+    }
+
+    #[test]
+    fn under_key_fill_and_spot_a_sphere_is_both_cool_and_warm() {
+        // The default rig's shape: a key from the upper left front, a fill from the right,
+        // a spot from above. Over the unit sphere's normals seen from +z, the tone is cool
+        // (w < 1/2) exactly where the key light is behind the surface (n·l_key < 0), whatever
+        // the fill and the spot add: about a fifth of the disc here.
+        let g = Gooch { highlight: None, ..Gooch::default() };
+        let m = mat();
+        let lights = [
+            Light::from(Directional::new(Vec3::new(1.0, -1.0, -1.0), Rgb::splat(0.8))),
+            Light::from(crate::Point::new(Vec3::new(3.0, 0.5, 2.0), Rgb::splat(0.4))),
+            Light::from(Spot::new(Vec3::new(0.0, 4.0, 0.0), Vec3::NEG_Y, 0.5, Rgb::splat(0.6))),
+        ];
+        let (cool, warm) = (g.k_cool(m.diffuse), g.k_warm(m.diffuse));
+        let l_key = Vec3::new(-1.0, 1.0, 1.0).normalize();
+        let (mut cools, mut warms, mut behind_key) = (0, 0, 0);
+        for j in 0..64 {
+            for i in 0..64 {
+                let (x, y) = ((i as f32 + 0.5) / 32.0 - 1.0, 1.0 - (j as f32 + 0.5) / 32.0);
+                let r2 = x * x + y * y;
+                if r2 >= 1.0 {
+                    continue;
+                }
+                let n = Vec3::new(x, y, (1.0 - r2).sqrt());
+                let surface: Surface = Surface { position: n, normal: n, to_eye: Vec3::Z };
+                behind_key += (n.dot(l_key) < 0.0) as u32;
+                let c = g.shade(&m, &surface, &lights, Rgb::BLACK);
+                // The blue channel falls from cool to warm: w from it.
+                let w = (c.b - cool.b) / (warm.b - cool.b);
+                if w < 0.5 {
+                    cools += 1;
+                } else {
+                    warms += 1;
+                }
+            }
+        }
+        assert_eq!(cools, behind_key, "{cools} cool, {warms} warm");
+        let all = (cools + warms) as f32;
+        assert!(cools as f32 > 0.15 * all && warms as f32 > 0.5 * all, "{cools} cool, {warms} warm");
     }
 
     #[test]
