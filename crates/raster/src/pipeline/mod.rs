@@ -41,7 +41,7 @@ use rayon::prelude::*;
 use reference::{for_each_covered, raster_tile_scalar};
 use setup::{setup_triangles, SetupContext, Target};
 use tile::{raster_tile, Packed, PerPixel};
-use vertex::{vertex_stage, Vert};
+use vertex::{batch_vertices, vertex_stage, Vert};
 
 /// Triangles per batch: setup, binning and raster run batch after batch.
 pub const BATCH: usize = 1 << 16;
@@ -128,10 +128,21 @@ fn draw_with<S: Shader>(
     progress: &Progress,
     raster: impl Fn(&Stages<S>, &mut Framebuffer, &[Chunk<S>]),
 ) {
-    let stages = Stages::vertex(fb, shader, p);
-    for batch in p.mesh.indices.chunks(BATCH) {
-        let chunks = stages.setup_batch(batch);
+    if p.mesh.indices.len() <= BATCH {
+        // One batch: every vertex, as numbered.
+        let stages = Stages::vertex(fb, shader, p);
+        let chunks = stages.setup_batch(&p.mesh.indices);
         raster(&stages, fb, &chunks);
+    } else {
+        // The vertex stage batch by batch, for the vertices each batch uses: its output is
+        // freed with its batch (a 10M-triangle mesh would otherwise hold 64 B per vertex for
+        // the whole draw). Vertices shared between batches are shaded again, with the same
+        // bits, so the image is the same.
+        for batch in p.mesh.indices.chunks(BATCH) {
+            let (stages, tris) = Stages::batch(fb, shader, p, batch);
+            let chunks = stages.setup_batch(&tris);
+            raster(&stages, fb, &chunks);
+        }
     }
     if p.mesh.indices.is_empty() {
         for _ in 0..fb.tiles.len() {
@@ -157,9 +168,24 @@ impl<'a, S: Shader> Stages<'a, S> {
     /// The vertex stage of `p.mesh` for a draw into `fb` (its size and tiling): every vertex
     /// transformed, classified against the clip planes, projected and shaded once.
     pub fn vertex(fb: &Framebuffer, shader: &'a S, p: &DrawParams) -> Stages<'a, S> {
+        Stages::of(fb, shader, p, None)
+    }
+
+    /// The vertex stage of the vertices `tris` (a batch of `p.mesh`'s triangles) uses, and
+    /// the triangles renumbered for it.
+    pub fn batch(
+        fb: &Framebuffer,
+        shader: &'a S,
+        p: &DrawParams,
+        tris: &[[u32; 3]],
+    ) -> (Stages<'a, S>, Vec<[u32; 3]>) {
+        let (ids, local) = batch_vertices(tris);
+        (Stages::of(fb, shader, p, Some(&ids)), local)
+    }
+
+    fn of(fb: &Framebuffer, shader: &'a S, p: &DrawParams, only: Option<&[u32]>) -> Stages<'a, S> {
         let (w, h) = (fb.width, fb.height);
         let planes = ClipPlanes::new(2.0 * GUARD_PIXELS / w as f32, 2.0 * GUARD_PIXELS / h as f32);
-        let verts = vertex_stage(shader, p.mesh, p.transform, p.clip_from_world, &planes, w, h);
         let target = Target {
             planes,
             width: w,
@@ -169,6 +195,7 @@ impl<'a, S: Shader> Stages<'a, S> {
             cull: p.cull_back_faces,
             mirroring: p.transform.is_mirroring(),
         };
+        let verts = vertex_stage(shader, p.mesh, p.transform, p.clip_from_world, &target, only);
         Stages { shader, verts, target }
     }
 
@@ -275,7 +302,6 @@ pub fn coverage_counts(
         }
     }
     let planes = ClipPlanes::new(2.0 * GUARD_PIXELS / width as f32, 2.0 * GUARD_PIXELS / height as f32);
-    let verts = vertex_stage(&Count, mesh, transform, clip_from_world, &planes, width, height);
     let target = Target {
         planes,
         width,
@@ -286,6 +312,7 @@ pub fn coverage_counts(
         cull: false,
         mirroring: transform.is_mirroring(),
     };
+    let verts = vertex_stage(&Count, mesh, transform, clip_from_world, &target, None);
     let ctx = SetupContext { verts: &verts, target };
     let mut counts = vec![0u32; (width * height) as usize];
     for tris in mesh.indices.chunks(CHUNK) {

@@ -2,7 +2,7 @@
 //! projected and shaded once, however many triangles share it.
 
 use super::edges::to_fixed;
-use crate::clip::ClipPlanes;
+use super::setup::Target;
 use crate::shading::Shader;
 use crate::simd::LANES;
 use glam::{Mat4, Vec4};
@@ -44,18 +44,22 @@ impl Stored {
 pub(super) type Projected = ([i64; 2], f32, f32);
 
 /// The vertex stage, in parallel: each vertex is transformed, classified and projected
-/// once, however many triangles share it.
+/// once, however many triangles share it; every vertex of `mesh`, or the ones `only` lists
+/// (a batch's, see [`batch_vertices`]).
 pub(super) fn vertex_stage<S: Shader>(
     shader: &S,
     mesh: &Mesh,
     t: &Transform,
     clip_from_world: Mat4,
-    planes: &ClipPlanes,
-    width: i32,
-    height: i32,
+    target: &Target,
+    only: Option<&[u32]>,
 ) -> Vec<Vert<S::Vertex>> {
+    let (planes, width, height) = (&target.planes, target.width, target.height);
     let normals = mesh.normals.as_deref();
+    // Output vertex i is mesh vertex at(i): all of them in order, or those in `only`.
+    let at = |i: usize| only.map_or(i, |ids| ids[i] as usize);
     let world = |i: usize| {
+        let i = at(i);
         let normal = normals.map_or(glam::Vec3::ZERO, |n| t.normal(n[i]).normalize_or_zero());
         (t.point(mesh.positions[i]), normal)
     };
@@ -66,7 +70,7 @@ pub(super) fn vertex_stage<S: Shader>(
             Stored::new(if code == 0 { project(clip, width, height) } else { ([0; 2], 0.0, 0.0) });
         Vert { clip, code, projected, out }
     };
-    let n = mesh.positions.len();
+    let n = only.map_or(mesh.positions.len(), |ids| ids.len());
     let mut verts = Vec::with_capacity(n);
     if S::VERTEX_BATCHED {
         // The shader's outputs in groups of LANES vertices (a short last group repeats its
@@ -82,7 +86,7 @@ pub(super) fn vertex_stage<S: Shader>(
             .collect_into_vec(&mut groups);
         (0..n)
             .into_par_iter()
-            .map(|i| vert(t.point(mesh.positions[i]), groups[i / LANES][i % LANES]))
+            .map(|i| vert(t.point(mesh.positions[at(i)]), groups[i / LANES][i % LANES]))
             .collect_into_vec(&mut verts);
         return verts;
     }
@@ -104,4 +108,18 @@ pub(super) fn project(v: Vec4, width: i32, height: i32) -> Projected {
     let y = (0.5 - v.y * inv_w * 0.5) * height as f32;
     let z = v.z * inv_w * 0.5 + 0.5;
     ([to_fixed(x), to_fixed(y)], z, inv_w)
+}
+
+/// The vertices a batch of triangles uses, in increasing order, and the triangles with their
+/// corners renumbered into that list: what lets the vertex stage run per batch, so that no
+/// per-vertex output outlives its batch, however large the mesh.
+pub(super) fn batch_vertices(tris: &[[u32; 3]]) -> (Vec<u32>, Vec<[u32; 3]>) {
+    let mut ids: Vec<u32> = tris.iter().flatten().copied().collect();
+    ids.par_sort_unstable();
+    ids.dedup();
+    let local = tris
+        .par_iter()
+        .map(|t| t.map(|i| ids.binary_search(&i).expect("a corner of the batch") as u32))
+        .collect();
+    (ids, local)
 }

@@ -84,3 +84,68 @@ fn frame_after_frame_into_one_framebuffer_gives_what_a_fresh_render_gives() {
         assert!(image == fresh, "frame {i} differs from a fresh render");
     }
 }
+
+#[test]
+fn the_vertex_stage_per_batch_gives_the_image_of_the_vertex_stage_of_the_whole_mesh() {
+    // A mesh of more than one batch draws with the vertex stage run per batch, for the
+    // vertices each batch uses (so nothing per vertex outlives its batch). The reference here
+    // runs it once for the whole mesh, then sets up and rasterizes the same batches.
+    use illume_lighting::{Light, Material, PhongIllumination, Rgb};
+    use illume_raster::pipeline::{self, DrawParams, Progress, Stages, BATCH};
+    use illume_raster::shading::{Gouraud, PhongShading, ShadeContext};
+    use illume_raster::Framebuffer;
+    use illume_scene::{builtin, Camera, Transform};
+    let mesh = builtin::uv_sphere(400, 200);
+    assert!(mesh.indices.len() > 2 * BATCH, "{} triangles: several batches", mesh.indices.len());
+    let cam = Camera {
+        eye: glam::Vec3::new(0.0, 0.3, 3.0),
+        target: glam::Vec3::ZERO,
+        fov_y_deg: 40.0,
+        ..Camera::default()
+    };
+    let (w, h) = (160, 120);
+    let params = DrawParams {
+        mesh: &mesh,
+        transform: &Transform::IDENTITY,
+        clip_from_world: cam.clip_from_world(w as f32 / h as f32),
+        cull_back_faces: true,
+        opacity: 1.0,
+    };
+    let model = PhongIllumination::default();
+    let material = Material::default();
+    let lights =
+        [Light::from(illume_lighting::Directional::new(glam::Vec3::new(-1.0, -1.0, -1.0), Rgb::WHITE))];
+    let ctx = ShadeContext {
+        model: &model,
+        material: &material,
+        lights: &lights,
+        ambient: Rgb::splat(0.1),
+        eye: cam.eye,
+        mirroring: false,
+    };
+    let progress = Progress::new(0, None);
+    let batched = |f: &dyn Fn(&mut Framebuffer)| {
+        let mut fb = Framebuffer::new(w, h, Rgb::BLACK);
+        f(&mut fb);
+        fb.colors()
+    };
+    let gouraud = Gouraud { ctx, two_sided: false };
+    let phong = PhongShading { ctx };
+    let whole_gouraud = batched(&|fb| {
+        let stages = Stages::vertex(fb, &gouraud, &params);
+        for batch in mesh.indices.chunks(BATCH) {
+            let chunks = stages.setup_batch(batch);
+            stages.raster(fb, &chunks, 1.0);
+        }
+    });
+    let whole_phong = batched(&|fb| {
+        let stages = Stages::vertex(fb, &phong, &params);
+        for batch in mesh.indices.chunks(BATCH) {
+            let chunks = stages.setup_batch(batch);
+            stages.raster_packed(fb, &chunks, 1.0);
+        }
+    });
+    assert!(whole_phong.iter().filter(|c| **c != Rgb::BLACK).count() > 5000, "the sphere is drawn");
+    assert!(batched(&|fb| pipeline::draw(fb, &gouraud, &params, &progress)) == whole_gouraud, "Gouraud");
+    assert!(batched(&|fb| pipeline::draw_lanes(fb, &phong, &params, &progress)) == whole_phong, "Phong");
+}
