@@ -63,36 +63,40 @@ pub fn render_settings(
         cull_back_faces: a.cull_back_faces || hints.cull_back_faces.unwrap_or(false),
         ..RenderSettings::default()
     };
+    // Per setting of SETTING_FLAGS: whether its value came from the scene file (no flag).
+    let from_file = [
+        image.width.is_none() && hints.width.is_some(),
+        image.height.is_none() && hints.height.is_some(),
+        image.samples.is_none() && hints.samples.is_some(),
+    ];
     settings.validate().map_err(|e| {
-        let from_flag = match &e.location {
-            Some(illume_scene::Location::Key(k)) => match k.as_str() {
-                "render.width" => image.width.is_some() || hints.width.is_none(),
-                "render.height" => image.height.is_some() || hints.height.is_none(),
-                "render.samples" => image.samples.is_some() || hints.samples.is_none(),
-                _ => true,
-            },
-            _ => true,
-        };
-        match (&hints.source, from_flag) {
-            (Some(path), false) => e.with_path(path),
+        let row = setting_row(&e);
+        match (&hints.source, row) {
+            (Some(path), Some(i)) if from_file[i] => e.with_path(path),
             _ => flag_names(e),
         }
     })?;
     Ok(settings)
 }
 
-/// Renames settings keys to the flags that set them.
+/// The render settings' keys (as `RenderSettings::validate` and the scene file's `[render]`
+/// name them) and the flags that set them.
+const SETTING_FLAGS: [(&str, &str); 3] =
+    [("render.width", "--width"), ("render.height", "--height"), ("render.samples", "--samples")];
+
+/// The row of [`SETTING_FLAGS`] an error's key names.
+fn setting_row(e: &InputError) -> Option<usize> {
+    match &e.location {
+        Some(illume_scene::Location::Key(k)) => SETTING_FLAGS.iter().position(|(key, _)| key == k),
+        _ => None,
+    }
+}
+
+/// An error about a render setting given by its flag: the key named as the flag
+/// ([`SETTING_FLAGS`]); any other error as it is.
 pub fn flag_names(mut e: InputError) -> InputError {
-    if let Some(illume_scene::Location::Key(k)) = &e.location {
-        let flag = match k.as_str() {
-            "render.width" => Some("--width"),
-            "render.height" => Some("--height"),
-            "render.samples" => Some("--samples"),
-            _ => None,
-        };
-        if let Some(f) = flag {
-            e.location = Some(illume_scene::Location::Key(f.into()));
-        }
+    if let Some(i) = setting_row(&e) {
+        e.location = Some(illume_scene::Location::Key(SETTING_FLAGS[i].1.into()));
     }
     e
 }
