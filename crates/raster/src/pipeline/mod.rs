@@ -46,6 +46,10 @@ use vertex::{batch_vertices, vertex_stage, Vert};
 /// Triangles per batch: setup, binning and raster run batch after batch.
 pub const BATCH: usize = 1 << 16;
 
+/// Up to this size (16 MiB: 256k vertices with Phong shading) the vertex stage runs once for
+/// the whole mesh; a larger mesh of several batches gets it per batch, for the vertices each
+/// batch uses, so that no per-vertex output outlives its batch.
+pub const WHOLE_MESH_VERTEX_BYTES: usize = 16 << 20;
 /// Triangles per setup chunk (one parallel task).
 pub const CHUNK: usize = 2048;
 
@@ -128,11 +132,13 @@ fn draw_with<S: Shader>(
     progress: &Progress,
     raster: impl Fn(&Stages<S>, &mut Framebuffer, &[Chunk<S>]),
 ) {
-    if p.mesh.indices.len() <= BATCH {
-        // One batch: every vertex, as numbered.
+    if !Stages::<S>::per_batch(p.mesh) {
+        // Every vertex, as numbered, once.
         let stages = Stages::vertex(fb, shader, p);
-        let chunks = stages.setup_batch(&p.mesh.indices);
-        raster(&stages, fb, &chunks);
+        for batch in p.mesh.indices.chunks(BATCH) {
+            let chunks = stages.setup_batch(batch);
+            raster(&stages, fb, &chunks);
+        }
     } else {
         // The vertex stage batch by batch, for the vertices each batch uses: its output is
         // freed with its batch (a 10M-triangle mesh would otherwise hold 64 B per vertex for
@@ -169,6 +175,15 @@ impl<'a, S: Shader> Stages<'a, S> {
     /// transformed, classified against the clip planes, projected and shaded once.
     pub fn vertex(fb: &Framebuffer, shader: &'a S, p: &DrawParams) -> Stages<'a, S> {
         Stages::of(fb, shader, p, None)
+    }
+
+    /// Whether [`draw`] runs the vertex stage of `mesh` per batch ([`Stages::batch`]) rather
+    /// than once for the whole mesh ([`Stages::vertex`]): for a mesh of several batches whose
+    /// vertex-stage output would exceed [`WHOLE_MESH_VERTEX_BYTES`]. Held for the whole draw,
+    /// a small output costs nothing beside the framebuffer and saves renumbering per batch.
+    pub fn per_batch(mesh: &Mesh) -> bool {
+        let whole_bytes = mesh.positions.len() * std::mem::size_of::<Vert<S::Vertex>>();
+        mesh.indices.len() > BATCH && whole_bytes > WHOLE_MESH_VERTEX_BYTES
     }
 
     /// The vertex stage of the vertices `tris` (a batch of `p.mesh`'s triangles) uses, and

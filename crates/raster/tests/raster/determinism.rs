@@ -95,8 +95,7 @@ fn the_vertex_stage_per_batch_gives_the_image_of_the_vertex_stage_of_the_whole_m
     use illume_raster::shading::{Gouraud, PhongShading, ShadeContext};
     use illume_raster::Framebuffer;
     use illume_scene::{builtin, Camera, Transform};
-    let mesh = builtin::uv_sphere(400, 200);
-    assert!(mesh.indices.len() > 2 * BATCH, "{} triangles: several batches", mesh.indices.len());
+    let mesh = builtin::uv_sphere(820, 410);
     let cam = Camera {
         eye: glam::Vec3::new(0.0, 0.3, 3.0),
         target: glam::Vec3::ZERO,
@@ -131,6 +130,11 @@ fn the_vertex_stage_per_batch_gives_the_image_of_the_vertex_stage_of_the_whole_m
     };
     let gouraud = Gouraud { ctx, two_sided: false };
     let phong = PhongShading { ctx };
+    assert!(
+        Stages::<Gouraud<PhongIllumination>>::per_batch(&mesh)
+            && Stages::<PhongShading<PhongIllumination>>::per_batch(&mesh),
+        "drawn per batch"
+    );
     let whole_gouraud = batched(&|fb| {
         let stages = Stages::vertex(fb, &gouraud, &params);
         for batch in mesh.indices.chunks(BATCH) {
