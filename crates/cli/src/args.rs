@@ -230,9 +230,48 @@ pub struct SceneArgs {
     #[arg(value_name = "INPUT")]
     pub input: Option<String>,
     /// Render this mesh alone, with the default light rig and a camera that frames it:
-    /// a built-in name (sphere, icosphere, cube, plane, torus, teapot) or a .obj, .gltf or .glb file.
+    /// a built-in name (sphere, icosphere, cube, plane, torus, teapot) or a .obj, .gltf or .glb
+    /// file, whose objects and materials are kept and whose lights and cameras are not (given
+    /// as INPUT, a file keeps them).
     #[arg(long, value_name = "NAME|FILE")]
     pub mesh: Option<String>,
+    /// Camera eye position, world space; the camera keeps its target (the scene's centre if
+    /// it has none). Planes not given are fitted to the scene.
+    #[arg(long, value_delimiter = ',', value_name = "X,Y,Z", allow_hyphen_values = true)]
+    pub eye: Option<Vec<f32>>,
+    /// The point the camera looks at, world space.
+    #[arg(long, value_delimiter = ',', value_name = "X,Y,Z", allow_hyphen_values = true)]
+    pub target: Option<Vec<f32>>,
+    /// The camera's up direction (default +y).
+    #[arg(long, value_delimiter = ',', value_name = "X,Y,Z", allow_hyphen_values = true)]
+    pub up: Option<Vec<f32>>,
+    /// A perspective camera with this vertical field of view, degrees in (0, 180).
+    #[arg(long, value_name = "DEG", allow_negative_numbers = true, conflicts_with = "orthographic")]
+    pub fov: Option<f32>,
+    /// An orthographic camera whose view is HEIGHT world units tall (parallel rays; no
+    /// outlines). With --frame the height is fitted instead (give any value).
+    #[arg(long, value_name = "HEIGHT", allow_negative_numbers = true)]
+    pub orthographic: Option<f32>,
+    /// Near plane distance (default: fitted to the scene's bounds).
+    #[arg(long, value_name = "D", allow_negative_numbers = true)]
+    pub near: Option<f32>,
+    /// Far plane distance (default: fitted to the scene's bounds).
+    #[arg(long, value_name = "D", allow_negative_numbers = true)]
+    pub far: Option<f32>,
+    /// Look through one of INPUT's cameras (a glTF's): its name, or its index from 0 in the
+    /// order of the file's nodes. Default: the first.
+    #[arg(long, value_name = "NAME|INDEX", conflicts_with_all = ["mesh", "no_file_camera"])]
+    pub camera: Option<String>,
+    /// Fit the scene: look at the centre of its bounds from the camera's direction, from the
+    /// distance at which its bounding sphere fills the view.
+    #[arg(long)]
+    pub frame: bool,
+    /// Drop INPUT's lights and light it with the default light rig, placed around the scene.
+    #[arg(long)]
+    pub no_file_lights: bool,
+    /// Drop INPUT's camera: frame the scene from the front and above.
+    #[arg(long)]
+    pub no_file_camera: bool,
     /// Level of detail for a built-in mesh (its subdivision parameter; see the README).
     #[arg(long, value_name = "N")]
     pub detail: Option<u32>,
@@ -322,6 +361,11 @@ pub struct SceneArgs {
     /// Opacity α in [0, 1] for every object: below 1 objects are blended over what is behind.
     #[arg(long, value_name = "ALPHA", allow_negative_numbers = true)]
     pub opacity: Option<f32>,
+    /// Make every warning an error (exit code 2): a flaw a loader reads with a default (a
+    /// missing material or .mtl, an undecodable name, a harmless value out of range), a
+    /// camera that sees no object, a light that reaches none.
+    #[arg(long)]
+    pub strict: bool,
     /// Let files refer to files outside their own folder (absolute paths, `..`, links that
     /// lead out). Without it a scene, glTF or OBJ file may only name regular files in its
     /// folder; devices, FIFOs and folders are refused either way.

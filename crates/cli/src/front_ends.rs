@@ -85,7 +85,7 @@ fn a_bad_value_names_the_key_of_its_front_end() {
     // The command line: the flag.
     let a = Cli::try_parse_from(["illume", "render", "--shininess", "-1"]).unwrap();
     let Command::Render(r) = a.command else { panic!("render") };
-    let e = build_scene(&r.scene).unwrap_err().to_string();
+    let e = build_scene(&r.scene, &r.image).unwrap_err().to_string();
     assert_eq!(e, format!("'--shininess': {WRONG}"));
     // A scene file: the file, the line and the key.
     let e = scene_file("material = { shininess = -1 }").unwrap_err().to_string();
@@ -104,7 +104,7 @@ fn a_bad_value_names_the_key_of_its_front_end() {
     let a =
         Cli::try_parse_from(["illume", "render", "--reflection", "toon", "--toon-softness", "0.5"]).unwrap();
     let Command::Render(r) = a.command else { panic!("render") };
-    let flag = build_scene(&r.scene).unwrap_err().to_string();
+    let flag = build_scene(&r.scene, &r.image).unwrap_err().to_string();
     let file = scene_file("material = { model = \"toon\", softness = 0.5 }").unwrap_err().to_string();
     let message = "must be in [0, 0.33333334] (the gap between band edges), not 0.5";
     assert_eq!(flag, format!("'--toon-softness': {message}"));
@@ -113,7 +113,10 @@ fn a_bad_value_names_the_key_of_its_front_end() {
     let a = Cli::try_parse_from(["illume", "render", "--reflection", "gooch", "--gooch", "0.4,2,0.2,0.6"])
         .unwrap();
     let Command::Render(r) = a.command else { panic!("render") };
-    assert_eq!(build_scene(&r.scene).unwrap_err().to_string(), "'--gooch': y must be in [0, 1], not 2");
+    assert_eq!(
+        build_scene(&r.scene, &r.image).unwrap_err().to_string(),
+        "'--gooch': y must be in [0, 1], not 2"
+    );
     let e = scene_file("material = { model = \"gooch\", yellow = 2 }").unwrap_err().to_string();
     assert_eq!(e, "s.toml:3: 'object[0].material.yellow': must be in [0, 1], not 2");
     // A model's key on another model: refused by the file, at the key.

@@ -3,7 +3,7 @@
 use crate::args::RenderArgs;
 use crate::pool::with_threads;
 use crate::progress::Bar;
-use crate::scene_args::{build_scene, flag_names, render_settings};
+use crate::scene_args::{build_scene, flag_names, render_settings, warn_view};
 use crate::Failure;
 use illume_lighting::Reflection;
 use illume_raster::aov::{self, Aov};
@@ -14,10 +14,11 @@ use std::path::{Path, PathBuf};
 /// Runs `illume render`.
 pub fn run(a: &RenderArgs) -> Result<(), Failure> {
     check_output_path(a)?;
-    let scene = build_scene(&a.scene)?;
+    let scene = build_scene(&a.scene, &a.image)?;
     let format = output_format(a, &scene)?;
     let settings = render_settings(&a.image, &a.scene, &scene)?;
     let display = crate::display::display_of(a, &scene)?;
+    let unseen = warn_view(&scene, &a.scene, &settings)?;
 
     let bar = Bar::new("rendering", a.quiet);
     let report = |done: u64, total: u64| bar.update(done, total);
@@ -26,7 +27,9 @@ pub fn run(a: &RenderArgs) -> Result<(), Failure> {
     })?
     .map_err(flag_names)?;
     bar.finish();
-    warn_if_blank(&image, &scene, &settings);
+    if !unseen {
+        warn_if_blank(&image, &scene, &settings);
+    }
     let encoding = match a.encoding.or(scene.render.encoding) {
         Some(OutputEncoding::Linear) => Encoding::Linear,
         Some(OutputEncoding::Srgb) | None => Encoding::Srgb,

@@ -21,9 +21,10 @@ pub const DEFAULT_HEIGHT: u32 = 720;
 pub const DEFAULT_SAMPLES: u32 = 4;
 
 /// The scene the arguments describe: INPUT (a scene file, a mesh file or a built-in mesh),
-/// `--mesh` alone, or the showcase; with the flags' overrides applied. A scene file's
-/// `[render]` settings travel in [`Scene::render`]; [`render_settings`] merges them.
-pub fn build_scene(a: &SceneArgs) -> Result<Scene, InputError> {
+/// `--mesh` alone, or the showcase; with the flags' overrides and camera applied (`image`
+/// gives the aspect ratio a framing camera is fitted for). A scene file's `[render]`
+/// settings travel in [`Scene::render`]; [`render_settings`] merges them.
+pub fn build_scene(a: &SceneArgs, image: &ImageArgs) -> Result<Scene, InputError> {
     let mut scene = match (&a.input, &a.mesh) {
         (Some(_), Some(_)) => {
             return Err(InputError::at_key("--mesh", "give either INPUT or --mesh, not both"));
@@ -31,21 +32,177 @@ pub fn build_scene(a: &SceneArgs) -> Result<Scene, InputError> {
         (Some(input), None) => illume_scene::open(input, a.detail)?,
         (None, Some(m)) if builtin::NAMES.contains(&m.as_str()) => Scene::single(m, load_mesh(m, a.detail)?),
         (None, Some(m)) => {
-            if illume_scene::load::FileKind::of(Path::new(m)) == Some(illume_scene::load::FileKind::Scene) {
-                return Err(InputError::at_key("--mesh", format!("'{m}' is a scene file: give it as INPUT")));
-            }
-            illume_scene::open(m, a.detail).map_err(|e| {
-                if e.path.is_none() && e.location.is_none() {
-                    InputError::at_key("--mesh", e.message)
-                } else {
-                    e
+            use illume_scene::load::FileKind;
+            match FileKind::of(Path::new(m)) {
+                Some(FileKind::Scene) => {
+                    return Err(InputError::at_key(
+                        "--mesh",
+                        format!("'{m}' is a scene file: give it as INPUT"),
+                    ));
                 }
-            })?
+                None => {
+                    return Err(InputError::at_key(
+                        "--mesh",
+                        format!(
+                            "'{m}' is neither a built-in mesh ({}) nor a .obj, .gltf or .glb file",
+                            builtin::NAMES.join(", ")
+                        ),
+                    ))
+                }
+                Some(_) => {}
+            }
+            // The file's objects and materials alone: its lights and cameras are dropped.
+            let imported = illume_scene::load::load_file(Path::new(m))?;
+            Scene { warnings: imported.warnings, ..Scene::around(imported.objects) }
         }
         (None, None) => Scene::showcase(),
     };
     apply_overrides(&mut scene, a)?;
+    let hints = &scene.render;
+    let (w, h) = (
+        image.width.or(hints.width).unwrap_or(DEFAULT_WIDTH),
+        image.height.or(hints.height).unwrap_or(DEFAULT_HEIGHT),
+    );
+    // A zero size is refused by the render settings; any aspect does until then.
+    let aspect = if w > 0 && h > 0 { w as f32 / h as f32 } else { 1.0 };
+    apply_camera(&mut scene, a, aspect)?;
+    for w in &scene.warnings {
+        warn(a, w.clone())?;
+    }
     Ok(scene)
+}
+
+/// One warning line on stderr, or with `--strict` the error it becomes.
+pub fn warn(a: &SceneArgs, w: InputError) -> Result<(), InputError> {
+    if a.strict {
+        return Err(InputError { message: format!("{} (an error under --strict)", w.message), ..w });
+    }
+    use std::io::Write;
+    let _ = writeln!(std::io::stderr(), "illume: warning: {w}");
+    Ok(())
+}
+
+/// The warnings about what the camera and the lights reach ([`Scene::view_warnings`]),
+/// each through [`warn`]; whether any says that no object is in view.
+pub fn warn_view(scene: &Scene, a: &SceneArgs, settings: &RenderSettings) -> Result<bool, InputError> {
+    let aspect = settings.width as f32 / settings.height as f32;
+    let mut unseen = false;
+    for w in scene.view_warnings(aspect) {
+        unseen |= w.starts_with("no object");
+        warn(a, InputError::new(w))?;
+    }
+    Ok(unseen)
+}
+
+/// Three finite numbers from a flag such as `--eye`.
+fn vec3(flag: &str, v: &Option<Vec<f32>>) -> Result<Option<glam::Vec3>, InputError> {
+    let Some(v) = v else { return Ok(None) };
+    match <[f32; 3]>::try_from(v.as_slice()) {
+        Ok(p) if p.iter().all(|c| c.is_finite()) => Ok(Some(glam::Vec3::from(p))),
+        Ok(_) => Err(InputError::at_key(flag, "the values must be finite")),
+        Err(_) => Err(InputError::at_key(flag, format!("needs three values X,Y,Z, not {}", v.len()))),
+    }
+}
+
+/// The lights and camera flags: `--no-file-lights`, `--no-file-camera`, `--camera`, then
+/// `--fov` / `--orthographic` / `--up` / `--target` / `--eye` over the chosen camera (or the
+/// framing one), `--frame`, and the near and far planes (given, else fitted to the scene's
+/// bounds whenever a flag changed the camera).
+pub fn apply_camera(scene: &mut Scene, a: &SceneArgs, aspect: f32) -> Result<(), InputError> {
+    if a.no_file_lights {
+        scene.lights = scene.rig_around();
+    }
+    if a.no_file_camera {
+        scene.camera = None;
+    }
+    if let Some(pick) = &a.camera {
+        if scene.cameras.is_empty() {
+            return Err(InputError::at_key(
+                "--camera",
+                "INPUT has no cameras (only a glTF file's are named)",
+            ));
+        }
+        let by_index = pick.parse::<usize>().ok().and_then(|i| scene.cameras.get(i));
+        let found = by_index.or_else(|| scene.cameras.iter().find(|(n, _)| n == pick));
+        match found {
+            Some((_, c)) => scene.camera = Some(*c),
+            None => {
+                let names: Vec<String> =
+                    scene.cameras.iter().enumerate().map(|(i, (n, _))| format!("{i} '{n}'")).collect();
+                return Err(InputError::at_key(
+                    "--camera",
+                    format!("'{pick}' is none of INPUT's cameras: {}", names.join(", ")),
+                ));
+            }
+        }
+    }
+    let (eye, target, up) = (vec3("--eye", &a.eye)?, vec3("--target", &a.target)?, vec3("--up", &a.up)?);
+    let shaped = a.fov.is_some() || a.orthographic.is_some();
+    let moved = eye.is_some() || target.is_some() || up.is_some() || shaped || a.frame;
+    if !moved && a.near.is_none() && a.far.is_none() {
+        return Ok(());
+    }
+    let framed = scene.camera.is_none();
+    let mut c = scene.camera_or_framing(aspect);
+    if let Some(fov) = a.fov {
+        c.fov_y_deg = fov;
+        c.orthographic = None;
+    }
+    if let Some(h) = a.orthographic {
+        c.orthographic = Some(h);
+    }
+    if let Some(u) = up {
+        c.up = u;
+    }
+    if let Some(t) = target {
+        // A framing camera keeps its offset from the target.
+        if eye.is_none() && framed {
+            c.eye = t + (c.eye - c.target);
+        }
+        c.target = t;
+    }
+    if let Some(e) = eye {
+        c.eye = e;
+    }
+    let bounds = scene.bounds();
+    // A framing camera given another field of view is framed again with it.
+    if a.frame || (framed && eye.is_none() && target.is_none() && shaped) {
+        let up = c.up;
+        let direction = c.eye - c.target;
+        let ortho = c.orthographic;
+        // The given height only asks for an orthographic camera: framing fits it.
+        c = illume_scene::Camera::framing_with(&bounds, direction, c.fov_y_deg, ortho, aspect);
+        if a.orthographic.is_some() && !a.frame {
+            c.orthographic = a.orthographic;
+        }
+        if up.cross(direction).length_squared() > 1e-12 * up.length_squared() * direction.length_squared() {
+            c.up = up;
+        }
+    }
+    let c = if moved {
+        c.with_planes(&bounds, a.near, a.far)
+    } else {
+        c.with_planes(&bounds, a.near.or(Some(c.near)), a.far.or(Some(c.far)))
+    };
+    c.validate().map_err(|e| {
+        let flag = match &e.location {
+            Some(illume_scene::Location::Key(k)) => match k.as_str() {
+                "camera.fov" => "--fov",
+                "camera.orthographic" => "--orthographic",
+                "camera.near" => "--near",
+                "camera.far" if a.far.is_some() => "--far",
+                "camera.far" => "--near",
+                "camera.up" => "--up",
+                "camera.target" if eye.is_some() => "--eye",
+                "camera.target" => "--target",
+                _ => "--eye",
+            },
+            _ => "--eye",
+        };
+        InputError::at_key(flag, e.message)
+    })?;
+    scene.camera = Some(c);
+    Ok(())
 }
 
 /// The render settings: each value from its flag, else the scene file's `[render]`, else

@@ -1,7 +1,7 @@
 //! `illume view`: the scene and image flags become the window's starting state.
 
 use crate::args::{SceneArgs, ViewArgs};
-use crate::scene_args::{build_scene, render_settings};
+use crate::scene_args::{build_scene, render_settings, warn_view};
 use crate::Failure;
 use illume_scene::{builtin, InputError};
 use illume_viewer::{Options, Script, Source, ViewError};
@@ -20,12 +20,13 @@ pub fn run(a: &ViewArgs) -> Result<(), Failure> {
         }
         (None, None) => None,
     };
-    let scene = build_scene(&a.scene)?;
+    let scene = build_scene(&a.scene, &a.image)?;
     let settings = render_settings(&a.image, &a.scene, &scene)?;
+    warn_view(&scene, &a.scene, &settings)?;
     let source = input_file(&a.scene).map(|file| {
-        let args = a.scene.clone();
+        let (args, image) = (a.scene.clone(), a.image.clone());
         let files = Box::new(move || watched_files(&file));
-        Source { files, loader: Box::new(move || build_scene(&args)) }
+        Source { files, loader: Box::new(move || build_scene(&args, &image)) }
     });
     let title = match a.scene.input.as_ref().or(a.scene.mesh.as_ref()) {
         Some(m) => format!("illume view: {m}"),

@@ -469,7 +469,8 @@ fn tiny_huge_and_invisible_scenes_are_told() {
     fs::write(d.join("away.toml"), away).unwrap();
     let o = illume(&["render", "--quiet", "away.toml", "--out", "away.png"], &d);
     assert!(o.status.success(), "{}", stderr(&o));
-    assert!(stderr(&o).contains("warning: nothing of the scene is visible"), "{}", stderr(&o));
+    let e = stderr(&o);
+    assert!(e.contains("warning: no object is in the camera's view") && e.contains("far 100)"), "{e}");
     // Coordinates too large to frame: an input error naming the file.
     fs::write(d.join("huge.obj"), "v -3e19 0 0\nv 3e19 0 0\nv 0 3e19 0\nf 1 2 3\n").unwrap();
     let o = illume(&["render", "--quiet", "huge.obj", "--out", "huge.png"], &d);

@@ -114,10 +114,16 @@ pub fn render_samples_into(
     let aspect = settings.width as f32 / settings.height as f32;
     let camera = scene.camera_or_framing(aspect);
     camera.validate()?;
+    // What the lighting's view vector points to (parallel rays for an orthographic camera).
+    let eye = camera.view_point();
     let s = settings.grid() as i32;
     let outlines = scene.objects.iter().any(|o| o.is_outlined());
     if outlines {
         scene.outline.validate()?;
+        // The outline pass reconstructs view positions with a perspective's depth.
+        if camera.orthographic.is_some() {
+            return Err(InputError::at_key("camera.orthographic", "outlines need a perspective camera"));
+        }
         let opaque = scene.objects.iter().filter(|o| o.material.opacity >= 1.0).count();
         if opaque as u64 >= post::gbuffer::MAX_ID as u64 {
             return Err(InputError::at_key(
@@ -168,12 +174,7 @@ pub fn render_samples_into(
     let clip_from_world = camera.clip_from_world(aspect);
     let view_from_world = camera.view_from_world();
     if scene.background == Some(Background::Environment) {
-        background::fill_environment(
-            fb,
-            scene.environment_or_procedural().base(),
-            clip_from_world,
-            camera.eye,
-        );
+        background::fill_environment(fb, scene.environment_or_procedural().base(), clip_from_world, eye);
     }
     // The outline scratch (G-buffer target, marks) is kept in `fb` from frame to frame; it is
     // taken out while `fb` is drawn into.
@@ -204,29 +205,29 @@ pub fn render_samples_into(
         let params = params(object, sorted);
         match &object.reflection {
             Reflection::Phong(model) => {
-                draw_object(fb, scene, object, model, camera.eye, settings, &params, &progress)
+                draw_object(fb, scene, object, model, eye, settings, &params, &progress)
             }
             Reflection::Gooch(model) => {
-                draw_object(fb, scene, object, model, camera.eye, settings, &params, &progress)
+                draw_object(fb, scene, object, model, eye, settings, &params, &progress)
             }
             // Cel shades like toon; its outlines are a post pass.
             Reflection::Toon(model) | Reflection::Cel(model) => {
-                draw_object(fb, scene, object, model, camera.eye, settings, &params, &progress)
+                draw_object(fb, scene, object, model, eye, settings, &params, &progress)
             }
             Reflection::Mirror(phong) => {
                 let env = scene.environment_or_procedural();
                 let model = Mirror { env: env.base(), phong: *phong };
-                draw_object(fb, scene, object, &model, camera.eye, settings, &params, &progress)
+                draw_object(fb, scene, object, &model, eye, settings, &params, &progress)
             }
             Reflection::Glossy(phong) => {
                 let env = scene.environment_or_procedural();
                 let model = Glossy { env: env.prefiltered(), phong: *phong };
-                draw_object(fb, scene, object, &model, camera.eye, settings, &params, &progress)
+                draw_object(fb, scene, object, &model, eye, settings, &params, &progress)
             }
             Reflection::Refract(options) => {
                 let env = scene.environment_or_procedural();
                 let model = Refraction { env: env.base(), options: *options };
-                draw_object(fb, scene, object, &model, camera.eye, settings, &params, &progress)
+                draw_object(fb, scene, object, &model, eye, settings, &params, &progress)
             }
         }
     }

@@ -39,7 +39,7 @@ impl<'a> Pass<'a> {
         let total = scene.objects.iter().map(|o| pipeline::work_units(&o.mesh, &fb)).sum();
         Ok(Pass {
             fb,
-            eye: camera.eye,
+            eye: camera.view_point(),
             clip_from_world: camera.clip_from_world(aspect),
             view_from_world: camera.view_from_world(),
             progress: Progress::new(total, report),

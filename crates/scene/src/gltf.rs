@@ -139,8 +139,8 @@ pub fn parse_gltf(bytes: &[u8], path: &Path) -> Result<Imported, InputError> {
         }
     };
     let mut out = Imported::default();
-    // (index, world, yfov, znear, zfar) of the perspective cameras met.
-    let mut cameras: Vec<(usize, Mat4, f32, f32, Option<f32>)> = Vec::new();
+    // The cameras met, with the world transforms of their nodes.
+    let mut cameras: Vec<(::gltf::Camera, Mat4)> = Vec::new();
     let mut visited = vec![false; doc.nodes().len()];
     // Depth-first, parents before children, with an explicit stack (no recursion depth).
     let mut stack: Vec<(::gltf::Node, Mat4)> = roots.into_iter().rev().map(|n| (n, Mat4::IDENTITY)).collect();
@@ -173,9 +173,7 @@ pub fn parse_gltf(bytes: &[u8], path: &Path) -> Result<Imported, InputError> {
             })?);
         }
         if let Some(camera) = node.camera() {
-            if let ::gltf::camera::Projection::Perspective(p) = camera.projection() {
-                cameras.push((camera.index(), world, p.yfov(), p.znear(), p.zfar()));
-            }
+            cameras.push((camera, world));
         }
         for child in node.children().collect::<Vec<_>>().into_iter().rev() {
             stack.push((child, world));
@@ -184,28 +182,37 @@ pub fn parse_gltf(bytes: &[u8], path: &Path) -> Result<Imported, InputError> {
     if out.objects.is_empty() {
         return Err(file_err("the file has no triangles in its scene, so there is nothing to draw".into()));
     }
-    if let Some((index, world, yfov, znear, zfar)) = cameras.into_iter().next() {
-        let key = format!("cameras[{index}]");
+    let bounds = out.objects.iter().fold(crate::mesh::Aabb::EMPTY, |b, o| b.union(&o.world_bounds()));
+    for (camera, world) in cameras {
+        let key = format!("cameras[{}]", camera.index());
         let eye = world.transform_point3(Vec3::ZERO);
         let forward = world.transform_vector3(Vec3::NEG_Z);
         let up = world.transform_vector3(Vec3::Y);
-        let far = match zfar {
-            Some(f) => f,
-            None => {
-                let b = out.objects.iter().fold(crate::mesh::Aabb::EMPTY, |b, o| b.union(&o.world_bounds()));
-                ((b.center() - eye).length() + b.radius()) * 2.0
+        let base = Camera { eye, target: eye + forward.normalize_or(Vec3::NEG_Z), up, ..Camera::default() };
+        let camera_of = match camera.projection() {
+            ::gltf::camera::Projection::Perspective(p) => {
+                let c = Camera { fov_y_deg: p.yfov().to_degrees(), near: p.znear(), far: f32::MAX, ..base };
+                // No zfar: an infinite projection, here the far plane fitted to the objects.
+                match p.zfar() {
+                    Some(far) => Camera { far, ..c },
+                    None => c.fit_far(&bounds),
+                }
+            }
+            // ymag is half the view height.
+            ::gltf::camera::Projection::Orthographic(o) => {
+                Camera { orthographic: Some(2.0 * o.ymag().abs()), near: o.znear(), far: o.zfar(), ..base }
             }
         };
-        let camera = Camera {
-            eye,
-            target: eye + forward.normalize_or(Vec3::NEG_Z),
-            up,
-            fov_y_deg: yfov.to_degrees(),
-            near: znear,
-            far: far.max(znear * 2.0),
+        // An orthographic znear of 0 (common in exporters) is kept just in front of the eye.
+        let camera_of = if camera_of.near == 0.0 && camera_of.far > 0.0 {
+            Camera { near: camera_of.far * 1e-6, ..camera_of }
+        } else {
+            camera_of
         };
-        camera.validate().map_err(|e| key_err(key, e.message))?;
-        out.camera = Some(camera);
+        camera_of.validate().map_err(|e| key_err(key, e.message))?;
+        let name = camera.name().map_or_else(|| format!("camera{}", camera.index()), str::to_string);
+        out.camera.get_or_insert(camera_of);
+        out.cameras.push((name, camera_of));
     }
     Ok(out)
 }

@@ -21,8 +21,14 @@ pub struct Imported {
     pub objects: Vec<Object>,
     /// The file's lights, world space.
     pub lights: Vec<Light>,
-    /// The file's camera, if any.
+    /// The file's camera, if any: the first of `cameras`.
     pub camera: Option<Camera>,
+    /// Every camera of the file, with its name (`camera<index>` for an unnamed one), in
+    /// the order of the scene's nodes.
+    pub cameras: Vec<(String, Camera)>,
+    /// What was wrong but could be read with a default: one line each, with the file and
+    /// the line or key ([`crate::Scene::warnings`]).
+    pub warnings: Vec<InputError>,
 }
 
 /// The kinds of file [`open`] and [`mesh_objects`] read, by extension.
@@ -86,34 +92,43 @@ pub fn open(input: &str, detail: Option<u32>) -> Result<Scene, InputError> {
 /// file's camera if it has one; with neither, the objects framed under the rig
 /// ([`Scene::around`]).
 pub fn scene_of(imported: Imported) -> Scene {
-    let Imported { objects, lights, camera } = imported;
+    let Imported { objects, lights, camera, cameras, warnings } = imported;
     let ambient = illume_lighting::Rgb::splat(0.1);
     if !lights.is_empty() {
-        return Scene { objects, lights, ambient, camera, ..Scene::default() };
+        return Scene { objects, lights, ambient, camera, cameras, warnings, ..Scene::default() };
     }
     if camera.is_none() {
-        return Scene::around(objects);
+        return Scene { warnings, ..Scene::around(objects) };
     }
-    let mut scene = Scene { objects, lights: Vec::new(), ambient, camera, ..Scene::default() };
-    let b = scene.bounds();
-    let (center, radius) =
-        if b.is_empty() { (glam::Vec3::ZERO, 1.0) } else { (b.center(), b.radius().max(1e-6)) };
-    scene.lights = Scene::light_rig()
-        .into_iter()
-        .map(|l| match l {
-            Light::Point(p) => {
-                Light::Point(illume_lighting::Point { position: center + p.position * radius, ..p })
-            }
-            Light::Spot(s) => Light::Spot(illume_lighting::Spot::new(
-                center + s.position * radius,
-                s.direction(),
-                s.angle(),
-                s.color,
-            )),
-            other => other,
-        })
-        .collect();
+    let mut scene =
+        Scene { objects, lights: Vec::new(), ambient, camera, cameras, warnings, ..Scene::default() };
+    scene.lights = scene.rig_around();
     scene
+}
+
+impl Scene {
+    /// The default light rig ([`Scene::light_rig`], made for a subject of radius 1 at the
+    /// origin) moved and scaled to the objects' bounding sphere.
+    pub fn rig_around(&self) -> Vec<Light> {
+        let b = self.bounds();
+        let (center, radius) =
+            if b.is_empty() { (glam::Vec3::ZERO, 1.0) } else { (b.center(), b.radius().max(1e-6)) };
+        Scene::light_rig()
+            .into_iter()
+            .map(|l| match l {
+                Light::Point(p) => {
+                    Light::Point(illume_lighting::Point { position: center + p.position * radius, ..p })
+                }
+                Light::Spot(s) => Light::Spot(illume_lighting::Spot::new(
+                    center + s.position * radius,
+                    s.direction(),
+                    s.angle(),
+                    s.color,
+                )),
+                other => other,
+            })
+            .collect()
+    }
 }
 
 /// The objects a scene file's `mesh = "..."` names: a built-in mesh (one object with the

@@ -115,6 +115,14 @@ pub struct Scene {
     pub ambient: Rgb,
     /// The camera; `None` frames the scene's bounding box.
     pub camera: Option<Camera>,
+    /// The cameras of the file the scene was read from, by name (a glTF's; `--camera`
+    /// picks one); `camera` is the first of them unless something else chose it.
+    pub cameras: Vec<(String, Camera)>,
+    /// What was wrong in the input but read with a default (a missing material, an
+    /// undecodable name, a harmless value out of range): one line each, with the file and
+    /// its line or key. Front ends print them, or refuse the input with the first
+    /// (`--strict`).
+    pub warnings: Vec<crate::InputError>,
     /// The environment that the environment-mapped reflection models and the skybox look
     /// up, in world coordinates; `None` uses the built-in procedural one
     /// ([`crate::environment::procedural`]). Shared, so its pre-filtered levels are computed
@@ -179,6 +187,68 @@ impl Scene {
     pub fn camera_or_framing(&self, aspect: f32) -> Camera {
         self.camera
             .unwrap_or_else(|| Camera::framing(&self.bounds(), Vec3::new(0.0, 0.45, 1.0), 40.0, aspect))
+    }
+
+    /// What makes a frame come out empty or a light pointless, one line each, for the
+    /// camera the scene is rendered with at `aspect`: no object's bounding box in the view
+    /// volume; a point or spot light whose range window ends before every object, or a spot
+    /// whose cone misses every object's bounding sphere. Conservative: what is said is
+    /// true; a light hidden behind another object is not found.
+    pub fn view_warnings(&self, aspect: f32) -> Vec<String> {
+        let mut out = Vec::new();
+        let camera = self.camera_or_framing(aspect);
+        if !self.objects.is_empty() && !self.objects.iter().any(|o| camera.may_see(&o.world_bounds(), aspect))
+        {
+            out.push(format!(
+                "no object is in the camera's view (eye {}, target {}, near {}, far {})",
+                fmt_vec(camera.eye),
+                fmt_vec(camera.target),
+                camera.near,
+                camera.far
+            ));
+        }
+        let spheres: Vec<(Vec3, f32)> = self
+            .objects
+            .iter()
+            .map(|o| o.world_bounds())
+            .filter(|b| !b.is_empty())
+            .map(|b| (b.center(), b.radius()))
+            .collect();
+        for (i, light) in self.lights.iter().enumerate() {
+            let (position, attenuation) = match light {
+                Light::Point(p) => (p.position, p.attenuation),
+                Light::Spot(s) => (s.position, s.attenuation),
+                _ => continue,
+            };
+            let range = match attenuation {
+                illume_lighting::Attenuation::InverseSquare { range: Some(r) } => r,
+                _ => f32::INFINITY,
+            };
+            let within = |&&(c, r): &&(Vec3, f32)| (c - position).length() - r < range;
+            if !spheres.iter().any(|s| within(&s)) {
+                out.push(format!(
+                    "light {i} ({}) reaches no object: its range {range} ends before all of them",
+                    light.kind()
+                ));
+                continue;
+            }
+            if let Light::Spot(s) = light {
+                let lit = spheres.iter().filter(within).any(|&(c, r)| {
+                    let to = c - position;
+                    let d = to.length();
+                    if d <= r {
+                        return true;
+                    }
+                    // The sphere seen from the light spans asin(r/d) around its centre.
+                    let off_axis = to.angle_between(s.direction());
+                    off_axis - (r / d).asin() < s.angle()
+                });
+                if !lit {
+                    out.push(format!("light {i} (spot) reaches no object: its cone misses all of them"));
+                }
+            }
+        }
+        out
     }
 
     /// `mesh` alone, scaled uniformly to a bounding radius of 1 around the origin, under
@@ -278,10 +348,16 @@ impl Scene {
                 target: Vec3::new(0.0, 0.5, 0.0),
                 up: Vec3::Y,
                 fov_y_deg: 40.0,
+                orthographic: None,
                 near: 0.1,
                 far: 50.0,
             }),
             ..Scene::default()
         }
     }
+}
+
+/// `(x, y, z)` for messages.
+fn fmt_vec(v: Vec3) -> String {
+    format!("({}, {}, {})", v.x, v.y, v.z)
 }

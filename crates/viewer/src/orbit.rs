@@ -30,6 +30,9 @@ pub struct Orbit {
     near_ratio: f32,
     /// Far plane as a fraction of the distance.
     far_ratio: f32,
+    /// An orthographic camera's view height as a fraction of the distance (zooming scales
+    /// it with the distance); `None` for perspective.
+    ortho_ratio: Option<f32>,
 }
 
 impl Orbit {
@@ -47,6 +50,7 @@ impl Orbit {
             fov_y_deg: camera.fov_y_deg,
             near_ratio: camera.near / distance,
             far_ratio: camera.far / distance,
+            ortho_ratio: camera.orthographic.map(|h| h / distance),
         }
     }
 
@@ -63,6 +67,7 @@ impl Orbit {
             target: self.target,
             up: Vec3::Y,
             fov_y_deg: self.fov_y_deg,
+            orthographic: self.ortho_ratio.map(|r| r * self.distance),
             near: self.near_ratio * self.distance,
             far: self.far_ratio * self.distance,
         }
@@ -80,7 +85,10 @@ impl Orbit {
         let forward = -self.direction();
         let r = forward.cross(Vec3::Y).normalize_or(Vec3::X);
         let u = r.cross(forward);
-        let half_height = self.distance * (self.fov_y_deg.to_radians() * 0.5).tan();
+        let half_height = match self.ortho_ratio {
+            Some(r) => 0.5 * r * self.distance,
+            None => self.distance * (self.fov_y_deg.to_radians() * 0.5).tan(),
+        };
         self.target += (r * right + u * up) * half_height;
     }
 
@@ -94,7 +102,8 @@ impl Orbit {
     /// Looks at `bounds` from the current direction, at the distance that fits them, as
     /// [`Camera::framing`] does.
     pub fn frame(&mut self, bounds: &Aabb, aspect: f32) {
-        let framed = Camera::framing(bounds, self.direction(), self.fov_y_deg, aspect);
+        let ortho = self.ortho_ratio.map(|r| r * self.distance);
+        let framed = Camera::framing_with(bounds, self.direction(), self.fov_y_deg, ortho, aspect);
         let (yaw, pitch) = (self.yaw_deg, self.pitch_deg);
         *self = Orbit::from_camera(&framed);
         // Keep the exact angles: the direction did not change.
@@ -118,6 +127,7 @@ mod tests {
             target: Vec3::new(0.0, 0.5, 0.0),
             up: Vec3::Y,
             fov_y_deg: 40.0,
+            orthographic: None,
             near: 0.1,
             far: 50.0,
         };
@@ -183,5 +193,17 @@ mod tests {
             let p = m * corner.extend(1.0);
             assert!((p.truncate() / p.w).abs().max_element() <= 1.0);
         }
+    }
+
+    #[test]
+    fn orthographic_zoom_scales_the_view_height() {
+        let c = Camera { orthographic: Some(4.0), ..Camera::default() };
+        let mut o = Orbit::from_camera(&c);
+        assert_eq!(o.camera().orthographic, Some(4.0));
+        o.zoom(0.5);
+        assert!((o.camera().orthographic.unwrap() - 2.0).abs() < 1e-6);
+        // Panning by 1 moves the target by half the view height.
+        o.pan(1.0, 0.0);
+        assert!(close(o.target, Vec3::new(1.0, 0.0, 0.0)), "{:?}", o.target);
     }
 }

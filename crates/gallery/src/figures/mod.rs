@@ -81,7 +81,15 @@ pub fn panel(label: impl Into<String>, image: Image, tick: &dyn Fn()) -> Panel {
 /// A camera at `eye` looking at `target`, y up, with a `fov` degree vertical field of view.
 pub fn camera(eye: Vec3, target: Vec3, fov: f32) -> Camera {
     let distance = (eye - target).length();
-    Camera { eye, target, up: Vec3::Y, fov_y_deg: fov, near: distance * 0.05, far: distance * 4.0 }
+    Camera {
+        eye,
+        target,
+        up: Vec3::Y,
+        fov_y_deg: fov,
+        orthographic: None,
+        near: distance * 0.05,
+        far: distance * 4.0,
+    }
 }
 
 /// A material with colour `color` for ambient and diffuse, white specular `ks`, exponent `p`.

@@ -25,6 +25,7 @@ fn front_camera(distance: f32) -> Camera {
         target: Vec3::ZERO,
         up: Vec3::Y,
         fov_y_deg: 40.0,
+        orthographic: None,
         near: 0.1,
         far: 100.0,
     }
@@ -77,6 +78,7 @@ fn phong_shading_matches_the_formula_at_every_pixel() {
         target: Vec3::ZERO,
         up: Vec3::Y,
         fov_y_deg: 45.0,
+        orthographic: None,
         near: 0.1,
         far: 50.0,
     };
@@ -131,6 +133,7 @@ fn spot_lit_region_ends_at_theta() {
         target: Vec3::ZERO,
         up: Vec3::NEG_Z,
         fov_y_deg: 30.0,
+        orthographic: None,
         near: 0.1,
         far: 10.0,
     };

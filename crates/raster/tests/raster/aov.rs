@@ -99,6 +99,7 @@ fn sphere_scene(light_from: Vec3) -> Scene {
         target: Vec3::ZERO,
         up: Vec3::Y,
         fov_y_deg: 40.0,
+        orthographic: None,
         near: 0.1,
         far: 10.0,
     };

@@ -19,6 +19,7 @@ fn camera() -> Camera {
         target: Vec3::ZERO,
         up: Vec3::Y,
         fov_y_deg: 32.0,
+        orthographic: None,
         near: 0.1,
         far: 100.0,
     }

@@ -41,7 +41,15 @@ fn quad_facing(towards: Vec3, reflection: Reflection, shading: ShadingModel) -> 
 fn env_scene(objects: Vec<Object>, env: Arc<Environment>, eye: Vec3) -> Scene {
     Scene {
         objects,
-        camera: Some(Camera { eye, target: Vec3::ZERO, up: Vec3::Y, fov_y_deg: 30.0, near: 0.1, far: 100.0 }),
+        camera: Some(Camera {
+            eye,
+            target: Vec3::ZERO,
+            up: Vec3::Y,
+            fov_y_deg: 30.0,
+            orthographic: None,
+            near: 0.1,
+            far: 100.0,
+        }),
         environment: Some(env),
         ..Scene::default()
     }

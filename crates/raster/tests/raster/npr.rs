@@ -11,7 +11,7 @@ const GREEN: Rgb = Rgb::new(0.0, 1.0, 0.0);
 const BACKGROUND: Rgb = Rgb::new(0.0, 0.0, 0.5);
 
 fn camera_at(eye: Vec3, target: Vec3) -> Camera {
-    Camera { eye, target, up: Vec3::Y, fov_y_deg: 40.0, near: 0.5, far: 50.0 }
+    Camera { eye, target, up: Vec3::Y, fov_y_deg: 40.0, orthographic: None, near: 0.5, far: 50.0 }
 }
 
 /// A red-only material: nothing on the object has a green channel but the outline.
@@ -176,6 +176,7 @@ fn a_tiny_near_plane_draws_no_false_depth_jumps() {
         target: Vec3::ZERO,
         up: Vec3::Y,
         fov_y_deg: 5.0,
+        orthographic: None,
         near: 1e-4,
         far: 100.0,
     };

@@ -29,6 +29,7 @@ fn degenerate_triangles_and_zero_normals_give_finite_pixels() {
         target: Vec3::ZERO,
         up: Vec3::Y,
         fov_y_deg: 50.0,
+        orthographic: None,
         near: 0.1,
         far: 10.0,
     };

@@ -12,6 +12,7 @@ fn camera() -> Camera {
         target: Vec3::ZERO,
         up: Vec3::Y,
         fov_y_deg: 60.0,
+        orthographic: None,
         near: 0.1,
         far: 10.0,
     }

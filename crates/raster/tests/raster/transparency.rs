@@ -25,6 +25,7 @@ fn camera() -> Camera {
         target: Vec3::ZERO,
         up: Vec3::Y,
         fov_y_deg: 40.0,
+        orthographic: None,
         near: 0.1,
         far: 100.0,
     }

@@ -138,6 +138,13 @@ pub fn scene(def: SceneDef, cx: &Ctx) -> Result<Scene, InputError> {
     for (i, o) in def.object.iter().enumerate() {
         objects.extend(object(o, i, cx)?);
     }
+    // Planes not given are fitted to the objects' bounds (a camera far from the model still
+    // sees it).
+    let camera = camera.map(|cam| {
+        let def = def.camera.as_ref().expect("a camera comes from its table").get_ref();
+        let bounds = objects.iter().fold(crate::mesh::Aabb::EMPTY, |b, o| b.union(&o.world_bounds()));
+        cam.with_planes(&bounds, def.near.as_ref().map(|_| cam.near), def.far.as_ref().map(|_| cam.far))
+    });
     Ok(Scene {
         objects,
         lights,
@@ -147,6 +154,7 @@ pub fn scene(def: SceneDef, cx: &Ctx) -> Result<Scene, InputError> {
         background,
         outline,
         render: RenderHints { source: Some(cx.path.to_path_buf()), ..render },
+        ..Scene::default()
     })
 }
 
@@ -193,13 +201,20 @@ fn camera(c: &S<CameraDef>, cx: &Ctx) -> Result<Camera, InputError> {
             Some(f) => cx.ranged(f, "camera.fov", 0.0, 180.0, (true, true), " degrees")?,
             None => d.fov_y_deg,
         },
+        orthographic: c
+            .orthographic
+            .as_ref()
+            .map(|h| cx.ranged(h, "camera.orthographic", 0.0, f32::INFINITY, (true, true), ""))
+            .transpose()?,
         near: match &c.near {
             Some(n) => cx.ranged(n, "camera.near", 0.0, f32::INFINITY, (true, true), "")?,
             None => d.near,
         },
+        // Without a far plane the value here only passes validation; it is fitted to the
+        // objects once they are read.
         far: match &c.far {
             Some(f) => cx.finite(f, "camera.far")?,
-            None => d.far,
+            None => f32::MAX,
         },
     };
     // The remaining checks relate keys to each other; report them at the camera's keys.

@@ -58,6 +58,8 @@ pub struct CameraDef {
     pub up: Option<S<Vec3Def>>,
     /// Vertical field of view, degrees.
     pub fov: Option<S<f32>>,
+    /// Orthographic view height, world units (absent: perspective).
+    pub orthographic: Option<S<f32>>,
     /// Near plane distance.
     pub near: Option<S<f32>>,
     /// Far plane distance.
