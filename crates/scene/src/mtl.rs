@@ -11,6 +11,12 @@
 //! | `Ni n` | optical density | index of refraction, > 0 (default 1.5) |
 //!
 //! A colour with one number is a grey (`g` and `b` default to `r`, as the format says).
+//! Out-of-range but harmless values, as exporters write them, are read with a warning (one
+//! line each, with the line): `Ni` ≤ 0 (many write `Ni 0` for "not set") gets the default
+//! 1.5, `Ns` < 0 becomes 0, `d` or `Tr` outside [0, 1] is clamped into it; a name that is
+//! not UTF-8 is read as Latin-1 ([`crate::text`]). What cannot be read (a word that is not
+//! a number, a colour with two numbers) stays an error. [`parse_mtl`] is the strict form:
+//! the first warning is its error.
 //! Other statements (`illum`, `Ke`, texture maps `map_*`, ...) are read past. Parsed by
 //! hand rather than by `tobj`, so that every problem is reported with its line, and no input
 //! panics.
@@ -29,20 +35,31 @@ pub struct MtlMaterial {
     pub material: Material,
 }
 
-/// Reads the MTL file at `path`.
+/// Reads the MTL file at `path`, strictly ([`parse_mtl`]).
 pub fn load_mtl(path: &Path) -> Result<Vec<MtlMaterial>, InputError> {
     let bytes = crate::confine::read_named(path).map_err(|m| InputError::in_file(path, m))?;
-    parse_mtl_bytes(&bytes, path)
+    let mut warnings = Vec::new();
+    let materials = parse_mtl_bytes(&bytes, path, &mut warnings)?;
+    strict(materials, warnings)
 }
 
-/// Parses the raw contents of an MTL file read from `path` (for messages); they must be
-/// UTF-8.
-pub fn parse_mtl_bytes(bytes: &[u8], path: &Path) -> Result<Vec<MtlMaterial>, InputError> {
-    let text = std::str::from_utf8(bytes).map_err(|e| {
-        let line = bytes[..e.valid_up_to()].iter().filter(|&&b| b == b'\n').count() + 1;
-        InputError::at_line(path, line, "this is not text (invalid UTF-8); is it really an MTL file?")
-    })?;
-    parse_mtl(text, path)
+/// Parses the raw contents of an MTL file read from `path` (for messages), leniently: what
+/// is read with a default is added to `warnings`.
+pub fn parse_mtl_bytes(
+    bytes: &[u8],
+    path: &Path,
+    warnings: &mut Vec<InputError>,
+) -> Result<Vec<MtlMaterial>, InputError> {
+    let text = crate::text::decode(bytes, path, "an MTL file", &["newmtl"], warnings)?;
+    parse_mtl_lenient(&text, path, warnings)
+}
+
+/// `materials`, or the first warning as an error.
+fn strict(materials: Vec<MtlMaterial>, warnings: Vec<InputError>) -> Result<Vec<MtlMaterial>, InputError> {
+    match warnings.into_iter().next() {
+        Some(w) => Err(w),
+        None => Ok(materials),
+    }
 }
 
 /// A material being read: colours not yet given stay `None` until the end.
@@ -76,8 +93,21 @@ impl Partial {
     }
 }
 
-/// Parses MTL `text` as if read from `path` (for messages).
+/// Parses MTL `text` as if read from `path` (for messages), strictly: a value the lenient
+/// form reads with a warning is an error here.
 pub fn parse_mtl(text: &str, path: &Path) -> Result<Vec<MtlMaterial>, InputError> {
+    let mut warnings = Vec::new();
+    let materials = parse_mtl_lenient(text, path, &mut warnings)?;
+    strict(materials, warnings)
+}
+
+/// Parses MTL `text` as if read from `path` (for messages); each harmless value out of
+/// range is read with its default and one line in `warnings`.
+pub fn parse_mtl_lenient(
+    text: &str,
+    path: &Path,
+    warnings: &mut Vec<InputError>,
+) -> Result<Vec<MtlMaterial>, InputError> {
     let mut done = Vec::new();
     let mut current: Option<Partial> = None;
     for (i, line) in text.lines().enumerate() {
@@ -115,29 +145,35 @@ pub fn parse_mtl(text: &str, path: &Path) -> Result<Vec<MtlMaterial>, InputError
             }
             _ => {
                 let x = single(&numbers).map_err(|e| err(format!("'{keyword}': {e}")))?;
-                let range = |ok: bool, what: &str| {
+                // Out of range: read as `fixed`, with a warning that says so.
+                let mut range = |ok: bool, what: &str, fixed: f32, how: &str| {
                     if ok {
-                        Ok(())
+                        x
                     } else {
-                        Err(err(format!("'{keyword}' {what}, not {x}")))
+                        warnings.push(err(format!("'{keyword}' {what}, not {x}: {how}")));
+                        fixed
                     }
                 };
                 match keyword {
                     "Ns" => {
-                        range(x >= 0.0, "(the specular exponent) must be ≥ 0")?;
-                        m.ns = Some(x);
+                        m.ns = Some(range(x >= 0.0, "(the specular exponent) must be ≥ 0", 0.0, "read as 0"));
                     }
                     "d" => {
-                        range((0.0..=1.0).contains(&x), "(dissolve, the opacity) must be in [0, 1]")?;
-                        m.opacity = Some(x);
+                        let ok = (0.0..=1.0).contains(&x);
+                        let fixed = x.clamp(0.0, 1.0);
+                        let how = format!("read as {fixed}");
+                        m.opacity = Some(range(ok, "(dissolve, the opacity) must be in [0, 1]", fixed, &how));
                     }
                     "Tr" => {
-                        range((0.0..=1.0).contains(&x), "(transparency) must be in [0, 1]")?;
-                        m.opacity = Some(1.0 - x);
+                        let ok = (0.0..=1.0).contains(&x);
+                        let fixed = x.clamp(0.0, 1.0);
+                        let how = format!("read as {fixed}");
+                        m.opacity = Some(1.0 - range(ok, "(transparency) must be in [0, 1]", fixed, &how));
                     }
                     _ => {
-                        range(x > 0.0, "(the index of refraction) must be > 0")?;
-                        m.ior = Some(x);
+                        let d = Material::default().ior;
+                        let how = format!("the default {d} is used");
+                        m.ior = Some(range(x > 0.0, "(the index of refraction) must be > 0", d, &how));
                     }
                 }
             }
@@ -209,6 +245,24 @@ mod tests {
         assert_eq!(m[1].material.ambient, Rgb::new(0.2, 0.3, 0.4));
         assert_eq!(m[1].material.opacity, 0.25);
         assert_eq!(m[1].material.ior, Material::default().ior);
+    }
+
+    #[test]
+    fn harmless_values_out_of_range_load_with_one_warning_each() {
+        let text = "newmtl a\nNi 0\nNs -4\nd 1.5\nnewmtl b\nTr -0.5\n";
+        let mut w = Vec::new();
+        let m = parse_mtl_lenient(text, Path::new("t.mtl"), &mut w).unwrap();
+        assert_eq!(m[0].material.ior, Material::default().ior);
+        assert_eq!((m[0].material.shininess, m[0].material.opacity), (0.0, 1.0));
+        assert_eq!(m[1].material.opacity, 1.0);
+        let lines: Vec<_> = w.iter().map(|e| e.location.clone()).collect();
+        assert_eq!(lines, [2, 3, 4, 6].map(|l| Some(crate::Location::Line(l))));
+        assert!(w[0].to_string().starts_with("t.mtl:2: 'Ni'"), "{}", w[0]);
+        // Latin-1 names: one warning; the name decodes byte by byte.
+        let mut w = Vec::new();
+        let m = parse_mtl_bytes(b"newmtl caf\xe9\nKd 1 0 0\n", Path::new("t.mtl"), &mut w).unwrap();
+        assert_eq!(m[0].name, "caf\u{e9}");
+        assert_eq!(w.len(), 1);
     }
 
     #[test]

@@ -39,17 +39,23 @@ pub fn load_obj(path: &Path) -> Result<Mesh, InputError> {
     parse_obj_bytes(&bytes, path)
 }
 
-/// [`parse_obj`] for raw file contents, which must be UTF-8.
+/// [`parse_obj`] for raw file contents (names that are not UTF-8 are read as Latin-1; the
+/// names are not used here, so neither is the warning).
 fn parse_obj_bytes(bytes: &[u8], path: &Path) -> Result<Mesh, InputError> {
-    parse_obj(utf8(bytes, path)?, path)
+    parse_obj(&text_of(bytes, path, &mut Vec::new())?, path)
 }
 
-/// The text of an OBJ file's bytes, or an error at the first line that is not UTF-8.
-fn utf8<'a>(bytes: &'a [u8], path: &Path) -> Result<&'a str, InputError> {
-    std::str::from_utf8(bytes).map_err(|e| {
-        let line = bytes[..e.valid_up_to()].iter().filter(|&&b| b == b'\n').count() + 1;
-        InputError::at_line(path, line, "this is not text (invalid UTF-8); is it really an OBJ file?")
-    })
+/// The statements whose rest is a name, read as Latin-1 when it is not UTF-8.
+const NAME_STATEMENTS: [&str; 5] = ["usemtl", "o", "g", "s", "mg"];
+
+/// The text of an OBJ file's bytes ([`crate::text::decode`]): an error at the first line
+/// that is not UTF-8 and holds no name.
+fn text_of<'a>(
+    bytes: &'a [u8],
+    path: &Path,
+    warnings: &mut Vec<InputError>,
+) -> Result<Cow<'a, str>, InputError> {
+    crate::text::decode(bytes, path, "an OBJ file", &NAME_STATEMENTS, warnings)
 }
 
 /// Parses OBJ `text` as if read from `path` (used in error messages only; material libraries
@@ -65,13 +71,22 @@ pub fn parse_obj(text: &str, path: &Path) -> Result<Mesh, InputError> {
 /// Reads the OBJ file at `path` with its materials: one [`Object`] per material used
 /// (faces without a material share one with [`Scene::single_material`]'s colours), each
 /// with the Phong material its MTL entry maps to ([`crate::mtl`]). Every `mtllib` must
-/// name files in the OBJ's folder ([`crate::confine`]) and, when the file has any, every
-/// `usemtl` must name a material they define; both are reported at their line.
+/// name files in the OBJ's folder ([`crate::confine`]). Read with a default and one
+/// warning each ([`Imported::warnings`], at their line), as Blender and three.js do: a
+/// library that does not exist (its materials get the default colours; no further warning
+/// for the names it would have defined), a `usemtl` naming a material no library defines
+/// (once per name), a name that is not UTF-8 (Latin-1), the MTL's harmless values out of
+/// range.
 ///
 /// [`Scene::single_material`]: crate::Scene::single_material
 pub fn load_obj_objects(path: &Path) -> Result<Imported, InputError> {
     let bytes = confine::read_named(path).map_err(|m| InputError::in_file(path, m))?;
-    parse_obj_objects(utf8(&bytes, path)?, path)
+    let mut warnings = Vec::new();
+    let text = text_of(&bytes, path, &mut warnings)?;
+    let mut imported = parse_obj_objects(&text, path)?;
+    warnings.append(&mut imported.warnings);
+    imported.warnings = warnings;
+    Ok(imported)
 }
 
 /// [`load_obj_objects`] for OBJ `text` read from `path` (material libraries are looked up
@@ -79,6 +94,8 @@ pub fn load_obj_objects(path: &Path) -> Result<Imported, InputError> {
 pub fn parse_obj_objects(text: &str, path: &Path) -> Result<Imported, InputError> {
     let text = without_bom(text);
     let dir = confine::folder_of(path);
+    let mut warnings = Vec::new();
+    let mut missing_library = false;
     // The libraries, read first so that a missing or broken one is reported at its line:
     // (what follows `mtllib`, as `tobj` hands it back; the materials of its files).
     let mut libraries: Vec<(String, Vec<MtlMaterial>)> = Vec::new();
@@ -97,9 +114,18 @@ pub fn parse_obj_objects(text: &str, path: &Path) -> Result<Imported, InputError
             };
             let mut materials = Vec::new();
             for name in names {
+                // A library that is not there at all: its materials get the default.
+                if std::fs::symlink_metadata(dir.join(name)).is_err() && confine::resolve(dir, name).is_err()
+                {
+                    warnings.push(err(format!(
+                        "the material library '{name}' does not exist: its materials get the default colours"
+                    )));
+                    missing_library = true;
+                    continue;
+                }
                 let (_, bytes) = confine::read_referenced(dir, name)
                     .map_err(|m| err(format!("the material library {m}")))?;
-                materials.extend(load_mtl_bytes(&bytes, &dir.join(name))?);
+                materials.extend(load_mtl_bytes(&bytes, &dir.join(name), &mut warnings)?);
             }
             libraries.push((rest.to_string(), materials));
         }
@@ -110,16 +136,23 @@ pub fn parse_obj_objects(text: &str, path: &Path) -> Result<Imported, InputError
     for m in libraries.iter().rev().flat_map(|(_, l)| l.iter()) {
         by_name.entry(m.name.as_str()).or_insert(&m.material);
     }
-    if !libraries.is_empty() {
+    if !missing_library {
+        let mut told: Vec<&str> = Vec::new();
         for (i, line) in text.lines().enumerate() {
             if line.split_whitespace().next() == Some("usemtl") {
                 let name = line.split_once(' ').map_or("", |(_, n)| n.trim());
-                if !name.is_empty() && !by_name.contains_key(name) {
+                if !name.is_empty() && !by_name.contains_key(name) && !told.contains(&name) {
+                    told.push(name);
                     let files: Vec<&str> = libraries.iter().map(|(f, _)| f.as_str()).collect();
-                    return Err(InputError::at_line(
+                    let place = if files.is_empty() {
+                        "and the file names no material library ('mtllib')".to_string()
+                    } else {
+                        format!("in the material libraries ({})", files.join(", "))
+                    };
+                    warnings.push(InputError::at_line(
                         path,
                         i + 1,
-                        format!("no material '{name}' in the material libraries ({})", files.join(", ")),
+                        format!("no material '{name}' {place}: the default colours are used"),
                     ));
                 }
             }
@@ -157,7 +190,7 @@ pub fn parse_obj_objects(text: &str, path: &Path) -> Result<Imported, InputError
         }
         objects.push(object);
     }
-    Ok(Imported { objects, ..Imported::default() })
+    Ok(Imported { objects, warnings, ..Imported::default() })
 }
 
 /// `text` without a UTF-8 byte order mark at its start (some Windows tools write one; it

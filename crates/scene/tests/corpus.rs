@@ -42,8 +42,6 @@ fn every_broken_file_is_refused_with_file_and_line_or_key() {
         ("nan-vertex.obj", At::Line(2), "'nan' is not a finite number"),
         ("empty.obj", At::File, "no faces"),
         ("binary.obj", At::Line(1), "not text"),
-        ("missing-mtl.obj", At::Line(1), "'nothing-here.mtl': no such file"),
-        ("unknown-material.obj", At::Line(5), "no material 'nosuch'"),
         ("broken-mtl.obj", At::Line(2), "'Kd': needs r g b"),
         // glTF and binary glTF.
         ("not-json.gltf", At::File, "not JSON"),
@@ -95,11 +93,51 @@ fn every_broken_file_is_refused_with_file_and_line_or_key() {
     }
 }
 
+/// Flawed but usable files, as Blender and three.js load them: read with a default and one
+/// warning, at the flaw's file and line (the CLI's `--strict` makes it the error).
+const LENIENT: [(&str, &str, usize, &str); 4] = [
+    ("missing-mtl.obj", "missing-mtl.obj", 1, "'nothing-here.mtl' does not exist"),
+    ("unknown-material.obj", "unknown-material.obj", 5, "no material 'nosuch'"),
+    ("latin1-name.obj", "latin1-name.obj", 4, "read as Latin-1"),
+    ("ni-zero.obj", "ni-zero.mtl", 3, "'Ni' (the index of refraction) must be > 0, not 0"),
+];
+
+#[test]
+fn flawed_but_usable_files_load_with_one_warning_each() {
+    for (name, file, line, fragment) in LENIENT {
+        let scene = illume_scene::open(corpus(name).to_str().unwrap(), None)
+            .unwrap_or_else(|e| panic!("{name} was refused: {e}"));
+        assert_eq!(scene.warnings.len(), 1, "{name}: {:?}", scene.warnings);
+        let w = &scene.warnings[0];
+        assert_eq!(w.path.as_deref(), Some(corpus(file).as_path()), "{name}: {w}");
+        assert_eq!(w.location, Some(Location::Line(line)), "{name}: {w}");
+        assert!(w.message.contains(fragment), "{name}: '{w}' lacks '{fragment}'");
+        // The default: the triangle is there, with the default material where one is missing.
+        assert_eq!(scene.objects.iter().map(|o| o.mesh.triangle_count()).sum::<usize>(), 1, "{name}");
+    }
+    let scene = illume_scene::open(corpus("ni-zero.obj").to_str().unwrap(), None).unwrap();
+    assert_eq!(scene.objects[0].material.ior, illume_lighting::Material::default().ior);
+    // A scene file passes its meshes' warnings on.
+    let d = std::env::temp_dir().join(format!("illume-lenient-{}", std::process::id()));
+    std::fs::create_dir_all(&d).unwrap();
+    std::fs::copy(corpus("unknown-material.obj"), d.join("u.obj")).unwrap();
+    std::fs::copy(corpus("good.mtl"), d.join("good.mtl")).unwrap();
+    std::fs::write(d.join("s.toml"), "[[object]]\nmesh = \"u.obj\"\n").unwrap();
+    let scene = illume_scene::open(d.join("s.toml").to_str().unwrap(), None).unwrap();
+    assert_eq!(scene.warnings.len(), 1, "{:?}", scene.warnings);
+    assert_eq!(scene.warnings[0].path.as_deref(), Some(d.join("u.obj").as_path()));
+    std::fs::remove_dir_all(&d).unwrap();
+}
+
 #[test]
 fn the_corpus_is_all_listed() {
     // Every broken file has a case above; the valid ones are used by the property tests.
     let n = std::fs::read_dir(corpus("")).unwrap().count();
-    assert_eq!(n, 41 + 3, "valid-triangle.gltf, good.mtl and broken.mtl are not cases");
+    assert_eq!(
+        n,
+        39 + LENIENT.len() + 4,
+        "valid-triangle.gltf, good.mtl, broken.mtl and ni-zero.mtl are not cases"
+    );
 }
 
 /// A binary glTF with the same content as a `.gltf` whose one buffer is a `data:` URI.

@@ -22,6 +22,8 @@ pub struct Ctx<'a> {
     pub text: &'a str,
     /// Its path.
     pub path: &'a Path,
+    /// The warnings of the mesh files it names, gathered for [`Scene::warnings`].
+    pub warnings: std::cell::RefCell<Vec<InputError>>,
 }
 
 impl Ctx<'_> {
@@ -154,6 +156,7 @@ pub fn scene(def: SceneDef, cx: &Ctx) -> Result<Scene, InputError> {
         background,
         outline,
         render: RenderHints { source: Some(cx.path.to_path_buf()), ..render },
+        warnings: cx.warnings.take(),
         ..Scene::default()
     })
 }
@@ -519,7 +522,8 @@ fn object(o: &S<ObjectDef>, index: usize, cx: &Ctx) -> Result<Vec<Object>, Input
             return Err(cx.err(d.span(), &k("detail"), "applies to built-in meshes only"));
         }
     }
-    let Imported { objects, .. } = imported;
+    let Imported { objects, warnings, .. } = imported;
+    cx.warnings.borrow_mut().extend(warnings);
     let outer = o.transform.as_ref().map(|t| transform(t, &k("transform"), cx)).transpose()?;
     let shading = o.shading.map(|s| s.0);
     let name = o.name.clone().unwrap_or_else(|| spec.clone());

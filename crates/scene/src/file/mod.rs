@@ -59,7 +59,7 @@ pub fn parse_scene(text: &str, path: &Path) -> Result<Scene, InputError> {
             None => InputError::in_file(path, message),
         }
     })?;
-    build::scene(def, &build::Ctx { text, path })
+    build::scene(def, &build::Ctx { text, path, warnings: Default::default() })
 }
 
 /// The dotted key whose value starts at byte `offset` (`render.width`, `light[1].color`,
