@@ -147,9 +147,11 @@ Examples:
 /// Where vertex normals come from.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
 pub enum NormalsArg {
-    /// The mesh's own normals, averaged face normals where it has none.
+    /// The mesh's own normals; an OBJ without `vn` gets face normals (flat, as Blender and
+    /// three.js show it), a glTF without NORMAL averaged ones.
     Auto,
-    /// Always average face normals: n_v = normalize(Σ n_k).
+    /// Always average face normals: n_v = normalize(Σ n_k) (smooth, also for an OBJ without
+    /// `vn`).
     Average,
 }
 
@@ -431,7 +433,7 @@ pub struct BenchArgs {
     /// Untimed frames before the timed ones.
     #[arg(long, default_value_t = 3, value_name = "N")]
     pub warmup: u32,
-    /// Print the results as JSON on stdout instead of a table on stderr.
+    /// Print the results as JSON on stdout instead of a table (also on stdout).
     #[arg(long)]
     pub json: bool,
     /// Compare with Mesa's llvmpipe through glref (the path to its binary, see

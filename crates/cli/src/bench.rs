@@ -104,15 +104,16 @@ pub fn run(a: &BenchArgs) -> Result<(), Failure> {
     };
 
     let mut results = vec![];
+    // The table goes to stdout row by row (`illume bench > file`), as each case is timed.
     if !a.json {
-        eprintln!("{}", header());
+        outln!("{}", header())?;
     }
     for make in cases {
         for mut case in make()? {
             frame(&mut case.scene, &case.settings, case.threads)?;
             let t = time_case(&case, a.warmup, a.frames)?;
             if !a.json {
-                eprintln!("{}", row(&t));
+                outln!("{}", row(&t))?;
             }
             results.push(t);
         }

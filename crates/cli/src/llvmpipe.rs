@@ -105,10 +105,10 @@ fn compare_and_time(
         }
     }
 
-    println!("illume vs llvmpipe (glref), {}×{}, {threads} threads each", settings.width, settings.height);
-    println!();
-    println!("| mesh | triangles | shading | PSNR (dB) | differing pixels |");
-    println!("|---|---:|---|---:|---:|");
+    outln!("illume vs llvmpipe (glref), {}×{}, {threads} threads each", settings.width, settings.height)?;
+    outln!()?;
+    outln!("| mesh | triangles | shading | PSNR (dB) | differing pixels |")?;
+    outln!("|---|---:|---|---:|---:|")?;
     for c in &cases {
         let ppm = dir.join(format!("{}-{}.ppm", c.mesh, c.shading.name()));
         let mut args = c.glref.clone();
@@ -118,7 +118,7 @@ fn compare_and_time(
         let ours = quantized(&render_once(&c.scene, settings, threads)?);
         let d = compare(&ours, &reference)
             .map_err(|e| Failure::Other(format!("{}: glref wrote another size: {e}", ppm.display())))?;
-        println!(
+        outln!(
             "| {} | {} | {} | {:.1} | {} ({:.3}%) |",
             c.mesh,
             triangles(&c.scene),
@@ -126,7 +126,7 @@ fn compare_and_time(
             d.psnr,
             d.differing_pixels,
             100.0 * d.differing_pixels as f64 / (ours.width as f64 * ours.height as f64)
-        );
+        )?;
     }
 
     // Interleaved timing: per case and round, one run of each (alternating which goes first).
@@ -154,29 +154,32 @@ fn compare_and_time(
             );
         }
     }
-    println!();
-    println!(
+    outln!()?;
+    outln!(
         "| mesh | shading | illume ms | llvmpipe ms | illume / llvmpipe | per-round range | llvmpipe / illume |"
-    );
-    println!("|---|---|---:|---:|---:|---:|---:|");
+    )?;
+    outln!("|---|---|---:|---:|---:|---:|---:|")?;
     for (i, c) in cases.iter().enumerate() {
         let (o, t) = (median(ours[i].clone()), median(theirs[i].clone()));
         let ratios: Vec<f64> = ours[i].iter().zip(&theirs[i]).map(|(o, t)| o / t).collect();
         let lo = ratios.iter().copied().fold(f64::INFINITY, f64::min);
         let hi = ratios.iter().copied().fold(0.0, f64::max);
-        println!(
+        outln!(
             "| {} | {} | {o:.2} | {t:.2} | {:.2} | {lo:.2}–{hi:.2} | {:.1}× |",
             c.mesh,
             c.shading.name(),
             o / t,
             t / o
-        );
+        )?;
     }
-    println!();
-    println!(
+    outln!()?;
+    outln!(
         "{} rounds; each run {} untimed + {} timed frames (glref: 3 + {}); medians of the per-run medians",
-        a.rounds, a.warmup, a.frames, a.frames
-    );
+        a.rounds,
+        a.warmup,
+        a.frames,
+        a.frames
+    )?;
     Ok(())
 }
 

@@ -7,6 +7,17 @@
 
 #![forbid(unsafe_code)]
 
+/// `println!` through [`print_stdout`]: a closed pipe is not an error, any other failure
+/// is a [`Failure`]; use as `outln!(...)?`.
+macro_rules! outln {
+    () => {
+        $crate::print_stdout("\n")
+    };
+    ($($arg:tt)*) => {
+        $crate::print_stdout(&format!("{}\n", format_args!($($arg)*)))
+    };
+}
+
 mod args;
 mod bench;
 mod diff;
@@ -70,6 +81,10 @@ fn main() -> ExitCode {
         args::Command::Diff(_) | args::Command::Gallery(_) => None,
     };
     illume_scene::confine::set_allow_outside(scene.is_some_and(|s| s.allow_outside));
+    // OBJ files without normals: face normals unless --normals average (see illume_scene::obj).
+    illume_scene::obj::set_average_missing_normals(
+        scene.is_some_and(|s| s.normals == args::NormalsArg::Average),
+    );
     let result = match cli.command {
         args::Command::Render(a) => render::run(&a),
         args::Command::Diff(a) => diff::run(&a),

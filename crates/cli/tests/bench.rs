@@ -59,8 +59,32 @@ fn bench_prints_a_table_and_refuses_bad_flags() {
         "2",
     ]);
     assert!(o.status.success());
-    let table = String::from_utf8_lossy(&o.stderr);
+    let table = String::from_utf8_lossy(&o.stdout);
     assert!(table.contains("median ms") && table.contains("Mpix/s") && table.contains("flat"), "{table}");
+    assert!(!String::from_utf8_lossy(&o.stderr).contains("median ms"), "the table is on stdout only");
+    // `illume bench | head -1`: the reader is gone; the run ends quietly with exit 0.
+    let mut child = std::process::Command::new(env!("CARGO_BIN_EXE_illume"))
+        .args([
+            "bench",
+            "--mesh",
+            "cube",
+            "--shading",
+            "flat",
+            "--width",
+            "32",
+            "--height",
+            "24",
+            "--frames",
+            "1",
+        ])
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    drop(child.stdout.take());
+    let o = child.wait_with_output().unwrap();
+    assert_eq!(o.status.code(), Some(0), "{}", String::from_utf8_lossy(&o.stderr));
+    assert!(!String::from_utf8_lossy(&o.stderr).contains("panicked"));
     let o = illume(&["bench", "--mesh", "cube", "--frames", "0"]);
     assert_eq!(o.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&o.stderr).contains("--frames"));

@@ -28,6 +28,7 @@ pub mod normals;
 pub mod obj;
 pub mod outline;
 pub mod overrides;
+pub mod polygon;
 pub mod scene;
 pub mod text;
 pub mod transform;

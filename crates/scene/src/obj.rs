@@ -1,13 +1,20 @@
 //! Wavefront OBJ meshes, read with the `tobj` crate.
 //!
 //! What is kept: positions (`v x y z [w]`, divided by w), texture coordinates (`vt u [v]`,
-//! as in the file: v points up, 0 when not given), normals (`vn`, normalized) and faces (`f`, polygons fanned into
-//! triangles around their first vertex, in the file's winding). Every object and group (`o`,
+//! as in the file: v points up, 0 when not given), normals (`vn`, normalized) and faces (`f`;
+//! polygons of more than three corners, concave or not quite planar, ear-clipped into
+//! triangles in the file's winding by [`crate::polygon`], convex ones into the fan around
+//! their first corner). Every object and group (`o`,
 //! `g`) goes into one [`Mesh`] ([`load_obj`]), or into one mesh per material
 //! ([`load_obj_objects`], with the `mtllib` libraries read by [`crate::mtl`]); a vertex used
 //! with different `vt`/`vn` becomes several vertices. Normals are kept only if every face
-//! vertex in the file has one (and all can be normalized), texture coordinates only if every face vertex has one; otherwise they are
-//! `None`, and normals get computed later ([`crate::normals::ensure_normals`]). Materials
+//! vertex in the file has one (and all can be normalized), texture coordinates only if every face vertex has one; [`load_obj`] leaves
+//! them `None` otherwise (to be averaged later, [`crate::normals::ensure_normals`]), while
+//! [`load_obj_objects`] (what INPUT, `--mesh` and scene files use) gives a file without
+//! normals face normals, the flat look Blender and three.js give it (each vertex split
+//! where its faces' normals differ: [`crate::normals::compute_vertex_normals`] with a crease
+//! angle of 0), unless [`set_average_missing_normals`] asks for averaged ones (the CLI's
+//! `--normals average`). Materials
 //! are ignored by [`load_obj`]; vertex colours, lines (`l`) and everything else always.
 //!
 //! `tobj` reports no line numbers, so the text is first scanned once for what can be checked
@@ -20,6 +27,7 @@
 use std::borrow::Cow;
 use std::collections::HashMap;
 use std::path::Path;
+use std::sync::atomic::{AtomicBool, Ordering};
 
 use glam::{Vec2, Vec3};
 
@@ -43,6 +51,25 @@ pub fn load_obj(path: &Path) -> Result<Mesh, InputError> {
 /// names are not used here, so neither is the warning).
 fn parse_obj_bytes(bytes: &[u8], path: &Path) -> Result<Mesh, InputError> {
     parse_obj(&text_of(bytes, path, &mut Vec::new())?, path)
+}
+
+/// Whether OBJ files without normals get averaged ones instead of face normals.
+static AVERAGE_MISSING_NORMALS: AtomicBool = AtomicBool::new(false);
+
+/// For the whole process: OBJ files without `vn` get averaged vertex normals (`true`, smooth)
+/// instead of face normals (`false`, flat, the default). The CLI sets it from `--normals`
+/// before loading anything, so a scene file's OBJ meshes and reloads follow it too.
+pub fn set_average_missing_normals(average: bool) {
+    AVERAGE_MISSING_NORMALS.store(average, Ordering::Relaxed);
+}
+
+/// `mesh` with face normals if it has none (see [`set_average_missing_normals`]).
+fn flat_unless_given(mesh: Mesh) -> Mesh {
+    if mesh.normals.is_some() || AVERAGE_MISSING_NORMALS.load(Ordering::Relaxed) {
+        return mesh;
+    }
+    let opts = crate::normals::NormalOptions { weld: false, crease_angle_deg: Some(0.0) };
+    crate::normals::compute_vertex_normals(&mesh, &opts)
 }
 
 /// The statements whose rest is a name, read as Latin-1 when it is not UTF-8.
@@ -180,6 +207,7 @@ pub fn parse_obj_objects(text: &str, path: &Path) -> Result<Imported, InputError
     for (id, meshes) in groups {
         let mesh = merge(meshes.into_iter(), path)?;
         mesh.validate().map_err(|e| InputError::in_file(path, e.to_string()))?;
+        let mesh = flat_unless_given(mesh);
         let name = id.and_then(|i| materials.get(i)).map(|m| m.name.clone());
         let found = name.as_deref().and_then(|n| by_name.get(n));
         let mut object =
@@ -212,7 +240,8 @@ fn parse_models(
     #[allow(clippy::needless_update)]
     let options = tobj::LoadOptions {
         single_index: true,
-        triangulate: true,
+        // Faces come back whole and are ear-clipped in `merge` ([`crate::polygon`]).
+        triangulate: false,
         ignore_points: true,
         ignore_lines: true,
         ..Default::default()
@@ -438,7 +467,8 @@ fn merge<'a>(meshes: impl Iterator<Item = &'a tobj::Mesh>, path: &Path) -> Resul
     if vertices > u32::MAX as usize {
         return Err(InputError::in_file(path, "too many vertices (more than 2^32)"));
     }
-    let triangles: usize = models.iter().map(|m| m.indices.len() / 3).sum();
+    // At most this many: a face of k corners gives k − 2.
+    let triangles: usize = models.iter().map(|m| m.indices.len()).sum();
     let with_normals = models.iter().all(|m| m.normals.len() == m.positions.len());
     let with_uvs = models.iter().all(|m| m.texcoords.len() / 2 == m.positions.len() / 3);
 
@@ -448,6 +478,8 @@ fn merge<'a>(meshes: impl Iterator<Item = &'a tobj::Mesh>, path: &Path) -> Resul
         uvs: with_uvs.then(|| Vec::with_capacity(vertices)),
         indices: Vec::with_capacity(triangles),
     };
+    let mut clipper = crate::polygon::EarClipper::default();
+    let (mut corners, mut tris) = (Vec::new(), Vec::new());
     for m in models {
         let base = mesh.positions.len() as u32;
         let count = m.positions.len() / 3;
@@ -458,15 +490,31 @@ fn merge<'a>(meshes: impl Iterator<Item = &'a tobj::Mesh>, path: &Path) -> Resul
         if let Some(uvs) = &mut mesh.uvs {
             uvs.extend(m.texcoords.chunks_exact(2).take(count).map(Vec2::from_slice));
         }
-        if m.indices.len() % 3 != 0 {
-            return Err(InputError::in_file(path, "the faces did not come out as triangles"));
+        if m.indices.iter().any(|&i| i as usize >= count) {
+            return Err(InputError::in_file(path, "a face refers to a vertex that does not exist"));
         }
-        for t in m.indices.chunks_exact(3) {
-            let tri = [t[0], t[1], t[2]];
-            if tri.iter().any(|&i| i as usize >= count) {
-                return Err(InputError::in_file(path, "a face refers to a vertex that does not exist"));
+        // No arities: every face is a triangle.
+        if m.face_arities.is_empty() {
+            if m.indices.len() % 3 != 0 {
+                return Err(InputError::in_file(path, "the faces did not come out as triangles"));
             }
-            mesh.indices.push(tri.map(|i| base + i));
+            mesh.indices.extend(m.indices.chunks_exact(3).map(|t| [t[0], t[1], t[2]].map(|i| base + i)));
+            continue;
+        }
+        let mut start = 0;
+        for &arity in &m.face_arities {
+            let Some(face) = m.indices.get(start..start + arity as usize) else {
+                return Err(InputError::in_file(path, "the faces do not add up to their indices"));
+            };
+            start += arity as usize;
+            if face.len() < 3 {
+                continue;
+            }
+            corners.clear();
+            corners.extend(face.iter().map(|&i| mesh.positions[(base + i) as usize]));
+            tris.clear();
+            clipper.triangulate(&corners, &mut tris);
+            mesh.indices.extend(tris.iter().map(|t| t.map(|c| base + face[c])));
         }
     }
     // Unit normals, as the mesh promises; one that cannot be normalized discards them all.
