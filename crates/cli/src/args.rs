@@ -132,7 +132,8 @@ Examples:
 const VIEW_AFTER_HELP: &str = "\
 Keys: 0-3 shading (scene/flat/Gouraud/Phong), R reflection model, B Phong/Blinn-Phong,
 A D S ambient/diffuse/specular term, [ ] specular exponent p, F1-F9 lights on/off,
-M anti-aliasing, F frame, H reset camera, P screenshot, Q or Esc quit.
+E / Shift+E exposure up/down 0.5 EV, T tone curve, M anti-aliasing, F frame, H reset camera,
+P screenshot, Q or Esc quit.
 Mouse: left drag orbits, right or middle drag pans, the wheel zooms.
 
 Exit codes: 0 success; 2 bad input (a flag, a script line); 1 any other failure (no display,
@@ -221,6 +222,14 @@ pub struct ViewArgs {
     /// Run the actions in this file (one per line; see docs/viewer.md), then exit.
     #[arg(long, value_name = "FILE")]
     pub script: Option<PathBuf>,
+    /// Starting exposure in stops (colours × 2^EV; the E and Shift+E keys change it).
+    /// Default: the scene file's render.exposure, else 0.
+    #[arg(long, value_name = "EV", allow_negative_numbers = true)]
+    pub exposure: Option<f32>,
+    /// Starting tone-mapping operator (the T key cycles them). Default: the scene file's
+    /// render.tonemap, else none.
+    #[arg(long, value_name = "OPERATOR", value_parser = Choices::<ToneMap>::new())]
+    pub tonemap: Option<ToneMap>,
 }
 
 /// The scene and the overrides of its objects' models: shared by every command that renders.

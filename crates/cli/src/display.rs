@@ -1,15 +1,19 @@
 //! The display step of `illume render`: exposure and tone curve, from the flags over the
 //! scene file's `[render]` over the lecture's default (none: a clamp).
 
-use crate::args::RenderArgs;
 use illume_lighting::{Display, ToneMap};
 use illume_raster::{Format, Image};
 use illume_scene::{InputError, Scene};
 
-/// The display step for `illume render`'s flags and scene; the exposure is checked against
-/// [`Display::MAX_EXPOSURE`], naming the flag or the scene file's key.
-pub fn display_of(a: &RenderArgs, scene: &Scene) -> Result<Display, InputError> {
-    let exposure = match (a.exposure, scene.render.exposure) {
+/// The display step for the `--exposure` and `--tonemap` flags (of `render` or `view`) and
+/// the scene; the exposure is checked against [`Display::MAX_EXPOSURE`], naming the flag or
+/// the scene file's key.
+pub fn display_of(
+    exposure: Option<f32>,
+    tonemap: Option<ToneMap>,
+    scene: &Scene,
+) -> Result<Display, InputError> {
+    let exposure = match (exposure, scene.render.exposure) {
         (Some(ev), _) => {
             if !(ev.is_finite() && ev.abs() <= Display::MAX_EXPOSURE) {
                 return Err(InputError::at_key(
@@ -23,7 +27,7 @@ pub fn display_of(a: &RenderArgs, scene: &Scene) -> Result<Display, InputError> 
         (None, Some(ev)) => ev,
         (None, None) => 0.0,
     };
-    let tone_map = a.tonemap.or(scene.render.tone_map).unwrap_or(ToneMap::None);
+    let tone_map = tonemap.or(scene.render.tone_map).unwrap_or(ToneMap::None);
     Ok(Display::new(exposure, tone_map))
 }
 

@@ -17,7 +17,7 @@ pub fn run(a: &RenderArgs) -> Result<(), Failure> {
     let scene = build_scene(&a.scene, &a.image)?;
     let format = output_format(a, &scene)?;
     let settings = render_settings(&a.image, &a.scene, &scene)?;
-    let display = crate::display::display_of(a, &scene)?;
+    let display = crate::display::display_of(a.exposure, a.tonemap, &scene)?;
     let unseen = warn_view(&scene, &a.scene, &settings)?;
 
     let bar = Bar::new("rendering", a.quiet);

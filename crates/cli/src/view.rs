@@ -23,6 +23,7 @@ pub fn run(a: &ViewArgs) -> Result<(), Failure> {
     let scene = build_scene(&a.scene, &a.image)?;
     let settings = render_settings(&a.image, &a.scene, &scene)?;
     warn_view(&scene, &a.scene, &settings)?;
+    let display = crate::display::display_of(a.exposure, a.tonemap, &scene)?;
     let source = input_file(&a.scene).map(|file| {
         let (args, image) = (a.scene.clone(), a.image.clone());
         let files = Box::new(move || watched_files(&file));
@@ -32,7 +33,7 @@ pub fn run(a: &ViewArgs) -> Result<(), Failure> {
         Some(m) => format!("illume view: {m}"),
         None => "illume view: showcase".into(),
     };
-    let options = Options { title, scene, source, settings, threads: a.image.threads, script };
+    let options = Options { title, scene, source, settings, threads: a.image.threads, script, display };
     illume_viewer::run(options).map_err(|e| match e {
         ViewError::Input(e) => Failure::Input(e),
         ViewError::Other(m) => Failure::Other(m),

@@ -122,6 +122,48 @@ fn scripted_session_screenshots_are_the_render_images() {
 }
 
 #[test]
+fn exposure_and_tone_curve_in_the_viewer_are_those_of_render() {
+    if !display() {
+        return;
+    }
+    let d = tempdir("display");
+    fs::write(
+        d.join("session.txt"),
+        "exposure 1.5\ntonemap aces\nscreenshot aces.png\nexposure 0\ntonemap none\nscreenshot plain.png\n",
+    )
+    .unwrap();
+    let size = ["--width", "64", "--height", "48", "--samples", "1"];
+    let mut args = vec!["view", "--script", "session.txt", "--exposure", "-2", "--tonemap", "reinhard"];
+    args.extend_from_slice(&SCENE);
+    args.extend_from_slice(&size);
+    let o = illume(&args, &d);
+    assert!(o.status.success(), "{}", stderr(&o));
+    for (shot, flags) in [
+        ("aces.png", &["--exposure", "1.5", "--tonemap", "aces"]),
+        ("plain.png", &["--exposure", "0", "--tonemap", "none"]),
+    ] {
+        let mut args = vec!["render", "--quiet", "--out", "r.png"];
+        args.extend_from_slice(flags);
+        args.extend_from_slice(&SCENE);
+        args.extend_from_slice(&size);
+        let r = illume(&args, &d);
+        assert!(r.status.success(), "{}", stderr(&r));
+        assert!(rgb(&d.join(shot)) == rgb(&d.join("r.png")), "{shot}: differs from illume render {flags:?}");
+    }
+    assert!(rgb(&d.join("aces.png")) != rgb(&d.join("plain.png")));
+    // The starting display step from the flags: a screenshot right away.
+    let mut args = vec!["view", "--screenshot", "start.png", "--exposure", "-2", "--tonemap", "reinhard"];
+    args.extend_from_slice(&SCENE);
+    args.extend_from_slice(&size);
+    assert!(illume(&args, &d).status.success());
+    let mut args = vec!["render", "--quiet", "--out", "r.png", "--exposure", "-2", "--tonemap", "reinhard"];
+    args.extend_from_slice(&SCENE);
+    args.extend_from_slice(&size);
+    assert!(illume(&args, &d).status.success());
+    assert!(rgb(&d.join("start.png")) == rgb(&d.join("r.png")));
+}
+
+#[test]
 fn screenshot_after_frames_is_the_render_image() {
     if !display() {
         return;

@@ -12,7 +12,7 @@ use crate::watch::{Source, Watcher};
 use crate::worker::{Job, Quality, Rendered, Worker};
 use crate::ViewError;
 use eframe::egui;
-use illume_lighting::{Reflection, Specular, Terms};
+use illume_lighting::{Display, Reflection, Specular, Terms, ToneMap};
 use illume_raster::output::{self, Encoding, Format};
 use illume_raster::{Image, RenderSettings};
 use illume_scene::names;
@@ -37,6 +37,8 @@ const PREVIEW_TARGET_MS: f64 = 30.0;
 const ORBIT_DEG_PER_POINT: f32 = 0.4;
 /// Zoom factor per point of wheel scroll.
 const ZOOM_PER_POINT: f32 = 0.998;
+/// Stops per press of `E` (`Shift+E` down).
+const EXPOSURE_STEP: f32 = 0.5;
 /// Shininess choices for the `[` and `]` keys.
 const SHININESS_STEP: f32 = 1.25;
 /// Anti-aliasing choices, samples per pixel.
@@ -60,6 +62,9 @@ pub struct Options {
     pub threads: Option<usize>,
     /// A script to run, or `None` for an interactive session.
     pub script: Option<Script>,
+    /// The starting display step: exposure and tone curve (the `E`, `Shift+E` and `T` keys
+    /// change it).
+    pub display: Display,
 }
 
 /// Opens the window and runs until it is closed or the script quits.
@@ -116,6 +121,8 @@ struct Viewer {
     /// The last good scene.
     base: Arc<Scene>,
     overrides: Overrides,
+    /// Exposure and tone curve, applied to every render before it is shown or saved.
+    display: Display,
     lights: Vec<LightControl>,
     orbit: Option<Orbit>,
     settings: RenderSettings,
@@ -170,6 +177,7 @@ impl Viewer {
             ctx,
             base: Arc::new(options.scene),
             overrides: Overrides::default(),
+            display: options.display,
             lights,
             orbit: None,
             wanted_size: Some([options.settings.width, options.settings.height]),
@@ -347,7 +355,7 @@ impl Viewer {
             }
         };
         let scene = Arc::new(self.scene());
-        self.worker.submit(Job { id: self.generation, scene, settings, quality });
+        self.worker.submit(Job { id: self.generation, scene, settings, quality, display: self.display });
         self.submitted = Some((self.generation, quality));
         if quality == Quality::Preview {
             self.ctx.request_repaint_after(SETTLE);
@@ -450,6 +458,8 @@ impl Viewer {
                 light.enabled = on;
             }
             Action::Samples(n) => self.settings.samples = n,
+            Action::Exposure(ev) => self.display.exposure = ev,
+            Action::ToneMap(t) => self.display.tone_map = t,
             Action::Orbit(yaw, pitch) => {
                 self.orbit_mut().orbit(yaw, pitch);
                 self.camera_changed();
@@ -608,6 +618,17 @@ impl Viewer {
                 .position(|&s| s == self.settings.samples)
                 .map_or(0, |i| (i + 1) % SAMPLES.len());
             actions.push(Action::Samples(SAMPLES[i]));
+        }
+        if pressed(egui::Key::E) {
+            let down = ui.input(|i| i.modifiers.shift);
+            let step = if down { -EXPOSURE_STEP } else { EXPOSURE_STEP };
+            let most = Display::MAX_EXPOSURE;
+            actions.push(Action::Exposure((self.display.exposure + step).clamp(-most, most)));
+        }
+        if pressed(egui::Key::T) {
+            let ops = ToneMap::choices();
+            let i = ops.iter().position(|c| c.value == self.display.tone_map).map_or(0, |i| i + 1);
+            actions.push(Action::ToneMap(ops[i % ops.len()].value));
         }
         if pressed(egui::Key::F) {
             actions.push(Action::Frame);
@@ -806,6 +827,28 @@ impl Viewer {
             }
 
             ui.separator();
+            ui.label("Display: exposure (E, Shift+E) and tone curve (T)");
+            let mut display = self.display;
+            let most = Display::MAX_EXPOSURE;
+            ui.add(
+                egui::Slider::new(&mut display.exposure, -most.min(16.0)..=most.min(16.0))
+                    .step_by(EXPOSURE_STEP as f64 / 5.0)
+                    .text("EV"),
+            );
+            egui::ComboBox::from_id_salt("tonemap").selected_text(display.tone_map.name()).show_ui(
+                ui,
+                |ui| {
+                    for c in ToneMap::choices() {
+                        ui.selectable_value(&mut display.tone_map, c.value, c.name).on_hover_text(c.doc);
+                    }
+                },
+            );
+            if display != self.display {
+                self.display = display;
+                self.changed();
+            }
+
+            ui.separator();
             ui.label("Camera: drag to orbit, right/middle drag to pan, wheel to zoom");
             ui.horizontal(|ui| {
                 if ui.button("frame (F)").clicked() {
@@ -848,13 +891,15 @@ impl Viewer {
             _ => "rendering…".into(),
         };
         format!(
-            "shading {} · reflection {}, {} lobe · p {} · terms {} · lights {on}/{} · {}×{} · {}× AA · {timing}{}",
+            "shading {} · reflection {}, {} lobe · p {} · terms {} · lights {on}/{} · {:+} EV, {} · {}×{} · {}× AA · {timing}{}",
             shading.join("/"),
             reflection.join("/"),
             specular.name(),
             (self.shininess() * 10.0).round() / 10.0,
             if t.is_empty() { "none".into() } else { t.join("+") },
             self.lights.len(),
+            self.display.exposure,
+            self.display.tone_map.name(),
             self.settings.width,
             self.settings.height,
             self.settings.samples,

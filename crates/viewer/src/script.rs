@@ -26,6 +26,10 @@ pub enum Action {
     Light(usize, bool),
     /// `samples N`: anti-aliasing, samples per pixel (a square, 1 to 64).
     Samples(u32),
+    /// `exposure EV`: the display step's exposure in stops (colours × 2^EV), ±64 at most.
+    Exposure(f32),
+    /// `tonemap NAME`: the display step's tone curve (none, reinhard, aces, ...).
+    ToneMap(illume_lighting::ToneMap),
     /// `orbit YAW PITCH`: turn the camera by these angles in degrees.
     Orbit(f32, f32),
     /// `pan RIGHT UP`: move the camera in the view plane, in half image heights.
@@ -177,6 +181,25 @@ fn parse_action(line: &str) -> Result<Action, String> {
             }
             Action::Samples(n)
         }
+        "exposure" => {
+            want(1)?;
+            let ev = number(args[0])?;
+            let most = illume_lighting::Display::MAX_EXPOSURE;
+            if ev.abs() > most {
+                return Err(format!("the exposure must be in [-{most}, {most}] stops, not {ev}"));
+            }
+            Action::Exposure(ev)
+        }
+        "tonemap" => {
+            want(1)?;
+            let s = args[0];
+            Action::ToneMap(illume_lighting::ToneMap::by_name(s).ok_or_else(|| {
+                format!(
+                    "unknown tone-mapping operator '{s}' ({})",
+                    illume_lighting::ToneMap::names().join(", ")
+                )
+            })?)
+        }
         "orbit" => {
             want(2)?;
             Action::Orbit(number(args[0])?, number(args[1])?)
@@ -244,7 +267,7 @@ mod tests {
     fn parses_every_action() {
         let text = "# a session\nshading gouraud\nshading scene\nreflection phong\nspecular blinn-phong\n\
                     shininess 12.5\nterms ambient,specular\nterms none\nlight 2 off\nsamples 9\n\
-                    orbit 30 -10   # turn\npan 0.5 0\nzoom 0.8\nframe\nreset\nwait 3\nreload\nscreenshot out.png\nquit\n";
+                    exposure -1.5\ntonemap khronos-neutral\norbit 30 -10   # turn\npan 0.5 0\nzoom 0.8\nframe\nreset\nwait 3\nreload\nscreenshot out.png\nquit\n";
         let a = parse(text).unwrap();
         let none = Terms { ambient: false, diffuse: false, specular: false };
         assert_eq!(
@@ -259,6 +282,8 @@ mod tests {
                 Action::Terms(none),
                 Action::Light(2, false),
                 Action::Samples(9),
+                Action::Exposure(-1.5),
+                Action::ToneMap(illume_lighting::ToneMap::KhronosNeutral),
                 Action::Orbit(30.0, -10.0),
                 Action::Pan(0.5, 0.0),
                 Action::Zoom(0.8),
@@ -289,6 +314,9 @@ mod tests {
             "terms ambient,glow",
             "dance",
             "frame now",
+            "exposure 65",
+            "exposure bright",
+            "tonemap filmic",
         ] {
             let e = parse(bad).unwrap_err();
             assert!(e.contains("line 1") || e.contains(":1"), "{bad}: {e}");

@@ -32,6 +32,8 @@ pub struct Job {
     pub settings: RenderSettings,
     /// Preview or full.
     pub quality: Quality,
+    /// The display step (exposure, tone curve) applied to the image before it is shown.
+    pub display: illume_lighting::Display,
 }
 
 /// A finished render.
@@ -43,7 +45,8 @@ pub struct Rendered {
     pub quality: Quality,
     /// The settings it was rendered with.
     pub settings: RenderSettings,
-    /// The linear image, or why the scene could not be rendered.
+    /// The image after the job's display step (linear when that is the lecture's clamp,
+    /// what `illume render` encodes to PNG), or why the scene could not be rendered.
     pub image: Result<Arc<Image>, InputError>,
     /// The image as the display shows it: sRGB, 8 bits, RGBA (empty on error).
     pub rgba: Vec<u8>,
@@ -134,6 +137,14 @@ fn worker_loop(
             None => render(),
         };
         let ms = start.elapsed().as_secs_f64() * 1e3;
+        // As `illume render` does before encoding a PNG: mapped unless it is the clamp the
+        // encoder applies anyway.
+        let image = image.map(|mut img| {
+            if !job.display.is_lecture() {
+                job.display.map_all(&mut img.pixels);
+            }
+            img
+        });
         let rgba = match &image {
             Ok(img) => to_rgba8(img),
             Err(_) => Vec::new(),
@@ -179,11 +190,26 @@ mod tests {
     }
 
     #[test]
+    fn the_display_step_is_applied_as_render_applies_it() {
+        let scene = Arc::new(Scene::showcase());
+        let settings = RenderSettings { width: 24, height: 16, samples: 1, ..RenderSettings::default() };
+        let w = Worker::start(Some(1), || {}).unwrap();
+        let display = illume_lighting::Display::new(1.5, illume_lighting::ToneMap::Aces);
+        w.submit(Job { id: 1, scene: Arc::clone(&scene), settings, quality: Quality::Full, display });
+        let got = wait_for(&w, 1);
+        let mut direct = illume_raster::render(&scene, &settings).unwrap();
+        display.map_all(&mut direct.pixels);
+        assert_eq!(**got[0].image.as_ref().unwrap(), direct);
+        assert_eq!(got[0].rgba, to_rgba8(&direct));
+    }
+
+    #[test]
     fn renders_off_thread_the_same_image_as_render() {
         let scene = Arc::new(Scene::showcase());
         let settings = RenderSettings { width: 48, height: 32, samples: 4, ..RenderSettings::default() };
         let w = Worker::start(Some(2), || {}).unwrap();
-        w.submit(Job { id: 7, scene: Arc::clone(&scene), settings, quality: Quality::Full });
+        let display = illume_lighting::Display::LECTURE;
+        w.submit(Job { id: 7, scene: Arc::clone(&scene), settings, quality: Quality::Full, display });
         let got = wait_for(&w, 1);
         assert_eq!(got.len(), 1);
         let direct = illume_raster::render(&scene, &settings).unwrap();
@@ -204,7 +230,8 @@ mod tests {
         let bad = RenderSettings { width: 0, ..settings };
         for id in 1..=20 {
             let s = if id == 20 { bad } else { settings };
-            w.submit(Job { id, scene: Arc::clone(&scene), settings: s, quality: Quality::Preview });
+            let display = illume_lighting::Display::LECTURE;
+            w.submit(Job { id, scene: Arc::clone(&scene), settings: s, quality: Quality::Preview, display });
         }
         let mut got = wait_for(&w, 1);
         let deadline = Instant::now() + Duration::from_secs(60);
