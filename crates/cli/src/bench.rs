@@ -70,6 +70,13 @@ pub fn run(a: &BenchArgs) -> Result<(), Failure> {
     if a.frames == 0 {
         return Err(InputError::at_key("--frames", "must be at least 1").into());
     }
+    if let Some(flag) = crate::scene_args::camera_flag(&a.scene) {
+        return Err(InputError::at_key(
+            flag,
+            "the bench places its own camera and lights (the mesh framed to cover 20% of the frame)",
+        )
+        .into());
+    }
     // The bench builds its own scenes: no scene file gives render settings.
     let settings = crate::scene_args::render_settings(&a.image, &a.scene, &illume_scene::Scene::default())?;
     let threads = a.image.threads;

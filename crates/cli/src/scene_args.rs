@@ -94,6 +94,26 @@ pub fn warn_view(scene: &Scene, a: &SceneArgs, settings: &RenderSettings) -> Res
     Ok(unseen)
 }
 
+/// The first camera or light flag given, if any (for commands that place their own camera
+/// and lights, such as `illume bench`).
+pub fn camera_flag(a: &SceneArgs) -> Option<&'static str> {
+    [
+        ("--eye", a.eye.is_some()),
+        ("--target", a.target.is_some()),
+        ("--up", a.up.is_some()),
+        ("--fov", a.fov.is_some()),
+        ("--orthographic", a.orthographic.is_some()),
+        ("--near", a.near.is_some()),
+        ("--far", a.far.is_some()),
+        ("--camera", a.camera.is_some()),
+        ("--frame", a.frame),
+        ("--no-file-lights", a.no_file_lights),
+        ("--no-file-camera", a.no_file_camera),
+    ]
+    .into_iter()
+    .find_map(|(flag, given)| given.then_some(flag))
+}
+
 /// Three finite numbers from a flag such as `--eye`.
 fn vec3(flag: &str, v: &Option<Vec<f32>>) -> Result<Option<glam::Vec3>, InputError> {
     let Some(v) = v else { return Ok(None) };

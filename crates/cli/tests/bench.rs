@@ -90,4 +90,8 @@ fn bench_prints_a_table_and_refuses_bad_flags() {
     assert!(String::from_utf8_lossy(&o.stderr).contains("--frames"));
     let o = illume(&["bench", "--mesh", "nothing.obj", "--frames", "1"]);
     assert_eq!(o.status.code(), Some(2));
+    // The bench frames its own camera: camera flags would be ignored, so they are refused.
+    let o = illume(&["bench", "--mesh", "cube", "--eye", "0,0,9"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("'--eye'"));
 }

@@ -144,6 +144,14 @@ fn mesh_flag_drops_the_files_lights_and_cameras() {
     let o = render(&d, &["q.gltf"], "rig.png", &["--no-file-lights"]);
     assert!(o.status.success(), "{}", stderr(&o));
     assert_ne!(pixels(&d.join("rig.png")), pixels(&d.join("input.png")));
+    // --no-file-camera frames the quad from the front and above: it no longer fills the
+    // frame, and the lights stay the file's (the same quad colour at the centre).
+    let o = render(&d, &["q.gltf"], "framed.png", &["--no-file-camera"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let n = covered(&d.join("framed.png"));
+    assert!(n > 64 * 64 / 4 && n < 64 * 64, "{n}");
+    let centre = |p: &str| *pixels(&d.join(p)).get_pixel(32, 32);
+    assert_eq!(centre("framed.png"), centre("input.png"));
     // --camera needs INPUT's cameras.
     let o = render(&d, &["--mesh", "q.gltf"], "x.png", &["--camera", "front"]);
     assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
