@@ -13,8 +13,10 @@
 //! A colour with one number is a grey (`g` and `b` default to `r`, as the format says).
 //! Out-of-range but harmless values, as exporters write them, are read with a warning (one
 //! line each, with the line): `Ni` ≤ 0 (many write `Ni 0` for "not set") gets the default
-//! 1.5, `Ns` < 0 becomes 0, `d` or `Tr` outside [0, 1] is clamped into it; a name that is
-//! not UTF-8 is read as Latin-1 ([`crate::text`]). What cannot be read (a word that is not
+//! 1.5, `Ns` < 0 becomes 0, `d` or `Tr` outside [0, 1] is clamped into it, a reflectance
+//! `Ka`/`Kd`/`Ks` below 0 (or beyond [`crate::limits::MAX_COLOR`]) is clamped; a name that is
+//! not UTF-8 is read as Latin-1 ([`crate::text`]); a statement before any `newmtl` is read
+//! past. What cannot be read (a word that is not
 //! a number, a colour with two numbers) stays an error. [`parse_mtl`] is the strict form:
 //! the first warning is its error.
 //! Other statements (`illum`, `Ke`, texture maps `map_*`, ...) are read past. Parsed by
@@ -131,12 +133,26 @@ pub fn parse_mtl_lenient(
             continue;
         }
         let Some(m) = current.as_mut() else {
-            return Err(err(format!("'{keyword}' before any 'newmtl'")));
+            // Belongs to no material: read past, with a warning.
+            warnings.push(err(format!("'{keyword}' before any 'newmtl': ignored")));
+            continue;
         };
         let numbers: Vec<&str> = words.collect();
         match keyword {
             "Ka" | "Kd" | "Ks" => {
                 let c = color(&numbers).map_err(|e| err(format!("'{keyword}': {e}")))?;
+                // A reflectance out of range (a negative one from a careless exporter):
+                // clamped, with a warning.
+                let max = crate::limits::MAX_COLOR;
+                let fixed = Rgb::new(c.r.clamp(0.0, max), c.g.clamp(0.0, max), c.b.clamp(0.0, max));
+                if fixed != c {
+                    warnings.push(err(format!(
+                        "'{keyword}': a reflectance must be ≥ 0 and ≤ {max:e}, not {:?}: clamped to {:?}",
+                        c.to_array(),
+                        fixed.to_array()
+                    )));
+                }
+                let c = fixed;
                 match keyword {
                     "Ka" => m.ka = Some(c),
                     "Kd" => m.kd = Some(c),
@@ -212,10 +228,7 @@ fn color(words: &[&str]) -> Result<Rgb, String> {
         [r, g, b] => [number(r)?, number(g)?, number(b)?],
         _ => return Err(format!("needs r g b (or one number for a grey), found {} value(s)", words.len())),
     };
-    let max = crate::limits::MAX_COLOR;
-    if c.iter().any(|x| !(0.0..=max).contains(x)) {
-        return Err(format!("a reflectance must be ≥ 0 and ≤ {max:e}, not {c:?}"));
-    }
+    // The range is the caller's (a warning); here only what is not a colour at all.
     Ok(Rgb::new(c[0], c[1], c[2]))
 }
 
@@ -249,15 +262,22 @@ mod tests {
 
     #[test]
     fn harmless_values_out_of_range_load_with_one_warning_each() {
-        let text = "newmtl a\nNi 0\nNs -4\nd 1.5\nnewmtl b\nTr -0.5\n";
+        let text = "newmtl a\nNi 0\nNs -4\nd 1.5\nnewmtl b\nTr -0.5\nKd -0.1 0.5 2\n";
         let mut w = Vec::new();
         let m = parse_mtl_lenient(text, Path::new("t.mtl"), &mut w).unwrap();
         assert_eq!(m[0].material.ior, Material::default().ior);
         assert_eq!((m[0].material.shininess, m[0].material.opacity), (0.0, 1.0));
         assert_eq!(m[1].material.opacity, 1.0);
+        assert_eq!(m[1].material.diffuse, Rgb::new(0.0, 0.5, 2.0), "clamped below 0 only");
         let lines: Vec<_> = w.iter().map(|e| e.location.clone()).collect();
-        assert_eq!(lines, [2, 3, 4, 6].map(|l| Some(crate::Location::Line(l))));
+        assert_eq!(lines, [2, 3, 4, 6, 7].map(|l| Some(crate::Location::Line(l))));
         assert!(w[0].to_string().starts_with("t.mtl:2: 'Ni'"), "{}", w[0]);
+        // A statement that belongs to no material is read past.
+        let mut w = Vec::new();
+        let m = parse_mtl_lenient("Kd 1 0 0\nnewmtl a\n", Path::new("t.mtl"), &mut w).unwrap();
+        assert_eq!((m.len(), m[0].material.diffuse), (1, Material::default().diffuse));
+        assert_eq!(w.len(), 1);
+        assert!(w[0].to_string().starts_with("t.mtl:1: 'Kd' before any 'newmtl'"), "{}", w[0]);
         // Latin-1 names: one warning; the name decodes byte by byte.
         let mut w = Vec::new();
         let m = parse_mtl_bytes(b"newmtl caf\xe9\nKd 1 0 0\n", Path::new("t.mtl"), &mut w).unwrap();
