@@ -132,7 +132,8 @@ Examples:
 const VIEW_AFTER_HELP: &str = "\
 Keys: 0-3 shading (scene/flat/Gouraud/Phong), R reflection model, B Phong/Blinn-Phong,
 A D S ambient/diffuse/specular term, [ ] specular exponent p, F1-F9 lights on/off,
-M anti-aliasing, F frame, H reset camera, P screenshot, Q or Esc quit.
+E / Shift+E exposure up/down 0.5 EV, T tone curve, M anti-aliasing, F frame, H reset camera,
+P screenshot, Q or Esc quit.
 Mouse: left drag orbits, right or middle drag pans, the wheel zooms.
 
 Exit codes: 0 success; 2 bad input (a flag, a script line); 1 any other failure (no display,
@@ -147,9 +148,11 @@ Examples:
 /// Where vertex normals come from.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
 pub enum NormalsArg {
-    /// The mesh's own normals, averaged face normals where it has none.
+    /// The mesh's own normals; an OBJ without `vn` gets face normals (flat, as Blender and
+    /// three.js show it), a glTF without NORMAL averaged ones.
     Auto,
-    /// Always average face normals: n_v = normalize(Σ n_k).
+    /// Always average face normals: n_v = normalize(Σ n_k) (smooth, also for an OBJ without
+    /// `vn`).
     Average,
 }
 
@@ -219,6 +222,14 @@ pub struct ViewArgs {
     /// Run the actions in this file (one per line; see docs/viewer.md), then exit.
     #[arg(long, value_name = "FILE")]
     pub script: Option<PathBuf>,
+    /// Starting exposure in stops (colours × 2^EV; the E and Shift+E keys change it).
+    /// Default: the scene file's render.exposure, else 0.
+    #[arg(long, value_name = "EV", allow_negative_numbers = true)]
+    pub exposure: Option<f32>,
+    /// Starting tone-mapping operator (the T key cycles them). Default: the scene file's
+    /// render.tonemap, else none.
+    #[arg(long, value_name = "OPERATOR", value_parser = Choices::<ToneMap>::new())]
+    pub tonemap: Option<ToneMap>,
 }
 
 /// The scene and the overrides of its objects' models: shared by every command that renders.
@@ -230,9 +241,48 @@ pub struct SceneArgs {
     #[arg(value_name = "INPUT")]
     pub input: Option<String>,
     /// Render this mesh alone, with the default light rig and a camera that frames it:
-    /// a built-in name (sphere, icosphere, cube, plane, torus, teapot) or a .obj, .gltf or .glb file.
+    /// a built-in name (sphere, icosphere, cube, plane, torus, teapot) or a .obj, .gltf or .glb
+    /// file, whose objects and materials are kept and whose lights and cameras are not (given
+    /// as INPUT, a file keeps them).
     #[arg(long, value_name = "NAME|FILE")]
     pub mesh: Option<String>,
+    /// Camera eye position, world space; the camera keeps its target (the scene's centre if
+    /// it has none). Planes not given are fitted to the scene.
+    #[arg(long, value_delimiter = ',', value_name = "X,Y,Z", allow_hyphen_values = true)]
+    pub eye: Option<Vec<f32>>,
+    /// The point the camera looks at, world space.
+    #[arg(long, value_delimiter = ',', value_name = "X,Y,Z", allow_hyphen_values = true)]
+    pub target: Option<Vec<f32>>,
+    /// The camera's up direction (default +y).
+    #[arg(long, value_delimiter = ',', value_name = "X,Y,Z", allow_hyphen_values = true)]
+    pub up: Option<Vec<f32>>,
+    /// A perspective camera with this vertical field of view, degrees in (0, 180).
+    #[arg(long, value_name = "DEG", allow_negative_numbers = true, conflicts_with = "orthographic")]
+    pub fov: Option<f32>,
+    /// An orthographic camera whose view is HEIGHT world units tall (parallel rays; no
+    /// outlines). With --frame the height is fitted instead (give any value).
+    #[arg(long, value_name = "HEIGHT", allow_negative_numbers = true)]
+    pub orthographic: Option<f32>,
+    /// Near plane distance (default: fitted to the scene's bounds).
+    #[arg(long, value_name = "D", allow_negative_numbers = true)]
+    pub near: Option<f32>,
+    /// Far plane distance (default: fitted to the scene's bounds).
+    #[arg(long, value_name = "D", allow_negative_numbers = true)]
+    pub far: Option<f32>,
+    /// Look through one of INPUT's cameras (a glTF's): its name, or its index from 0 in the
+    /// order of the file's nodes. Default: the first.
+    #[arg(long, value_name = "NAME|INDEX", conflicts_with_all = ["mesh", "no_file_camera"])]
+    pub camera: Option<String>,
+    /// Fit the scene: look at the centre of its bounds from the camera's direction, from the
+    /// distance at which its bounding sphere fills the view.
+    #[arg(long)]
+    pub frame: bool,
+    /// Drop INPUT's lights and light it with the default light rig, placed around the scene.
+    #[arg(long)]
+    pub no_file_lights: bool,
+    /// Drop INPUT's camera: frame the scene from the front and above.
+    #[arg(long)]
+    pub no_file_camera: bool,
     /// Level of detail for a built-in mesh (its subdivision parameter; see the README).
     #[arg(long, value_name = "N")]
     pub detail: Option<u32>,
@@ -322,6 +372,11 @@ pub struct SceneArgs {
     /// Opacity α in [0, 1] for every object: below 1 objects are blended over what is behind.
     #[arg(long, value_name = "ALPHA", allow_negative_numbers = true)]
     pub opacity: Option<f32>,
+    /// Make every warning an error (exit code 2): a flaw a loader reads with a default (a
+    /// missing material or .mtl, an undecodable name, a harmless value out of range), a
+    /// camera that sees no object, a light that reaches none.
+    #[arg(long)]
+    pub strict: bool,
     /// Let files refer to files outside their own folder (absolute paths, `..`, links that
     /// lead out). Without it a scene, glTF or OBJ file may only name regular files in its
     /// folder; devices, FIFOs and folders are refused either way.
@@ -387,7 +442,7 @@ pub struct BenchArgs {
     /// Untimed frames before the timed ones.
     #[arg(long, default_value_t = 3, value_name = "N")]
     pub warmup: u32,
-    /// Print the results as JSON on stdout instead of a table on stderr.
+    /// Print the results as JSON on stdout instead of a table (also on stdout).
     #[arg(long)]
     pub json: bool,
     /// Compare with Mesa's llvmpipe through glref (the path to its binary, see

@@ -70,6 +70,13 @@ pub fn run(a: &BenchArgs) -> Result<(), Failure> {
     if a.frames == 0 {
         return Err(InputError::at_key("--frames", "must be at least 1").into());
     }
+    if let Some(flag) = crate::scene_args::camera_flag(&a.scene) {
+        return Err(InputError::at_key(
+            flag,
+            "the bench places its own camera and lights (the mesh framed to cover 20% of the frame)",
+        )
+        .into());
+    }
     // The bench builds its own scenes: no scene file gives render settings.
     let settings = crate::scene_args::render_settings(&a.image, &a.scene, &illume_scene::Scene::default())?;
     let threads = a.image.threads;
@@ -104,15 +111,16 @@ pub fn run(a: &BenchArgs) -> Result<(), Failure> {
     };
 
     let mut results = vec![];
+    // The table goes to stdout row by row (`illume bench > file`), as each case is timed.
     if !a.json {
-        eprintln!("{}", header());
+        outln!("{}", header())?;
     }
     for make in cases {
         for mut case in make()? {
             frame(&mut case.scene, &case.settings, case.threads)?;
             let t = time_case(&case, a.warmup, a.frames)?;
             if !a.json {
-                eprintln!("{}", row(&t));
+                outln!("{}", row(&t))?;
             }
             results.push(t);
         }

@@ -64,6 +64,9 @@ pub(crate) struct Frame<'a> {
     pub settings: &'a RenderSettings,
     pub aspect: f32,
     pub camera: Camera,
+    /// What the lighting's view vector points to: the eye, or for an orthographic camera a
+    /// point far behind it along the view direction (parallel rays).
+    pub eye: Vec3,
     pub clip_from_world: Mat4,
     pub view_from_world: Mat4,
     /// The colour behind the objects (the scene's, else the settings').
@@ -97,6 +100,7 @@ impl<'a> Frame<'a> {
             settings,
             aspect,
             camera,
+            eye: camera.view_point(),
             clip_from_world: camera.clip_from_world(aspect),
             view_from_world: camera.view_from_world(),
             background,
@@ -127,7 +131,7 @@ impl<'a> Frame<'a> {
         }
         if self.skybox {
             let env = self.environment.as_ref().expect("the environment is the background");
-            crate::background::fill_environment(fb, env.base(), self.clip_from_world, self.camera.eye);
+            crate::background::fill_environment(fb, env.base(), self.clip_from_world, self.eye);
         }
     }
 
@@ -222,7 +226,7 @@ impl<'a> Frame<'a> {
             material: &object.material,
             lights: &self.scene.lights,
             ambient: self.scene.ambient,
-            eye: self.camera.eye,
+            eye: self.eye,
             mirroring: object.transform.is_mirroring(),
         };
         match object.shading {

@@ -114,7 +114,7 @@ pub fn render_samples_into(
     let frame = Frame::new(scene, settings)?;
     let outlines = scene.objects.iter().any(|o| o.is_outlined());
     if outlines {
-        validate_outlines(scene, settings)?;
+        validate_outlines(&frame)?;
     }
     let fb = &mut canvas.fb;
     frame.clear(fb);
@@ -162,10 +162,15 @@ pub fn render_samples_into(
     Ok(())
 }
 
-/// The outline pass's limits: the outline style, the number of opaque objects (ids in the
-/// G-buffer) and the memory of its targets.
-fn validate_outlines(scene: &Scene, settings: &RenderSettings) -> Result<(), InputError> {
+/// The outline pass's limits: the outline style, a perspective camera, the number of opaque
+/// objects (ids in the G-buffer) and the memory of its targets.
+fn validate_outlines(frame: &Frame) -> Result<(), InputError> {
+    let (scene, settings) = (frame.scene, frame.settings);
     scene.outline.validate()?;
+    // The outline pass reconstructs view positions with a perspective's depth.
+    if frame.camera.orthographic.is_some() {
+        return Err(InputError::at_key("camera.orthographic", "outlines need a perspective camera"));
+    }
     let opaque = scene.objects.iter().filter(|o| o.material.opacity >= 1.0).count();
     if opaque as u64 >= post::gbuffer::MAX_ID as u64 {
         return Err(InputError::at_key(

@@ -100,7 +100,7 @@ pub fn render_with_shader<S: Shader>(
 ) -> Result<Framebuffer, InputError> {
     let mut pass = Pass::new(scene, settings, progress)?;
     for (object, sorted) in pass.frame.order() {
-        let shader = shader_for(object, pass.frame.camera.eye);
+        let shader = shader_for(object, pass.frame.eye);
         let params = pass.frame.params(object, sorted.as_ref().unwrap_or(&object.mesh));
         pipeline::draw(&mut pass.fb, &shader, &params, &pass.progress);
     }

@@ -28,7 +28,9 @@ pub mod normals;
 pub mod obj;
 pub mod outline;
 pub mod overrides;
+pub mod polygon;
 pub mod scene;
+pub mod text;
 pub mod transform;
 
 pub use camera::Camera;

@@ -1,13 +1,20 @@
 //! Wavefront OBJ meshes, read with the `tobj` crate.
 //!
 //! What is kept: positions (`v x y z [w]`, divided by w), texture coordinates (`vt u [v]`,
-//! as in the file: v points up, 0 when not given), normals (`vn`, normalized) and faces (`f`, polygons fanned into
-//! triangles around their first vertex, in the file's winding). Every object and group (`o`,
+//! as in the file: v points up, 0 when not given), normals (`vn`, normalized) and faces (`f`;
+//! polygons of more than three corners, concave or not quite planar, ear-clipped into
+//! triangles in the file's winding by [`crate::polygon`], convex ones into the fan around
+//! their first corner). Every object and group (`o`,
 //! `g`) goes into one [`Mesh`] ([`load_obj`]), or into one mesh per material
 //! ([`load_obj_objects`], with the `mtllib` libraries read by [`crate::mtl`]); a vertex used
 //! with different `vt`/`vn` becomes several vertices. Normals are kept only if every face
-//! vertex in the file has one (and all can be normalized), texture coordinates only if every face vertex has one; otherwise they are
-//! `None`, and normals get computed later ([`crate::normals::ensure_normals`]). Materials
+//! vertex in the file has one (and all can be normalized), texture coordinates only if every face vertex has one; [`load_obj`] leaves
+//! them `None` otherwise (to be averaged later, [`crate::normals::ensure_normals`]), while
+//! [`load_obj_objects`] (what INPUT, `--mesh` and scene files use) gives a file without
+//! normals face normals, the flat look Blender and three.js give it (each vertex split
+//! where its faces' normals differ: [`crate::normals::compute_vertex_normals`] with a crease
+//! angle of 0), unless [`set_average_missing_normals`] asks for averaged ones (the CLI's
+//! `--normals average`). Materials
 //! are ignored by [`load_obj`]; vertex colours, lines (`l`) and everything else always.
 //!
 //! `tobj` reports no line numbers, so the text is first scanned once for what can be checked
@@ -20,6 +27,7 @@
 use std::borrow::Cow;
 use std::collections::HashMap;
 use std::path::Path;
+use std::sync::atomic::{AtomicBool, Ordering};
 
 use glam::{Vec2, Vec3};
 
@@ -39,17 +47,42 @@ pub fn load_obj(path: &Path) -> Result<Mesh, InputError> {
     parse_obj_bytes(&bytes, path)
 }
 
-/// [`parse_obj`] for raw file contents, which must be UTF-8.
+/// [`parse_obj`] for raw file contents (names that are not UTF-8 are read as Latin-1; the
+/// names are not used here, so neither is the warning).
 fn parse_obj_bytes(bytes: &[u8], path: &Path) -> Result<Mesh, InputError> {
-    parse_obj(utf8(bytes, path)?, path)
+    parse_obj(&text_of(bytes, path, &mut Vec::new())?, path)
 }
 
-/// The text of an OBJ file's bytes, or an error at the first line that is not UTF-8.
-fn utf8<'a>(bytes: &'a [u8], path: &Path) -> Result<&'a str, InputError> {
-    std::str::from_utf8(bytes).map_err(|e| {
-        let line = bytes[..e.valid_up_to()].iter().filter(|&&b| b == b'\n').count() + 1;
-        InputError::at_line(path, line, "this is not text (invalid UTF-8); is it really an OBJ file?")
-    })
+/// Whether OBJ files without normals get averaged ones instead of face normals.
+static AVERAGE_MISSING_NORMALS: AtomicBool = AtomicBool::new(false);
+
+/// For the whole process: OBJ files without `vn` get averaged vertex normals (`true`, smooth)
+/// instead of face normals (`false`, flat, the default). The CLI sets it from `--normals`
+/// before loading anything, so a scene file's OBJ meshes and reloads follow it too.
+pub fn set_average_missing_normals(average: bool) {
+    AVERAGE_MISSING_NORMALS.store(average, Ordering::Relaxed);
+}
+
+/// `mesh` with face normals if it has none (see [`set_average_missing_normals`]).
+fn flat_unless_given(mesh: Mesh) -> Mesh {
+    if mesh.normals.is_some() || AVERAGE_MISSING_NORMALS.load(Ordering::Relaxed) {
+        return mesh;
+    }
+    let opts = crate::normals::NormalOptions { weld: false, crease_angle_deg: Some(0.0) };
+    crate::normals::compute_vertex_normals(&mesh, &opts)
+}
+
+/// The statements whose rest is a name, read as Latin-1 when it is not UTF-8.
+const NAME_STATEMENTS: [&str; 5] = ["usemtl", "o", "g", "s", "mg"];
+
+/// The text of an OBJ file's bytes ([`crate::text::decode`]): an error at the first line
+/// that is not UTF-8 and holds no name.
+fn text_of<'a>(
+    bytes: &'a [u8],
+    path: &Path,
+    warnings: &mut Vec<InputError>,
+) -> Result<Cow<'a, str>, InputError> {
+    crate::text::decode(bytes, path, "an OBJ file", &NAME_STATEMENTS, warnings)
 }
 
 /// Parses OBJ `text` as if read from `path` (used in error messages only; material libraries
@@ -65,13 +98,22 @@ pub fn parse_obj(text: &str, path: &Path) -> Result<Mesh, InputError> {
 /// Reads the OBJ file at `path` with its materials: one [`Object`] per material used
 /// (faces without a material share one with [`Scene::single_material`]'s colours), each
 /// with the Phong material its MTL entry maps to ([`crate::mtl`]). Every `mtllib` must
-/// name files in the OBJ's folder ([`crate::confine`]) and, when the file has any, every
-/// `usemtl` must name a material they define; both are reported at their line.
+/// name files in the OBJ's folder ([`crate::confine`]). Read with a default and one
+/// warning each ([`Imported::warnings`], at their line), as Blender and three.js do: a
+/// library that does not exist (its materials get the default colours; no further warning
+/// for the names it would have defined), a `usemtl` naming a material no library defines
+/// (once per name), a name that is not UTF-8 (Latin-1), the MTL's harmless values out of
+/// range.
 ///
 /// [`Scene::single_material`]: crate::Scene::single_material
 pub fn load_obj_objects(path: &Path) -> Result<Imported, InputError> {
     let bytes = confine::read_named(path).map_err(|m| InputError::in_file(path, m))?;
-    parse_obj_objects(utf8(&bytes, path)?, path)
+    let mut warnings = Vec::new();
+    let text = text_of(&bytes, path, &mut warnings)?;
+    let mut imported = parse_obj_objects(&text, path)?;
+    warnings.append(&mut imported.warnings);
+    imported.warnings = warnings;
+    Ok(imported)
 }
 
 /// [`load_obj_objects`] for OBJ `text` read from `path` (material libraries are looked up
@@ -79,6 +121,8 @@ pub fn load_obj_objects(path: &Path) -> Result<Imported, InputError> {
 pub fn parse_obj_objects(text: &str, path: &Path) -> Result<Imported, InputError> {
     let text = without_bom(text);
     let dir = confine::folder_of(path);
+    let mut warnings = Vec::new();
+    let mut missing_library = false;
     // The libraries, read first so that a missing or broken one is reported at its line:
     // (what follows `mtllib`, as `tobj` hands it back; the materials of its files).
     let mut libraries: Vec<(String, Vec<MtlMaterial>)> = Vec::new();
@@ -97,9 +141,18 @@ pub fn parse_obj_objects(text: &str, path: &Path) -> Result<Imported, InputError
             };
             let mut materials = Vec::new();
             for name in names {
+                // A library that is not there at all: its materials get the default.
+                if std::fs::symlink_metadata(dir.join(name)).is_err() && confine::resolve(dir, name).is_err()
+                {
+                    warnings.push(err(format!(
+                        "the material library '{name}' does not exist: its materials get the default colours"
+                    )));
+                    missing_library = true;
+                    continue;
+                }
                 let (_, bytes) = confine::read_referenced(dir, name)
                     .map_err(|m| err(format!("the material library {m}")))?;
-                materials.extend(load_mtl_bytes(&bytes, &dir.join(name))?);
+                materials.extend(load_mtl_bytes(&bytes, &dir.join(name), &mut warnings)?);
             }
             libraries.push((rest.to_string(), materials));
         }
@@ -110,16 +163,23 @@ pub fn parse_obj_objects(text: &str, path: &Path) -> Result<Imported, InputError
     for m in libraries.iter().rev().flat_map(|(_, l)| l.iter()) {
         by_name.entry(m.name.as_str()).or_insert(&m.material);
     }
-    if !libraries.is_empty() {
+    if !missing_library {
+        let mut told: Vec<&str> = Vec::new();
         for (i, line) in text.lines().enumerate() {
             if line.split_whitespace().next() == Some("usemtl") {
                 let name = line.split_once(' ').map_or("", |(_, n)| n.trim());
-                if !name.is_empty() && !by_name.contains_key(name) {
+                if !name.is_empty() && !by_name.contains_key(name) && !told.contains(&name) {
+                    told.push(name);
                     let files: Vec<&str> = libraries.iter().map(|(f, _)| f.as_str()).collect();
-                    return Err(InputError::at_line(
+                    let place = if files.is_empty() {
+                        "and the file names no material library ('mtllib')".to_string()
+                    } else {
+                        format!("in the material libraries ({})", files.join(", "))
+                    };
+                    warnings.push(InputError::at_line(
                         path,
                         i + 1,
-                        format!("no material '{name}' in the material libraries ({})", files.join(", ")),
+                        format!("no material '{name}' {place}: the default colours are used"),
                     ));
                 }
             }
@@ -147,6 +207,7 @@ pub fn parse_obj_objects(text: &str, path: &Path) -> Result<Imported, InputError
     for (id, meshes) in groups {
         let mesh = merge(meshes.into_iter(), path)?;
         mesh.validate().map_err(|e| InputError::in_file(path, e.to_string()))?;
+        let mesh = flat_unless_given(mesh);
         let name = id.and_then(|i| materials.get(i)).map(|m| m.name.clone());
         let found = name.as_deref().and_then(|n| by_name.get(n));
         let mut object =
@@ -157,7 +218,7 @@ pub fn parse_obj_objects(text: &str, path: &Path) -> Result<Imported, InputError
         }
         objects.push(object);
     }
-    Ok(Imported { objects, ..Imported::default() })
+    Ok(Imported { objects, warnings, ..Imported::default() })
 }
 
 /// `text` without a UTF-8 byte order mark at its start (some Windows tools write one; it
@@ -179,7 +240,8 @@ fn parse_models(
     #[allow(clippy::needless_update)]
     let options = tobj::LoadOptions {
         single_index: true,
-        triangulate: true,
+        // Faces come back whole and are ear-clipped in `merge` ([`crate::polygon`]).
+        triangulate: false,
         ignore_points: true,
         ignore_lines: true,
         ..Default::default()
@@ -405,7 +467,8 @@ fn merge<'a>(meshes: impl Iterator<Item = &'a tobj::Mesh>, path: &Path) -> Resul
     if vertices > u32::MAX as usize {
         return Err(InputError::in_file(path, "too many vertices (more than 2^32)"));
     }
-    let triangles: usize = models.iter().map(|m| m.indices.len() / 3).sum();
+    // At most this many: a face of k corners gives k − 2.
+    let triangles: usize = models.iter().map(|m| m.indices.len()).sum();
     let with_normals = models.iter().all(|m| m.normals.len() == m.positions.len());
     let with_uvs = models.iter().all(|m| m.texcoords.len() / 2 == m.positions.len() / 3);
 
@@ -415,6 +478,8 @@ fn merge<'a>(meshes: impl Iterator<Item = &'a tobj::Mesh>, path: &Path) -> Resul
         uvs: with_uvs.then(|| Vec::with_capacity(vertices)),
         indices: Vec::with_capacity(triangles),
     };
+    let mut clipper = crate::polygon::EarClipper::default();
+    let (mut corners, mut tris) = (Vec::new(), Vec::new());
     for m in models {
         let base = mesh.positions.len() as u32;
         let count = m.positions.len() / 3;
@@ -425,15 +490,31 @@ fn merge<'a>(meshes: impl Iterator<Item = &'a tobj::Mesh>, path: &Path) -> Resul
         if let Some(uvs) = &mut mesh.uvs {
             uvs.extend(m.texcoords.chunks_exact(2).take(count).map(Vec2::from_slice));
         }
-        if m.indices.len() % 3 != 0 {
-            return Err(InputError::in_file(path, "the faces did not come out as triangles"));
+        if m.indices.iter().any(|&i| i as usize >= count) {
+            return Err(InputError::in_file(path, "a face refers to a vertex that does not exist"));
         }
-        for t in m.indices.chunks_exact(3) {
-            let tri = [t[0], t[1], t[2]];
-            if tri.iter().any(|&i| i as usize >= count) {
-                return Err(InputError::in_file(path, "a face refers to a vertex that does not exist"));
+        // No arities: every face is a triangle.
+        if m.face_arities.is_empty() {
+            if m.indices.len() % 3 != 0 {
+                return Err(InputError::in_file(path, "the faces did not come out as triangles"));
             }
-            mesh.indices.push(tri.map(|i| base + i));
+            mesh.indices.extend(m.indices.chunks_exact(3).map(|t| [t[0], t[1], t[2]].map(|i| base + i)));
+            continue;
+        }
+        let mut start = 0;
+        for &arity in &m.face_arities {
+            let Some(face) = m.indices.get(start..start + arity as usize) else {
+                return Err(InputError::in_file(path, "the faces do not add up to their indices"));
+            };
+            start += arity as usize;
+            if face.len() < 3 {
+                continue;
+            }
+            corners.clear();
+            corners.extend(face.iter().map(|&i| mesh.positions[(base + i) as usize]));
+            tris.clear();
+            clipper.triangulate(&corners, &mut tris);
+            mesh.indices.extend(tris.iter().map(|t| t.map(|c| base + face[c])));
         }
     }
     // Unit normals, as the mesh promises; one that cannot be normalized discards them all.
