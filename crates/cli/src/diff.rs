@@ -128,7 +128,7 @@ pub fn run(a: &DiffArgs) -> Result<(), Failure> {
         if given {
             failed.push(format!("{what}: every threshold fails"));
         } else {
-            eprintln!("illume: warning: {what}");
+            say!("illume: warning: {what}");
         }
     }
     if let Some(e) = a.max_error {

@@ -67,7 +67,7 @@ pub fn run(a: &GalleryArgs) -> Result<(), Failure> {
     let index = a.out.join("index.html");
     output::write_atomically(&index, page.as_bytes()).map_err(|e| Failure::Other(e.to_string()))?;
     if !a.quiet {
-        eprintln!(
+        say!(
             "wrote {} figures ({} panels of {}×{}) and {} in {:.1} s",
             written.len(),
             total,

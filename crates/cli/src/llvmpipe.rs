@@ -143,7 +143,7 @@ fn compare_and_time(
                     ours[i].push(illume_median(&c.scene, settings, threads, a.warmup, a.frames)?);
                 }
             }
-            eprintln!(
+            say!(
                 "round {}/{}: {} {}: illume {:.2} ms, llvmpipe {:.2} ms",
                 round + 1,
                 a.rounds,

@@ -18,6 +18,15 @@ macro_rules! outln {
     };
 }
 
+/// `eprintln!` that ignores a closed or failing stderr, where `eprintln!` would panic: a
+/// message is worth a line, not a crash.
+macro_rules! say {
+    ($($arg:tt)*) => {{
+        use std::io::Write as _;
+        let _ = writeln!(std::io::stderr(), $($arg)*);
+    }};
+}
+
 mod args;
 mod bench;
 mod diff;

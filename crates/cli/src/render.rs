@@ -46,7 +46,7 @@ pub fn run(a: &RenderArgs) -> Result<(), Failure> {
         let stylised =
             |r: &Reflection| matches!(r, Reflection::Gooch(_) | Reflection::Toon(_) | Reflection::Cel(_));
         for o in scene.objects.iter().filter(|o| stylised(&o.reflection)) {
-            eprintln!(
+            say!(
                 "note: '{}' uses the {} model, which has no Phong or environment terms: it is black in the term images",
                 o.name,
                 o.reflection.name()
@@ -77,9 +77,9 @@ pub fn run(a: &RenderArgs) -> Result<(), Failure> {
     let written: Vec<PathBuf> = staged.iter().map(|s| s.target().to_path_buf()).collect();
     output::commit_all(staged).map_err(|e| Failure::Other(e.to_string()))?;
     if !a.quiet {
-        eprintln!("wrote {} ({}×{})", a.out.display(), size.0, size.1);
+        say!("wrote {} ({}×{})", a.out.display(), size.0, size.1);
         for p in &written[1..] {
-            eprintln!("wrote {}", p.display());
+            say!("wrote {}", p.display());
         }
     }
     Ok(())
@@ -112,7 +112,7 @@ fn warn_if_blank(image: &illume_raster::Image, scene: &Scene, settings: &RenderS
         .iter()
         .all(|p| near(p.r, background.r) && near(p.g, background.g) && near(p.b, background.b));
     if blank {
-        eprintln!(
+        say!(
             "illume: warning: nothing of the scene is visible: every pixel is the background \
              (is the camera looking at the objects? are they inside its near and far planes?)"
         );

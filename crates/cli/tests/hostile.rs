@@ -394,6 +394,20 @@ fn closed_pipes_and_full_disks_end_cleanly() {
         .unwrap();
     drop(child.stderr.take());
     assert_eq!(child.wait_with_output().unwrap().status.code(), Some(2));
+    // A closed stderr under a run that warns (a missing .mtl) and reports what it wrote:
+    // the messages are dropped, the run succeeds.
+    let corpus = Path::new(env!("CARGO_MANIFEST_DIR")).join("../scene/tests/corpus/missing-mtl.obj");
+    fs::copy(corpus, d.join("m.obj")).unwrap();
+    let mut child = Command::new(env!("CARGO_BIN_EXE_illume"))
+        .args(["render", "m.obj", "--width", "16", "--height", "12", "--out", "m.png"])
+        .current_dir(&d)
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    drop(child.stderr.take());
+    assert_eq!(child.wait_with_output().unwrap().status.code(), Some(0));
+    assert!(d.join("m.png").is_file());
     #[cfg(target_os = "linux")]
     {
         let full = fs::OpenOptions::new().write(true).open("/dev/full").unwrap();

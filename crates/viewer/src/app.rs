@@ -240,7 +240,10 @@ impl Viewer {
         if let Err(e) = self.overrides.apply(&mut scene) {
             // Not reached: the controls keep their values in range and a script's are
             // checked when it is read. Should one slip through, draw the scene as loaded.
-            eprintln!("illume view: {e}");
+            {
+                use std::io::Write as _;
+                let _ = writeln!(std::io::stderr(), "illume view: {e}");
+            }
             scene = (*self.base).clone();
         }
         scene.lights = LightControl::lights(&self.lights);
@@ -1053,7 +1056,10 @@ impl eframe::App for Viewer {
         // For measuring: ILLUME_VIEW_STATS=1 prints the renders' mean time at exit.
         let (n, ms) = self.stats;
         if n > 0 && std::env::var_os("ILLUME_VIEW_STATS").is_some() {
-            eprintln!("illume view: {n} renders, {:.1} ms mean", ms / n as f64);
+            {
+                use std::io::Write as _;
+                let _ = writeln!(std::io::stderr(), "illume view: {n} renders, {:.1} ms mean", ms / n as f64);
+            }
         }
     }
 }
