@@ -11,6 +11,8 @@
 //! - [`reflection`]: reflection models: the Phong illumination model (ambient + Lambert
 //!   diffuse + Phong or Blinn-Phong specular), the stylised Gooch tones and toon bands, and
 //!   the environment-mapped mirror, glossy and refraction models;
+//! - [`shadow`]: the visibility of each light at a point (`V`, scaling its direct term)
+//!   and a light's shadow-map settings;
 //! - [`environment`]: cube maps (OpenGL faces, seamless bilinear, mip chain), the Phong-lobe
 //!   pre-filter and the built-in procedural environment.
 //!
@@ -33,6 +35,7 @@ pub mod environment;
 pub mod light;
 pub mod material;
 pub mod reflection;
+pub mod shadow;
 pub mod surface;
 pub mod tonemap;
 
@@ -46,5 +49,6 @@ pub use reflection::{
     Glossy, Gooch, Mirror, PhongIllumination, Reflection, ReflectionModel, RefractOptions, Refraction,
     Specular, Terms, Toon, ToonSpecular, WithEnvironment,
 };
+pub use shadow::{Shadow, Unshadowed, Visibility};
 pub use surface::Surface;
 pub use tonemap::{Display, ToneMap};

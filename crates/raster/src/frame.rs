@@ -2,7 +2,8 @@
 //!
 //! A [`Frame`] validates the settings, the camera and the background once, and holds what
 //! every draw of the frame shares: the camera's matrices, the draw order (transparent objects
-//! last, back to front) and the scene's environment. The beauty image ([`crate::render`]),
+//! last, back to front), the scene's environment and the shadowed lights' maps (drawn once
+//! per frame, before any object). The beauty image ([`crate::render`]),
 //! the per-term images ([`crate::aov`]) and the extra passes ([`crate::passes`]) all draw
 //! through it, so they line up sample for sample and validate the same way.
 //!
@@ -13,6 +14,7 @@
 use crate::pipeline::{self, DrawParams, Progress};
 use crate::post::outline::OutlineScratch;
 use crate::shading::{Flat, Gouraud, PhongShading, ShadeContext};
+use crate::shadow::ShadowMaps;
 use crate::{Framebuffer, RenderSettings};
 use glam::{Mat4, Vec3};
 use illume_lighting::environment::Environment;
@@ -72,6 +74,8 @@ pub(crate) struct Frame<'a> {
     skybox: bool,
     /// The scene's environment, or the shared procedural one, when something uses it.
     environment: Option<Arc<Environment>>,
+    /// The shadowed lights' maps, drawn once per frame; `None` when no light casts shadows.
+    shadows: Option<Arc<ShadowMaps>>,
 }
 
 impl<'a> Frame<'a> {
@@ -92,6 +96,9 @@ impl<'a> Frame<'a> {
             || scene.objects.iter().any(|o| {
                 matches!(o.reflection, Reflection::Mirror(_) | Reflection::Glossy(_) | Reflection::Refract(_))
             });
+        ShadowMaps::validate(scene)?;
+        let shadows =
+            scene.lights.iter().any(|l| l.shadow().is_some()).then(|| Arc::new(ShadowMaps::build(scene)));
         Ok(Frame {
             scene,
             settings,
@@ -102,6 +109,7 @@ impl<'a> Frame<'a> {
             background,
             skybox: scene.background == Some(Background::Environment),
             environment: uses_environment.then(|| scene.environment_or_procedural()),
+            shadows,
         })
     }
 
@@ -224,6 +232,7 @@ impl<'a> Frame<'a> {
             ambient: self.scene.ambient,
             eye: self.camera.eye,
             mirroring: object.transform.is_mirroring(),
+            shadows: self.shadows.as_deref().filter(|_| object.receive_shadows),
         };
         match object.shading {
             ShadingModel::Flat => pipeline::draw(fb, &Flat { ctx }, params, progress),

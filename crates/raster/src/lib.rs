@@ -12,6 +12,8 @@
 //!   [`passes`] with other reflection models or shaders;
 //! - [`compare`]: PSNR, error and SSIM between two images, error heat maps;
 //! - [`background`]: the environment as a skybox behind the scene;
+//! - [`shadow`]: shadow maps (orthographic, perspective, cube) drawn by the same pipeline,
+//!   and the visibility V of each shadowed light;
 //! - [`post`]: outlines (silhouettes, creases, object borders) from a G-buffer drawn through
 //!   the same pipeline, before the resolve;
 //! - [`output`]: sRGB or linear PNG (8/16-bit) and float OpenEXR, written atomically.
@@ -46,6 +48,7 @@ pub mod pipeline;
 pub mod post;
 pub mod settings;
 pub mod shading;
+pub mod shadow;
 pub mod simd;
 
 pub use framebuffer::{Framebuffer, Image};

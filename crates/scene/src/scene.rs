@@ -63,6 +63,12 @@ pub struct Object {
     /// Draw outlines around this object in the scene's [`Outline`] style, whatever its
     /// reflection model (a [`Reflection::Cel`] object is outlined either way).
     pub outline: bool,
+    /// Whether it is drawn into the shadow maps of the lights that cast shadows (default
+    /// `true`).
+    pub cast_shadows: bool,
+    /// Whether the shadows of the lights that cast them fall on it (default `true`); `false`
+    /// lights it as if no light cast a shadow.
+    pub receive_shadows: bool,
 }
 
 impl Object {
@@ -77,6 +83,8 @@ impl Object {
             reflection: Reflection::default(),
             shading: ShadingModel::default(),
             outline: false,
+            cast_shadows: true,
+            receive_shadows: true,
         }
     }
 

@@ -3,7 +3,7 @@
 //! `l = -dir`, where `dir` is the direction in which the light travels. No falloff.
 
 use super::Incident;
-use crate::Rgb;
+use crate::{Rgb, Shadow};
 use glam::Vec3;
 use illume_lane::{Lane, Vector};
 
@@ -14,13 +14,15 @@ pub struct Directional {
     direction: Vec3,
     /// The light colour S (linear RGB, ≥ 0).
     pub color: Rgb,
+    /// Its shadow, if it casts one (see [`crate::shadow`]); `None` by default.
+    pub shadow: Option<Shadow>,
 }
 
 impl Directional {
     /// A directional light travelling along `direction` (normalized here; a zero vector
     /// becomes straight down, -y).
     pub fn new(direction: Vec3, color: Rgb) -> Directional {
-        Directional { direction: direction.try_normalize().unwrap_or(Vec3::NEG_Y), color }
+        Directional { direction: direction.try_normalize().unwrap_or(Vec3::NEG_Y), color, shadow: None }
     }
 
     /// Unit vector in which the light travels.

@@ -24,7 +24,7 @@ pub use directional::Directional;
 pub use point::Point;
 pub use spot::Spot;
 
-use crate::Rgb;
+use crate::{Rgb, Shadow};
 use glam::Vec3;
 use illume_lane::{Lane, Vector};
 
@@ -82,13 +82,17 @@ impl Light {
 
     /// Calls `f` with what each light delivers at `position`, for the lights that reach at
     /// least one lane, with the lanes they reach: the one loop over lights of the
-    /// reflection models.
+    /// reflection models. `f` also gets the light's index in `lights` (for its visibility).
     #[inline(always)]
-    pub fn each<L: Lane>(lights: &[Light], position: L::Vec3, mut f: impl FnMut(&Incident<L>, L::Mask)) {
-        for light in lights {
+    pub fn each<L: Lane>(
+        lights: &[Light],
+        position: L::Vec3,
+        mut f: impl FnMut(usize, &Incident<L>, L::Mask),
+    ) {
+        for (index, light) in lights.iter().enumerate() {
             let (incident, reaches) = light.reach::<L>(position);
             if L::any(reaches) {
-                f(&incident, reaches);
+                f(index, &incident, reaches);
             }
         }
     }
@@ -99,6 +103,24 @@ impl Light {
             Light::Directional(l) => l.color,
             Light::Point(l) => l.color,
             Light::Spot(l) => l.color,
+        }
+    }
+
+    /// Its shadow, if it casts one.
+    pub fn shadow(&self) -> Option<Shadow> {
+        match self {
+            Light::Directional(l) => l.shadow,
+            Light::Point(l) => l.shadow,
+            Light::Spot(l) => l.shadow,
+        }
+    }
+
+    /// The shadow it casts set to `shadow` (`None`: none).
+    pub fn set_shadow(&mut self, shadow: Option<Shadow>) {
+        match self {
+            Light::Directional(l) => l.shadow = shadow,
+            Light::Point(l) => l.shadow = shadow,
+            Light::Spot(l) => l.shadow = shadow,
         }
     }
 

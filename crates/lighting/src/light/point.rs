@@ -4,7 +4,7 @@
 //! attenuation is 1 by default (the lecture's model) and optionally one of [`Attenuation`]'s.
 
 use super::{direction_and_distance, Attenuation, Incident, Reach};
-use crate::Rgb;
+use crate::{Rgb, Shadow};
 use glam::Vec3;
 use illume_lane::Lane;
 
@@ -17,12 +17,14 @@ pub struct Point {
     pub color: Rgb,
     /// Falloff with distance; none by default.
     pub attenuation: Attenuation,
+    /// Its shadow, if it casts one (see [`crate::shadow`]); `None` by default.
+    pub shadow: Option<Shadow>,
 }
 
 impl Point {
     /// A point light with no attenuation.
     pub fn new(position: Vec3, color: Rgb) -> Point {
-        Point { position, color, attenuation: Attenuation::None }
+        Point { position, color, attenuation: Attenuation::None, shadow: None }
     }
 
     /// The light at each lane's `pos`, and where it reaches (not at the light's own position,

@@ -14,7 +14,7 @@
 //! Distance attenuation is as for point lights.
 
 use super::{direction_and_distance, one, Attenuation, Incident, Reach};
-use crate::Rgb;
+use crate::{Rgb, Shadow};
 use glam::Vec3;
 use illume_lane::{Lane, Vector};
 
@@ -37,6 +37,8 @@ pub struct Spot {
     outer: f32,
     /// θ_i in radians, if soft.
     inner: Option<f32>,
+    /// Its shadow, if it casts one (see [`crate::shadow`]); `None` by default.
+    pub shadow: Option<Shadow>,
 }
 
 impl Spot {
@@ -53,6 +55,7 @@ impl Spot {
             soft_scale: 0.0,
             outer: angle_rad,
             inner: None,
+            shadow: None,
         }
     }
 

@@ -30,8 +30,13 @@
 //! The optional highlight is the Phong illumination model's specular term, summed over the
 //! lights with their colours as usual; the model has no ambient term (k_cool is the unlit
 //! colour).
+//!
+//! **Shadows**: a light's visibility V scales its blend weight, `w_i → V·w_i`, and its
+//! highlight, keeping its luminance weight: a point in a light's shadow takes that light's
+//! share of the blend as unlit (k_cool), and a single light gives `w = V·(1 + n·l)/2`.
 
 use super::{ReflectionModel, Specular};
+use crate::shadow::Visibility;
 use crate::{Incident, Light, Material, Rgb, Surface};
 use illume_lane::{Lane, Vector};
 
@@ -112,16 +117,32 @@ impl ReflectionModel for Gooch {
     }
 
     /// One tone for all lights (their weights averaged by luminance, see the module doc),
-    /// plus each light's highlight.
+    /// plus each light's highlight; a light's visibility V scales its weight and its
+    /// highlight (a shadowed point is as unlit: its share of the blend goes to k_cool).
     #[inline(always)]
-    fn shade<L: Lane>(&self, material: &Material, surface: &Surface<L>, lights: &[Light], _: Rgb) -> Rgb<L> {
+    fn shade_visible<L: Lane, V: Visibility>(
+        &self,
+        material: &Material,
+        surface: &Surface<L>,
+        lights: &[Light],
+        _: Rgb,
+        visibility: &V,
+    ) -> Rgb<L> {
         let zero = L::splat(0.0);
         let (mut weighted, mut total, mut highlights) = (zero, zero, Rgb::black());
-        Light::each::<L>(lights, surface.position, |incident, reaches| {
+        Light::each::<L>(lights, surface.position, |index, incident, reaches| {
             let y = L::select(reaches, incident.color.luminance().max(zero), zero);
-            weighted = weighted + y * blend_weight(surface.normal.dot(incident.to_light));
+            let w = blend_weight(surface.normal.dot(incident.to_light));
+            let highlight = Rgb::select(reaches, self.highlight(material, surface, incident), Rgb::black());
             total = total + y;
-            highlights += Rgb::select(reaches, self.highlight(material, surface, incident), Rgb::black());
+            if V::NONE {
+                weighted = weighted + y * w;
+                highlights += highlight;
+            } else {
+                let v = visibility.visibility(index, surface, incident);
+                weighted = weighted + y * (w * v);
+                highlights += highlight * v;
+            }
         });
         let w = L::select(total.gt(zero), weighted / total, zero);
         self.tone(material.diffuse, w) + highlights

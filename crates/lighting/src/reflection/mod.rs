@@ -4,7 +4,9 @@
 //! light colour into one colour. The sum over lights lives here, once
 //! ([`ReflectionModel::shade`]'s default, through [`Light::each`]); a model only says what
 //! one light contributes ([`ReflectionModel::direct`]) and what the ambient term is
-//! ([`ReflectionModel::ambient`]).
+//! ([`ReflectionModel::ambient`]). Each light's direct term is scaled by its visibility
+//! ([`ReflectionModel::shade_visible`], [`crate::shadow`]); ambient and environment terms
+//! are not shadowed.
 //!
 //! Every model is written once over [`Lane`]s: `direct::<f32>` is one point, and
 //! `direct::<F32x8>` eight, the same code with the same bits per lane (see
@@ -31,6 +33,7 @@ pub use phong::{blinn_phong_lobe, lambert, phong_lobe, PhongIllumination, Specul
 pub use refract::{refract, schlick, RefractOptions, Refraction};
 pub use toon::{Toon, ToonSpecular, MAX_BANDS};
 
+use crate::shadow::{Unshadowed, Visibility};
 use crate::{Incident, Light, Material, Rgb, Surface};
 use illume_lane::Lane;
 
@@ -60,7 +63,8 @@ pub trait ReflectionModel: Send + Sync {
     }
 
     /// The colour at `surface` under `lights` and ambient light `s_ambient`:
-    /// `ambient + environment + Σ_lights direct`, the sum over the lights that reach.
+    /// `ambient + environment + Σ_lights direct`, the sum over the lights that reach, with
+    /// no shadows: [`ReflectionModel::shade_visible`] with [`Unshadowed`], the same code.
     #[inline(always)]
     fn shade<L: Lane>(
         &self,
@@ -69,10 +73,36 @@ pub trait ReflectionModel: Send + Sync {
         lights: &[Light],
         s_ambient: Rgb,
     ) -> Rgb<L> {
+        self.shade_visible(material, surface, lights, s_ambient, &Unshadowed)
+    }
+
+    /// The colour at `surface` under `lights`, each light's direct term scaled by its
+    /// visibility: `ambient + environment + Σ_lights V · direct` (see [`crate::shadow`]).
+    /// The one loop over lights; a model that combines its lights otherwise (Gooch)
+    /// overrides this method, not [`ReflectionModel::shade`].
+    #[inline(always)]
+    fn shade_visible<L: Lane, V: Visibility>(
+        &self,
+        material: &Material,
+        surface: &Surface<L>,
+        lights: &[Light],
+        s_ambient: Rgb,
+        visibility: &V,
+    ) -> Rgb<L> {
         let mut color = Rgb::uniform(self.ambient(material, s_ambient)) + self.environment(material, surface);
-        Light::each::<L>(lights, surface.position, |incident, reaches| {
-            let direct = self.direct(material, surface, incident);
-            // Where every lane is reached (always, for a directional light) the select is moot.
+        Light::each::<L>(lights, surface.position, |index, incident, reaches| {
+            if V::NONE {
+                let direct = self.direct(material, surface, incident);
+                // Where every lane is reached (always, for a directional light) the select is moot.
+                color += if L::all(reaches) { direct } else { Rgb::select(reaches, direct, Rgb::black()) };
+                return;
+            }
+            let v = visibility.visibility(index, surface, incident);
+            let reaches = L::and(reaches, v.gt(L::splat(0.0)));
+            if !L::any(reaches) {
+                return;
+            }
+            let direct = self.direct(material, surface, incident) * v;
             color += if L::all(reaches) { direct } else { Rgb::select(reaches, direct, Rgb::black()) };
         });
         color

@@ -18,6 +18,12 @@
 //! pixels for Phong, through [`LaneShader`]). Both are the same code, so they give the same
 //! colours, bit for bit.
 //!
+//! Shadows: each light's visibility V ([`crate::shadow`]) is evaluated where the reflection
+//! model is, so it follows the shading model: per pixel for Phong shading, per vertex for
+//! Gouraud (a shadow's edge is interpolated across the triangles, as the colours are), and
+//! once per triangle at the centroid for flat shading (a triangle is lit or shadowed as a
+//! whole, as its colour is one).
+//!
 //! Two-sided lighting: when the camera sees a triangle's back, the normal is flipped before
 //! lighting, so back faces are lit as the side they are.
 
@@ -29,6 +35,7 @@ pub use flat::Flat;
 pub use gouraud::{Gouraud, VertexColors};
 pub use phong::{PhongShading, PositionNormal};
 
+use crate::shadow::ShadowMaps;
 use crate::simd::Lane;
 use glam::Vec3;
 use illume_lighting::{Light, Material, ReflectionModel, Rgb, Surface};
@@ -48,6 +55,8 @@ pub struct ShadeContext<'a, R> {
     pub eye: Vec3,
     /// Whether the object's transform mirrors (its triangles' winding is reversed).
     pub mirroring: bool,
+    /// The lights' shadow maps, where the object receives shadows; `None`: unshadowed.
+    pub shadows: Option<&'a ShadowMaps>,
 }
 
 impl<R: ReflectionModel> ShadeContext<'_, R> {
@@ -56,7 +65,10 @@ impl<R: ReflectionModel> ShadeContext<'_, R> {
     #[inline(always)]
     pub fn shade<L: Lane>(&self, position: L::Vec3, normal: L::Vec3) -> Rgb<L> {
         let surface = Surface::seen_from(position, normal, self.eye);
-        self.model.shade(self.material, &surface, self.lights, self.ambient)
+        match self.shadows {
+            None => self.model.shade(self.material, &surface, self.lights, self.ambient),
+            Some(maps) => self.model.shade_visible(self.material, &surface, self.lights, self.ambient, maps),
+        }
     }
 }
 

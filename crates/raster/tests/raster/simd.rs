@@ -1,19 +1,23 @@
 //! One code, two widths: every reflection model under every shading model gives the same
 //! bits whether it is evaluated for one point (`f32`) or for eight (`F32x8`), and the
-//! renderer's fast path runs the model's own `ReflectionModel` code, custom models included.
+//! renderer's fast path runs the model's own `ReflectionModel` code, custom models included,
+//! with and without shadow maps.
 
 use super::*;
 use illume_lighting::environment::Environment;
+use illume_lighting::Shadow;
 use illume_lighting::{
     Attenuation, Directional, Glossy, Gooch, Incident, Lane, Mirror, Point, ReflectionModel, RefractOptions,
     Refraction, Spot, Surface, Toon, ToonSpecular, Vector,
 };
 use illume_raster::pipeline::{self, DrawParams, Progress};
 use illume_raster::shading::{Flat, Gouraud, LaneShader, PhongShading, PositionNormal, ShadeContext, Shader};
+use illume_raster::shadow::ShadowMaps;
 use illume_raster::simd::{F32x8, LANES};
 use illume_raster::Framebuffer;
 use illume_scene::builtin;
 use std::sync::atomic::{AtomicU64, Ordering};
+use std::sync::OnceLock;
 
 /// A small deterministic generator (xorshift64*), so that failures reproduce.
 struct Random(u64);
@@ -184,18 +188,49 @@ fn check_model<R: ReflectionModel>(name: &str, model: &R, rng: &mut Random) {
         ior: 1.1 + rng.unit(),
         ..Material::default()
     };
-    let ctx = || ShadeContext {
-        model,
-        material: &material,
-        lights: &lights,
-        ambient: Rgb::splat(0.1),
-        eye: cam.eye,
-        mirroring: false,
-    };
-    flat_faces(name, ctx(), rng);
-    gouraud_vertices(name, ctx(), rng);
-    phong_pixels(name, ctx(), rng);
-    phong_image(name, ctx(), &teapot, &cam);
+    let (shadowed, maps) = shadowed_lights();
+    for shadows in [None, Some(maps)] {
+        let ctx = || ShadeContext {
+            model,
+            material: &material,
+            lights: if shadows.is_some() { shadowed } else { &lights },
+            ambient: Rgb::splat(0.1),
+            eye: cam.eye,
+            mirroring: false,
+            shadows,
+        };
+        let name = &format!("{name}{}", if shadows.is_some() { ", shadowed" } else { "" });
+        flat_faces(name, ctx(), rng);
+        gouraud_vertices(name, ctx(), rng);
+        phong_pixels(name, ctx(), rng);
+        phong_image(name, ctx(), &teapot, &cam);
+    }
+}
+
+/// Every light of [`lights`] casting a shadow (hard and soft in turn), and their maps of the
+/// teapot over a floor, built once.
+fn shadowed_lights() -> (&'static [Light], &'static ShadowMaps) {
+    static MAPS: OnceLock<(Vec<Light>, ShadowMaps)> = OnceLock::new();
+    let (lights, maps) = MAPS.get_or_init(|| {
+        let mut lights = lights();
+        for (i, l) in lights.iter_mut().enumerate() {
+            let softness = [0.0, 1.5, 0.6][i % 3];
+            l.set_shadow(Some(Shadow { map_size: 64, softness, ..Shadow::default() }));
+        }
+        let floor_at = Transform::new(Mat4::from_scale(Vec3::splat(3.0))).expect("invertible");
+        let floor = Object::new("floor", builtin::plane(4), floor_at);
+        let teapot = Object::new("teapot", builtin::teapot(6), Transform::IDENTITY);
+        let scene = Scene { objects: vec![floor, teapot], lights: lights.clone(), ..Scene::default() };
+        let maps = ShadowMaps::build(&scene);
+        (lights, maps)
+    });
+    // The maps shadow something and light something, so that lanes of one batch differ in V:
+    // under the teapot in the sun's shadow, the floor's far corner lit.
+    let sun = maps.map(0).expect("the first light's map");
+    let l = -Vec3::new(-0.4, -1.0, -0.6).normalize();
+    assert_eq!(sun.visibility_at(Vec3::new(0.1, 0.0, 0.1), Vec3::Y, l), 0.0);
+    assert_eq!(sun.visibility_at(Vec3::new(-2.9, 0.0, 2.9), Vec3::Y, l), 1.0);
+    (lights, maps)
 }
 
 #[test]
