@@ -264,6 +264,16 @@ pub struct SceneArgs {
     /// Gooch, toon and cel: no highlight (Gooch's Phong highlight, toon's specular band).
     #[arg(long)]
     pub no_highlight: bool,
+    /// Every light casts shadows (shadow maps; see docs/scene-format.md for the defaults).
+    #[arg(long)]
+    pub shadows: bool,
+    /// Shadow map texels per side for every shadowed light (default 2048; 16 to 8192).
+    #[arg(long, value_name = "TEXELS")]
+    pub shadow_map_size: Option<u32>,
+    /// Shadow softness for every shadowed light: the filter radius in shadow-map texels,
+    /// 0 for hard shadows (default 1; at most 16).
+    #[arg(long, value_name = "TEXELS", allow_negative_numbers = true)]
+    pub shadow_softness: Option<f32>,
     /// Outline every object, whatever its reflection model (cel objects always are).
     #[arg(long)]
     pub outline: bool,

@@ -241,6 +241,36 @@ pub fn overrides(a: &SceneArgs) -> Result<Overrides, InputError> {
     })
 }
 
+/// `--shadows` (every light casts shadows, keeping a scene file's settings), then
+/// `--shadow-map-size` and `--shadow-softness` on every shadowed light.
+fn apply_shadows(scene: &mut Scene, a: &SceneArgs) -> Result<(), InputError> {
+    if a.shadows {
+        for l in &mut scene.lights {
+            l.set_shadow(Some(l.shadow().unwrap_or_default()));
+        }
+    }
+    let given = [
+        ("--shadow-map-size", a.shadow_map_size.is_some()),
+        ("--shadow-softness", a.shadow_softness.is_some()),
+    ];
+    if let Some((flag, _)) = given.iter().find(|(_, g)| *g) {
+        if !scene.lights.iter().any(|l| l.shadow().is_some()) {
+            return Err(InputError::at_key(*flag, "no light casts shadows: add --shadows"));
+        }
+    }
+    for l in &mut scene.lights {
+        let Some(mut shadow) = l.shadow() else { continue };
+        shadow.map_size = a.shadow_map_size.unwrap_or(shadow.map_size);
+        shadow.softness = a.shadow_softness.unwrap_or(shadow.softness);
+        match shadow.check() {
+            Err(("shadow_map_size", m)) => return Err(InputError::at_key("--shadow-map-size", m)),
+            Err(("shadow_softness", m)) => return Err(InputError::at_key("--shadow-softness", m)),
+            _ => l.set_shadow(Some(shadow)),
+        }
+    }
+    Ok(())
+}
+
 /// Applies the flags that override the scene: the environment, the background, vertex
 /// normals, and the [`overrides`] of its objects and outline style.
 pub fn apply_overrides(scene: &mut Scene, a: &SceneArgs) -> Result<(), InputError> {
@@ -301,6 +331,7 @@ pub fn apply_overrides(scene: &mut Scene, a: &SceneArgs) -> Result<(), InputErro
             ));
         }
     }
+    apply_shadows(scene, a)?;
     let style = [
         ("--outline-width", a.outline_width.is_some()),
         ("--outline-color", a.outline_color.is_some()),

@@ -9,7 +9,7 @@ use crate::normals;
 use crate::outline::Outline;
 use crate::transform::Transform;
 use glam::Vec3;
-use illume_lighting::{Directional, Environment, Light, Material, Point, Reflection, Rgb, Spot};
+use illume_lighting::{Directional, Environment, Light, Material, Point, Reflection, Rgb, Shadow, Spot};
 use std::path::PathBuf;
 use std::sync::Arc;
 
@@ -246,7 +246,8 @@ impl Scene {
     }
 
     /// The built-in showcase: the teapot on a plane, lit by a directional, a point and a
-    /// spot light, seen from the front and above.
+    /// spot light, seen from the front and above; the directional and the spot light cast
+    /// shadows.
     pub fn showcase() -> Scene {
         let teapot_mesh = builtin::by_name("teapot", Detail::Default).expect("the teapot is built in");
         let mut teapot = Object::new("teapot", teapot_mesh, Transform::IDENTITY);
@@ -267,15 +268,20 @@ impl Scene {
             shininess: 24.0,
             ..Material::default()
         };
+        // The key light and the spot cast shadows (at the default settings); the point light
+        // is a fill light and does not, as fill lights usually do not.
+        let shadow = Some(Shadow::default());
         let lights = vec![
-            Light::from(Directional::new(Vec3::new(-0.5, -1.0, -0.7), Rgb::new(0.6, 0.6, 0.56))),
+            Light::from(Directional::new(Vec3::new(-0.5, -1.0, -0.7), Rgb::new(0.6, 0.6, 0.56)))
+                .with_shadow(shadow),
             Light::from(Point::new(Vec3::new(2.5, 1.6, 1.8), Rgb::new(0.25, 0.32, 0.5))),
             Light::from(Spot::new(
                 Vec3::new(-1.6, 3.2, 1.4),
                 Vec3::new(1.6, -3.2, -1.4),
                 18.0_f32.to_radians(),
                 Rgb::new(0.75, 0.62, 0.4),
-            )),
+            ))
+            .with_shadow(shadow),
         ];
         Scene {
             objects: vec![floor, teapot],

@@ -124,6 +124,12 @@ impl Light {
         }
     }
 
+    /// The same light casting `shadow` (`None`: none).
+    pub fn with_shadow(mut self, shadow: Option<Shadow>) -> Light {
+        self.set_shadow(shadow);
+        self
+    }
+
     /// A short name of the light's type: `"directional"`, `"point"` or `"spot"`.
     pub fn kind(&self) -> &'static str {
         match self {

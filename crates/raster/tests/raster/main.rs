@@ -11,6 +11,7 @@ mod golden;
 mod npr;
 mod robustness;
 mod rules;
+mod shadow;
 mod simd;
 mod transparency;
 

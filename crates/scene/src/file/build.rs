@@ -12,7 +12,7 @@ use crate::overrides::{in_range, valid_color, Key, Overrides, ToonBands};
 use crate::scene::{Background, Object, RenderHints, Scene};
 use crate::transform::Transform;
 use glam::{Mat4, Vec3};
-use illume_lighting::{Attenuation, Directional, Display, Light, Point, Reflection, Rgb, Spot};
+use illume_lighting::{Attenuation, Directional, Display, Light, Point, Reflection, Rgb, Shadow, Spot};
 use std::ops::Range;
 use std::path::Path;
 
@@ -262,6 +262,49 @@ fn render(r: &S<RenderDef>, cx: &Ctx) -> Result<RenderHints, InputError> {
 }
 
 fn light(l: &S<LightDef>, key: &str, cx: &Ctx) -> Result<Light, InputError> {
+    let mut light = light_source(l, key, cx)?;
+    light.set_shadow(shadow(l.get_ref(), key, cx)?);
+    Ok(light)
+}
+
+/// The light's `shadows` and `shadow_*` keys: `None` without `shadows = true`.
+fn shadow(l: &LightDef, key: &str, cx: &Ctx) -> Result<Option<Shadow>, InputError> {
+    let k = |name: &str| format!("{key}.{name}");
+    if !l.shadows.as_ref().is_some_and(|s| *s.get_ref()) {
+        let what = "a light without shadows = true";
+        cx.not_for(&l.shadow_map_size, &k("shadow_map_size"), what)?;
+        cx.not_for(&l.shadow_softness, &k("shadow_softness"), what)?;
+        cx.not_for(&l.shadow_bias, &k("shadow_bias"), what)?;
+        cx.not_for(&l.shadow_normal_offset, &k("shadow_normal_offset"), what)?;
+        return Ok(None);
+    }
+    let mut shadow = Shadow::default();
+    if let Some(size) = &l.shadow_map_size {
+        shadow.map_size = *size.get_ref();
+        let (lo, hi) = (Shadow::MIN_MAP_SIZE, Shadow::MAX_MAP_SIZE);
+        if !(lo..=hi).contains(&shadow.map_size) {
+            return Err(cx.err(
+                size.span(),
+                &k("shadow_map_size"),
+                format!("must be in [{lo}, {hi}], not {}", size.get_ref()),
+            ));
+        }
+    }
+    if let Some(v) = &l.shadow_softness {
+        shadow.softness =
+            cx.ranged(v, &k("shadow_softness"), 0.0, Shadow::MAX_SOFTNESS, (false, false), " texels")?;
+    }
+    if let Some(v) = &l.shadow_bias {
+        shadow.depth_bias = cx.ranged(v, &k("shadow_bias"), 0.0, Shadow::MAX_BIAS, (false, false), "")?;
+    }
+    if let Some(v) = &l.shadow_normal_offset {
+        shadow.normal_offset =
+            cx.ranged(v, &k("shadow_normal_offset"), 0.0, Shadow::MAX_BIAS, (false, false), "")?;
+    }
+    Ok(Some(shadow))
+}
+
+fn light_source(l: &S<LightDef>, key: &str, cx: &Ctx) -> Result<Light, InputError> {
     let span = l.span();
     let l = l.get_ref();
     let kind = l.kind.get_ref().0;
@@ -529,6 +572,12 @@ fn object(o: &S<ObjectDef>, index: usize, cx: &Ctx) -> Result<Vec<Object>, Input
         }
         if let Some(outlined) = o.outline {
             obj.outline = outlined;
+        }
+        if let Some(cast) = o.cast_shadows {
+            obj.cast_shadows = cast;
+        }
+        if let Some(receive) = o.receive_shadows {
+            obj.receive_shadows = receive;
         }
         out.push(obj);
     }

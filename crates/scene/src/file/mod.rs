@@ -195,6 +195,21 @@ opacity = 0.5
 "#;
 
     #[test]
+    fn shadow_keys_are_read() {
+        let s = parse(
+            "[[light]]\ntype = \"spot\"\nposition = [0, 3, 0]\ndirection = [0, -1, 0]\nangle = 30\nshadows = true\nshadow_map_size = 512\nshadow_softness = 2.5\nshadow_bias = 0.25\nshadow_normal_offset = 2\n\n[[light]]\ntype = \"directional\"\ndirection = [0, -1, 0]\nshadows = true\n\n[[light]]\ntype = \"point\"\nposition = [0, 1, 0]\n\n[[object]]\nmesh = \"cube\"\ncast_shadows = false\nreceive_shadows = false\n\n[[object]]\nmesh = \"plane\"\n",
+        )
+        .unwrap();
+        let shadow =
+            illume_lighting::Shadow { map_size: 512, softness: 2.5, depth_bias: 0.25, normal_offset: 2.0 };
+        assert_eq!(s.lights[0].shadow(), Some(shadow));
+        assert_eq!(s.lights[1].shadow(), Some(illume_lighting::Shadow::default()));
+        assert_eq!(s.lights[2].shadow(), None);
+        assert!(!s.objects[0].cast_shadows && !s.objects[0].receive_shadows);
+        assert!(s.objects[1].cast_shadows && s.objects[1].receive_shadows);
+    }
+
+    #[test]
     fn every_key_is_read() {
         let s = parse(FULL).unwrap();
         assert_eq!(s.ambient, Rgb::new(0.1, 0.2, 0.3));
@@ -325,6 +340,11 @@ opacity = 0.5
             (format!("[render]\nbit_depth = 12\n{obj}"), 2, "render.bit_depth"),
             (format!("[render]\nexposure = 100\n{obj}"), 2, "render.exposure"),
             (format!("[render]\n\ntonemap = \"filmic\"\n{obj}"), 3, "render.tonemap"),
+            (format!("[[light]]\ntype = \"point\"\nposition = [0, 1, 0]\nshadows = true\nshadow_map_size = 8\n{obj}"), 5, "light[0].shadow_map_size"),
+            (format!("[[light]]\ntype = \"point\"\nposition = [0, 1, 0]\nshadows = true\nshadow_softness = -1\n{obj}"), 5, "light[0].shadow_softness"),
+            (format!("[[light]]\ntype = \"point\"\nposition = [0, 1, 0]\nshadows = true\nshadow_bias = 20\n{obj}"), 5, "light[0].shadow_bias"),
+            (format!("[[light]]\ntype = \"point\"\nposition = [0, 1, 0]\nshadow_softness = 2\n{obj}"), 4, "light[0].shadow_softness"),
+            (format!("[[light]]\ntype = \"point\"\nposition = [0, 1, 0]\nshadows = false\nshadow_map_size = 512\n{obj}"), 5, "light[0].shadow_map_size"),
             ("[[object]]\nmesh = \"nothing.obj\"\n".to_string(), 2, "object[0].mesh"),
             ("[[object]]\nmesh = \"hexagon\"\n".to_string(), 2, "object[0].mesh"),
         ] {

@@ -123,6 +123,16 @@ pub struct LightDef {
     pub inner_angle: Option<S<f32>>,
     /// Point, spot: falloff with distance.
     pub attenuation: Option<S<AttenuationDef>>,
+    /// Cast shadows (a shadow map per light).
+    pub shadows: Option<S<bool>>,
+    /// Shadow map texels per side (per cube face for a point light).
+    pub shadow_map_size: Option<S<u32>>,
+    /// Percentage-closer filtering radius in texels; 0 is hard.
+    pub shadow_softness: Option<S<f32>>,
+    /// Slope-scaled depth bias, in filter footprints.
+    pub shadow_bias: Option<S<f32>>,
+    /// Normal offset, in filter footprints.
+    pub shadow_normal_offset: Option<S<f32>>,
 }
 
 /// `light.attenuation.type`.
@@ -172,6 +182,10 @@ pub struct ObjectDef {
     pub material: Option<S<MaterialDef>>,
     /// Draw outlines around it.
     pub outline: Option<bool>,
+    /// Drawn into the shadow maps (default true).
+    pub cast_shadows: Option<bool>,
+    /// Shadows fall on it (default true).
+    pub receive_shadows: Option<bool>,
 }
 
 /// `object.transform`: translate / rotate / scale, or a matrix.

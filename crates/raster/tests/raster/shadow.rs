@@ -1,0 +1,262 @@
+//! Shadows against geometry: the shadow of a sphere is the analytic ellipse, a spot's shadow
+//! of a square has the projected corners, a point light in a closed box shadows nothing
+//! inside and everything outside, no acne at a grazing 80°, no light leaking under a cube
+//! resting on the floor, and the same bytes at any thread count.
+
+use super::*;
+use illume_lighting::{Directional, Point, Shadow, Spot};
+use illume_raster::output;
+use illume_raster::shadow::{ShadowMap, ShadowMaps};
+use illume_scene::builtin;
+
+fn at(translate: Vec3, scale: Vec3) -> Transform {
+    Transform::new(Mat4::from_scale_rotation_translation(scale, glam::Quat::IDENTITY, translate))
+        .expect("invertible")
+}
+
+/// A diffuse-only object of colour `c`.
+fn diffuse(mesh: Mesh, transform: Transform, c: Rgb) -> Object {
+    let m = Material { ambient: Rgb::BLACK, diffuse: c, specular: Rgb::BLACK, ..Material::default() };
+    object(mesh, transform, m, ShadingModel::Phong, Specular::Phong, Terms::ALL)
+}
+
+/// A red sphere that is never black (an ambient term, under a scene ambient of 0.1), so its
+/// unlit side is not taken for a shadow on the floor.
+fn red_sphere(segments: u32, center: Vec3, r: f32) -> Object {
+    let mut o = diffuse(
+        builtin::uv_sphere(segments, segments / 2),
+        at(center, Vec3::splat(r)),
+        Rgb::new(1.0, 0.0, 0.0),
+    );
+    o.material.ambient = Rgb::new(1.0, 0.0, 0.0);
+    o
+}
+
+fn hard() -> Option<Shadow> {
+    Some(Shadow { softness: 0.0, ..Shadow::default() })
+}
+
+/// The world size of one texel of an orthographic or perspective map at `p`: the distance
+/// between the points whose projections are one texel apart.
+fn texel_at(map: &ShadowMap, p: Vec3, along: Vec3) -> f32 {
+    let (_, x0, y0, _) = map.project(p).unwrap();
+    let (_, x1, y1, _) = map.project(p + along * 1e-3).unwrap();
+    1e-3 / ((x1 - x0).powi(2) + (y1 - y0).powi(2)).sqrt()
+}
+
+#[test]
+fn a_spheres_shadow_on_a_plane_is_the_analytic_ellipse() {
+    // A sphere of radius r at height h under a light tilted by β: the shadow is an ellipse
+    // with semi-axes r (across) and r / cos β (along the tilt), centred at (h·tan β, 0, 0).
+    let (r, h, beta) = (0.5f32, 1.5f32, 45f32.to_radians());
+    let direction = Vec3::new(beta.sin(), -beta.cos(), 0.0);
+    let sun = Light::from(Directional::new(direction, Rgb::WHITE)).with_shadow(hard());
+    let sphere = red_sphere(256, Vec3::new(0.0, h, 0.0), r);
+    let floor = diffuse(builtin::plane(4), at(Vec3::ZERO, Vec3::splat(4.0)), Rgb::new(0.0, 1.0, 0.0));
+    let center = h * beta.tan();
+    let (dist, fov) = (10.0f32, 14.0f32);
+    let cam = Camera {
+        eye: Vec3::new(center, dist, 0.0),
+        target: Vec3::new(center, 0.0, 0.0),
+        up: Vec3::NEG_Z,
+        fov_y_deg: fov,
+        near: 1.0,
+        far: 20.0,
+    };
+    let size = 256;
+    let img = draw(&scene(vec![sphere, floor], vec![sun], Rgb::splat(0.1), cam), size, size);
+    let lit = beta.cos();
+    let mut shadowed = 0;
+    for p in &img.pixels {
+        if p.r == 0.0 && p.g < 0.5 * lit {
+            shadowed += 1;
+        }
+    }
+    // The floor is parallel to the image plane: every pixel covers the same area.
+    let pixel = 2.0 * dist * (fov.to_radians() / 2.0).tan() / size as f32;
+    let ellipse = std::f32::consts::PI * r * (r / beta.cos()) / (pixel * pixel);
+    let error = (shadowed as f32 - ellipse).abs() / ellipse;
+    assert!(
+        error < 0.01,
+        "{shadowed} shadowed pixels, the ellipse covers {ellipse:.0}: {:.2} %",
+        error * 100.0
+    );
+}
+
+#[test]
+fn a_spots_shadow_of_a_square_has_the_projected_corners_within_a_texel() {
+    // A spot 4 above the floor, a square of half-size 0.5 at height 2: its shadow is the
+    // square of half-size 1 on the floor.
+    let spot = Light::from(Spot::new(Vec3::new(0.0, 4.0, 0.0), Vec3::NEG_Y, 35f32.to_radians(), Rgb::WHITE))
+        .with_shadow(hard());
+    let square = Object::new("square", builtin::plane(1), at(Vec3::new(0.0, 2.0, 0.0), Vec3::splat(0.5)));
+    let floor = Object::new("floor", builtin::plane(4), at(Vec3::ZERO, Vec3::splat(4.0)));
+    let s = scene(vec![square, floor], vec![spot], Rgb::BLACK, Camera::default());
+    let maps = ShadowMaps::build(&s);
+    let map = maps.map(0).expect("the spot's map");
+    for corner in [
+        Vec3::new(1.0, 0.0, 1.0),
+        Vec3::new(-1.0, 0.0, 1.0),
+        Vec3::new(1.0, 0.0, -1.0),
+        Vec3::new(-1.0, 0.0, -1.0),
+    ] {
+        let out = Vec3::new(corner.x, 0.0, corner.z).normalize();
+        let t = texel_at(map, corner, Vec3::X);
+        let v = |p: Vec3| map.visibility_at(p, Vec3::Y, (Vec3::new(0.0, 4.0, 0.0) - p).normalize());
+        // One texel inside the corner (diagonally) is in shadow, one texel outside is lit.
+        assert_eq!(v(corner - out * (t * 1.5)), 0.0, "inside {corner}");
+        assert_eq!(v(corner + out * (t * 1.5)), 1.0, "outside {corner}");
+    }
+    // The middle of each edge: inside in shadow, outside lit.
+    for edge in [Vec3::X, Vec3::NEG_X, Vec3::Z, Vec3::NEG_Z] {
+        let t = texel_at(map, edge, Vec3::X);
+        let v = |p: Vec3| map.visibility_at(p, Vec3::Y, (Vec3::new(0.0, 4.0, 0.0) - p).normalize());
+        assert_eq!(v(edge * (1.0 - 1.5 * t)), 0.0, "inside the edge at {edge}");
+        assert_eq!(v(edge * (1.0 + 1.5 * t)), 1.0, "outside the edge at {edge}");
+    }
+}
+
+#[test]
+fn a_point_light_in_a_closed_box_shadows_nothing_inside_and_everything_outside() {
+    let light = Vec3::new(0.3, 0.2, -0.1);
+    let lamp = Light::from(Point::new(light, Rgb::WHITE)).with_shadow(Some(Shadow::default()));
+    let bx = Object::new("box", builtin::cube(), at(Vec3::ZERO, Vec3::splat(2.0)));
+    let s = scene(vec![bx], vec![lamp], Rgb::BLACK, Camera::default());
+    let maps = ShadowMaps::build(&s);
+    let map = maps.map(0).expect("the point light's map");
+    let mut state = 0x2545_f491_u64;
+    let mut unit = || {
+        state ^= state << 13;
+        state ^= state >> 7;
+        state ^= state << 17;
+        (state >> 40) as f32 / (1u64 << 24) as f32
+    };
+    for _ in 0..2000 {
+        // A point on one of the box's inner walls, facing in.
+        let axis = (unit() * 3.0) as usize % 3;
+        let side = if unit() < 0.5 { -2.0 } else { 2.0 };
+        let mut p = Vec3::new(unit() * 3.98 - 1.99, unit() * 3.98 - 1.99, unit() * 3.98 - 1.99);
+        p[axis] = side;
+        let mut n = Vec3::ZERO;
+        n[axis] = -side.signum();
+        let l = (light - p).normalize();
+        assert_eq!(map.visibility_at(p, n, l), 1.0, "inside at {p}");
+        // A point outside the box, on a sphere of radius 6 around the light (its depth along
+        // its major axis, at least 6/√3, is beyond any wall's, at most 2.3).
+        let d = Vec3::new(unit() - 0.5, unit() - 0.5, unit() - 0.5).try_normalize().unwrap_or(Vec3::X);
+        let q = light + d * 6.0;
+        assert_eq!(map.visibility_at(q, -d, -d), 0.0, "outside at {q}");
+    }
+}
+
+#[test]
+fn no_acne_on_a_plane_lit_at_80_degrees() {
+    // A tilted plane under a light 80° from its normal: with shadows on, every pixel is the
+    // same as without (nothing in the scene shadows it), hard and soft, for each light type.
+    let tilt = Mat4::from_rotation_z(0.3) * Mat4::from_rotation_x(-0.2) * Mat4::from_scale(Vec3::splat(3.0));
+    let normal = (Mat4::from_rotation_z(0.3) * Mat4::from_rotation_x(-0.2)).transform_vector3(Vec3::Y);
+    let plane = diffuse(builtin::plane(8), Transform::new(tilt).unwrap(), Rgb::splat(0.8));
+    // A direction 80° from the normal.
+    let across = normal.cross(Vec3::Z).normalize();
+    let to_light = normal * 80f32.to_radians().cos() + across * 80f32.to_radians().sin();
+    let lights = [
+        Light::from(Directional::new(-to_light, Rgb::WHITE)),
+        Light::from(Point::new(to_light * 30.0, Rgb::WHITE)),
+        Light::from(Spot::new(to_light * 30.0, -to_light, 12f32.to_radians(), Rgb::WHITE)),
+    ];
+    let cam =
+        Camera { eye: normal * 6.0 + Vec3::new(0.5, 0.0, 0.5), target: Vec3::ZERO, ..Camera::default() };
+    for light in lights {
+        let plain = draw(&scene(vec![plane.clone()], vec![light], Rgb::BLACK, cam), 160, 120);
+        assert!(
+            plain.pixels.iter().filter(|p| p.g > 0.0).count() > 10_000,
+            "{} lights the plane",
+            light.kind()
+        );
+        for softness in [0.0, 1.0, 3.0] {
+            let shadowed = light.with_shadow(Some(Shadow { softness, ..Shadow::default() }));
+            let img = draw(&scene(vec![plane.clone()], vec![shadowed], Rgb::BLACK, cam), 160, 120);
+            let acne = img.pixels.iter().zip(&plain.pixels).filter(|(a, b)| a != b).count();
+            assert_eq!(acne, 0, "{} light, softness {softness}: {acne} mis-shadowed pixels", light.kind());
+        }
+    }
+}
+
+#[test]
+fn no_light_leaks_under_a_cube_resting_on_the_floor() {
+    // A cube [−1, 1]³ resting on the floor under a light 45° from vertical, travelling
+    // towards +x: the floor beyond the cube's +x face is in its shadow right from the face.
+    // The lit gap at the face is at most one shadow texel wide (its footprint on the floor).
+    let beta = 45f32.to_radians();
+    let direction = Vec3::new(beta.sin(), -beta.cos(), 0.0);
+    let cube = Object::new("cube", builtin::cube(), at(Vec3::new(0.0, 1.0, 0.0), Vec3::ONE));
+    let floor = Object::new("floor", builtin::plane(4), at(Vec3::ZERO, Vec3::splat(4.0)));
+    for softness in [0.0, 1.0] {
+        let sun = Light::from(Directional::new(direction, Rgb::WHITE))
+            .with_shadow(Some(Shadow { softness, ..Shadow::default() }));
+        let s = scene(vec![cube.clone(), floor.clone()], vec![sun], Rgb::BLACK, Camera::default());
+        let maps = ShadowMaps::build(&s);
+        let map = maps.map(0).expect("the sun's map");
+        let t = texel_at(map, Vec3::new(1.0, 0.0, 0.0), Vec3::X);
+        let v = |x: f32, z: f32| map.visibility_at(Vec3::new(x, 0.0, z), Vec3::Y, -direction);
+        for z in [-0.7, 0.0, 0.45] {
+            // The first x beyond the face where the floor is fully in shadow.
+            let first = (0..4000).map(|k| 1.0 + k as f32 * t / 64.0).find(|&x| v(x, z) == 0.0).unwrap();
+            let gap = first - 1.0;
+            // Softness widens the penumbra by its radius on either side of the edge.
+            let allowed = t * (1.0 + 2.0 * (softness + 1.0) * (softness > 0.0) as u8 as f32);
+            assert!(gap <= allowed, "softness {softness}, z {z}: lit gap {gap} beyond one texel {t}");
+            // And the shadow is the cube's: it ends 2·tan β beyond the face.
+            assert_eq!(v(1.0 + 2.0 * beta.tan() - 4.0 * t - softness * 2.0 * t, z), 0.0);
+            assert_eq!(v(1.0 + 2.0 * beta.tan() + 4.0 * t + softness * 2.0 * t, z), 1.0);
+        }
+    }
+}
+
+#[test]
+fn shadows_are_the_same_bytes_at_any_thread_count() {
+    let mut s = Scene::showcase();
+    s.lights[1].set_shadow(Some(Shadow { map_size: 256, softness: 2.0, ..Shadow::default() }));
+    s.lights.push(
+        Light::from(Spot::new(Vec3::new(0.0, 3.0, 0.0), Vec3::NEG_Y, 85f32.to_radians(), Rgb::splat(0.2)))
+            .with_shadow(hard()),
+    );
+    let settings = RenderSettings { width: 160, height: 120, samples: 4, ..RenderSettings::default() };
+    let bytes = |threads: usize| {
+        let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
+        let img = pool.install(|| render(&s, &settings).unwrap());
+        output::encode(&img, output::Format::Png8, output::Encoding::Srgb).unwrap()
+    };
+    let one = bytes(1);
+    for n in [2, 3, 8] {
+        assert!(one == bytes(n), "{n} threads differ from 1");
+    }
+}
+
+#[test]
+fn objects_opt_out_of_casting_and_receiving() {
+    let sun = Light::from(Directional::new(Vec3::new(0.8, -1.0, 0.0), Rgb::WHITE)).with_shadow(hard());
+    let cam = Camera { eye: Vec3::new(0.0, 8.0, 0.01), target: Vec3::ZERO, ..Camera::default() };
+    let sphere = diffuse(
+        builtin::uv_sphere(32, 16),
+        at(Vec3::new(0.0, 1.5, 0.0), Vec3::splat(0.5)),
+        Rgb::new(1.0, 0.0, 0.0),
+    );
+    let floor = diffuse(builtin::plane(4), at(Vec3::ZERO, Vec3::splat(4.0)), Rgb::new(0.0, 1.0, 0.0));
+    // Seen from above, the floor beyond the sphere's image is the same in each; count the
+    // shadowed floor pixels.
+    let count = |cast: bool, receive: bool| {
+        let mut sp = sphere.clone();
+        sp.cast_shadows = cast;
+        let mut fl = floor.clone();
+        fl.receive_shadows = receive;
+        // Ambient green: the floor in shadow is 0.1, the background 0.
+        fl.material.ambient = Rgb::new(0.0, 1.0, 0.0);
+        let img = draw(&scene(vec![sp, fl], vec![sun], Rgb::splat(0.1), cam), 64, 64);
+        img.pixels.iter().filter(|p| p.r == 0.0 && p.g > 0.0 && p.g < 0.5).count()
+    };
+    // The shadow falls beside the sphere's image; without casting or receiving there is none.
+    assert!(count(true, true) > 0);
+    assert_eq!(count(false, true), 0);
+    assert_eq!(count(true, false), 0);
+}
