@@ -130,6 +130,28 @@ fn refused(d: &Path, args: &[&str], needle: &str) {
 }
 
 #[test]
+fn shadows_flag_makes_every_light_cast_shadows() {
+    let d = tempdir("shadows");
+    let run = |extra: &[&str], out: &str| {
+        let mut args =
+            vec!["render", "-q", "--mesh", "teapot", "--width", "96", "--height", "72", "--out", out];
+        args.extend_from_slice(extra);
+        let o = illume(&args, &d);
+        assert!(o.status.success(), "{args:?}: {}", stderr(&o));
+        image::open(d.join(out)).unwrap().into_rgb8()
+    };
+    let plain = run(&[], "plain.png");
+    let shadowed = run(&["--shadows", "--shadow-map-size", "512", "--shadow-softness", "0"], "shadowed.png");
+    // The teapot shadows itself (its spout and handle, its lid's rim): darker, never lighter.
+    let mut darker = 0;
+    for (a, b) in plain.pixels().zip(shadowed.pixels()) {
+        assert!((0..3).all(|c| b[c] <= a[c]), "a shadow only takes light away");
+        darker += (a != b) as u32;
+    }
+    assert!(darker > 20, "{darker} pixels in shadow");
+}
+
+#[test]
 fn bad_input_is_refused_with_exit_code_2() {
     let d = tempdir("bad");
     fs::write(d.join("garbage.obj"), [0xff, 0xfe, 0x00, 0x13, 0x37, b'\n', b'f', b' ', b'x']).unwrap();
@@ -167,6 +189,9 @@ fn bad_input_is_refused_with_exit_code_2() {
     refused(&d, &["--eta", "-1"], "--eta");
     refused(&d, &["--ior", "1.5", "--eta", "0.7"], "--eta");
     refused(&d, &["--dispersion", "2", "--ior", "1.5"], "--dispersion");
+    refused(&d, &["--shadows", "--shadow-map-size", "8"], "--shadow-map-size");
+    refused(&d, &["--shadows", "--shadow-softness", "-1"], "--shadow-softness");
+    refused(&d, &["--mesh", "sphere", "--shadow-softness", "2"], "--shadows");
     // The llvmpipe comparison checks its reference and its flags before rendering anything.
     for (args, needle) in [
         (&["bench", "--vs-llvmpipe", "no-such-glref"][..], "no-such-glref"),

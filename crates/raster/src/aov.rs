@@ -10,6 +10,7 @@
 //! | `normal` | `(n + 1) / 2` of the world-space normal shaded (face normal for flat shading) | linear |
 //! | `depth` | `1 − (d − d_min) / (d_max − d_min)` of the eye distance d: near white, far black, background black | linear |
 //! | `n_dot_l` | n·l of the first light: grey `n·l` where positive, blue `−n·l` where the light is behind, black outside a spot's cone | linear |
+//! | `shadow` | the first light's visibility V (grey: 1 lit, 0 in shadow; 1 where it casts no shadow or the object receives none), black outside a spot's cone | linear |
 //!
 //! The four term AOVs are exact parts of the beauty image of objects lit by the Phong
 //! illumination model or an environment-mapped model (which adds its environment term to
@@ -26,6 +27,7 @@
 use crate::frame::{with_model, UseModel};
 use crate::passes::{render_each, render_with_model, render_with_shader, ObjectDraw};
 use crate::shading::{face_normal, Shader};
+use crate::shadow::ShadowMaps;
 use crate::simd::Lane;
 use crate::{Image, RenderSettings};
 use glam::Vec3;
@@ -52,6 +54,8 @@ pub enum Aov {
     Depth,
     /// n·l of the first light.
     NDotL,
+    /// The first light's visibility V.
+    Shadow,
 }
 
 /// Every AOV, in the order of the formula, then geometry: the names on the command line
@@ -81,6 +85,12 @@ pub const AOVS: &[Choice<Aov>] = &[
         doc: "n·l of the first light: grey where lit, blue where the light is behind.",
         value: Aov::NDotL,
     },
+    Choice {
+        name: "shadow",
+        aliases: &[],
+        doc: "The first light's visibility V: white where lit, black in its shadow.",
+        value: Aov::Shadow,
+    },
 ];
 
 impl Named for Aov {
@@ -97,7 +107,7 @@ impl Aov {
     /// Whether the image holds data rather than light, and is written without a transfer
     /// function (so that the stored value is the value).
     pub fn is_data(self) -> bool {
-        matches!(self, Aov::Normal | Aov::Depth | Aov::NDotL)
+        matches!(self, Aov::Normal | Aov::Depth | Aov::NDotL | Aov::Shadow)
     }
 }
 
@@ -139,6 +149,19 @@ pub fn render_aov(
         Aov::Normal => render_with_shader(scene, &data, |o, eye| Probe::new(o, NormalProbe, eye), progress)?,
         Aov::NDotL => {
             render_with_shader(scene, &data, |o, eye| Probe::new(o, NDotLProbe { light }, eye), progress)?
+        }
+        Aov::Shadow => {
+            let maps = ShadowMaps::build(scene);
+            render_with_shader(
+                scene,
+                &data,
+                |o, eye| {
+                    let maps =
+                        (o.receive_shadows && light.is_some_and(|l| l.shadow().is_some())).then_some(&maps);
+                    Probe::new(o, ShadowProbe { light, maps }, eye)
+                },
+                progress,
+            )?
         }
         Aov::Depth => {
             let img = render_with_shader(scene, &data, |o, eye| Probe::new(o, DepthProbe, eye), progress)?
@@ -269,6 +292,26 @@ impl ProbeKind for NDotLProbe {
     }
 }
 
+/// The visibility V of the first light (light 0) where it reaches, from `maps` (`None`: 1).
+#[derive(Clone, Copy, Debug)]
+pub struct ShadowProbe<'a> {
+    /// The light; `None` draws black.
+    pub light: Option<Light>,
+    /// The scene's shadow maps, where the object receives shadows.
+    pub maps: Option<&'a ShadowMaps>,
+}
+
+impl ProbeKind for ShadowProbe<'_> {
+    #[inline]
+    fn value(&self, p: Vec3, n: Vec3, _eye: Vec3) -> Rgb {
+        let Some(incident) = self.light.and_then(|l| l.incident(p)) else { return Rgb::BLACK };
+        match self.maps.and_then(|m| m.map(0)) {
+            Some(map) => Rgb::splat(map.visibility_at(p, n, incident.to_light)),
+            None => Rgb::WHITE,
+        }
+    }
+}
+
 /// The `n_dot_l` colour of a value: `(d, d, d)` for d ≥ 0, `(0, 0.35|d|, |d|)` below.
 #[inline]
 pub fn n_dot_l_color(d: f32) -> Rgb {
@@ -359,6 +402,7 @@ mod tests {
             Aov::Normal,
             Aov::Depth,
             Aov::NDotL,
+            Aov::Shadow,
         ]
         .map(|a| match a {
             Aov::Ambient
@@ -367,7 +411,8 @@ mod tests {
             | Aov::Environment
             | Aov::Normal
             | Aov::Depth
-            | Aov::NDotL => a,
+            | Aov::NDotL
+            | Aov::Shadow => a,
         });
         assert_eq!(AOVS.len(), all.len());
         for a in all {

@@ -260,3 +260,34 @@ fn objects_opt_out_of_casting_and_receiving() {
     assert_eq!(count(false, true), 0);
     assert_eq!(count(true, false), 0);
 }
+
+#[test]
+fn the_shadow_aov_is_the_first_lights_visibility() {
+    use illume_raster::aov::{render_aov, Aov};
+    let beta = 40f32.to_radians();
+    let sun = Light::from(Directional::new(Vec3::new(beta.sin(), -beta.cos(), 0.0), Rgb::WHITE))
+        .with_shadow(hard());
+    let sphere = red_sphere(48, Vec3::new(0.0, 1.2, 0.0), 0.5);
+    let mut floor = diffuse(builtin::plane(4), at(Vec3::ZERO, Vec3::splat(4.0)), Rgb::new(0.0, 1.0, 0.0));
+    floor.material.ambient = Rgb::new(0.0, 1.0, 0.0);
+    let cam = Camera { eye: Vec3::new(0.5, 6.0, 3.0), target: Vec3::new(0.5, 0.0, 0.0), ..Camera::default() };
+    let s = scene(vec![sphere, floor], vec![sun], Rgb::splat(0.1), cam);
+    let (w, h) = (96, 72);
+    let beauty = draw(&s, w, h);
+    let settings =
+        RenderSettings { width: w, height: h, samples: 1, background: Rgb::BLACK, cull_back_faces: false };
+    let v = render_aov(&s, &settings, Aov::Shadow, None).unwrap();
+    let lit = beta.cos();
+    let mut floor_pixels = [0, 0];
+    for (b, v) in beauty.pixels.iter().zip(&v.pixels) {
+        if b.r == 0.0 && b.g > 0.0 {
+            // The floor: the beauty is M_a · S_a + V · M_d · S · cos β (ambient unshadowed).
+            assert!((b.g - (0.1 + v.r * lit)).abs() < 1e-5, "beauty {b:?}, V {v:?}");
+            floor_pixels[(v.r == 0.0) as usize] += 1;
+        }
+    }
+    assert!(
+        floor_pixels[0] > 1000 && floor_pixels[1] > 100,
+        "lit and shadowed floor pixels: {floor_pixels:?}"
+    );
+}
