@@ -236,6 +236,7 @@ impl Viewer {
             scene = (*self.base).clone();
         }
         scene.lights = LightControl::lights(&self.lights);
+        self.overrides.apply_shadows(&mut scene.lights);
         scene
     }
 
@@ -822,6 +823,12 @@ impl Viewer {
 
             ui.separator();
             ui.label(format!("Lights ({}; F1–F9 switch)", self.lights.len()));
+            let all = self.lights.iter().all(|l| l.light.shadow().is_some());
+            let mut shadows = self.overrides.shadows.unwrap_or(all);
+            if ui.checkbox(&mut shadows, "shadows (every light)").changed() {
+                self.overrides.shadows = Some(shadows);
+                self.changed();
+            }
             let mut edited = false;
             for (i, l) in self.lights.iter_mut().enumerate() {
                 edited |= light_controls(ui, i, l);

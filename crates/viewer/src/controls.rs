@@ -55,6 +55,9 @@ pub struct Overrides {
     pub skybox: Option<bool>,
     /// The camera; `None` keeps the scene's (or its framing).
     pub camera: Option<Camera>,
+    /// Shadows: `Some(true)` makes every light cast one (a light's own settings kept, else
+    /// the defaults), `Some(false)` none; `None` keeps each light's own switch.
+    pub shadows: Option<bool>,
 }
 
 impl Overrides {
@@ -76,6 +79,17 @@ impl Overrides {
             scene.camera = Some(c);
         }
         Ok(())
+    }
+
+    /// Applies the shadow switch to `lights` (the lights the controls give).
+    pub fn apply_shadows(&self, lights: &mut [Light]) {
+        for l in lights {
+            match self.shadows {
+                Some(true) => l.set_shadow(Some(l.shadow().unwrap_or_default())),
+                Some(false) => l.set_shadow(None),
+                None => {}
+            }
+        }
     }
 }
 
@@ -136,6 +150,7 @@ impl LightControl {
         }
         self.angle_deg = if self.angle_deg.is_finite() { self.angle_deg.clamp(0.1, 179.9) } else { 30.0 };
         let color = Rgb::new(self.color[0], self.color[1], self.color[2]);
+        let shadow = self.light.shadow();
         self.light = match self.kind {
             LightKind::Directional => Light::from(Directional::new(self.direction, color)),
             LightKind::Point => {
@@ -161,7 +176,8 @@ impl LightControl {
                 }
                 Light::from(s)
             }
-        };
+        }
+        .with_shadow(shadow);
     }
 
     /// The lights that are on.
@@ -279,5 +295,27 @@ mod tests {
         let Light::Directional(d) = c.light else { panic!("now directional") };
         assert_eq!(d.direction(), Vec3::NEG_Y, "a zero direction points down");
         assert_eq!(d.color, Rgb::new(0.0, 0.0, 2.0), "colours made finite and ≥ 0");
+    }
+
+    #[test]
+    fn the_shadow_switch_and_edited_lights_keep_their_shadows() {
+        let scene = Scene::showcase();
+        let mut lights = scene.lights.clone();
+        let mut o = Overrides::default();
+        o.apply_shadows(&mut lights);
+        assert_eq!(lights, scene.lights, "untouched: each light's own switch");
+        o.shadows = Some(true);
+        o.apply_shadows(&mut lights);
+        assert!(lights.iter().all(|l| l.shadow().is_some()));
+        assert_eq!(lights[0].shadow(), scene.lights[0].shadow(), "a light's own settings kept");
+        o.shadows = Some(false);
+        o.apply_shadows(&mut lights);
+        assert!(lights.iter().all(|l| l.shadow().is_none()));
+        // An edited light keeps its shadow.
+        let mut c = LightControl::new(scene.lights[2]);
+        c.angle_deg = 10.0;
+        c.rebuild();
+        assert_eq!(c.light.shadow(), scene.lights[2].shadow());
+        assert!(c.light.shadow().is_some());
     }
 }
