@@ -181,6 +181,41 @@ fn standard_cases(suite: BenchSuite, base: RenderSettings, threads: Option<usize
                     threads,
                 });
             }
+            // Shadows at the default settings (2048 texels, softness 1): the key light
+            // alone, then three lights (the key, the fill and one more point light, each
+            // casting); against "phong" (the same lights unshadowed) and "phong, 3 lights".
+            // A canvas keeps its maps from frame to frame of a still scene, so after the
+            // warm-up these time the lookups; `--warmup 0 --frames 1` times a first frame,
+            // maps drawn included.
+            let shadowed = |s: &mut Scene, n: usize| {
+                for l in s.lights.iter_mut().take(n) {
+                    l.set_shadow(Some(illume_lighting::Shadow::default()));
+                }
+            };
+            cases.push(Case {
+                name: "phong, 1 shadowed light".into(),
+                mesh: "teapot".into(),
+                scene: phong(&|s| shadowed(s, 1)),
+                settings: hd,
+                threads,
+            });
+            cases.push(Case {
+                name: "phong, 3 lights".into(),
+                mesh: "teapot".into(),
+                scene: phong(&|s| s.lights = lights(3)),
+                settings: hd,
+                threads,
+            });
+            cases.push(Case {
+                name: "phong, 3 shadowed lights".into(),
+                mesh: "teapot".into(),
+                scene: phong(&|s| {
+                    s.lights = lights(3);
+                    shadowed(s, 3)
+                }),
+                settings: hd,
+                threads,
+            });
             cases.push(Case {
                 name: "phong, 8 lights".into(),
                 mesh: "teapot".into(),

@@ -14,7 +14,7 @@
 use crate::pipeline::{self, DrawParams, Progress};
 use crate::post::outline::OutlineScratch;
 use crate::shading::{Flat, Gouraud, PhongShading, ShadeContext};
-use crate::shadow::ShadowMaps;
+use crate::shadow::{ShadowCache, ShadowMaps};
 use crate::{Framebuffer, RenderSettings};
 use glam::{Mat4, Vec3};
 use illume_lighting::environment::Environment;
@@ -27,6 +27,8 @@ use std::sync::Arc;
 pub struct Canvas {
     pub(crate) fb: Framebuffer,
     pub(crate) outline: Option<Box<OutlineScratch>>,
+    /// The last frame's shadow maps, reused while lights and geometry stay the same.
+    pub(crate) shadows: ShadowCache,
 }
 
 impl Default for Canvas {
@@ -38,12 +40,17 @@ impl Default for Canvas {
 impl Canvas {
     /// An empty canvas; the first frame allocates it.
     pub fn new() -> Canvas {
-        Canvas { fb: Framebuffer::new(0, 0, Rgb::BLACK), outline: None }
+        Canvas { fb: Framebuffer::new(0, 0, Rgb::BLACK), outline: None, shadows: ShadowCache::default() }
     }
 
     /// The last frame's samples.
     pub fn framebuffer(&self) -> &Framebuffer {
         &self.fb
+    }
+
+    /// The shadow maps kept from the last frame.
+    pub fn shadow_cache(&self) -> &ShadowCache {
+        &self.shadows
     }
 
     /// The last frame's samples, without the scratch.
@@ -74,13 +81,24 @@ pub(crate) struct Frame<'a> {
     skybox: bool,
     /// The scene's environment, or the shared procedural one, when something uses it.
     environment: Option<Arc<Environment>>,
-    /// The shadowed lights' maps, drawn once per frame; `None` when no light casts shadows.
+    /// The shadowed lights' maps, drawn once per frame (or kept from the last frame of the
+    /// canvas); `None` when no light casts shadows.
     shadows: Option<Arc<ShadowMaps>>,
 }
 
 impl<'a> Frame<'a> {
-    /// Validates `settings`, the camera and the background.
+    /// Validates `settings`, the camera and the background; draws the shadow maps.
     pub fn new(scene: &'a Scene, settings: &'a RenderSettings) -> Result<Frame<'a>, InputError> {
+        Frame::new_cached(scene, settings, None)
+    }
+
+    /// [`Frame::new`], the shadow maps taken from `cache` when nothing they depend on has
+    /// changed since its last frame.
+    pub fn new_cached(
+        scene: &'a Scene,
+        settings: &'a RenderSettings,
+        cache: Option<&mut ShadowCache>,
+    ) -> Result<Frame<'a>, InputError> {
         settings.validate()?;
         let aspect = settings.width as f32 / settings.height as f32;
         let camera = scene.camera_or_framing(aspect);
@@ -97,8 +115,10 @@ impl<'a> Frame<'a> {
                 matches!(o.reflection, Reflection::Mirror(_) | Reflection::Glossy(_) | Reflection::Refract(_))
             });
         ShadowMaps::validate(scene)?;
-        let shadows =
-            scene.lights.iter().any(|l| l.shadow().is_some()).then(|| Arc::new(ShadowMaps::build(scene)));
+        let shadows = scene.lights.iter().any(|l| l.shadow().is_some()).then(|| match cache {
+            Some(cache) => cache.maps(scene),
+            None => Arc::new(ShadowMaps::build(scene)),
+        });
         Ok(Frame {
             scene,
             settings,

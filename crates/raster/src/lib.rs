@@ -114,7 +114,7 @@ pub fn render_samples_into(
     canvas: &mut Canvas,
     progress: Option<&(dyn Fn(u64, u64) + Sync)>,
 ) -> Result<(), InputError> {
-    let frame = Frame::new(scene, settings)?;
+    let frame = Frame::new_cached(scene, settings, Some(&mut canvas.shadows))?;
     let outlines = scene.objects.iter().any(|o| o.is_outlined());
     if outlines {
         validate_outlines(scene, settings)?;

@@ -250,6 +250,66 @@ impl ShadowMaps {
     }
 }
 
+/// What a frame's shadow maps depend on: the lights (with their shadow settings) and every
+/// object's mesh (by identity: the `Arc` is held, so it cannot be freed and reused),
+/// transform and shadow switches. Equal keys give the same maps, bit for bit.
+#[derive(Clone, Debug)]
+struct CacheKey {
+    lights: Vec<Light>,
+    objects: Vec<(std::sync::Arc<illume_scene::Mesh>, [f32; 16], bool)>,
+}
+
+impl CacheKey {
+    fn of(scene: &Scene) -> CacheKey {
+        CacheKey {
+            lights: scene.lights.clone(),
+            objects: scene
+                .objects
+                .iter()
+                .map(|o| (o.mesh.clone(), o.transform.world_from_object().to_cols_array(), o.cast_shadows))
+                .collect(),
+        }
+    }
+
+    fn matches(&self, scene: &Scene) -> bool {
+        self.lights == scene.lights
+            && self.objects.len() == scene.objects.len()
+            && self.objects.iter().zip(&scene.objects).all(|((mesh, m, cast), o)| {
+                std::sync::Arc::ptr_eq(mesh, &o.mesh)
+                    && *m == o.transform.world_from_object().to_cols_array()
+                    && *cast == o.cast_shadows
+            })
+    }
+}
+
+/// The last frame's shadow maps, kept (in a [`Canvas`](crate::Canvas)) and reused while
+/// neither the lights nor the geometry change: a viewer or a benchmark drawing frame after
+/// frame of a still scene draws its maps once.
+#[derive(Clone, Debug, Default)]
+pub struct ShadowCache {
+    last: Option<(CacheKey, std::sync::Arc<ShadowMaps>)>,
+}
+
+impl ShadowCache {
+    /// The maps of `scene`: the cached ones if nothing they depend on changed, else newly
+    /// built (and kept).
+    pub fn maps(&mut self, scene: &Scene) -> std::sync::Arc<ShadowMaps> {
+        if let Some((key, maps)) = &self.last {
+            if key.matches(scene) {
+                return maps.clone();
+            }
+        }
+        let maps = std::sync::Arc::new(ShadowMaps::build(scene));
+        self.last = Some((CacheKey::of(scene), maps.clone()));
+        maps
+    }
+
+    /// Whether `scene`'s maps would come from the cache.
+    pub fn is_current(&self, scene: &Scene) -> bool {
+        self.last.as_ref().is_some_and(|(key, _)| key.matches(scene))
+    }
+}
+
 /// Whether `light`'s map is a cube map.
 fn cube(light: &Light) -> bool {
     match light {

@@ -114,6 +114,9 @@ fn worker_loop(
     wake: &dyn Fn(),
 ) {
     let (lock, cv) = slot;
+    // Kept from job to job: the framebuffer, and the shadow maps while the scene's lights
+    // and geometry stay the same (an orbiting camera draws its maps once).
+    let mut canvas = illume_raster::Canvas::new();
     loop {
         let job = {
             let mut s = lock.lock().unwrap_or_else(|e| e.into_inner());
@@ -128,7 +131,10 @@ fn worker_loop(
             }
         };
         let start = Instant::now();
-        let render = || illume_raster::render(&job.scene, &job.settings);
+        let mut render = || {
+            illume_raster::render_samples_into(&job.scene, &job.settings, &mut canvas, None)
+                .map(|()| canvas.framebuffer().resolve(job.settings.grid()))
+        };
         let image = match pool {
             Some(p) => p.install(render),
             None => render(),

@@ -291,3 +291,33 @@ fn the_shadow_aov_is_the_first_lights_visibility() {
         "lit and shadowed floor pixels: {floor_pixels:?}"
     );
 }
+
+#[test]
+fn a_canvas_keeps_its_shadow_maps_while_lights_and_geometry_stay() {
+    use illume_raster::{render_into, Canvas, Image};
+    let mut s = Scene::showcase();
+    let settings = RenderSettings { width: 80, height: 60, samples: 1, ..RenderSettings::default() };
+    let mut canvas = Canvas::new();
+    let mut image = Image { width: 0, height: 0, pixels: vec![] };
+    render_into(&s, &settings, &mut canvas, &mut image).unwrap();
+    assert!(canvas.shadow_cache().is_current(&s));
+    let first = image.clone();
+    // A new camera keeps the maps; the image is what a fresh render gives.
+    s.camera = s.camera.map(|c| Camera { eye: c.eye + Vec3::new(0.5, 0.0, 0.0), ..c });
+    assert!(canvas.shadow_cache().is_current(&s));
+    render_into(&s, &settings, &mut canvas, &mut image).unwrap();
+    assert_eq!(image.pixels, render(&s, &settings).unwrap().pixels);
+    assert_ne!(image.pixels, first.pixels);
+    // A moved light or object does not.
+    let mut moved = s.clone();
+    let Light::Spot(spot) = &mut moved.lights[2] else { panic!("the showcase's third light is a spot") };
+    spot.position += Vec3::new(0.3, 0.0, 0.0);
+    assert!(!canvas.shadow_cache().is_current(&moved));
+    render_into(&moved, &settings, &mut canvas, &mut image).unwrap();
+    assert_eq!(image.pixels, render(&moved, &settings).unwrap().pixels);
+    let mut lifted = s.clone();
+    lifted.objects[1].transform = at(Vec3::new(0.0, 0.2, 0.0), Vec3::ONE);
+    assert!(!canvas.shadow_cache().is_current(&lifted));
+    render_into(&lifted, &settings, &mut canvas, &mut image).unwrap();
+    assert_eq!(image.pixels, render(&lifted, &settings).unwrap().pixels);
+}
