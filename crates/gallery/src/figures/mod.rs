@@ -8,6 +8,7 @@
 //! | Gooch, toon and cel | [`npr`] | Phong for reference, Gooch, toon, cel |
 //! | environment mapping | [`environment`] | a sphere: mirror, glossy at 3 levels, refraction at 3 ratios and with Fresnel; the teapot: mirror, glossy, refraction, glass |
 //! | flat / Gouraud / Phong, vertex normals, transforming normals | [`shading`] | whole and close-up; normals as lines; M vs (M^T)^-1 |
+//! | shading is not shadowing | [`shadows`] | directional, spot and point light: shading only, hard and soft shadows |
 //! | exposure and tone mapping | [`tonemap`] | one bright scene under each operator |
 //!
 //! Every panel is an ordinary illume render ([`illume_raster::render`], per-term
@@ -20,6 +21,7 @@ pub mod lights;
 pub mod npr;
 pub mod phong;
 pub mod shading;
+pub mod shadows;
 pub mod tonemap;
 
 use crate::{FigureSpec, Options, Panel};
@@ -29,7 +31,7 @@ use illume_raster::{passes, Image, RenderSettings};
 use illume_scene::{Camera, InputError, Scene};
 
 /// Every figure, in the lecture's order.
-pub const ALL: [FigureSpec; 14] = [
+pub const ALL: [FigureSpec; 15] = [
     color::COLOR_MULTIPLICATION,
     lights::LIGHT_SOURCES,
     lights::SPOT_ANGLE,
@@ -43,6 +45,7 @@ pub const ALL: [FigureSpec; 14] = [
     shading::SHADING_MODELS,
     shading::VERTEX_NORMALS,
     shading::TRANSFORMING_NORMALS,
+    shadows::SHADOWS,
     tonemap::TONE_MAPPING,
 ];
 
