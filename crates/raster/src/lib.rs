@@ -12,6 +12,8 @@
 //!   [`passes`] with other reflection models or shaders;
 //! - [`compare`]: PSNR, error and SSIM between two images, error heat maps;
 //! - [`background`]: the environment as a skybox behind the scene;
+//! - [`shadow`]: shadow maps (orthographic, perspective, cube) drawn by the same pipeline,
+//!   and the visibility V of each shadowed light;
 //! - [`post`]: outlines (silhouettes, creases, object borders) from a G-buffer drawn through
 //!   the same pipeline, before the resolve;
 //! - [`output`]: sRGB or linear PNG (8/16-bit) and float OpenEXR, written atomically.
@@ -46,6 +48,7 @@ pub mod pipeline;
 pub mod post;
 pub mod settings;
 pub mod shading;
+pub mod shadow;
 pub mod simd;
 
 pub use framebuffer::{Framebuffer, Image};
@@ -111,7 +114,7 @@ pub fn render_samples_into(
     canvas: &mut Canvas,
     progress: Option<&(dyn Fn(u64, u64) + Sync)>,
 ) -> Result<(), InputError> {
-    let frame = Frame::new(scene, settings)?;
+    let frame = Frame::new_cached(scene, settings, Some(&mut canvas.shadows))?;
     let outlines = scene.objects.iter().any(|o| o.is_outlined());
     if outlines {
         validate_outlines(&frame)?;

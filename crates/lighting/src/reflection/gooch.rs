@@ -35,8 +35,13 @@
 //! (A luminance-weighted mean of every light's w, this model's former rule, left a sphere
 //! under a key, a fill and a spot almost entirely warm: the fill from the other side pulls
 //! the cool side up, which defeats the model.)
+//!
+//! **Shadows**: the key light's visibility V scales its blend weight, `w → V·w`, so a point
+//! in the key light's shadow takes the unlit tone (k_cool), and every light's visibility
+//! scales its highlight.
 
 use super::{ReflectionModel, Specular};
+use crate::shadow::Visibility;
 use crate::{Incident, Light, Material, Rgb, Surface};
 use illume_lane::{Lane, Vector};
 
@@ -116,19 +121,37 @@ impl ReflectionModel for Gooch {
         self.tone(material.diffuse, w) + self.highlight(material, surface, light)
     }
 
-    /// The tone of the key light (the first; see the module doc), plus every light's
-    /// highlight.
+    /// The tone of the key light (the first; see the module doc), scaled by its visibility,
+    /// plus every light's highlight, scaled by its own.
     #[inline(always)]
-    fn shade<L: Lane>(&self, material: &Material, surface: &Surface<L>, lights: &[Light], _: Rgb) -> Rgb<L> {
+    fn shade_visible<L: Lane, V: Visibility>(
+        &self,
+        material: &Material,
+        surface: &Surface<L>,
+        lights: &[Light],
+        _: Rgb,
+        visibility: &V,
+    ) -> Rgb<L> {
         let zero = L::splat(0.0);
         let Some((key, others)) = lights.split_first() else {
             return self.tone(material.diffuse, zero);
         };
         let (incident, reaches) = key.reach::<L>(surface.position);
-        let w = L::select(reaches, blend_weight(surface.normal.dot(incident.to_light)), zero);
+        let mut w = L::select(reaches, blend_weight(surface.normal.dot(incident.to_light)), zero);
         let mut highlights = Rgb::select(reaches, self.highlight(material, surface, &incident), Rgb::black());
-        Light::each::<L>(others, surface.position, |incident, reaches| {
-            highlights += Rgb::select(reaches, self.highlight(material, surface, incident), Rgb::black());
+        if !V::NONE && L::any(reaches) {
+            let v = visibility.visibility(0, surface, &incident);
+            w = w * v;
+            highlights *= v;
+        }
+        // The other lights are numbered from 1 in the scene's list.
+        Light::each::<L>(others, surface.position, |index, incident, reaches| {
+            let highlight = Rgb::select(reaches, self.highlight(material, surface, incident), Rgb::black());
+            highlights += if V::NONE {
+                highlight
+            } else {
+                highlight * visibility.visibility(index + 1, surface, incident)
+            };
         });
         self.tone(material.diffuse, w) + highlights
     }

@@ -121,6 +121,7 @@ fn the_vertex_stage_per_batch_gives_the_image_of_the_vertex_stage_of_the_whole_m
         ambient: Rgb::splat(0.1),
         eye: cam.eye,
         mirroring: false,
+        shadows: None,
     };
     let progress = Progress::new(0, None);
     let batched = |f: &dyn Fn(&mut Framebuffer)| {
