@@ -19,13 +19,13 @@ pub struct UnclampedLambert;
 
 impl ReflectionModel for UnclampedLambert {
     #[inline]
-    fn ambient(&self, material: &Material, s_ambient: Rgb) -> Rgb {
-        material.ambient * s_ambient
+    fn ambient<L: Lane>(&self, material: &Material<L>, s_ambient: Rgb) -> Rgb<L> {
+        material.ambient * Rgb::uniform(s_ambient)
     }
 
     #[inline(always)]
-    fn direct<L: Lane>(&self, material: &Material, surface: &Surface<L>, light: &Incident<L>) -> Rgb<L> {
-        Rgb::uniform(material.diffuse) * light.color * surface.normal.dot(light.to_light)
+    fn direct<L: Lane>(&self, material: &Material<L>, surface: &Surface<L>, light: &Incident<L>) -> Rgb<L> {
+        material.diffuse * light.color * surface.normal.dot(light.to_light)
     }
 }
 

@@ -34,6 +34,7 @@ pub mod light;
 pub mod material;
 pub mod reflection;
 pub mod surface;
+pub mod texture;
 pub mod tonemap;
 
 pub use color::Rgb;
@@ -47,4 +48,5 @@ pub use reflection::{
     Specular, Terms, Toon, ToonSpecular, WithEnvironment,
 };
 pub use surface::Surface;
+pub use texture::{Maps, Texture};
 pub use tonemap::{Display, ToneMap};

@@ -2,21 +2,34 @@
 //! parameters of the environment-mapped models and of transparency.
 
 use crate::Rgb;
+use illume_lane::Lane;
 
 /// The surface's reflectances, one material colour M per term, the specular exponent, and
 /// the parameters of the environment-mapped models (glossiness, index of refraction) and of
 /// transparency (opacity).
+///
+/// `Material<L>` holds the colours per lane of `L` (a texture changes them from point to
+/// point: see [`crate::texture`]); the numbers are one per material. `Material` (of `f32`)
+/// is what scenes and loaders hold; [`Material::uniform`] gives it to every lane.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Material {
+pub struct Material<L = f32> {
     /// M_a: reflects the ambient light, `ambient = M_a * S_ambient`. Linear RGB, ≥ 0.
-    pub ambient: Rgb,
+    pub ambient: Rgb<L>,
     /// M_d: Lambertian reflectance, `diffuse = M_d * S · max(0, n·l)`. Linear RGB, ≥ 0.
-    pub diffuse: Rgb,
+    pub diffuse: Rgb<L>,
     /// M_s: specular reflectance, `specular = M_s * S · (v·r)^p`. Also the weight of the
     /// environment seen by the environment-mapped models. Linear RGB, ≥ 0.
-    pub specular: Rgb,
+    pub specular: Rgb<L>,
     /// p: the specular exponent; large is shiny, small is dull. ≥ 0.
     pub shininess: f32,
+    /// Whether the lights' highlight is normalised: the direct specular term's material
+    /// colour is then `N·M_s`, with the lobe's normalisation N
+    /// ([`Specular::normalization`](crate::Specular::normalization): `(p + 2)/2` for Phong,
+    /// `(p + 8)/8` for Blinn-Phong), so that a wide (rough) lobe is dim and a narrow (smooth)
+    /// one bright, each reflecting about the same light. The environment keeps the weight
+    /// M_s. `false` for the lecture's materials (its formula exactly, `N = 1`); the glTF
+    /// loader sets it.
+    pub normalized: bool,
     /// g: how sharp the glossy environment reflection is, in [0, 1]: 1 is the sharpest
     /// pre-filtered level (cos^16384 lobe), 0 the widest (cos^1); the lobe exponent is
     /// `n = 4^(7g)` (see `environment::prefilter`).
@@ -31,7 +44,7 @@ pub struct Material {
 
 impl Material {
     /// A material whose ambient and diffuse colours are `color`, with a white specular
-    /// reflectance of 0.5, p = 32, glossiness 0.75, the index of refraction of glass (1.5)
+    /// reflectance of 0.5, p = 32, no highlight normalisation, glossiness 0.75, the index of refraction of glass (1.5)
     /// and full opacity.
     pub fn new(color: Rgb) -> Material {
         Material {
@@ -39,9 +52,42 @@ impl Material {
             diffuse: color,
             specular: Rgb::splat(0.5),
             shininess: 32.0,
+            normalized: false,
             glossiness: 0.75,
             ior: 1.5,
             opacity: 1.0,
+        }
+    }
+}
+
+impl<L: Lane> Material<L> {
+    /// `m` in every lane.
+    #[inline(always)]
+    pub fn uniform(m: &Material) -> Material<L> {
+        Material {
+            ambient: Rgb::uniform(m.ambient),
+            diffuse: Rgb::uniform(m.diffuse),
+            specular: Rgb::uniform(m.specular),
+            shininess: m.shininess,
+            normalized: m.normalized,
+            glossiness: m.glossiness,
+            ior: m.ior,
+            opacity: m.opacity,
+        }
+    }
+
+    /// The material of lane `i`.
+    #[inline(always)]
+    pub fn lane(&self, i: usize) -> Material {
+        Material {
+            ambient: self.ambient.lane(i),
+            diffuse: self.diffuse.lane(i),
+            specular: self.specular.lane(i),
+            shininess: self.shininess,
+            normalized: self.normalized,
+            glossiness: self.glossiness,
+            ior: self.ior,
+            opacity: self.opacity,
         }
     }
 }

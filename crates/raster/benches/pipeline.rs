@@ -97,6 +97,7 @@ impl Fixture {
             ambient: self.scene.ambient,
             eye: self.eye,
             mirroring: false,
+            maps: None,
         }
     }
 

@@ -191,17 +191,22 @@ impl<R: ReflectionModel> ReflectionModel for EnvironmentOnly<'_, R> {
     const BATCHED: bool = R::BATCHED;
 
     #[inline]
-    fn ambient(&self, _material: &Material, _s_ambient: Rgb) -> Rgb {
-        Rgb::BLACK
-    }
-
-    #[inline(always)]
-    fn direct<L: Lane>(&self, _material: &Material, _surface: &Surface<L>, _light: &Incident<L>) -> Rgb<L> {
+    fn ambient<L: Lane>(&self, _material: &Material<L>, _s_ambient: Rgb) -> Rgb<L> {
         Rgb::black()
     }
 
     #[inline(always)]
-    fn environment<L: Lane>(&self, material: &Material, surface: &Surface<L>) -> Rgb<L> {
+    fn direct<L: Lane>(
+        &self,
+        _material: &Material<L>,
+        _surface: &Surface<L>,
+        _light: &Incident<L>,
+    ) -> Rgb<L> {
+        Rgb::black()
+    }
+
+    #[inline(always)]
+    fn environment<L: Lane>(&self, material: &Material<L>, surface: &Surface<L>) -> Rgb<L> {
         self.0.environment(material, surface)
     }
 }

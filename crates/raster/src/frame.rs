@@ -12,7 +12,7 @@
 
 use crate::pipeline::{self, DrawParams, Progress};
 use crate::post::outline::OutlineScratch;
-use crate::shading::{Flat, Gouraud, PhongShading, ShadeContext};
+use crate::shading::{Flat, Gouraud, PhongShading, PhongTextured, ShadeContext};
 use crate::{Framebuffer, RenderSettings};
 use glam::{Mat4, Vec3};
 use illume_lighting::environment::Environment;
@@ -224,7 +224,21 @@ impl<'a> Frame<'a> {
             ambient: self.scene.ambient,
             eye: self.camera.eye,
             mirroring: object.transform.is_mirroring(),
+            maps: (!object.maps.is_empty()).then_some(&object.maps),
         };
+        // A textured object under Phong shading samples its textures per pixel, at the level
+        // of the pixel's footprint.
+        let texels = object.maps.base_color.as_ref().map(|t| t.size());
+        if let (ShadingModel::Phong, Some((tw, th))) = (object.shading, texels) {
+            let texels = glam::Vec2::new(tw as f32, th as f32);
+            let shader = PhongTextured::new(ctx, self.clip_from_world, fb.width, fb.height, texels);
+            if R::BATCHED {
+                pipeline::draw_lanes(fb, &shader, params, progress)
+            } else {
+                pipeline::draw(fb, &shader, params, progress)
+            }
+            return;
+        }
         match object.shading {
             ShadingModel::Flat => pipeline::draw(fb, &Flat { ctx }, params, progress),
             ShadingModel::Gouraud => {

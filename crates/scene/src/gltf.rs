@@ -11,11 +11,15 @@
 //!   is zero), `TEXCOORD_0` (flipped to OBJ's convention, `v = 1 − v_glTF`), indices
 //!   (`u8`/`u16`/`u32`, or none). glTF's counter-clockwise front faces are illume's.
 //! - **Materials** (pbrMetallicRoughness factors; textures are not read), mapped to the
-//!   Phong illumination model with base colour `C`, metallic `m` and roughness `r`:
-//!   `M_a = C`, `M_d = C·(1 − m)`, `M_s = 0.04·(1 − m) + C·m` (the usual reflectance at
-//!   normal incidence), and the exponent `p = 2/α² − 2` with `α = max(r², 0.01)` (the
-//!   Blinn-Phong exponent whose lobe matches a microfacet distribution of roughness α; r = 1
-//!   gives p = 0, r = 0.5 gives p = 30, r = 0.2 gives p ≈ 1250, r = 0 gives p = 19 998).
+//!   Phong illumination model with the Blinn-Phong lobe by [`metallic_roughness`], with
+//!   base colour `C`, metallic `m` and roughness `r`: `M_a = C`, `M_d = C·(1 − m)`,
+//!   `M_s = 0.04·(1 − m) + C·m` (the usual reflectance at normal incidence), the exponent
+//!   `p = 2/α² − 2` with `α = max(r², 0.01)` (the Blinn-Phong exponent whose lobe matches a
+//!   microfacet distribution of roughness α; r = 1 gives p = 0, r = 0.5 gives p = 30,
+//!   r = 0.2 gives p ≈ 1250, r = 0 gives p = 19 998), a normalised highlight
+//!   ([`Material::normalized`]: `N·M_s` with `N = (p + 8)/8`, so a rough surface is dull and
+//!   a smooth one has a small bright highlight) and the glossiness whose environment lobe
+//!   matches p ([`glossiness_from_shininess`]). docs/scene-format.md has the table.
 //!   The base colour's alpha is the opacity α in `BLEND` mode (1 otherwise);
 //!   `KHR_materials_ior` gives the index of refraction (default 1.5, glTF's too). A primitive without a material gets
 //!   glTF's default (white, m = 1, r = 1).
@@ -53,7 +57,9 @@ use ::gltf::mesh::Mode;
 use ::gltf::Semantic;
 use base64::Engine as _;
 use glam::{Mat4, Vec2, Vec3};
-use illume_lighting::{Attenuation, Directional, Light, Material, Point, Rgb, Spot};
+use illume_lighting::{
+    Attenuation, Directional, Light, Material, PhongIllumination, Point, Reflection, Rgb, Specular, Spot,
+};
 use std::path::Path;
 
 /// Reads the glTF (`.gltf`) or binary glTF (`.glb`) file at `path`; buffers in other files
@@ -121,6 +127,11 @@ pub fn parse_gltf(bytes: &[u8], path: &Path) -> Result<Imported, InputError> {
             let name = if count == 1 { base } else { format!("{base}.{}", prim.index()) };
             let mut object = Object::new(name, m, Transform::IDENTITY);
             object.material = material(&prim.material());
+            // The exponent from roughness is Blinn-Phong's (module docs).
+            object.reflection = Reflection::Phong(PhongIllumination {
+                specular: Specular::BlinnPhong,
+                ..PhongIllumination::default()
+            });
             prims.push(object);
         }
         meshes.push(prims);
@@ -438,25 +449,49 @@ fn material(m: &::gltf::Material) -> Material {
     let [r, g, b, a] = pbr.base_color_factor().map(|x| if x.is_finite() { x.clamp(0.0, 1.0) } else { 1.0 });
     let metallic = finite_or(pbr.metallic_factor(), 1.0).clamp(0.0, 1.0);
     let roughness = finite_or(pbr.roughness_factor(), 1.0).clamp(0.0, 1.0);
-    let base = Rgb::new(r, g, b);
-    let defaults = Material::default();
     Material {
-        ambient: base,
-        diffuse: base * (1.0 - metallic),
-        specular: Rgb::splat(0.04 * (1.0 - metallic)) + base * metallic,
-        shininess: shininess_from_roughness(roughness),
         // glTF's default index of refraction is 1.5, as ours.
         ior: m.ior().filter(|x| x.is_finite() && *x > 0.0).unwrap_or(1.5),
         // Alpha is opacity only in blend mode; opaque and masked materials draw opaque.
         opacity: if m.alpha_mode() == ::gltf::material::AlphaMode::Blend { a } else { 1.0 },
-        ..defaults
+        ..metallic_roughness(Rgb::new(r, g, b), metallic, roughness)
     }
 }
 
-/// The Phong exponent for glTF roughness `r` in [0, 1]: `p = 2/α² − 2`, `α = max(r², 0.01)`.
+/// The lecture's material for glTF's metallic-roughness material with base colour `base`
+/// (linear), `metallic` and `roughness` in [0, 1] (the table in the module docs and in
+/// docs/scene-format.md): `M_a = C`, `M_d = C·(1 − m)`, `M_s = 0.04·(1 − m) + C·m`,
+/// p from [`shininess_from_roughness`], a [normalised](Material::normalized) highlight, and
+/// the glossiness whose pre-filtered environment lobe matches p
+/// ([`glossiness_from_shininess`]).
+pub fn metallic_roughness(base: Rgb, metallic: f32, roughness: f32) -> Material {
+    let p = shininess_from_roughness(roughness);
+    Material {
+        ambient: base,
+        diffuse: base * (1.0 - metallic),
+        specular: Rgb::splat(0.04 * (1.0 - metallic)) + base * metallic,
+        shininess: p,
+        normalized: true,
+        glossiness: glossiness_from_shininess(p),
+        ..Material::default()
+    }
+}
+
+/// The Blinn-Phong exponent for glTF roughness `r` in [0, 1]: `p = 2/α² − 2`,
+/// `α = max(r², 0.01)`: the exponent whose `(n·h)^p` lobe has the shape of the Beckmann
+/// microfacet distribution of roughness α (Walter et al. 2007), α being glTF's `r²`.
 pub fn shininess_from_roughness(r: f32) -> f32 {
     let alpha = (r * r).max(0.01);
     2.0 / (alpha * alpha) - 2.0
+}
+
+/// The glossiness g whose pre-filtered environment lobe `cos^n` around the reflected
+/// direction, `n = 4^(7g)`, matches the Blinn-Phong exponent p: a `(n·h)^p` lobe is about a
+/// `(v·r)^(p/4)` one (the halfway angle is half the angle to the mirror direction), so
+/// `g = log₄(max(p/4, 1))/7`, in [0, 1]: r = 1 (p = 0) is the widest level, r ≤ 0.2 nearly
+/// the sharpest.
+pub fn glossiness_from_shininess(p: f32) -> f32 {
+    ((p / 4.0).max(1.0).log2() / 2.0 / 7.0).clamp(0.0, 1.0)
 }
 
 fn finite_or(x: f32, default: f32) -> f32 {

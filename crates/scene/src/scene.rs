@@ -9,7 +9,7 @@ use crate::normals;
 use crate::outline::Outline;
 use crate::transform::Transform;
 use glam::Vec3;
-use illume_lighting::{Directional, Environment, Light, Material, Point, Reflection, Rgb, Spot};
+use illume_lighting::{Directional, Environment, Light, Maps, Material, Point, Reflection, Rgb, Spot};
 use std::path::PathBuf;
 use std::sync::Arc;
 
@@ -56,6 +56,9 @@ pub struct Object {
     pub transform: Transform,
     /// Material colours and exponent.
     pub material: Material,
+    /// The material's textures (none by default): what of `material` varies over the
+    /// surface, sampled at the mesh's texture coordinates.
+    pub maps: Maps,
     /// How light is reflected.
     pub reflection: Reflection,
     /// When the reflection model is evaluated.
@@ -74,6 +77,7 @@ impl Object {
             mesh: Arc::new(normals::ensure_normals(mesh)),
             transform,
             material: Material::default(),
+            maps: Maps::default(),
             reflection: Reflection::default(),
             shading: ShadingModel::default(),
             outline: false,

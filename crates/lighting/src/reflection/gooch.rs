@@ -61,25 +61,30 @@ impl Default for Gooch {
 impl Gooch {
     /// k_cool = (0, 0, b) + α·k_d.
     #[inline]
-    pub fn k_cool(&self, kd: Rgb) -> Rgb {
-        Rgb::new(0.0, 0.0, self.blue) + kd * self.alpha
+    pub fn k_cool<L: Lane>(&self, kd: Rgb<L>) -> Rgb<L> {
+        Rgb::uniform(Rgb::new(0.0, 0.0, self.blue)) + kd * L::splat(self.alpha)
     }
 
     /// k_warm = (y, y, 0) + β·k_d.
     #[inline]
-    pub fn k_warm(&self, kd: Rgb) -> Rgb {
-        Rgb::new(self.yellow, self.yellow, 0.0) + kd * self.beta
+    pub fn k_warm<L: Lane>(&self, kd: Rgb<L>) -> Rgb<L> {
+        Rgb::uniform(Rgb::new(self.yellow, self.yellow, 0.0)) + kd * L::splat(self.beta)
     }
 
     /// The tone for blend weight `w` ∈ [0, 1]: `w·k_warm + (1 − w)·k_cool`.
     #[inline(always)]
-    pub fn tone<L: Lane>(&self, kd: Rgb, w: L) -> Rgb<L> {
-        Rgb::uniform(self.k_cool(kd)).lerp(Rgb::uniform(self.k_warm(kd)), w)
+    pub fn tone<L: Lane>(&self, kd: Rgb<L>, w: L) -> Rgb<L> {
+        self.k_cool(kd).lerp(self.k_warm(kd), w)
     }
 
     /// The highlight one light adds (zero where n·l ≤ 0 or without a highlight).
     #[inline(always)]
-    fn highlight<L: Lane>(&self, material: &Material, surface: &Surface<L>, light: &Incident<L>) -> Rgb<L> {
+    fn highlight<L: Lane>(
+        &self,
+        material: &Material<L>,
+        surface: &Surface<L>,
+        light: &Incident<L>,
+    ) -> Rgb<L> {
         let Some(lobe) = self.highlight else { return Rgb::black() };
         let n_dot_l = surface.normal.dot(light.to_light);
         let lit = n_dot_l.gt(L::splat(0.0));
@@ -87,7 +92,7 @@ impl Gooch {
             return Rgb::black();
         }
         let s = lobe.lobe(surface, light.to_light, n_dot_l, material.shininess);
-        Rgb::select(lit, Rgb::uniform(material.specular) * light.color * s, Rgb::black())
+        Rgb::select(lit, material.specular * light.color * s, Rgb::black())
     }
 }
 
@@ -100,13 +105,13 @@ pub fn blend_weight<L: Lane>(n_dot_l: L) -> L {
 impl ReflectionModel for Gooch {
     /// None: k_cool is the colour a point gets without light.
     #[inline]
-    fn ambient(&self, _material: &Material, _s_ambient: Rgb) -> Rgb {
-        Rgb::BLACK
+    fn ambient<L: Lane>(&self, _material: &Material<L>, _s_ambient: Rgb) -> Rgb<L> {
+        Rgb::black()
     }
 
     /// The colour under this light alone: the tone for its n·l and its highlight.
     #[inline(always)]
-    fn direct<L: Lane>(&self, material: &Material, surface: &Surface<L>, light: &Incident<L>) -> Rgb<L> {
+    fn direct<L: Lane>(&self, material: &Material<L>, surface: &Surface<L>, light: &Incident<L>) -> Rgb<L> {
         let w = blend_weight(surface.normal.dot(light.to_light));
         self.tone(material.diffuse, w) + self.highlight(material, surface, light)
     }
@@ -114,7 +119,13 @@ impl ReflectionModel for Gooch {
     /// One tone for all lights (their weights averaged by luminance, see the module doc),
     /// plus each light's highlight.
     #[inline(always)]
-    fn shade<L: Lane>(&self, material: &Material, surface: &Surface<L>, lights: &[Light], _: Rgb) -> Rgb<L> {
+    fn shade<L: Lane>(
+        &self,
+        material: &Material<L>,
+        surface: &Surface<L>,
+        lights: &[Light],
+        _: Rgb,
+    ) -> Rgb<L> {
         let zero = L::splat(0.0);
         let (mut weighted, mut total, mut highlights) = (zero, zero, Rgb::black());
         Light::each::<L>(lights, surface.position, |incident, reaches| {

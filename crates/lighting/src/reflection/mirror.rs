@@ -60,9 +60,9 @@ impl<E: Lookup> WithEnvironment for Reflected<E> {
 
     /// `M_s * L(R)`, `R = reflect(−v, n)` per lane; the lookups point by point.
     #[inline(always)]
-    fn environment_term<L: Lane>(&self, material: &Material, surface: &Surface<L>) -> Rgb<L> {
+    fn environment_term<L: Lane>(&self, material: &Material<L>, surface: &Surface<L>) -> Rgb<L> {
         let r = reflect(-surface.to_eye, surface.normal);
-        Rgb::uniform(material.specular) * Rgb::from_fn(|k| self.env.lookup(r.lane(k), material))
+        material.specular * Rgb::from_fn(|k| self.env.lookup(r.lane(k), &material.lane(k)))
     }
 }
 

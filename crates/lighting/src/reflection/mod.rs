@@ -44,18 +44,17 @@ pub trait ReflectionModel: Send + Sync {
     /// per lane) may say `false`.
     const BATCHED: bool = true;
 
-    /// The ambient term for the global ambient light colour `s_ambient` (the same at every
-    /// point).
-    fn ambient(&self, material: &Material, s_ambient: Rgb) -> Rgb;
+    /// The ambient term for the global ambient light colour `s_ambient`.
+    fn ambient<L: Lane>(&self, material: &Material<L>, s_ambient: Rgb) -> Rgb<L>;
 
     /// What one light contributes at each lane's surface point (where it reaches; the
     /// caller discards the other lanes).
-    fn direct<L: Lane>(&self, material: &Material, surface: &Surface<L>, light: &Incident<L>) -> Rgb<L>;
+    fn direct<L: Lane>(&self, material: &Material<L>, surface: &Surface<L>, light: &Incident<L>) -> Rgb<L>;
 
     /// What the environment contributes at the surface points (the environment-mapped
     /// models); none by default.
     #[inline(always)]
-    fn environment<L: Lane>(&self, _material: &Material, _surface: &Surface<L>) -> Rgb<L> {
+    fn environment<L: Lane>(&self, _material: &Material<L>, _surface: &Surface<L>) -> Rgb<L> {
         Rgb::black()
     }
 
@@ -64,12 +63,12 @@ pub trait ReflectionModel: Send + Sync {
     #[inline(always)]
     fn shade<L: Lane>(
         &self,
-        material: &Material,
+        material: &Material<L>,
         surface: &Surface<L>,
         lights: &[Light],
         s_ambient: Rgb,
     ) -> Rgb<L> {
-        let mut color = Rgb::uniform(self.ambient(material, s_ambient)) + self.environment(material, surface);
+        let mut color = self.ambient(material, s_ambient) + self.environment(material, surface);
         Light::each::<L>(lights, surface.position, |incident, reaches| {
             let direct = self.direct(material, surface, incident);
             // Where every lane is reached (always, for a directional light) the select is moot.
@@ -87,22 +86,22 @@ pub trait WithEnvironment: Send + Sync {
     fn phong(&self) -> &PhongIllumination;
 
     /// What the environment contributes at the surface points.
-    fn environment_term<L: Lane>(&self, material: &Material, surface: &Surface<L>) -> Rgb<L>;
+    fn environment_term<L: Lane>(&self, material: &Material<L>, surface: &Surface<L>) -> Rgb<L>;
 }
 
 impl<T: WithEnvironment> ReflectionModel for T {
     #[inline]
-    fn ambient(&self, material: &Material, s_ambient: Rgb) -> Rgb {
+    fn ambient<L: Lane>(&self, material: &Material<L>, s_ambient: Rgb) -> Rgb<L> {
         self.phong().ambient(material, s_ambient)
     }
 
     #[inline(always)]
-    fn direct<L: Lane>(&self, material: &Material, surface: &Surface<L>, light: &Incident<L>) -> Rgb<L> {
+    fn direct<L: Lane>(&self, material: &Material<L>, surface: &Surface<L>, light: &Incident<L>) -> Rgb<L> {
         self.phong().direct(material, surface, light)
     }
 
     #[inline(always)]
-    fn environment<L: Lane>(&self, material: &Material, surface: &Surface<L>) -> Rgb<L> {
+    fn environment<L: Lane>(&self, material: &Material<L>, surface: &Surface<L>) -> Rgb<L> {
         self.environment_term(material, surface)
     }
 }

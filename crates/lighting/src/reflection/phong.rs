@@ -8,6 +8,10 @@
 //!          = M_s * S · max(0, n·h)^p,  h = (l + v) / |l + v|      (Blinn-Phong)
 //! ```
 //!
+//! A [normalised](Material::normalized) material (glTF's) puts `N·M_s` in place of M_s in
+//! the specular term, with the lobe's normalisation N ([`Specular::normalization`]); the
+//! lecture's materials are not normalised, and the formula is exactly as above.
+//!
 //! with n the unit normal, l the unit direction to the light, v the unit direction to the
 //! eye, S the light colour, M_* the material colours and p the specular exponent. Where
 //! n·l ≤ 0 the surface faces away from the light and gets neither diffuse nor specular: a
@@ -83,6 +87,22 @@ pub fn blinn_phong_lobe<L: Lane>(surface: &Surface<L>, to_light: L::Vec3, p: f32
 }
 
 impl Specular {
+    /// The lobe's normalisation N for exponent p: the factor that makes the light a lobe
+    /// reflects, `∫ N·lobe · cos θ_v dω_v` over the hemisphere, the same `π` (a white
+    /// Lambertian's) for every p at normal incidence (exactly for Phong, about for
+    /// Blinn-Phong), so that widening the lobe spreads the
+    /// highlight rather than adding light. Phong `(v·r)^p`: `∫ cos^p σ cos θ dω = 2π/(p + 2)`
+    /// around the normal, N = `(p + 2)/2`; Blinn-Phong `(n·h)^p`: the usual `(p + 8)/8`
+    /// (the `(p + 8)/(8π)` of the normalised Blinn-Phong BRDF, its `1/π` in S as for glTF's
+    /// lights). Both are 1 at p = 0.
+    #[inline]
+    pub fn normalization(self, p: f32) -> f32 {
+        match self {
+            Specular::Phong => (p + 2.0) / 2.0,
+            Specular::BlinnPhong => (p + 8.0) / 8.0,
+        }
+    }
+
     /// This lobe for the light direction `to_light` (with `n_dot_l` = n·l) and exponent `p`.
     #[inline(always)]
     pub fn lobe<L: Lane>(self, surface: &Surface<L>, to_light: L::Vec3, n_dot_l: L, p: f32) -> L {
@@ -95,16 +115,16 @@ impl Specular {
 
 impl ReflectionModel for PhongIllumination {
     #[inline]
-    fn ambient(&self, material: &Material, s_ambient: Rgb) -> Rgb {
+    fn ambient<L: Lane>(&self, material: &Material<L>, s_ambient: Rgb) -> Rgb<L> {
         if self.terms.ambient {
-            material.ambient * s_ambient
+            material.ambient * Rgb::uniform(s_ambient)
         } else {
-            Rgb::BLACK
+            Rgb::black()
         }
     }
 
     #[inline(always)]
-    fn direct<L: Lane>(&self, material: &Material, surface: &Surface<L>, light: &Incident<L>) -> Rgb<L> {
+    fn direct<L: Lane>(&self, material: &Material<L>, surface: &Surface<L>, light: &Incident<L>) -> Rgb<L> {
         let n_dot_l = surface.normal.dot(light.to_light);
         let lit = n_dot_l.gt(L::splat(0.0));
         if !L::any(lit) {
@@ -112,11 +132,16 @@ impl ReflectionModel for PhongIllumination {
         }
         let mut c = Rgb::black();
         if self.terms.diffuse {
-            c += Rgb::uniform(material.diffuse) * light.color * lambert(n_dot_l);
+            c += material.diffuse * light.color * lambert(n_dot_l);
         }
         if self.terms.specular {
             let lobe = self.specular.lobe(surface, light.to_light, n_dot_l, material.shininess);
-            c += Rgb::uniform(material.specular) * light.color * lobe;
+            let m_s = if material.normalized {
+                material.specular * L::splat(self.specular.normalization(material.shininess))
+            } else {
+                material.specular
+            };
+            c += m_s * light.color * lobe;
         }
         Rgb::select(lit, c, Rgb::black())
     }
@@ -202,6 +227,31 @@ mod tests {
         // Blinn-Phong: h bisects l and v, at -5° from n.
         let got_b = blinn_phong_lobe::<f32>(&surf, l, 20.0);
         assert!((got_b - 5f32.to_radians().cos().powf(20.0)).abs() < 1e-5);
+    }
+
+    #[test]
+    fn a_normalised_highlight_is_n_times_the_lecture_s_and_the_peak_grows_with_p() {
+        let s = Rgb::new(1.0, 0.9, 0.8);
+        let light = Incident { to_light: Vec3::Z, color: s, distance: 1.0 };
+        let surf = facing(Vec3::Z, Vec3::Z);
+        let only_specular = Terms { ambient: false, diffuse: false, specular: true };
+        let phong: fn(f32) -> f32 = |p| (p + 2.0) / 2.0;
+        let blinn: fn(f32) -> f32 = |p| (p + 8.0) / 8.0;
+        for (spec, n) in [(Specular::Phong, phong), (Specular::BlinnPhong, blinn)] {
+            let model = PhongIllumination { specular: spec, terms: only_specular };
+            let mut last = 0.0;
+            for p in [0.0, 1.0, 30.0, 1250.0] {
+                let plain = Material { shininess: p, ..mat() };
+                let normalized = Material { normalized: true, ..plain };
+                // Head-on: the lobe is 1, the plain term M_s * S, the normalised N·M_s * S.
+                assert_eq!(model.direct(&plain, &surf, &light), plain.specular * s);
+                let got = model.direct(&normalized, &surf, &light);
+                assert_eq!(got, plain.specular * n(p) * s, "{spec:?} p = {p}");
+                assert!(got.r > last || p == 0.0, "the peak grows with p");
+                last = got.r;
+            }
+            assert_eq!(spec.normalization(0.0), 1.0);
+        }
     }
 
     #[test]

@@ -128,8 +128,8 @@ impl WithEnvironment for Refraction<'_> {
 
     /// Point by point: refraction is all lookups (one to four per point) and branches.
     #[inline(always)]
-    fn environment_term<L: Lane>(&self, material: &Material, surface: &Surface<L>) -> Rgb<L> {
-        Rgb::from_fn(|k| self.environment_at(material, &surface.lane(k)))
+    fn environment_term<L: Lane>(&self, material: &Material<L>, surface: &Surface<L>) -> Rgb<L> {
+        Rgb::from_fn(|k| self.environment_at(&material.lane(k), &surface.lane(k)))
     }
 }
 

@@ -170,7 +170,7 @@ impl Toon {
     #[inline(always)]
     fn specular_weight<L: Lane>(
         &self,
-        material: &Material,
+        material: &Material<L>,
         surface: &Surface<L>,
         light: &Incident<L>,
         n_dot_l: L,
@@ -194,16 +194,16 @@ impl Toon {
 impl ReflectionModel for Toon {
     /// `M_a * S_ambient`, as in the Phong illumination model: the unlit band's colour.
     #[inline]
-    fn ambient(&self, material: &Material, s_ambient: Rgb) -> Rgb {
-        material.ambient * s_ambient
+    fn ambient<L: Lane>(&self, material: &Material<L>, s_ambient: Rgb) -> Rgb<L> {
+        material.ambient * Rgb::uniform(s_ambient)
     }
 
     #[inline(always)]
-    fn direct<L: Lane>(&self, material: &Material, surface: &Surface<L>, light: &Incident<L>) -> Rgb<L> {
+    fn direct<L: Lane>(&self, material: &Material<L>, surface: &Surface<L>, light: &Incident<L>) -> Rgb<L> {
         let n_dot_l = surface.normal.dot(light.to_light);
-        let diffuse = Rgb::uniform(material.diffuse) * light.color * self.level(n_dot_l);
+        let diffuse = material.diffuse * light.color * self.level(n_dot_l);
         let spec = self.specular_weight(material, surface, light, n_dot_l);
-        let with_band = diffuse + Rgb::uniform(material.specular) * light.color * spec;
+        let with_band = diffuse + material.specular * light.color * spec;
         Rgb::select(spec.gt(L::splat(0.0)), with_band, diffuse)
     }
 }

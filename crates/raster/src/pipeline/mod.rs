@@ -244,7 +244,7 @@ impl<S: LaneShader> Stages<'_, S> {
     ) {
         let shader = self.shader;
         self.for_tiles(fb, chunks, progress, |tile, index| {
-            let mut sink = Packed::new(opacity);
+            let mut sink = Packed::<S::Attributes>::new(opacity);
             raster_tile(shader, tile, index, chunks, opacity, &mut sink)
         });
     }

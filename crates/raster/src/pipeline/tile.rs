@@ -7,7 +7,7 @@ use super::edges::Edges;
 use super::reference::{depth_and_weights, for_each_covered, write};
 use super::setup::Setup;
 use crate::framebuffer::{Samples, Tile};
-use crate::shading::{LaneShader, Shader, ATTRIBUTES};
+use crate::shading::{Attributes, LaneShader, Shader};
 use crate::simd::{F32x8, I32x8, LANES};
 use illume_lighting::Rgb;
 
@@ -51,31 +51,29 @@ impl<S: Shader> Sink<S> for PerPixel {
 /// For [`LaneShader`]s: the attributes are interpolated eight pixels at a time, the pixels
 /// that passed are packed (from any number of triangles) into full lanes, and shaded
 /// [`LANES`] at a time; colours are written in the order the pixels arrived.
-pub(super) struct Packed {
-    pub(super) attrs: [[f32; LANES]; ATTRIBUTES],
+pub(super) struct Packed<A: Attributes> {
+    pub(super) attrs: A::Packed,
     pub(super) at: [usize; LANES],
     pub(super) len: usize,
     pub(super) opacity: f32,
 }
 
-impl Packed {
+impl<A: Attributes> Packed<A> {
     /// An empty sink for a draw with `opacity`.
-    pub(super) fn new(opacity: f32) -> Packed {
-        Packed { attrs: [[0.0; LANES]; ATTRIBUTES], at: [0; LANES], len: 0, opacity }
+    pub(super) fn new(opacity: f32) -> Packed<A> {
+        Packed { attrs: A::empty(), at: [0; LANES], len: 0, opacity }
     }
 
     #[inline(always)]
-    fn push_lane<S: LaneShader>(
+    fn push_lane<S: LaneShader<Attributes = A>>(
         &mut self,
         shader: &S,
-        a: &[[f32; LANES]; ATTRIBUTES],
+        a: &A::Packed,
         k: usize,
         at: usize,
         color: &mut [Rgb],
     ) {
-        for (dst, src) in self.attrs.iter_mut().zip(a) {
-            dst[self.len] = src[k];
-        }
+        A::copy_lane(&mut self.attrs, self.len, a, k);
         self.at[self.len] = at;
         self.len += 1;
         if self.len == LANES {
@@ -84,14 +82,11 @@ impl Packed {
     }
 
     #[inline(always)]
-    fn shade<S: LaneShader>(&mut self, shader: &S, color: &mut [Rgb]) {
+    fn shade<S: LaneShader<Attributes = A>>(&mut self, shader: &S, color: &mut [Rgb]) {
         // Spare lanes repeat the last pixel.
         let n = self.len;
-        for a in &mut self.attrs {
-            let last = a[n - 1];
-            a[n..].fill(last);
-        }
-        let c = shader.shade_lanes(self.attrs.map(F32x8::new)).map(|v| v.to_array());
+        A::repeat_last(&mut self.attrs, n);
+        let c = shader.shade_lanes(A::load(&self.attrs)).map(|v| v.to_array());
         for (k, &at) in self.at[..n].iter().enumerate() {
             write(color, at, Rgb::new(c[0][k], c[1][k], c[2][k]), self.opacity);
         }
@@ -99,10 +94,10 @@ impl Packed {
     }
 }
 
-impl<S: LaneShader> Sink<S> for Packed {
+impl<S: LaneShader> Sink<S> for Packed<S::Attributes> {
     #[inline(always)]
     fn span(&mut self, shader: &S, s: &Setup<S>, at: usize, bits: u32, b: [F32x8; 3], color: &mut [Rgb]) {
-        let a = shader.attributes(&s.face, &s.vary, b).map(|v| v.to_array());
+        let a = shader.attributes(&s.face, &s.vary, b).store();
         let mut bits = bits;
         while bits != 0 {
             let k = bits.trailing_zeros() as usize;
@@ -113,7 +108,7 @@ impl<S: LaneShader> Sink<S> for Packed {
 
     #[inline(always)]
     fn one(&mut self, shader: &S, s: &Setup<S>, at: usize, b: [f32; 3], color: &mut [Rgb]) {
-        let a = shader.attributes(&s.face, &s.vary, b.map(F32x8::splat)).map(|v| v.to_array());
+        let a = shader.attributes(&s.face, &s.vary, b.map(F32x8::splat)).store();
         self.push_lane(shader, &a, 0, at, color);
     }
 

@@ -55,10 +55,12 @@ pub(super) fn vertex_stage<S: Shader>(
     height: i32,
 ) -> Vec<Vert<S::Vertex>> {
     let normals = mesh.normals.as_deref();
+    let uvs = mesh.uvs.as_deref();
     let world = |i: usize| {
         let normal = normals.map_or(glam::Vec3::ZERO, |n| t.normal(n[i]).normalize_or_zero());
         (t.point(mesh.positions[i]), normal)
     };
+    let uv = |i: usize| uvs.map_or(glam::Vec2::ZERO, |u| u[i]);
     let vert = |world: glam::Vec3, out: S::Vertex| {
         let clip = clip_from_world * world.extend(1.0);
         let code = planes.outcode(clip);
@@ -75,9 +77,9 @@ pub(super) fn vertex_stage<S: Shader>(
         (0..n.div_ceil(LANES))
             .into_par_iter()
             .map(|g| {
-                let w: [(glam::Vec3, glam::Vec3); LANES] =
-                    std::array::from_fn(|k| world((g * LANES + k).min(n - 1)));
-                shader.vertices(w.map(|w| w.0), w.map(|w| w.1))
+                let i: [usize; LANES] = std::array::from_fn(|k| (g * LANES + k).min(n - 1));
+                let w = i.map(world);
+                shader.vertices_uv(w.map(|w| w.0), w.map(|w| w.1), i.map(uv))
             })
             .collect_into_vec(&mut groups);
         (0..n)
@@ -90,7 +92,7 @@ pub(super) fn vertex_stage<S: Shader>(
         .into_par_iter()
         .map(|i| {
             let (world, normal) = world(i);
-            vert(world, shader.vertex(world, normal))
+            vert(world, shader.vertex_uv(world, normal, uv(i)))
         })
         .collect_into_vec(&mut verts);
     verts

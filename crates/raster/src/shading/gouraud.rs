@@ -7,11 +7,13 @@
 //! With two-sided lighting each vertex is also lit with −n_v, for the triangles whose back
 //! the camera sees. Where the model is [batched](ReflectionModel::BATCHED), the vertex
 //! stage evaluates it for eight vertices at once ([`Shader::vertices`]), with the same code
-//! as one.
+//! as one. A textured material is sampled per vertex too, at the vertex's texture
+//! coordinates, from the texture's base level (a vertex has no screen-space footprint to
+//! pick a level by); the colours, texture included, are then interpolated.
 
 use super::{blend_rgb, ShadeContext, Shader};
 use crate::simd::{F32x8, Lane, Vec3x8, Vector, LANES};
-use glam::Vec3;
+use glam::{Vec2, Vec3};
 use illume_lighting::{ReflectionModel, Rgb};
 
 /// The Gouraud shading model.
@@ -32,9 +34,10 @@ pub struct VertexColors {
 impl<R: ReflectionModel> Gouraud<'_, R> {
     /// Front and back colours of `L::N` vertices.
     #[inline(always)]
-    fn colors<L: Lane>(&self, p: L::Vec3, n: L::Vec3) -> (Rgb<L>, Rgb<L>) {
-        let front = self.ctx.shade::<L>(p, n);
-        let back = if self.two_sided { self.ctx.shade::<L>(p, -n) } else { front };
+    fn colors<L: Lane>(&self, p: L::Vec3, n: L::Vec3, uv: [L; 2]) -> (Rgb<L>, Rgb<L>) {
+        let base = L::splat(0.0);
+        let front = self.ctx.shade_at::<L>(p, n, uv, base);
+        let back = if self.two_sided { self.ctx.shade_at::<L>(p, -n, uv, base) } else { front };
         (front, back)
     }
 }
@@ -47,13 +50,24 @@ impl<R: ReflectionModel> Shader for Gouraud<'_, R> {
 
     #[inline]
     fn vertex(&self, world_position: Vec3, world_normal: Vec3) -> VertexColors {
-        let (front, back) = self.colors::<f32>(world_position, world_normal);
+        self.vertex_uv(world_position, world_normal, Vec2::ZERO)
+    }
+
+    #[inline]
+    fn vertex_uv(&self, world_position: Vec3, world_normal: Vec3, uv: Vec2) -> VertexColors {
+        let (front, back) = self.colors::<f32>(world_position, world_normal, [uv.x, uv.y]);
         VertexColors { front, back }
     }
 
     #[inline]
     fn vertices(&self, p: [Vec3; LANES], n: [Vec3; LANES]) -> [VertexColors; LANES] {
-        let (f, b) = self.colors::<F32x8>(Vec3x8::from_fn(|k| p[k]), Vec3x8::from_fn(|k| n[k]));
+        self.vertices_uv(p, n, [Vec2::ZERO; LANES])
+    }
+
+    #[inline]
+    fn vertices_uv(&self, p: [Vec3; LANES], n: [Vec3; LANES], uv: [Vec2; LANES]) -> [VertexColors; LANES] {
+        let uv = [F32x8::from_fn(|k| uv[k].x), F32x8::from_fn(|k| uv[k].y)];
+        let (f, b) = self.colors::<F32x8>(Vec3x8::from_fn(|k| p[k]), Vec3x8::from_fn(|k| n[k]), uv);
         std::array::from_fn(|k| VertexColors { front: f.lane(k), back: b.lane(k) })
     }
 

@@ -27,10 +27,11 @@ mod phong;
 
 pub use flat::Flat;
 pub use gouraud::{Gouraud, VertexColors};
-pub use phong::{PhongShading, PositionNormal};
+pub use phong::{PhongShading, PhongTextured, PositionNormal, TexturedVertex, UvGradient};
 
-use crate::simd::Lane;
-use glam::Vec3;
+use crate::simd::{F32x8, Lane, LANES};
+use glam::{Vec2, Vec3};
+use illume_lighting::texture::Maps;
 use illume_lighting::{Light, Material, ReflectionModel, Rgb, Surface};
 
 /// What a shader needs of the object and the scene: one per draw.
@@ -48,6 +49,9 @@ pub struct ShadeContext<'a, R> {
     pub eye: Vec3,
     /// Whether the object's transform mirrors (its triangles' winding is reversed).
     pub mirroring: bool,
+    /// The object's textures, if it has any: the material is then sampled where the
+    /// shading model evaluates the reflection model ([`ShadeContext::shade_at`]).
+    pub maps: Option<&'a Maps>,
 }
 
 impl<R: ReflectionModel> ShadeContext<'_, R> {
@@ -56,7 +60,20 @@ impl<R: ReflectionModel> ShadeContext<'_, R> {
     #[inline(always)]
     pub fn shade<L: Lane>(&self, position: L::Vec3, normal: L::Vec3) -> Rgb<L> {
         let surface = Surface::seen_from(position, normal, self.eye);
-        self.model.shade(self.material, &surface, self.lights, self.ambient)
+        self.model.shade(&Material::uniform(self.material), &surface, self.lights, self.ambient)
+    }
+
+    /// [`ShadeContext::shade`] with the material sampled from the object's textures at
+    /// texture coordinates `uv` with squared footprint `rho2` (texels of level 0 per pixel,
+    /// 0 for the base level: [`illume_lighting::texture`]); without textures, `shade`.
+    #[inline(always)]
+    pub fn shade_at<L: Lane>(&self, position: L::Vec3, normal: L::Vec3, uv: [L; 2], rho2: L) -> Rgb<L> {
+        let surface = Surface::seen_from(position, normal, self.eye);
+        let mut material = Material::uniform(self.material);
+        if let Some(maps) = self.maps {
+            maps.apply(&mut material, uv, rho2);
+        }
+        self.model.shade(&material, &surface, self.lights, self.ambient)
     }
 }
 
@@ -85,6 +102,13 @@ pub trait Shader: Sync {
     /// The vertex stage, from the world-space position and unit (or zero) world normal.
     fn vertex(&self, world_position: Vec3, world_normal: Vec3) -> Self::Vertex;
 
+    /// The vertex stage with the vertex's texture coordinates (zero where the mesh has
+    /// none); what the pipeline calls. The default ignores them.
+    #[inline]
+    fn vertex_uv(&self, world_position: Vec3, world_normal: Vec3, _uv: Vec2) -> Self::Vertex {
+        self.vertex(world_position, world_normal)
+    }
+
     /// Whether the vertex stage should hand vertices to [`Shader::vertices`],
     /// [`LANES`](crate::simd::LANES) at a time (worth it where `vertex` is expensive).
     const VERTEX_BATCHED: bool = false;
@@ -99,6 +123,18 @@ pub trait Shader: Sync {
         world_normals: [Vec3; crate::simd::LANES],
     ) -> [Self::Vertex; crate::simd::LANES] {
         std::array::from_fn(|k| self.vertex(world_positions[k], world_normals[k]))
+    }
+
+    /// [`Shader::vertices`] with texture coordinates, as [`Shader::vertex_uv`]; the default
+    /// ignores them.
+    #[inline]
+    fn vertices_uv(
+        &self,
+        world_positions: [Vec3; LANES],
+        world_normals: [Vec3; LANES],
+        _uvs: [Vec2; LANES],
+    ) -> [Self::Vertex; LANES] {
+        self.vertices(world_positions, world_normals)
     }
 
     /// The per-triangle stage; `front` tells whether the camera sees the front side.
@@ -130,27 +166,80 @@ pub trait Shader: Sync {
     fn fragment(&self, face: &Self::Face, corners: &[Self::Varying; 3], b: [f32; 3]) -> Rgb;
 }
 
-/// Floats per pixel a [`LaneShader`] interpolates.
+/// Floats per pixel that [`PhongShading`] interpolates (position and normal).
 pub const ATTRIBUTES: usize = 6;
 
+/// Floats per pixel that [`PhongTextured`] interpolates (position, normal, texture
+/// coordinates and the texture footprint ρ²).
+pub const TEXTURED_ATTRIBUTES: usize = 9;
+
+/// A [`LaneShader`]'s attributes for eight pixels, `[F32x8; N]` for N floats per pixel: how
+/// the rasterizer stores them per lane while it packs pixels into full lanes.
+pub trait Attributes: Copy + Send + Sync {
+    /// The attributes as plain arrays, one of [`LANES`](crate::simd::LANES) per float.
+    type Packed: Copy;
+    /// All zero.
+    fn empty() -> Self::Packed;
+    /// The lanes as arrays.
+    fn store(self) -> Self::Packed;
+    /// The arrays as lanes.
+    fn load(p: &Self::Packed) -> Self;
+    /// Lane `k` of `src` into lane `slot` of `dst`.
+    fn copy_lane(dst: &mut Self::Packed, slot: usize, src: &Self::Packed, k: usize);
+    /// Lanes `n..` repeat lane `n − 1` (n ≥ 1).
+    fn repeat_last(p: &mut Self::Packed, n: usize);
+}
+
+impl<const N: usize> Attributes for [F32x8; N] {
+    type Packed = [[f32; LANES]; N];
+
+    #[inline(always)]
+    fn empty() -> Self::Packed {
+        [[0.0; LANES]; N]
+    }
+
+    #[inline(always)]
+    fn store(self) -> Self::Packed {
+        self.map(|v| v.to_array())
+    }
+
+    #[inline(always)]
+    fn load(p: &Self::Packed) -> Self {
+        p.map(F32x8::new)
+    }
+
+    #[inline(always)]
+    fn copy_lane(dst: &mut Self::Packed, slot: usize, src: &Self::Packed, k: usize) {
+        for (d, s) in dst.iter_mut().zip(src) {
+            d[slot] = s[k];
+        }
+    }
+
+    #[inline(always)]
+    fn repeat_last(p: &mut Self::Packed, n: usize) {
+        for a in p {
+            let last = a[n - 1];
+            a[n..].fill(last);
+        }
+    }
+}
+
 /// A shader whose fragment stage works on lanes of interpolated attributes, for
-/// [`pipeline::draw_lanes`](crate::pipeline::draw_lanes): the rasterizer interpolates
-/// [`ATTRIBUTES`] floats per pixel eight pixels at a time, packs the pixels that pass the
-/// depth test (from any number of triangles) into full lanes, and shades them eight at a
-/// time.
+/// [`pipeline::draw_lanes`](crate::pipeline::draw_lanes): the rasterizer interpolates the
+/// shader's [`Attributes`] (N floats per pixel) eight pixels at a time, packs the pixels
+/// that pass the depth test (from any number of triangles) into full lanes, and shades them
+/// eight at a time.
 pub trait LaneShader: Shader {
+    /// What is interpolated per pixel: `[F32x8; N]`.
+    type Attributes: Attributes;
+
     /// The attributes at eight pixels of one triangle with perspective-correct barycentric
     /// coordinates `b`: per lane, bit for bit, what [`Shader::fragment`] interpolates.
-    fn attributes(
-        &self,
-        face: &Self::Face,
-        corners: &[Self::Varying; 3],
-        b: [crate::simd::F32x8; 3],
-    ) -> [crate::simd::F32x8; ATTRIBUTES];
+    fn attributes(&self, face: &Self::Face, corners: &[Self::Varying; 3], b: [F32x8; 3]) -> Self::Attributes;
 
     /// The colours of eight pixels from their attributes: per lane, bit for bit, what
     /// [`Shader::fragment`] gives.
-    fn shade_lanes(&self, attributes: [crate::simd::F32x8; ATTRIBUTES]) -> [crate::simd::F32x8; 3];
+    fn shade_lanes(&self, attributes: Self::Attributes) -> [F32x8; 3];
 }
 
 /// `Σ w_i v_i` for three vectors.

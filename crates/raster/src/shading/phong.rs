@@ -11,10 +11,27 @@
 //! rasterizer packs the pixels that pass the depth test into full lanes and the model is
 //! evaluated eight pixels at a time, with the same code as the one-pixel
 //! [`Shader::fragment`].
+//!
+//! A textured object is drawn by [`PhongTextured`]: texture coordinates are interpolated
+//! too, and each pixel samples the material's textures at its own coordinates, at the mip
+//! level of its footprint. The footprint comes from the screen-space derivatives of the
+//! texture coordinates, exact for the perspective-correct interpolation: with the
+//! triangle's corners in homogeneous pixel coordinates `(X_i, Y_i, W_i)` as the columns of a
+//! matrix M, the rows `r_i` of `M⁻¹` give the barycentrics `b_i = w·r_i·(x, y, 1)`, with
+//! `w = Σ b_i W_i` the pixel's clip w, so
+//!
+//! ```text
+//! ∂u/∂x = w·(Σ u_i r_i,x − u·Σ r_i,x),   ∂u/∂y = w·(Σ u_i r_i,y − u·Σ r_i,y)   (and v)
+//! ρ² = max((∂u/∂x)² + (∂v/∂x)², (∂u/∂y)² + (∂v/∂y)²)   in texels of level 0 (u·W, v·H)
+//! ```
+//!
+//! The sums are per triangle ([`UvGradient`], the face stage), so a pixel pays a few
+//! multiplications; the level `λ = ½·log₂ ρ²` is taken by the sampler. The derivatives are
+//! per sample of the framebuffer (with supersampling, finer than a pixel).
 
-use super::{blend3, LaneShader, ShadeContext, Shader, ATTRIBUTES};
+use super::{blend3, LaneShader, ShadeContext, Shader, ATTRIBUTES, TEXTURED_ATTRIBUTES};
 use crate::simd::{F32x8, Lane, Vec3x8, Vector};
-use glam::Vec3;
+use glam::{Mat3, Mat4, Vec2, Vec3};
 use illume_lighting::{ReflectionModel, Rgb};
 
 /// The Phong shading model.
@@ -80,6 +97,8 @@ impl<R: ReflectionModel> Shader for PhongShading<'_, R> {
 }
 
 impl<R: ReflectionModel> LaneShader for PhongShading<'_, R> {
+    type Attributes = [F32x8; ATTRIBUTES];
+
     #[inline(always)]
     fn attributes(&self, _face: &(), c: &[PositionNormal; 3], b: [F32x8; 3]) -> [F32x8; ATTRIBUTES] {
         let p = interpolate(c.map(|v| v.position), b);
@@ -92,6 +111,197 @@ impl<R: ReflectionModel> LaneShader for PhongShading<'_, R> {
         let p = Vec3x8 { x: a[0], y: a[1], z: a[2] };
         let n = Vec3x8 { x: a[3], y: a[4], z: a[5] };
         let c = self.ctx.shade::<F32x8>(p, n);
+        [c.r, c.g, c.b]
+    }
+}
+
+/// Phong shading of a textured object: [`PhongShading`] plus texture coordinates and the
+/// texture's footprint per pixel (module docs).
+pub struct PhongTextured<'a, R> {
+    /// The scene and object as the reflection model sees them; its `maps` are sampled.
+    pub ctx: ShadeContext<'a, R>,
+    /// Homogeneous pixel coordinates from world space: `(X, Y, W)` with `X/W`, `Y/W` the
+    /// framebuffer position in samples (y down) and W the clip w.
+    pub pixel_from_world: Mat4,
+    /// The size of the textures' level 0 in texels (width, height), whose footprint picks
+    /// the level.
+    pub texels: Vec2,
+}
+
+impl<'a, R> PhongTextured<'a, R> {
+    /// The shader for a framebuffer of `width × height` samples seen through
+    /// `clip_from_world`, with textures of `texels` (width, height) at level 0.
+    pub fn new(
+        ctx: ShadeContext<'a, R>,
+        clip_from_world: Mat4,
+        width: i32,
+        height: i32,
+        texels: Vec2,
+    ) -> Self {
+        // x = (ndc_x·½ + ½)·width, y = (½ − ndc_y·½)·height, as the pipeline projects.
+        let (w, h) = (width as f32, height as f32);
+        let viewport = Mat4::from_cols(
+            glam::Vec4::new(0.5 * w, 0.0, 0.0, 0.0),
+            glam::Vec4::new(0.0, -0.5 * h, 0.0, 0.0),
+            glam::Vec4::ZERO,
+            glam::Vec4::new(0.5 * w, 0.5 * h, 0.0, 1.0),
+        );
+        // Rows x and y of the viewport, and w of clip space.
+        let pixel_from_world = viewport * clip_from_world;
+        PhongTextured { ctx, pixel_from_world, texels }
+    }
+}
+
+/// A vertex for [`PhongTextured`]: world position, normal (not normalized), texture
+/// coordinates and clip w.
+#[derive(Clone, Copy, Debug)]
+pub struct TexturedVertex {
+    /// World-space position.
+    pub position: Vec3,
+    /// World-space normal, not normalized.
+    pub normal: Vec3,
+    /// Texture coordinates.
+    pub uv: Vec2,
+    /// Clip-space w (the view depth, for a perspective camera).
+    pub w: f32,
+}
+
+/// What a triangle gives every pixel's texture footprint (module docs), in texels of level
+/// 0: `Σ u_i r_i` and `Σ v_i r_i` (x and y), `Σ r_i` (x and y).
+#[derive(Clone, Copy, Debug, Default)]
+pub struct UvGradient {
+    u: [f32; 2],
+    v: [f32; 2],
+    r: [f32; 2],
+}
+
+impl UvGradient {
+    /// The gradient constants of a triangle whose corners have homogeneous pixel
+    /// coordinates `corners` and texture coordinates `uv` scaled to texels; zero (the base
+    /// level) for a triangle seen edge on.
+    pub fn new(corners: [glam::Vec4; 3], uv: [Vec2; 3]) -> UvGradient {
+        let m = Mat3::from_cols(
+            Vec3::new(corners[0].x, corners[0].y, corners[0].w),
+            Vec3::new(corners[1].x, corners[1].y, corners[1].w),
+            Vec3::new(corners[2].x, corners[2].y, corners[2].w),
+        );
+        let det = m.determinant();
+        if !(det.is_finite() && det != 0.0) {
+            return UvGradient::default();
+        }
+        let inv = m.inverse();
+        let rows = [inv.row(0), inv.row(1), inv.row(2)];
+        // Σ a_i r_i, its x and y.
+        let sum = |a: [f32; 3]| {
+            let s = rows[0] * a[0] + rows[1] * a[1] + rows[2] * a[2];
+            [s.x, s.y]
+        };
+        let g = UvGradient { u: sum(uv.map(|t| t.x)), v: sum(uv.map(|t| t.y)), r: sum([1.0; 3]) };
+        let finite = g.u.iter().chain(&g.v).chain(&g.r).all(|x| x.is_finite());
+        if finite {
+            g
+        } else {
+            UvGradient::default()
+        }
+    }
+
+    /// ρ² at a pixel with texture coordinates (in texels) `u`, `v` and clip w `w`.
+    #[inline(always)]
+    pub fn footprint<L: Lane>(&self, u: L, v: L, w: L) -> L {
+        let s = L::splat;
+        let ux = w * (s(self.u[0]) - u * s(self.r[0]));
+        let uy = w * (s(self.u[1]) - u * s(self.r[1]));
+        let vx = w * (s(self.v[0]) - v * s(self.r[0]));
+        let vy = w * (s(self.v[1]) - v * s(self.r[1]));
+        (ux * ux + vx * vx).max(uy * uy + vy * vy)
+    }
+}
+
+/// `Σ b_i a_i` per lane for corner numbers `a_i`, in the order the scalar blend sums.
+#[inline(always)]
+fn interpolate1<L: Lane>(a: [f32; 3], b: [L; 3]) -> L {
+    L::splat(a[0]) * b[0] + L::splat(a[1]) * b[1] + L::splat(a[2]) * b[2]
+}
+
+impl<R> PhongTextured<'_, R> {
+    /// Texture coordinates (u, v) and footprint ρ² at barycentrics `b`.
+    #[inline(always)]
+    fn texturing<L: Lane>(&self, g: &UvGradient, c: &[TexturedVertex; 3], b: [L; 3]) -> [L; 3] {
+        let u = interpolate1(c.map(|v| v.uv.x), b);
+        let v = interpolate1(c.map(|v| v.uv.y), b);
+        let w = interpolate1(c.map(|v| v.w), b);
+        let rho2 = g.footprint(u * L::splat(self.texels.x), v * L::splat(self.texels.y), w);
+        [u, v, rho2]
+    }
+}
+
+impl<R: ReflectionModel> Shader for PhongTextured<'_, R> {
+    type Vertex = TexturedVertex;
+    type Face = UvGradient;
+    type Varying = TexturedVertex;
+
+    #[inline]
+    fn vertex(&self, position: Vec3, normal: Vec3) -> TexturedVertex {
+        self.vertex_uv(position, normal, Vec2::ZERO)
+    }
+
+    #[inline]
+    fn vertex_uv(&self, position: Vec3, normal: Vec3, uv: Vec2) -> TexturedVertex {
+        let w = self.pixel_from_world.row(3).dot(position.extend(1.0));
+        TexturedVertex { position, normal, uv, w }
+    }
+
+    #[inline]
+    fn face(&self, c: [&TexturedVertex; 3], _front: bool) -> UvGradient {
+        let corners = c.map(|v| self.pixel_from_world * v.position.extend(1.0));
+        UvGradient::new(corners, c.map(|v| v.uv * self.texels))
+    }
+
+    #[inline]
+    fn varying(&self, v: &TexturedVertex, front: bool) -> TexturedVertex {
+        TexturedVertex { normal: if front { v.normal } else { -v.normal }, ..*v }
+    }
+
+    #[inline]
+    fn blend(v: &[TexturedVertex; 3], w: [f32; 3]) -> TexturedVertex {
+        TexturedVertex {
+            position: blend3(v.map(|v| v.position), w),
+            normal: blend3(v.map(|v| v.normal), w),
+            uv: v[0].uv * w[0] + v[1].uv * w[1] + v[2].uv * w[2],
+            w: v[0].w * w[0] + v[1].w * w[1] + v[2].w * w[2],
+        }
+    }
+
+    #[inline]
+    fn fragment(&self, face: &UvGradient, c: &[TexturedVertex; 3], b: [f32; 3]) -> Rgb {
+        let p = interpolate::<f32>(c.map(|v| v.position), b);
+        let n = interpolate::<f32>(c.map(|v| v.normal), b);
+        let [u, v, rho2] = self.texturing(face, c, b);
+        self.ctx.shade_at::<f32>(p, n, [u, v], rho2)
+    }
+}
+
+impl<R: ReflectionModel> LaneShader for PhongTextured<'_, R> {
+    type Attributes = [F32x8; TEXTURED_ATTRIBUTES];
+
+    #[inline(always)]
+    fn attributes(
+        &self,
+        face: &UvGradient,
+        c: &[TexturedVertex; 3],
+        b: [F32x8; 3],
+    ) -> [F32x8; TEXTURED_ATTRIBUTES] {
+        let p = interpolate(c.map(|v| v.position), b);
+        let n = interpolate(c.map(|v| v.normal), b);
+        let [u, v, rho2] = self.texturing(face, c, b);
+        [p.x, p.y, p.z, n.x, n.y, n.z, u, v, rho2]
+    }
+
+    #[inline(always)]
+    fn shade_lanes(&self, a: [F32x8; TEXTURED_ATTRIBUTES]) -> [F32x8; 3] {
+        let p = Vec3x8 { x: a[0], y: a[1], z: a[2] };
+        let n = Vec3x8 { x: a[3], y: a[4], z: a[5] };
+        let c = self.ctx.shade_at::<F32x8>(p, n, [a[6], a[7]], a[8]);
         [c.r, c.g, c.b]
     }
 }

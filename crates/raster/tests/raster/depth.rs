@@ -139,7 +139,7 @@ proptest! {
         let mesh = triangle(corners, Vec3::Z);
         let model = PhongIllumination { specular: Specular::BlinnPhong, terms: Terms::ALL };
         let m = Material::default();
-        let ctx = ShadeContext { model: &model, material: &m, lights: &[], ambient: Rgb::splat(0.5), eye: cam.eye, mirroring: false };
+        let ctx = ShadeContext { model: &model, material: &m, lights: &[], ambient: Rgb::splat(0.5), eye: cam.eye, mirroring: false, maps: None };
         let params = DrawParams {
             mesh: &mesh,
             transform: &Transform::IDENTITY,

@@ -8,6 +8,7 @@ mod depth;
 mod determinism;
 mod environment;
 mod golden;
+mod materials;
 mod npr;
 mod robustness;
 mod rules;

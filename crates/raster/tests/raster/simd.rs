@@ -1,19 +1,27 @@
 //! One code, two widths: every reflection model under every shading model gives the same
 //! bits whether it is evaluated for one point (`f32`) or for eight (`F32x8`), and the
 //! renderer's fast path runs the model's own `ReflectionModel` code, custom models included.
+//! Each check runs untextured and with a textured material (a checker base colour with a
+//! metal part, trilinear, sampled per pixel, vertex or face as the shading model says).
 
 use super::*;
+use glam::Vec2;
 use illume_lighting::environment::Environment;
+use illume_lighting::texture::{Maps, Sampler, Texture};
 use illume_lighting::{
     Attenuation, Directional, Glossy, Gooch, Incident, Lane, Mirror, Point, ReflectionModel, RefractOptions,
     Refraction, Spot, Surface, Toon, ToonSpecular, Vector,
 };
 use illume_raster::pipeline::{self, DrawParams, Progress};
-use illume_raster::shading::{Flat, Gouraud, LaneShader, PhongShading, PositionNormal, ShadeContext, Shader};
+use illume_raster::shading::{
+    Flat, Gouraud, LaneShader, PhongShading, PhongTextured, PositionNormal, ShadeContext, Shader,
+    TexturedVertex,
+};
 use illume_raster::simd::{F32x8, LANES};
 use illume_raster::Framebuffer;
 use illume_scene::builtin;
 use std::sync::atomic::{AtomicU64, Ordering};
+use std::sync::Arc;
 
 /// A small deterministic generator (xorshift64*), so that failures reproduce.
 struct Random(u64);
@@ -78,9 +86,9 @@ fn flat_faces<R: ReflectionModel>(name: &str, ctx: ShadeContext<R>, rng: &mut Ra
     for mirroring in [false, true] {
         let shader = Flat { ctx: ShadeContext { mirroring, ..ctx } };
         for _ in 0..64 {
-            let tris: [[Vec3; 3]; LANES] = std::array::from_fn(|_| {
+            let tris: [[(Vec3, Vec2); 3]; LANES] = std::array::from_fn(|_| {
                 let c = rng.vec3(1.5);
-                [c, c + rng.vec3(0.3), c + rng.vec3(0.3)]
+                [c, c + rng.vec3(0.3), c + rng.vec3(0.3)].map(|p| (p, rng.vec3(2.0).truncate()))
             });
             let front: [bool; LANES] = std::array::from_fn(|_| rng.unit() < 0.7);
             let corners = std::array::from_fn(|k| [&tris[k][0], &tris[k][1], &tris[k][2]]);
@@ -99,9 +107,10 @@ fn gouraud_vertices<R: ReflectionModel>(name: &str, ctx: ShadeContext<R>, rng: &
     for _ in 0..64 {
         let p: [Vec3; LANES] = std::array::from_fn(|_| rng.vec3(1.5));
         let n: [Vec3; LANES] = std::array::from_fn(|_| rng.normal());
-        let eight = shader.vertices(p, n);
+        let uv: [Vec2; LANES] = std::array::from_fn(|_| rng.vec3(2.0).truncate());
+        let eight = shader.vertices_uv(p, n, uv);
         for k in 0..LANES {
-            let one = shader.vertex(p[k], n[k]);
+            let one = shader.vertex_uv(p[k], n[k], uv[k]);
             for front in [true, false] {
                 let (a, b) = (shader.varying(&eight[k], front), shader.varying(&one, front));
                 assert_eq!(bits(a), bits(b), "{name}, Gouraud: vertex {k} of eight, front {front}");
@@ -131,12 +140,40 @@ fn phong_pixels<R: ReflectionModel>(name: &str, ctx: ShadeContext<R>, rng: &mut 
     }
 }
 
+/// Phong shading of a textured material: eight pixels against one, corners anywhere in
+/// front of the camera and texture coordinates outside [0, 1] too.
+fn textured_pixels<R: ReflectionModel>(name: &str, ctx: ShadeContext<R>, cam: &Camera, rng: &mut Random) {
+    let (w, h) = IMAGE;
+    let shader = PhongTextured::new(ctx, cam.clip_from_world(w as f32 / h as f32), w, h, Vec2::new(8.0, 8.0));
+    for _ in 0..64 {
+        let corners: [TexturedVertex; 3] = std::array::from_fn(|_| {
+            let uv = rng.vec3(3.0).truncate();
+            shader.vertex_uv(rng.vec3(1.5), rng.normal(), uv)
+        });
+        let face = shader.face([&corners[0], &corners[1], &corners[2]], true);
+        let b: [[f32; 3]; LANES] = std::array::from_fn(|_| {
+            let (u, v) = (rng.unit(), rng.unit());
+            let (u, v) = if u + v > 1.0 { (1.0 - u, 1.0 - v) } else { (u, v) };
+            [1.0 - u - v, u, v]
+        });
+        let lanes = [0, 1, 2].map(|i| F32x8::new(std::array::from_fn(|k| b[k][i])));
+        let eight = shader.shade_lanes(shader.attributes(&face, &corners, lanes)).map(|c| c.to_array());
+        for (k, b) in b.iter().enumerate() {
+            let one = shader.fragment(&face, &corners, *b);
+            let got = Rgb::new(eight[0][k], eight[1][k], eight[2][k]);
+            assert_eq!(bits(got), bits(one), "{name}, textured Phong: pixel {k} of eight");
+        }
+    }
+}
+
+/// The size of the images the draws below compare.
+const IMAGE: (i32, i32) = (128, 96);
+
 /// A whole draw through the packed lanes against the reference pixel loop (one fragment
 /// per pixel), opaque and blended, with the model's colours and depths compared bit for bit.
-fn phong_image<R: ReflectionModel>(name: &str, ctx: ShadeContext<R>, object: &Object, cam: &Camera) {
-    let (w, h) = (128, 96);
+fn phong_image<S: LaneShader>(name: &str, shader: &S, object: &Object, cam: &Camera) {
+    let (w, h) = IMAGE;
     let clip_from_world = cam.clip_from_world(w as f32 / h as f32);
-    let shader = PhongShading { ctx };
     for opacity in [1.0, 0.4] {
         let params = DrawParams {
             mesh: &object.mesh,
@@ -149,9 +186,9 @@ fn phong_image<R: ReflectionModel>(name: &str, ctx: ShadeContext<R>, object: &Ob
             let mut fb = Framebuffer::new(w, h, Rgb::BLACK);
             let progress = Progress::new(0, None);
             if packed {
-                pipeline::draw_lanes(&mut fb, &shader, &params, &progress);
+                pipeline::draw_lanes(&mut fb, shader, &params, &progress);
             } else {
-                pipeline::draw_scalar(&mut fb, &shader, &params, &progress);
+                pipeline::draw_scalar(&mut fb, shader, &params, &progress);
             }
             let mut out = vec![];
             for y in 0..h {
@@ -177,6 +214,7 @@ fn phong_image<R: ReflectionModel>(name: &str, ctx: ShadeContext<R>, object: &Ob
 fn check_model<R: ReflectionModel>(name: &str, model: &R, rng: &mut Random) {
     let lights = lights();
     let teapot = Object::new("teapot", builtin::teapot(6), Transform::IDENTITY);
+    let sphere = Object::new("sphere", builtin::uv_sphere(32, 16), Transform::IDENTITY);
     let cam = Camera { eye: Vec3::new(0.4, 1.6, 3.2), target: Vec3::new(0.0, 0.5, 0.0), ..Camera::default() };
     let material = Material {
         shininess: 10.0 + 60.0 * rng.unit(),
@@ -191,11 +229,26 @@ fn check_model<R: ReflectionModel>(name: &str, model: &R, rng: &mut Random) {
         ambient: Rgb::splat(0.1),
         eye: cam.eye,
         mirroring: false,
+        maps: None,
     };
     flat_faces(name, ctx(), rng);
     gouraud_vertices(name, ctx(), rng);
     phong_pixels(name, ctx(), rng);
-    phong_image(name, ctx(), &teapot, &cam);
+    phong_image(name, &PhongShading { ctx: ctx() }, &teapot, &cam);
+    // Textured: a checker with a metal part, trilinear and repeating.
+    let texels =
+        (0..64).map(|i| if (i % 8 + i / 8) % 2 == 0 { [0.9, 0.7, 0.2, 1.0] } else { [0.1, 0.3, 0.6, 1.0] });
+    let checker = Texture::new(8, 8, texels.collect(), Sampler::default()).expect("a texture");
+    let maps = Maps { base_color: Some(Arc::new(checker)), metal: Rgb::new(0.2, 0.1, 0.05) };
+    let textured = || ShadeContext { maps: Some(&maps), ..ctx() };
+    let name = &format!("{name}, textured");
+    flat_faces(name, textured(), rng);
+    gouraud_vertices(name, textured(), rng);
+    textured_pixels(name, textured(), &cam, rng);
+    let (w, h) = IMAGE;
+    let shader =
+        PhongTextured::new(textured(), cam.clip_from_world(w as f32 / h as f32), w, h, Vec2::new(8.0, 8.0));
+    phong_image(name, &shader, &sphere, &cam);
 }
 
 #[test]
@@ -236,11 +289,11 @@ struct Counted<'a> {
 }
 
 impl ReflectionModel for Counted<'_> {
-    fn ambient(&self, material: &Material, s_ambient: Rgb) -> Rgb {
-        material.ambient * s_ambient
+    fn ambient<L: Lane>(&self, material: &Material<L>, s_ambient: Rgb) -> Rgb<L> {
+        material.ambient * Rgb::uniform(s_ambient)
     }
 
-    fn direct<L: Lane>(&self, material: &Material, surface: &Surface<L>, light: &Incident<L>) -> Rgb<L> {
+    fn direct<L: Lane>(&self, material: &Material<L>, surface: &Surface<L>, light: &Incident<L>) -> Rgb<L> {
         let counter = if L::N == LANES { self.eight } else { self.one };
         counter.fetch_add(1, Ordering::Relaxed);
         let n_dot_l = surface.normal.dot(light.to_light);
@@ -248,7 +301,7 @@ impl ReflectionModel for Counted<'_> {
             terms: Terms { ambient: false, diffuse: false, specular: true },
             ..Default::default()
         };
-        Rgb::uniform(material.diffuse) * light.color * n_dot_l + specular.direct(material, surface, light)
+        material.diffuse * light.color * n_dot_l + specular.direct(material, surface, light)
     }
 }
 

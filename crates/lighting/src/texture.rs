@@ -1,0 +1,433 @@
+//! Textures: images that give a material input (here the base colour) per surface point.
+//!
+//! ```text
+//! texel space   x = u·W − ½,  y = (1 − v)·H − ½        (v up, OBJ's convention; row 0 on top)
+//! bilinear      c = (1−f_y)·((1−f_x)·t[x0,y0] + f_x·t[x1,y0]) + f_y·((1−f_x)·t[x0,y1] + f_x·t[x1,y1])
+//! level         λ = ½·log₂ max(|∂(uW, vH)/∂x|², |∂(uW, vH)/∂y|²)    (screen-space derivatives)
+//! trilinear     c = (1 − f)·c_⌊λ⌋ + f·c_⌊λ⌋₊₁,  f = λ − ⌊λ⌋
+//! ```
+//!
+//! A [`Texture`] holds linear RGBA texels (colour images are decoded from sRGB once, when
+//! loaded) and their mip chain, each level half the size of the one above (rounded down,
+//! at least 1) by a 2×2 box filter in linear light. Its [`Sampler`] says how coordinates
+//! outside [0, 1] wrap (repeat, clamp to the edge, mirrored repeat, per axis) and how texels
+//! are filtered: `mag` where the texture is magnified (λ ≤ 0, level 0), `min` and `mip`
+//! where it is minified, as glTF's samplers (and OpenGL's) say: a minification filter
+//! without mipmaps samples level 0 only, `NEAREST_MIPMAP_*` the nearest level,
+//! `*_MIPMAP_LINEAR` blends the two nearest levels (trilinear with a linear `min`).
+//!
+//! The renderer hands [`Texture::sample`] the squared footprint `ρ² = max(...)` above, in
+//! texels of level 0; the level λ = ½·log₂ ρ² is taken per point. Sampling is scalar per
+//! point; [`Texture::sample_lanes`] runs it lane by lane, so eight points give the bits of
+//! eight single ones. Every function is total: NaN or infinite coordinates sample a texel
+//! of the image, never outside it.
+
+use crate::{Material, Rgb};
+use illume_lane::Lane;
+use std::sync::Arc;
+
+/// A material's textures: what of the lecture's M varies over the surface.
+///
+/// With a base-colour texture t (linear RGB, sampled where the shading model evaluates the
+/// reflection model) the material becomes `M_a·t`, `M_d·t` and `M_s + metal·(t − 1)`: the
+/// base colour C multiplies every term that glTF's mapping takes from it, `M_s = 0.04·(1 − m)
+/// + C·m` included (`metal = C·m`; 0 where the texture is a diffuse map, as MTL's `map_Kd`).
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Maps {
+    /// The base colour (glTF `baseColorTexture`, sRGB decoded), if any.
+    pub base_color: Option<Arc<Texture>>,
+    /// The part of M_s that the base colour multiplies: glTF's `C·m` (linear RGB, ≥ 0).
+    pub metal: Rgb,
+}
+
+impl Maps {
+    /// Whether there is anything to sample.
+    pub fn is_empty(&self) -> bool {
+        self.base_color.is_none()
+    }
+
+    /// The material at texture coordinates `uv` with squared footprint `rho2` (see
+    /// [`Texture::sample`]), per lane: `material` as the textures change it.
+    #[inline(always)]
+    pub fn apply<L: Lane>(&self, material: &mut Material<L>, uv: [L; 2], rho2: L) {
+        if let Some(base) = &self.base_color {
+            let t = base.sample_lanes(uv[0], uv[1], rho2);
+            material.ambient = material.ambient * t;
+            material.diffuse = material.diffuse * t;
+            material.specular = material.specular + Rgb::uniform(self.metal) * (t - Rgb::uniform(Rgb::WHITE));
+        }
+    }
+}
+
+/// How a coordinate outside [0, 1] maps into the image (glTF's `wrapS` / `wrapT`).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Wrap {
+    /// The image repeats (`REPEAT`, glTF's default).
+    #[default]
+    Repeat,
+    /// The edge texels extend (`CLAMP_TO_EDGE`).
+    Clamp,
+    /// The image repeats, every other copy mirrored (`MIRRORED_REPEAT`).
+    Mirror,
+}
+
+/// How texels are combined within one level.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Filter {
+    /// The texel the point falls in.
+    Nearest,
+    /// Bilinear: the four nearest texels, weighted by distance.
+    #[default]
+    Linear,
+}
+
+/// How a texture is read: wrap modes and filters (glTF's sampler; its defaults are
+/// repeat, linear, and trilinear minification).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Sampler {
+    /// Wrap of u (glTF `wrapS`).
+    pub wrap_u: Wrap,
+    /// Wrap of v (glTF `wrapT`).
+    pub wrap_v: Wrap,
+    /// Filter where the texture is magnified (λ ≤ 0).
+    pub mag: Filter,
+    /// Filter within a level where it is minified (λ > 0).
+    pub min: Filter,
+    /// Between levels where minified: `None` reads level 0 only (no mipmaps), `Nearest` the
+    /// nearest level, `Linear` blends the two nearest (trilinear with `min = Linear`).
+    pub mip: Option<Filter>,
+}
+
+impl Default for Sampler {
+    /// Repeat, bilinear magnification, trilinear minification.
+    fn default() -> Sampler {
+        Sampler {
+            wrap_u: Wrap::Repeat,
+            wrap_v: Wrap::Repeat,
+            mag: Filter::Linear,
+            min: Filter::Linear,
+            mip: Some(Filter::Linear),
+        }
+    }
+}
+
+/// One level of a mip chain: `width × height` linear RGBA texels, row 0 at the top.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Level {
+    width: usize,
+    height: usize,
+    texels: Vec<[f32; 4]>,
+}
+
+impl Level {
+    /// Width in texels (≥ 1).
+    pub fn width(&self) -> usize {
+        self.width
+    }
+
+    /// Height in texels (≥ 1).
+    pub fn height(&self) -> usize {
+        self.height
+    }
+
+    /// The texel at column `x`, row `y` (row 0 at the top).
+    #[inline]
+    pub fn texel(&self, x: usize, y: usize) -> [f32; 4] {
+        self.texels[y * self.width + x]
+    }
+
+    /// The next level: half the size (rounded down, at least 1), each texel the mean of the
+    /// (up to) 2×2 texels above it.
+    fn half(&self) -> Level {
+        let (w, h) = ((self.width / 2).max(1), (self.height / 2).max(1));
+        let mut texels = Vec::with_capacity(w * h);
+        for y in 0..h {
+            for x in 0..w {
+                let xs = [2 * x, (2 * x + 1).min(self.width - 1)];
+                let ys = [2 * y, (2 * y + 1).min(self.height - 1)];
+                let mut sum = [0.0f32; 4];
+                for &yy in &ys {
+                    for &xx in &xs {
+                        let t = self.texel(xx, yy);
+                        for c in 0..4 {
+                            sum[c] += t[c];
+                        }
+                    }
+                }
+                texels.push(sum.map(|s| s * 0.25));
+            }
+        }
+        Level { width: w, height: h, texels }
+    }
+}
+
+/// A texture: its mip chain (linear RGBA) and its sampler.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Texture {
+    levels: Vec<Level>,
+    /// How it is read.
+    pub sampler: Sampler,
+}
+
+impl Texture {
+    /// A texture from `width × height` linear RGBA texels (row 0 at the top) with its mip
+    /// chain down to 1×1; `None` if the size is zero or does not match `texels`, or a texel
+    /// is not finite.
+    pub fn new(width: usize, height: usize, texels: Vec<[f32; 4]>, sampler: Sampler) -> Option<Texture> {
+        if width == 0 || height == 0 || width.checked_mul(height) != Some(texels.len()) {
+            return None;
+        }
+        if texels.iter().flatten().any(|c| !c.is_finite()) {
+            return None;
+        }
+        let mut levels = vec![Level { width, height, texels }];
+        while levels.last().is_some_and(|l| l.width > 1 || l.height > 1) {
+            let next = levels.last().expect("a level").half();
+            levels.push(next);
+        }
+        Some(Texture { levels, sampler })
+    }
+
+    /// The mip chain, level 0 (the image) first.
+    pub fn levels(&self) -> &[Level] {
+        &self.levels
+    }
+
+    /// Width and height of level 0.
+    pub fn size(&self) -> (usize, usize) {
+        (self.levels[0].width, self.levels[0].height)
+    }
+
+    /// The colour (RGB of the RGBA texels) at `(u, v)` for a footprint of squared size `rho2`
+    /// texels of level 0 (`λ = ½·log₂ rho2`; 0 or less magnifies): the module's formulas
+    /// with this texture's sampler.
+    #[inline]
+    pub fn sample(&self, u: f32, v: f32, rho2: f32) -> Rgb {
+        let c = self.sample_rgba(u, v, rho2);
+        Rgb::new(c[0], c[1], c[2])
+    }
+
+    /// [`Texture::sample`] with the alpha channel.
+    pub fn sample_rgba(&self, u: f32, v: f32, rho2: f32) -> [f32; 4] {
+        let s = &self.sampler;
+        // λ ≤ 0 (ρ ≤ 1 texel per pixel, or no footprint at all): magnified.
+        if !(rho2 > 1.0) || s.mip.is_none() && s.min == s.mag {
+            let filter = if rho2 > 1.0 { s.min } else { s.mag };
+            return self.sample_level(0, u, v, filter);
+        }
+        let top = (self.levels.len() - 1) as f32;
+        let lambda = (0.5 * rho2.log2()).min(top);
+        match s.mip {
+            None => self.sample_level(0, u, v, s.min),
+            Some(Filter::Nearest) => {
+                // The nearest level: ⌊λ + ½⌋, OpenGL's choice for NEAREST_MIPMAP_*.
+                self.sample_level((lambda + 0.5).floor() as usize, u, v, s.min)
+            }
+            Some(Filter::Linear) => {
+                let l0 = lambda.floor();
+                let f = lambda - l0;
+                let a = self.sample_level(l0 as usize, u, v, s.min);
+                if f == 0.0 {
+                    return a;
+                }
+                let b = self.sample_level(l0 as usize + 1, u, v, s.min);
+                std::array::from_fn(|c| a[c] + (b[c] - a[c]) * f)
+            }
+        }
+    }
+
+    /// [`Texture::sample`] at each lane's point.
+    #[inline]
+    pub fn sample_lanes<L: Lane>(&self, u: L, v: L, rho2: L) -> Rgb<L> {
+        Rgb::from_fn(|k| self.sample(u.lane(k), v.lane(k), rho2.lane(k)))
+    }
+
+    /// Level `level` at `(u, v)` with `filter`.
+    fn sample_level(&self, level: usize, u: f32, v: f32, filter: Filter) -> [f32; 4] {
+        let l = &self.levels[level.min(self.levels.len() - 1)];
+        let (w, h) = (l.width, l.height);
+        let x = u * w as f32;
+        let y = (1.0 - v) * h as f32;
+        let (wu, wv) = (self.sampler.wrap_u, self.sampler.wrap_v);
+        match filter {
+            Filter::Nearest => l.texel(wrap(x.floor(), w, wu), wrap(y.floor(), h, wv)),
+            Filter::Linear => {
+                let (x, y) = (x - 0.5, y - 0.5);
+                let (x0, y0) = (x.floor(), y.floor());
+                let (fx, fy) = (finite_fraction(x - x0), finite_fraction(y - y0));
+                let (xa, xb) = (wrap(x0, w, wu), wrap(x0 + 1.0, w, wu));
+                let (ya, yb) = (wrap(y0, h, wv), wrap(y0 + 1.0, h, wv));
+                let (t00, t10, t01, t11) =
+                    (l.texel(xa, ya), l.texel(xb, ya), l.texel(xa, yb), l.texel(xb, yb));
+                std::array::from_fn(|c| {
+                    let top = t00[c] + (t10[c] - t00[c]) * fx;
+                    let bottom = t01[c] + (t11[c] - t01[c]) * fx;
+                    top + (bottom - top) * fy
+                })
+            }
+        }
+    }
+}
+
+/// A fraction in [0, 1) that is 0 where the coordinate was not finite.
+#[inline]
+fn finite_fraction(f: f32) -> f32 {
+    if f.is_finite() {
+        f
+    } else {
+        0.0
+    }
+}
+
+/// The texel index for integer coordinate `i` (a whole number as f32, possibly huge, or
+/// NaN) in a row of `n` texels.
+#[inline]
+fn wrap(i: f32, n: usize, mode: Wrap) -> usize {
+    // Saturating conversion (NaN is 0); i64 holds any f32 integer of interest exactly.
+    let i = i as i64;
+    let n = n as i64;
+    let k = match mode {
+        Wrap::Repeat => i.rem_euclid(n),
+        Wrap::Clamp => i.clamp(0, n - 1),
+        Wrap::Mirror => {
+            let m = i.rem_euclid(2 * n);
+            if m < n {
+                m
+            } else {
+                2 * n - 1 - m
+            }
+        }
+    };
+    k as usize
+}
+
+/// sRGB-encoded 8-bit values to linear light: the sRGB transfer function's inverse,
+/// `c ≤ 0.04045 ? c/12.92 : ((c + 0.055)/1.055)^2.4` with `c = byte/255`, as a table.
+pub fn srgb_to_linear_table() -> [f32; 256] {
+    std::array::from_fn(|i| {
+        let c = i as f32 / 255.0;
+        if c <= 0.04045 {
+            c / 12.92
+        } else {
+            ((c + 0.055) / 1.055).powf(2.4)
+        }
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn checker(n: usize) -> Vec<[f32; 4]> {
+        (0..n * n).map(|i| if (i % n + i / n) % 2 == 0 { [1.0; 4] } else { [0.0, 0.0, 0.0, 1.0] }).collect()
+    }
+
+    fn nearest() -> Sampler {
+        Sampler { mag: Filter::Nearest, min: Filter::Nearest, mip: None, ..Sampler::default() }
+    }
+
+    #[test]
+    fn the_mip_chain_halves_down_to_one_texel_and_keeps_the_mean() {
+        let t = Texture::new(8, 4, (0..32).map(|i| [i as f32, 0.0, 1.0, 1.0]).collect(), Sampler::default())
+            .unwrap();
+        let sizes: Vec<(usize, usize)> = t.levels().iter().map(|l| (l.width(), l.height())).collect();
+        assert_eq!(sizes, vec![(8, 4), (4, 2), (2, 1), (1, 1)]);
+        // The mean of 0..32 is 15.5, kept by every level of a power-of-two box filter.
+        assert_eq!(t.levels()[3].texel(0, 0), [15.5, 0.0, 1.0, 1.0]);
+        // Level 1's first texel: texels 0, 1, 8, 9.
+        assert_eq!(t.levels()[1].texel(0, 0)[0], (0.0 + 1.0 + 8.0 + 9.0) / 4.0);
+        assert!(Texture::new(0, 1, vec![], Sampler::default()).is_none());
+        assert!(Texture::new(2, 2, vec![[0.0; 4]; 3], Sampler::default()).is_none());
+        assert!(Texture::new(1, 1, vec![[f32::NAN; 4]], Sampler::default()).is_none());
+    }
+
+    #[test]
+    fn nearest_reads_the_texel_the_point_is_in_with_v_up() {
+        let t = Texture::new(4, 4, checker(4), nearest()).unwrap();
+        // u = 0.1 → column 0; v = 0.9 → y = 0.1·4 → row 0: texel (0, 0) is white.
+        assert_eq!(t.sample(0.1, 0.9, 0.0), Rgb::WHITE);
+        assert_eq!(t.sample(0.3, 0.9, 0.0), Rgb::BLACK);
+        assert_eq!(t.sample(0.1, 0.7, 0.0), Rgb::BLACK);
+    }
+
+    #[test]
+    fn bilinear_weights_the_four_nearest_texels() {
+        let texels =
+            vec![[0.0, 0.0, 0.0, 1.0], [1.0, 0.0, 0.0, 1.0], [0.0, 1.0, 0.0, 1.0], [1.0, 1.0, 1.0, 1.0]];
+        let s = Sampler { wrap_u: Wrap::Clamp, wrap_v: Wrap::Clamp, ..Sampler::default() };
+        let t = Texture::new(2, 2, texels, s).unwrap();
+        // x = u·2 − ½ = 0.25 → f_x = 0.25; y = (1 − v)·2 − ½ = 0.5 → f_y = 0.5.
+        let c = t.sample(0.375, 0.5, 0.0);
+        let red = 0.5 * 0.25 + 0.5 * 0.25; // top row (0, 1) and bottom row (0, 1), f_x = 0.25
+        let green = 0.5; // the bottom row is green
+        let blue = 0.5 * 0.25;
+        assert!((c.r - red).abs() < 1e-6 && (c.g - green).abs() < 1e-6 && (c.b - blue).abs() < 1e-6, "{c:?}");
+        // At a texel's centre, exactly that texel.
+        assert_eq!(t.sample(0.75, 0.25, 0.0), Rgb::WHITE);
+    }
+
+    #[test]
+    fn wrap_modes_repeat_clamp_and_mirror() {
+        assert_eq!([-1.0, 0.0, 3.0, 4.0, 5.0].map(|i| wrap(i, 4, Wrap::Repeat)), [3, 0, 3, 0, 1]);
+        assert_eq!([-1.0, 0.0, 3.0, 4.0, 1e30].map(|i| wrap(i, 4, Wrap::Clamp)), [0, 0, 3, 3, 3]);
+        assert_eq!([-1.0, 0.0, 3.0, 4.0, 7.0, 8.0].map(|i| wrap(i, 4, Wrap::Mirror)), [0, 0, 3, 3, 0, 0]);
+        assert_eq!(wrap(f32::NAN, 4, Wrap::Repeat), 0);
+        let t = Texture::new(4, 4, checker(4), Sampler::default()).unwrap();
+        for (u, v) in [(f32::NAN, 0.5), (f32::INFINITY, -1e30), (1e30, f32::NEG_INFINITY)] {
+            assert!(t.sample(u, v, 4.0).is_finite());
+        }
+    }
+
+    #[test]
+    fn minified_trilinear_blends_levels_and_far_away_is_the_mean() {
+        let t = Texture::new(8, 8, checker(8), Sampler::default()).unwrap();
+        // ρ² = 64²: λ = 6, beyond the last level (3): the 1×1 mean, 0.5.
+        assert_eq!(t.sample(0.3, 0.6, 4096.0), Rgb::splat(0.5));
+        // λ = 0.5: halfway between level 0 and level 1 (all grey 0.5: a 2×2 checker mean).
+        let l0 = t.sample_level(0, 0.3, 0.6, Filter::Linear)[0];
+        let got = t.sample(0.3, 0.6, 2.0).r;
+        assert!((got - (l0 + (0.5 - l0) * 0.5)).abs() < 1e-6, "{got} vs {l0}");
+        // Without mipmaps, minification reads level 0.
+        let flat = Texture::new(8, 8, checker(8), Sampler { mip: None, ..Sampler::default() }).unwrap();
+        assert_eq!(flat.sample(0.3, 0.6, 4096.0).r, l0);
+    }
+
+    #[test]
+    fn lanes_sample_what_points_sample() {
+        use illume_lane::F32x8;
+        let t = Texture::new(8, 8, checker(8), Sampler::default()).unwrap();
+        let u = F32x8::from_fn(|k| k as f32 * 0.13 - 0.2);
+        let v = F32x8::from_fn(|k| k as f32 * 0.07 + 0.1);
+        let r = F32x8::from_fn(|k| k as f32 * 3.0);
+        let c = t.sample_lanes(u, v, r);
+        for k in 0..8 {
+            assert_eq!(c.lane(k), t.sample(u.lane(k), v.lane(k), r.lane(k)));
+        }
+    }
+
+    #[test]
+    fn the_base_colour_multiplies_every_term_taken_from_it() {
+        let t = Texture::new(1, 1, vec![[0.5, 0.25, 1.0, 1.0]], nearest()).unwrap();
+        let maps = Maps { base_color: Some(Arc::new(t)), metal: Rgb::new(0.4, 0.2, 0.0) };
+        let m = Material { specular: Rgb::new(0.5, 0.3, 0.04), ..Material::default() };
+        let mut got = m;
+        maps.apply::<f32>(&mut got, [0.3, 0.3], 0.0);
+        let tex = Rgb::new(0.5, 0.25, 1.0);
+        assert_eq!(got.diffuse, m.diffuse * tex);
+        assert_eq!(got.ambient, m.ambient * tex);
+        // M_s = 0.04·(1 − m) + C·m with C·m = metal: the metal part times t.
+        let want = Rgb::new(0.1 + 0.4 * 0.5, 0.1 + 0.2 * 0.25, 0.04);
+        assert!((got.specular - want).to_array().iter().all(|d| d.abs() < 1e-6), "{:?}", got.specular);
+        let mut none = m;
+        Maps::default().apply::<f32>(&mut none, [0.3, 0.3], 0.0);
+        assert_eq!(none, m);
+    }
+
+    #[test]
+    fn srgb_table_is_the_transfer_function() {
+        let t = srgb_to_linear_table();
+        assert_eq!(t[0], 0.0);
+        assert_eq!(t[255], 1.0);
+        assert!((t[128] - 0.2158605).abs() < 1e-6);
+    }
+}
