@@ -10,7 +10,7 @@
 //!   and lines are skipped): `POSITION`, `NORMAL` (normalized; dropped and recomputed if any
 //!   is zero), `TEXCOORD_0` (flipped to OBJ's convention, `v = 1 − v_glTF`), indices
 //!   (`u8`/`u16`/`u32`, or none). glTF's counter-clockwise front faces are illume's.
-//! - **Materials** (pbrMetallicRoughness factors; textures are not read), mapped to the
+//! - **Materials** (pbrMetallicRoughness factors and the base-colour texture), mapped to the
 //!   Phong illumination model with the Blinn-Phong lobe by [`metallic_roughness`], with
 //!   base colour `C`, metallic `m` and roughness `r`: `M_a = C`, `M_d = C·(1 − m)`,
 //!   `M_s = 0.04·(1 − m) + C·m` (the usual reflectance at normal incidence), the exponent
@@ -23,6 +23,12 @@
 //!   The base colour's alpha is the opacity α in `BLEND` mode (1 otherwise);
 //!   `KHR_materials_ior` gives the index of refraction (default 1.5, glTF's too). A primitive without a material gets
 //!   glTF's default (white, m = 1, r = 1).
+//! - **Textures**: `baseColorTexture` (its image from a bufferView, a `data:` URI or a file
+//!   in the folder; PNG; sRGB decoded) with its sampler's wrap modes and filters, on
+//!   `TEXCOORD_0`; it multiplies the base colour `C` wherever the mapping uses it
+//!   ([`Maps`]: `M_a·t`, `M_d·t`, `M_s + C·m·(t − 1)`). A texture that cannot be used (another
+//!   format, another `texCoord` set, a broken image) is left out and named in one warning
+//!   line on stderr for the file; the object is drawn with the factors alone.
 //! - **Lights** (`KHR_lights_punctual`), at the node's world position, pointing along its
 //!   world −z, in the file's photometric units converted to the lecture's `S` as the
 //!   Khronos glTF sample viewer does: `S = color · intensity / π`. glTF's intensity is lux
@@ -51,16 +57,19 @@ use crate::load::Imported;
 use crate::mesh::Mesh;
 use crate::normals::normalize_robust;
 use crate::scene::Object;
+use crate::texture::Encoding;
 use crate::transform::Transform;
 use ::gltf::accessor::{DataType, Dimensions};
 use ::gltf::mesh::Mode;
 use ::gltf::Semantic;
 use base64::Engine as _;
 use glam::{Mat4, Vec2, Vec3};
+use illume_lighting::texture::{Filter, Maps, Sampler, Texture, Wrap};
 use illume_lighting::{
     Attenuation, Directional, Light, Material, PhongIllumination, Point, Reflection, Rgb, Specular, Spot,
 };
 use std::path::Path;
+use std::sync::Arc;
 
 /// Reads the glTF (`.gltf`) or binary glTF (`.glb`) file at `path`; buffers in other files
 /// are read relative to its folder.
@@ -112,6 +121,8 @@ pub fn parse_gltf(bytes: &[u8], path: &Path) -> Result<Imported, InputError> {
     let buffers = load_buffers(doc, gltf.blob.as_deref(), dir, path)?;
     let key_err = |key: String, m: String| InputError::at_key(key, m).with_path(path);
 
+    let mut textures =
+        Textures { buffers: &buffers, dir, cache: vec![None; doc.textures().len()], problems: vec![] };
     // Each primitive once, shared by every node that uses its mesh.
     let mut meshes: Vec<Vec<Object>> = Vec::new();
     for mesh in doc.meshes() {
@@ -127,6 +138,7 @@ pub fn parse_gltf(bytes: &[u8], path: &Path) -> Result<Imported, InputError> {
             let name = if count == 1 { base } else { format!("{base}.{}", prim.index()) };
             let mut object = Object::new(name, m, Transform::IDENTITY);
             object.material = material(&prim.material());
+            object.maps = maps(&prim.material(), &mut textures);
             // The exponent from roughness is Blinn-Phong's (module docs).
             object.reflection = Reflection::Phong(PhongIllumination {
                 specular: Specular::BlinnPhong,
@@ -135,6 +147,11 @@ pub fn parse_gltf(bytes: &[u8], path: &Path) -> Result<Imported, InputError> {
             prims.push(object);
         }
         meshes.push(prims);
+    }
+
+    if !textures.problems.is_empty() {
+        // One line for the file: what is drawn without its texture, and why.
+        eprintln!("illume: warning: {}: drawn without {}", path.display(), textures.problems.join("; "));
     }
 
     let roots: Vec<::gltf::Node> = match doc.default_scene().or_else(|| doc.scenes().next()) {
@@ -475,6 +492,110 @@ pub fn metallic_roughness(base: Rgb, metallic: f32, roughness: f32) -> Material 
         glossiness: glossiness_from_shininess(p),
         ..Material::default()
     }
+}
+
+/// The textures of a glTF file, each decoded once (by texture index) when a material first
+/// uses it, and what could not be used.
+struct Textures<'b> {
+    buffers: &'b [Vec<u8>],
+    dir: &'b Path,
+    cache: Vec<Option<Option<Arc<Texture>>>>,
+    problems: Vec<String>,
+}
+
+impl Textures<'_> {
+    /// The texture `tex` as colour (sRGB); `None` (and a problem noted) if it cannot be read.
+    fn color(&mut self, tex: &::gltf::Texture) -> Option<Arc<Texture>> {
+        if let Some(done) = &self.cache[tex.index()] {
+            return done.clone();
+        }
+        let read = match read_texture(tex, self.buffers, self.dir) {
+            Ok(t) => Some(Arc::new(t)),
+            Err(m) => {
+                self.problems.push(format!("textures[{}] (its image {m})", tex.index()));
+                None
+            }
+        };
+        self.cache[tex.index()] = Some(read.clone());
+        read
+    }
+}
+
+/// A glTF sampler as the renderer's: wrap modes, filters (glTF's defaults where the file
+/// gives none: linear, and trilinear minification as the Khronos sample viewer).
+fn sampler(s: &::gltf::texture::Sampler) -> Sampler {
+    use ::gltf::texture::{MagFilter, MinFilter, WrappingMode};
+    let wrap = |w: WrappingMode| match w {
+        WrappingMode::ClampToEdge => Wrap::Clamp,
+        WrappingMode::MirroredRepeat => Wrap::Mirror,
+        WrappingMode::Repeat => Wrap::Repeat,
+    };
+    let mag = match s.mag_filter() {
+        Some(MagFilter::Nearest) => Filter::Nearest,
+        _ => Filter::Linear,
+    };
+    let (min, mip) = match s.min_filter() {
+        Some(MinFilter::Nearest) => (Filter::Nearest, None),
+        Some(MinFilter::Linear) => (Filter::Linear, None),
+        Some(MinFilter::NearestMipmapNearest) => (Filter::Nearest, Some(Filter::Nearest)),
+        Some(MinFilter::LinearMipmapNearest) => (Filter::Linear, Some(Filter::Nearest)),
+        Some(MinFilter::NearestMipmapLinear) => (Filter::Nearest, Some(Filter::Linear)),
+        Some(MinFilter::LinearMipmapLinear) | None => (Filter::Linear, Some(Filter::Linear)),
+    };
+    Sampler { wrap_u: wrap(s.wrap_s()), wrap_v: wrap(s.wrap_t()), mag, min, mip }
+}
+
+/// The image of `tex` decoded as colour with its sampler; the message says what is wrong
+/// (it follows "its image").
+fn read_texture(tex: &::gltf::Texture, buffers: &[Vec<u8>], dir: &Path) -> Result<Texture, String> {
+    let image = tex.source();
+    let which = format!("images[{}]", image.index());
+    let bytes: std::borrow::Cow<[u8]> = match image.source() {
+        ::gltf::image::Source::View { view, .. } => {
+            let data = &buffers[view.buffer().index()];
+            let end = view.offset().checked_add(view.length()).filter(|&e| e <= data.len());
+            let end = end.ok_or_else(|| format!("{which}: its bufferView lies outside its buffer"))?;
+            std::borrow::Cow::Borrowed(&data[view.offset()..end])
+        }
+        ::gltf::image::Source::Uri { uri, .. } if uri.starts_with("data:") => {
+            let (_, payload) = uri
+                .split_once(";base64,")
+                .ok_or_else(|| format!("{which}: a data URI must be base64 (data:...;base64,...)"))?;
+            let bytes = base64::engine::general_purpose::STANDARD
+                .decode(payload)
+                .map_err(|e| format!("{which}: its data URI is not valid base64: {e}"))?;
+            std::borrow::Cow::Owned(bytes)
+        }
+        ::gltf::image::Source::Uri { uri, .. } => {
+            if confine::has_scheme(uri) {
+                return Err(format!("{which} '{uri}': only data: URIs and relative file paths are read"));
+            }
+            let name = confine::percent_decode(uri)
+                .ok_or_else(|| format!("{which} '{uri}' is not a valid URI (a bad % escape)"))?;
+            std::borrow::Cow::Owned(
+                confine::read_referenced(dir, &name).map_err(|m| format!("{which} {m}"))?.1,
+            )
+        }
+    };
+    crate::texture::decode(&bytes, Encoding::Srgb, sampler(&tex.sampler()))
+        .map_err(|m| format!("{which} {m}"))
+}
+
+/// The textures of a glTF material (module docs): the base-colour texture, which multiplies
+/// the base colour (`metal = C·m` is the part of M_s it multiplies).
+fn maps(m: &::gltf::Material, textures: &mut Textures) -> Maps {
+    let pbr = m.pbr_metallic_roughness();
+    let Some(info) = pbr.base_color_texture() else { return Maps::default() };
+    if info.tex_coord() != 0 {
+        let t = info.texture().index();
+        textures
+            .problems
+            .push(format!("textures[{t}] (it uses TEXCOORD_{}; only TEXCOORD_0 is read)", info.tex_coord()));
+        return Maps::default();
+    }
+    let [r, g, b, _] = pbr.base_color_factor().map(|x| if x.is_finite() { x.clamp(0.0, 1.0) } else { 1.0 });
+    let metallic = finite_or(pbr.metallic_factor(), 1.0).clamp(0.0, 1.0);
+    Maps { base_color: textures.color(&info.texture()), metal: Rgb::new(r, g, b) * metallic }
 }
 
 /// The Blinn-Phong exponent for glTF roughness `r` in [0, 1]: `p = 2/α² − 2`,

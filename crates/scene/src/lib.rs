@@ -29,6 +29,7 @@ pub mod obj;
 pub mod outline;
 pub mod overrides;
 pub mod scene;
+pub mod texture;
 pub mod transform;
 
 pub use camera::Camera;

@@ -84,3 +84,28 @@ fn frame_after_frame_into_one_framebuffer_gives_what_a_fresh_render_gives() {
         assert!(image == fresh, "frame {i} differs from a fresh render");
     }
 }
+
+#[test]
+fn textured_objects_do_not_depend_on_threads() {
+    use illume_lighting::texture::{Maps, Sampler, Texture};
+    use illume_lighting::Rgb;
+    use illume_scene::ShadingModel;
+    use std::sync::Arc;
+    let texels = (0..32 * 32).map(|i| [(i % 32) as f32 / 31.0, (i / 32) as f32 / 31.0, 0.5, 1.0]).collect();
+    let texture = Arc::new(Texture::new(32, 32, texels, Sampler::default()).unwrap());
+    let settings = RenderSettings { width: 120, height: 90, samples: 4, ..RenderSettings::default() };
+    let bytes = |threads: usize| {
+        let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
+        let mut scene = Scene::showcase();
+        for (k, o) in scene.objects.iter_mut().enumerate() {
+            o.maps = Maps { base_color: Some(texture.clone()), metal: Rgb::splat(0.1) };
+            o.shading = ShadingModel::ALL[k % 3];
+        }
+        let img = pool.install(|| render(&scene, &settings).unwrap());
+        output::encode(&img, output::Format::Png8, output::Encoding::Srgb).unwrap()
+    };
+    let one = bytes(1);
+    for n in [2, 7] {
+        assert!(one == bytes(n), "{n} threads differ from 1");
+    }
+}

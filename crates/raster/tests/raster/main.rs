@@ -13,6 +13,7 @@ mod npr;
 mod robustness;
 mod rules;
 mod simd;
+mod textures;
 mod transparency;
 
 use glam::{Mat4, Vec3};

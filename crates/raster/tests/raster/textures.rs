@@ -1,0 +1,200 @@
+//! Textured glTF files that the tests write themselves, whose pixels are known from the
+//! formulas: a checkerboard quad head on (nearest filtering: each pixel one texel, the
+//! image's top-left texel at the quad's top-left corner), and the same quad far away
+//! (trilinear: a one-texel checker minified is its mean, where without mipmaps it would
+//! alias).
+
+use super::*;
+use illume_scene::load;
+use std::path::{Path, PathBuf};
+
+fn tempdir(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("illume-textures-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+/// The sRGB transfer function's inverse, for one 8-bit value.
+fn linear(byte: u8) -> f32 {
+    let c = byte as f32 / 255.0;
+    if c <= 0.04045 {
+        c / 12.92
+    } else {
+        ((c + 0.055) / 1.055).powf(2.4)
+    }
+}
+
+const A: [u8; 3] = [230, 40, 10];
+const B: [u8; 3] = [20, 128, 255];
+const CORNER: [u8; 3] = [0, 255, 0];
+
+/// Texel (x, y) of an `n × n` one-texel checker, row 0 at the top; with `corner`, texel
+/// (0, 0) is green.
+fn texel(x: u32, y: u32, corner: bool) -> [u8; 3] {
+    if corner && x == 0 && y == 0 {
+        CORNER
+    } else if (x + y) % 2 == 0 {
+        A
+    } else {
+        B
+    }
+}
+
+/// Writes `quad.gltf`, `quad.bin` and `checker.png` into `dir`: a 2×2 quad in z = 0 facing
+/// +z, glTF texture coordinates (0, 0) at its top-left corner (−1, 1) and (1, 1) at its
+/// bottom-right, white base colour, metallic 0, roughness 1, the `n × n` checker with
+/// `sampler` (JSON), and a directional light of π lux along −z (S = 1).
+fn write_quad(dir: &Path, n: u32, corner: bool, sampler: &str) {
+    let img = image::RgbImage::from_fn(n, n, |x, y| image::Rgb(texel(x, y, corner)));
+    img.save(dir.join("checker.png")).unwrap();
+    let mut bin = Vec::new();
+    let corners = [
+        ([-1.0f32, -1.0], [0.0f32, 1.0]),
+        ([1.0, -1.0], [1.0, 1.0]),
+        ([1.0, 1.0], [1.0, 0.0]),
+        ([-1.0, 1.0], [0.0, 0.0]),
+    ];
+    for (p, _) in corners {
+        for c in [p[0], p[1], 0.0] {
+            bin.extend_from_slice(&c.to_le_bytes());
+        }
+    }
+    for _ in corners {
+        for c in [0.0f32, 0.0, 1.0] {
+            bin.extend_from_slice(&c.to_le_bytes());
+        }
+    }
+    for (_, uv) in corners {
+        for c in uv {
+            bin.extend_from_slice(&c.to_le_bytes());
+        }
+    }
+    for i in [0u16, 1, 2, 0, 2, 3] {
+        bin.extend_from_slice(&i.to_le_bytes());
+    }
+    std::fs::write(dir.join("quad.bin"), &bin).unwrap();
+    let pi = std::f32::consts::PI;
+    let gltf = format!(
+        r#"{{
+  "asset": {{ "version": "2.0" }},
+  "extensionsUsed": ["KHR_lights_punctual"],
+  "extensions": {{ "KHR_lights_punctual": {{ "lights": [ {{ "type": "directional", "intensity": {pi} }} ] }} }},
+  "scene": 0,
+  "scenes": [ {{ "nodes": [0, 1] }} ],
+  "nodes": [ {{ "mesh": 0 }}, {{ "extensions": {{ "KHR_lights_punctual": {{ "light": 0 }} }} }} ],
+  "meshes": [ {{ "primitives": [ {{ "attributes": {{ "POSITION": 0, "NORMAL": 1, "TEXCOORD_0": 2 }}, "indices": 3, "material": 0 }} ] }} ],
+  "materials": [ {{ "pbrMetallicRoughness": {{ "baseColorTexture": {{ "index": 0 }}, "metallicFactor": 0, "roughnessFactor": 1 }} }} ],
+  "textures": [ {{ "source": 0, "sampler": 0 }} ],
+  "samplers": [ {sampler} ],
+  "images": [ {{ "uri": "checker.png" }} ],
+  "buffers": [ {{ "byteLength": {len}, "uri": "quad.bin" }} ],
+  "bufferViews": [
+    {{ "buffer": 0, "byteOffset": 0, "byteLength": 48 }},
+    {{ "buffer": 0, "byteOffset": 48, "byteLength": 48 }},
+    {{ "buffer": 0, "byteOffset": 96, "byteLength": 32 }},
+    {{ "buffer": 0, "byteOffset": 128, "byteLength": 12 }}
+  ],
+  "accessors": [
+    {{ "bufferView": 0, "componentType": 5126, "count": 4, "type": "VEC3", "min": [-1, -1, 0], "max": [1, 1, 0] }},
+    {{ "bufferView": 1, "componentType": 5126, "count": 4, "type": "VEC3" }},
+    {{ "bufferView": 2, "componentType": 5126, "count": 4, "type": "VEC2" }},
+    {{ "bufferView": 3, "componentType": 5123, "count": 6, "type": "SCALAR" }}
+  ]
+}}"#,
+        len = bin.len()
+    );
+    std::fs::write(dir.join("quad.gltf"), gltf).unwrap();
+}
+
+/// The quad's colour for a base-colour texel `t` (linear): M_a = M_d = t, M_s = 0.04, p = 0,
+/// S = 1 head on and S_ambient = 0.1 (a glTF with lights): `0.1·t + t + 0.04`.
+fn expected(t: Rgb) -> Rgb {
+    t * 0.1 + t + Rgb::splat(0.04)
+}
+
+fn rgb(c: [u8; 3]) -> Rgb {
+    Rgb::new(linear(c[0]), linear(c[1]), linear(c[2]))
+}
+
+fn render_quad(dir: &Path, distance: f32, shading: ShadingModel, size: u32) -> (Image, Camera) {
+    let mut scene = load::scene_of(load::load_file(&dir.join("quad.gltf")).unwrap());
+    assert!(scene.objects[0].maps.base_color.is_some(), "the texture is read");
+    scene.objects[0].shading = shading;
+    let cam = Camera { eye: Vec3::new(0.0, 0.0, distance), fov_y_deg: 40.0, ..Camera::default() };
+    scene.camera = Some(cam);
+    (draw(&scene, size, size), cam)
+}
+
+#[test]
+fn a_checkerboard_quad_shows_each_texel_where_the_formulas_put_it() {
+    let dir = tempdir("nearest");
+    let n = 4;
+    write_quad(&dir, n, true, r#"{ "magFilter": 9728, "minFilter": 9728 }"#);
+    let (w, h) = (64, 64);
+    let (img, cam) = render_quad(&dir, 3.0, ShadingModel::Phong, w);
+    let mut seen = [0; 3];
+    for y in 0..h {
+        for x in 0..w {
+            let (o, d) = pixel_ray(&cam, w, h, x, y);
+            let q = o + d * (-o.z / d.z);
+            // glTF texture coordinates of the hit, in texels.
+            let (s, t) = ((q.x + 1.0) / 2.0 * n as f32, (1.0 - q.y) / 2.0 * n as f32);
+            let near_edge = |c: f32| (c - c.round()).abs() < 0.05;
+            if !(0.0..n as f32).contains(&s) || !(0.0..n as f32).contains(&t) || near_edge(s) || near_edge(t)
+            {
+                continue;
+            }
+            let c = texel(s as u32, t as u32, true);
+            let want = expected(rgb(c));
+            let got = img.get(x, y);
+            assert!(diff(got, want) < 1e-4, "({x}, {y}) texel ({s}, {t}): {got:?} vs {want:?}");
+            seen[if c == CORNER {
+                2
+            } else if c == A {
+                0
+            } else {
+                1
+            }] += 1;
+        }
+    }
+    assert!(seen.iter().all(|&k| k > 20), "each colour seen on many pixels: {seen:?}");
+}
+
+#[test]
+fn a_minified_checker_is_its_mean_with_mipmaps_and_aliases_without() {
+    let dir = tempdir("trilinear");
+    let n = 64;
+    let mean = (rgb(A) + rgb(B)) * 0.5;
+    // The default sampler (trilinear): 64 texels over about 18 pixels (the quad at distance 10), λ > 1 everywhere,
+    // and from level 1 on every texel is the mean of two A and two B.
+    write_quad(&dir, n, false, "{}");
+    let (img, _) = render_quad(&dir, 10.0, ShadingModel::Phong, 64);
+    let covered: Vec<Rgb> = img.pixels.iter().copied().filter(|c| c.max_channel() > 0.0).collect();
+    assert!(covered.len() > 200, "{} pixels", covered.len());
+    for c in &covered {
+        assert!(diff(*c, expected(mean)) < 1e-4, "{c:?} vs the mean {:?}", expected(mean));
+    }
+    // Without mipmaps (minFilter NEAREST) each pixel is one texel: A or B, never the mean.
+    write_quad(&dir, n, false, r#"{ "magFilter": 9728, "minFilter": 9728 }"#);
+    let (img, _) = render_quad(&dir, 10.0, ShadingModel::Phong, 64);
+    for c in img.pixels.iter().filter(|c| c.max_channel() > 0.0) {
+        let one = diff(*c, expected(rgb(A))).min(diff(*c, expected(rgb(B))));
+        assert!(one < 1e-4, "{c:?} is one texel");
+    }
+}
+
+#[test]
+fn flat_and_gouraud_sample_at_the_centroid_and_the_vertices() {
+    // A one-colour texture (every texel A): each model shows A's colour on the whole quad,
+    // sampled wherever it evaluates the model.
+    let dir = tempdir("plain");
+    let img = image::RgbImage::from_pixel(2, 2, image::Rgb(A));
+    write_quad(&dir, 2, false, "{}");
+    img.save(dir.join("checker.png")).unwrap();
+    for shading in ShadingModel::ALL {
+        let (out, _) = render_quad(&dir, 3.0, shading, 32);
+        let c = out.get(16, 16);
+        assert!(diff(c, expected(rgb(A))) < 1e-4, "{shading:?}: {c:?}");
+    }
+}

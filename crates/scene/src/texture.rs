@@ -1,0 +1,93 @@
+//! Texture images as loaders read them: decoded with the `image` crate (PNG; the formats the
+//! build enables), colour images converted from sRGB to linear light once, here, and the
+//! mip chain built ([`illume_lighting::texture`]).
+//!
+//! An image is a stranger's file too: it is decoded with limits (at most
+//! [`MAX_TEXTURE_SIZE`] texels across and [`MAX_TEXTURE_BYTES`] of decoder memory), so that
+//! a small file declaring a huge image is refused rather than allocated.
+
+use illume_lighting::texture::{srgb_to_linear_table, Sampler, Texture};
+
+/// The largest width or height of a texture, in texels.
+pub const MAX_TEXTURE_SIZE: u32 = 8192;
+
+/// The most memory the decoder may allocate for one image.
+pub const MAX_TEXTURE_BYTES: u64 = 512 << 20;
+
+/// How a texture's channels are encoded.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Encoding {
+    /// Colour (base colour, emissive): sRGB-encoded RGB, linear alpha.
+    Srgb,
+    /// Data (metallic-roughness, normals, occlusion): the values as they are.
+    Linear,
+}
+
+/// Decodes the image file `bytes` (its format guessed from its content) into a texture read
+/// with `sampler`; the message says why not.
+pub fn decode(bytes: &[u8], encoding: Encoding, sampler: Sampler) -> Result<Texture, String> {
+    let mut reader = image::ImageReader::new(std::io::Cursor::new(bytes))
+        .with_guessed_format()
+        .map_err(|e| format!("cannot be read: {e}"))?;
+    if reader.format().is_none() {
+        return Err("is not an image format illume reads (PNG)".into());
+    }
+    let mut limits = image::Limits::default();
+    limits.max_image_width = Some(MAX_TEXTURE_SIZE);
+    limits.max_image_height = Some(MAX_TEXTURE_SIZE);
+    limits.max_alloc = Some(MAX_TEXTURE_BYTES);
+    reader.limits(limits);
+    let img = reader.decode().map_err(|e| format!("is not a readable image: {e}"))?;
+    let (width, height) = (img.width() as usize, img.height() as usize);
+    let texels: Vec<[f32; 4]> = match encoding {
+        Encoding::Srgb => {
+            let table = srgb_to_linear_table();
+            img.into_rgba8()
+                .pixels()
+                .map(|p| {
+                    let [r, g, b, a] = p.0;
+                    [table[r as usize], table[g as usize], table[b as usize], a as f32 / 255.0]
+                })
+                .collect()
+        }
+        Encoding::Linear => img.into_rgba32f().pixels().map(|p| p.0).collect(),
+    };
+    Texture::new(width, height, texels, sampler)
+        .ok_or_else(|| "is empty or has values that are not finite".into())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn png(width: u32, height: u32, rgba: &[u8]) -> Vec<u8> {
+        let mut out = Vec::new();
+        image::RgbaImage::from_raw(width, height, rgba.to_vec())
+            .unwrap()
+            .write_to(&mut std::io::Cursor::new(&mut out), image::ImageFormat::Png)
+            .unwrap();
+        out
+    }
+
+    #[test]
+    fn colour_is_decoded_from_srgb_and_data_is_not() {
+        let bytes = png(1, 1, &[128, 0, 255, 128]);
+        let srgb = decode(&bytes, Encoding::Srgb, Sampler::default()).unwrap();
+        let t = srgb.levels()[0].texel(0, 0);
+        assert!((t[0] - 0.2158605).abs() < 1e-6 && t[1] == 0.0 && t[2] == 1.0, "{t:?}");
+        assert!((t[3] - 128.0 / 255.0).abs() < 1e-6, "alpha stays linear");
+        let linear = decode(&bytes, Encoding::Linear, Sampler::default()).unwrap();
+        assert!((linear.levels()[0].texel(0, 0)[0] - 128.0 / 255.0).abs() < 1e-6);
+    }
+
+    #[test]
+    fn what_is_not_an_image_is_refused_with_a_reason() {
+        let e = decode(b"not an image at all", Encoding::Srgb, Sampler::default()).unwrap_err();
+        assert!(e.contains("not an image format"), "{e}");
+        // A PNG header that declares 100 000 × 100 000 texels: refused by the limits.
+        let mut big = png(1, 1, &[0, 0, 0, 255]);
+        big[16..20].copy_from_slice(&100_000u32.to_be_bytes());
+        big[20..24].copy_from_slice(&100_000u32.to_be_bytes());
+        assert!(decode(&big, Encoding::Srgb, Sampler::default()).is_err());
+    }
+}
