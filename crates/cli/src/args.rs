@@ -359,6 +359,9 @@ pub enum BenchSuite {
     Scaling,
     /// Each shading model with one thread and with two.
     Threads,
+    /// The 1M-triangle sphere at 1920×1080 under Phong shading, untextured and with a
+    /// 1024×1024 base-colour texture (trilinear), alternating, two of each.
+    Textures,
     /// All of the above.
     All,
 }

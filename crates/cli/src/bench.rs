@@ -17,11 +17,13 @@ use crate::args::{BenchArgs, BenchSuite};
 use crate::pool::with_threads;
 use crate::scene_args::{apply_overrides, flag_names, load_mesh};
 use crate::Failure;
+use illume_lighting::texture::{Maps, Sampler, Texture};
 use illume_lighting::{Directional, Light, PhongIllumination, Point, Reflection, Rgb, Specular, Terms};
 use illume_raster::{render_into, render_samples, render_samples_into, Canvas, Image, RenderSettings};
 use illume_scene::builtin::{self, Detail};
 use illume_scene::{Camera, InputError, Mesh, Named, Overrides, Scene, ShadingModel};
 use std::fmt::Write as _;
+use std::sync::Arc;
 use std::time::Instant;
 
 /// Fraction of the frame the standard scenes' mesh covers.
@@ -211,6 +213,30 @@ fn standard_cases(suite: BenchSuite, base: RenderSettings, threads: Option<usize
             Ok(cases)
         }));
     }
+    if matches!(suite, BenchSuite::Textures | BenchSuite::All) {
+        out.push(Box::new(move || {
+            let mesh = builtin::by_name("sphere", Detail::Triangles(1_000_000)).expect("built in");
+            let plain = bench_scene("sphere", mesh, 2);
+            let mut textured = plain.clone();
+            let maps = Maps { base_color: Some(Arc::new(bench_texture(1024))), metal: Rgb::BLACK };
+            for o in &mut textured.objects {
+                o.maps = maps.clone();
+            }
+            let mut cases = vec![];
+            for round in 1..=2 {
+                for (what, scene) in [("untextured", &plain), ("textured", &textured)] {
+                    cases.push(Case {
+                        name: format!("phong, {what} ({round})"),
+                        mesh: "sphere 1M".into(),
+                        scene: scene.clone(),
+                        settings: hd,
+                        threads,
+                    });
+                }
+            }
+            Ok(cases)
+        }));
+    }
     if matches!(suite, BenchSuite::Scaling | BenchSuite::All) {
         let sizes = [(1280, 720), (1920, 1080), (3840, 2160)];
         for (name, tris) in [("teapot", 100_000u64), ("teapot", 1_000_000), ("sphere", 10_000_000)] {
@@ -231,6 +257,19 @@ fn standard_cases(suite: BenchSuite, base: RenderSettings, threads: Option<usize
         }
     }
     out
+}
+
+/// A `size × size` texture for the textured cases: 16-texel checks over a colour gradient,
+/// so that every mip level differs.
+fn bench_texture(size: usize) -> Texture {
+    let texels = (0..size * size)
+        .map(|i| {
+            let (x, y) = (i % size, i / size);
+            let check = if (x / 16 + y / 16).is_multiple_of(2) { 1.0 } else { 0.4 };
+            [check * x as f32 / size as f32, check * y as f32 / size as f32, check * 0.6, 1.0]
+        })
+        .collect();
+    Texture::new(size, size, texels, Sampler::default()).expect("a valid texture")
 }
 
 pub(crate) fn teapot(triangles: u64) -> Mesh {

@@ -52,9 +52,9 @@ impl Maps {
     pub fn apply<L: Lane>(&self, material: &mut Material<L>, uv: [L; 2], rho2: L) {
         if let Some(base) = &self.base_color {
             let t = base.sample_lanes(uv[0], uv[1], rho2);
-            material.ambient = material.ambient * t;
-            material.diffuse = material.diffuse * t;
-            material.specular = material.specular + Rgb::uniform(self.metal) * (t - Rgb::uniform(Rgb::WHITE));
+            material.ambient *= t;
+            material.diffuse *= t;
+            material.specular += Rgb::uniform(self.metal) * (t - Rgb::uniform(Rgb::WHITE));
         }
     }
 }
@@ -211,8 +211,9 @@ impl Texture {
     pub fn sample_rgba(&self, u: f32, v: f32, rho2: f32) -> [f32; 4] {
         let s = &self.sampler;
         // λ ≤ 0 (ρ ≤ 1 texel per pixel, or no footprint at all): magnified.
-        if !(rho2 > 1.0) || s.mip.is_none() && s.min == s.mag {
-            let filter = if rho2 > 1.0 { s.min } else { s.mag };
+        let magnified = rho2.is_nan() || rho2 <= 1.0;
+        if magnified || s.mip.is_none() && s.min == s.mag {
+            let filter = if magnified { s.mag } else { s.min };
             return self.sample_level(0, u, v, filter);
         }
         let top = (self.levels.len() - 1) as f32;
@@ -319,7 +320,9 @@ mod tests {
     use super::*;
 
     fn checker(n: usize) -> Vec<[f32; 4]> {
-        (0..n * n).map(|i| if (i % n + i / n) % 2 == 0 { [1.0; 4] } else { [0.0, 0.0, 0.0, 1.0] }).collect()
+        (0..n * n)
+            .map(|i| if (i % n + i / n).is_multiple_of(2) { [1.0; 4] } else { [0.0, 0.0, 0.0, 1.0] })
+            .collect()
     }
 
     fn nearest() -> Sampler {

@@ -236,8 +236,13 @@ fn check_model<R: ReflectionModel>(name: &str, model: &R, rng: &mut Random) {
     phong_pixels(name, ctx(), rng);
     phong_image(name, &PhongShading { ctx: ctx() }, &teapot, &cam);
     // Textured: a checker with a metal part, trilinear and repeating.
-    let texels =
-        (0..64).map(|i| if (i % 8 + i / 8) % 2 == 0 { [0.9, 0.7, 0.2, 1.0] } else { [0.1, 0.3, 0.6, 1.0] });
+    let texels = (0..64u32).map(|i| {
+        if (i % 8 + i / 8).is_multiple_of(2) {
+            [0.9, 0.7, 0.2, 1.0]
+        } else {
+            [0.1, 0.3, 0.6, 1.0]
+        }
+    });
     let checker = Texture::new(8, 8, texels.collect(), Sampler::default()).expect("a texture");
     let maps = Maps { base_color: Some(Arc::new(checker)), metal: Rgb::new(0.2, 0.1, 0.05) };
     let textured = || ShadeContext { maps: Some(&maps), ..ctx() };

@@ -34,7 +34,7 @@ const CORNER: [u8; 3] = [0, 255, 0];
 fn texel(x: u32, y: u32, corner: bool) -> [u8; 3] {
     if corner && x == 0 && y == 0 {
         CORNER
-    } else if (x + y) % 2 == 0 {
+    } else if (x + y).is_multiple_of(2) {
         A
     } else {
         B
