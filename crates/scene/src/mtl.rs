@@ -9,15 +9,23 @@
 //! | `Ns p` | specular exponent | p, ≥ 0 (default 32) |
 //! | `d x` / `Tr x` | dissolve / transparency (`d = 1 − Tr`) | opacity α in [0, 1] (default 1) |
 //! | `Ni n` | optical density | index of refraction, > 0 (default 1.5) |
+//! | `map_Kd [-clamp on] FILE` | diffuse texture t (PNG, sRGB) | multiplies M_d and M_a ([`Maps`]); `-clamp on` clamps to the edge, else it repeats |
 //!
 //! A colour with one number is a grey (`g` and `b` default to `r`, as the format says).
-//! Other statements (`illum`, `Ke`, texture maps `map_*`, ...) are read past. Parsed by
+//! A `map_Kd` image is read relative to the MTL file's folder, confined to it
+//! ([`crate::confine`]); one that cannot be used (another format, missing, other options
+//! than `-clamp`) is left out, and one warning line on stderr names each such map of the
+//! file. Other statements (`illum`, `Ke`, other maps `map_*`, ...) are read past. Parsed by
 //! hand rather than by `tobj`, so that every problem is reported with its line, and no input
 //! panics.
 
 use crate::error::InputError;
+use crate::texture::Encoding;
+use illume_lighting::texture::{Maps, Sampler, Texture, Wrap};
 use illume_lighting::{Material, Rgb};
+use std::collections::HashMap;
 use std::path::Path;
+use std::sync::Arc;
 
 /// One material of a library.
 #[derive(Clone, Debug, PartialEq)]
@@ -27,6 +35,8 @@ pub struct MtlMaterial {
     /// The material: colours and exponent, opacity from `d` / `Tr` and index of refraction
     /// from `Ni` where given (otherwise [`Material::default`]'s).
     pub material: Material,
+    /// Its textures: `map_Kd` as the base colour (none by default).
+    pub maps: Maps,
 }
 
 /// Reads the MTL file at `path`.
@@ -55,6 +65,7 @@ struct Partial {
     ns: Option<f32>,
     opacity: Option<f32>,
     ior: Option<f32>,
+    diffuse_map: Option<Arc<Texture>>,
 }
 
 impl Partial {
@@ -72,6 +83,7 @@ impl Partial {
                 opacity: self.opacity.unwrap_or(d.opacity),
                 ..d
             },
+            maps: Maps { base_color: self.diffuse_map, metal: Rgb::BLACK },
         }
     }
 }
@@ -80,6 +92,9 @@ impl Partial {
 pub fn parse_mtl(text: &str, path: &Path) -> Result<Vec<MtlMaterial>, InputError> {
     let mut done = Vec::new();
     let mut current: Option<Partial> = None;
+    // Each map file read once; what could not be used, for the one warning line.
+    let mut maps: HashMap<(String, bool), Option<Arc<Texture>>> = HashMap::new();
+    let mut problems: Vec<String> = Vec::new();
     for (i, line) in text.lines().enumerate() {
         let err = |m: String| InputError::at_line(path, i + 1, m);
         let line = line.split('#').next().unwrap_or("");
@@ -96,13 +111,21 @@ pub fn parse_mtl(text: &str, path: &Path) -> Result<Vec<MtlMaterial>, InputError
             current = Some(Partial { name: name.to_string(), ..Partial::default() });
             continue;
         }
-        let known = matches!(keyword, "Ka" | "Kd" | "Ks" | "Ns" | "d" | "Tr" | "Ni");
+        let known = matches!(keyword, "Ka" | "Kd" | "Ks" | "Ns" | "d" | "Tr" | "Ni" | "map_Kd");
         if !known {
             continue;
         }
         let Some(m) = current.as_mut() else {
             return Err(err(format!("'{keyword}' before any 'newmtl'")));
         };
+        if keyword == "map_Kd" {
+            let args = line.trim_start().strip_prefix("map_Kd").unwrap_or("").trim();
+            match diffuse_map(args, path, &mut maps) {
+                Ok(t) => m.diffuse_map = t,
+                Err(why) => problems.push(format!("line {}: map_Kd ({why})", i + 1)),
+            }
+            continue;
+        }
         let numbers: Vec<&str> = words.collect();
         match keyword {
             "Ka" | "Kd" | "Ks" => {
@@ -146,7 +169,48 @@ pub fn parse_mtl(text: &str, path: &Path) -> Result<Vec<MtlMaterial>, InputError
     if let Some(m) = current.take() {
         done.push(m.finish());
     }
+    if !problems.is_empty() {
+        eprintln!("illume: warning: {}: drawn without {}", path.display(), problems.join("; "));
+    }
     Ok(done)
+}
+
+/// The texture of `map_Kd ARGS` in the MTL file `path` (options, then the file name),
+/// from `cache` if read before.
+fn diffuse_map(
+    args: &str,
+    path: &Path,
+    cache: &mut HashMap<(String, bool), Option<Arc<Texture>>>,
+) -> Result<Option<Arc<Texture>>, String> {
+    let mut rest = args;
+    let mut clamp = false;
+    while rest.starts_with('-') {
+        let (option, after) = rest.split_once(char::is_whitespace).unwrap_or((rest, ""));
+        let (value, after) = after.trim_start().split_once(char::is_whitespace).unwrap_or((after.trim(), ""));
+        match (option, value) {
+            ("-clamp", "on") => clamp = true,
+            ("-clamp", "off") => clamp = false,
+            _ => return Err(format!("the option '{option}' is not supported")),
+        }
+        rest = after.trim_start();
+    }
+    let name = rest.trim();
+    if name.is_empty() {
+        return Err("it needs a file name".into());
+    }
+    let key = (name.to_string(), clamp);
+    if let Some(done) = cache.get(&key) {
+        return Ok(done.clone());
+    }
+    let wrap = if clamp { Wrap::Clamp } else { Wrap::Repeat };
+    let sampler = Sampler { wrap_u: wrap, wrap_v: wrap, ..Sampler::default() };
+    let read =
+        crate::confine::read_referenced(crate::confine::folder_of(path), name).and_then(|(_, bytes)| {
+            crate::texture::decode(&bytes, Encoding::Srgb, sampler).map_err(|m| format!("'{name}' {m}"))
+        });
+    let texture = read.map(Arc::new);
+    cache.insert(key, texture.as_ref().ok().cloned());
+    texture.map(Some)
 }
 
 fn number(word: &str) -> Result<f32, String> {

@@ -30,7 +30,6 @@ use crate::mesh::Mesh;
 use crate::mtl::{parse_mtl_bytes as load_mtl_bytes, MtlMaterial};
 use crate::scene::Object;
 use crate::transform::Transform;
-use illume_lighting::Material;
 
 /// Reads and parses the OBJ file at `path`; see the module docs. Errors name the file and,
 /// where the problem is on one line, the line.
@@ -106,9 +105,9 @@ pub fn parse_obj_objects(text: &str, path: &Path) -> Result<Imported, InputError
     }
     // Each material by name, looked up in constant time (a file may have 100 000 of them):
     // the last library that defines a name wins, and within it the first definition.
-    let mut by_name: HashMap<&str, &Material> = HashMap::new();
+    let mut by_name: HashMap<&str, &MtlMaterial> = HashMap::new();
     for m in libraries.iter().rev().flat_map(|(_, l)| l.iter()) {
-        by_name.entry(m.name.as_str()).or_insert(&m.material);
+        by_name.entry(m.name.as_str()).or_insert(m);
     }
     if !libraries.is_empty() {
         for (i, line) in text.lines().enumerate() {
@@ -152,7 +151,10 @@ pub fn parse_obj_objects(text: &str, path: &Path) -> Result<Imported, InputError
         let mut object =
             Object::new(name.clone().unwrap_or_else(|| "default".into()), mesh, Transform::IDENTITY);
         match found {
-            Some(m) => object.material = **m,
+            Some(m) => {
+                object.material = m.material;
+                object.maps = m.maps.clone();
+            }
             None => object.material = crate::Scene::single_material(),
         }
         objects.push(object);

@@ -198,3 +198,54 @@ fn flat_and_gouraud_sample_at_the_centroid_and_the_vertices() {
         assert!(diff(c, expected(rgb(A))) < 1e-4, "{shading:?}: {c:?}");
     }
 }
+
+#[test]
+fn an_obj_with_a_clamped_map_kd_is_the_bilinear_blend_of_its_two_texels() {
+    // A 2×1 image, A on the left and B on the right, on a head-on quad whose OBJ texture
+    // coordinates run from (0, 0) at (−1, −1) to (1, 1) at (1, 1); `-clamp on`. Bilinear:
+    // x = u·2 − ½, A where x ≤ 0, B where x ≥ 1, `A + (B − A)·x` between.
+    let dir = tempdir("obj");
+    let img = image::RgbImage::from_fn(2, 1, |x, _| image::Rgb(if x == 0 { A } else { B }));
+    img.save(dir.join("two.png")).unwrap();
+    std::fs::write(
+        dir.join("quad.mtl"),
+        "newmtl tex\nKa 1 1 1\nKd 1 1 1\nKs 0 0 0\nmap_Kd -clamp on two.png\n",
+    )
+    .unwrap();
+    std::fs::write(
+        dir.join("quad.obj"),
+        "mtllib quad.mtl\nv -1 -1 0\nv 1 -1 0\nv 1 1 0\nv -1 1 0\nvt 0 0\nvt 1 0\nvt 1 1\nvt 0 1\nvn 0 0 1\n\
+         usemtl tex\nf 1/1/1 2/2/1 3/3/1\nf 1/1/1 3/3/1 4/4/1\n",
+    )
+    .unwrap();
+    let imported = load::load_file(&dir.join("quad.obj")).unwrap();
+    assert!(imported.objects[0].maps.base_color.is_some(), "map_Kd is read");
+    let cam = Camera { eye: Vec3::new(0.0, 0.0, 3.0), fov_y_deg: 40.0, ..Camera::default() };
+    let light = illume_lighting::Directional::new(Vec3::NEG_Z, Rgb::WHITE).into();
+    let sc = scene(imported.objects, vec![light], Rgb::splat(0.1), cam);
+    let (w, h) = (64, 64);
+    let img = draw(&sc, w, h);
+    let (a, b) = (rgb(A), rgb(B));
+    let mut checked = 0;
+    for y in 0..h {
+        for x in 0..w {
+            let (o, d) = pixel_ray(&cam, w, h, x, y);
+            let q = o + d * (-o.z / d.z);
+            if q.x.abs() > 0.98 || q.y.abs() > 0.98 {
+                continue;
+            }
+            let f = ((q.x + 1.0) / 2.0 * 2.0 - 0.5).clamp(0.0, 1.0);
+            let t = a + (b - a) * f;
+            // M_a = M_d = t, M_s = 0: 0.1·t + t.
+            let want = t * 1.1;
+            let got = img.get(x, y);
+            assert!(diff(got, want) < 2e-3, "({x}, {y}) at {q:?}: {got:?} vs {want:?}");
+            checked += 1;
+        }
+    }
+    assert!(checked > 1000, "{checked}");
+    // A map that cannot be read leaves the object untextured, and the file loads.
+    std::fs::write(dir.join("quad.mtl"), "newmtl tex\nKd 1 1 1\nmap_Kd missing.png\n").unwrap();
+    let imported = load::load_file(&dir.join("quad.obj")).unwrap();
+    assert!(imported.objects[0].maps.base_color.is_none());
+}
