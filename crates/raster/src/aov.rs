@@ -10,6 +10,7 @@
 //! | `normal` | `(n + 1) / 2` of the world-space normal shaded (face normal for flat shading) | linear |
 //! | `depth` | `1 − (d − d_min) / (d_max − d_min)` of the eye distance d: near white, far black, background black | linear |
 //! | `n_dot_l` | n·l of the first light: grey `n·l` where positive, blue `−n·l` where the light is behind, black outside a spot's cone | linear |
+//! | `base_color` | M_a after the textures, unlit: glTF's base colour `C·t`; for the lecture's materials their ambient colour (M_d unless set apart) | like the beauty image |
 //!
 //! The four term AOVs are exact parts of the beauty image of objects lit by the Phong
 //! illumination model or an environment-mapped model (which adds its environment term to
@@ -52,6 +53,8 @@ pub enum Aov {
     Depth,
     /// n·l of the first light.
     NDotL,
+    /// The base colour after textures (M_a), unlit.
+    BaseColor,
 }
 
 /// Every AOV, in the order of the formula, then geometry: the names on the command line
@@ -80,6 +83,12 @@ pub const AOVS: &[Choice<Aov>] = &[
         aliases: &["n-dot-l"],
         doc: "n·l of the first light: grey where lit, blue where the light is behind.",
         value: Aov::NDotL,
+    },
+    Choice {
+        name: "base_color",
+        aliases: &["base-color"],
+        doc: "The base colour after textures (M_a; glTF's C·t), unlit.",
+        value: Aov::BaseColor,
     },
 ];
 
@@ -136,6 +145,8 @@ pub fn render_aov(
         Aov::Diffuse => render_with_model(scene, &data, term(false, true, false), progress)?,
         Aov::Specular => render_with_model(scene, &data, term(false, false, true), progress)?,
         Aov::Environment => render_environment(scene, &data, progress)?,
+        // Sampled where each object's shading model evaluates its model, as in the image.
+        Aov::BaseColor => render_with_model(scene, &data, |_| BaseColor, progress)?,
         Aov::Normal => render_with_shader(scene, &data, |o, eye| Probe::new(o, NormalProbe, eye), progress)?,
         Aov::NDotL => {
             render_with_shader(scene, &data, |o, eye| Probe::new(o, NDotLProbe { light }, eye), progress)?
@@ -182,6 +193,27 @@ fn render_environment(
         },
         progress,
     )
+}
+
+/// The material's base colour M_a (as its textures make it), unlit: `ambient` with
+/// `S_ambient = 1`, nothing else.
+pub struct BaseColor;
+
+impl ReflectionModel for BaseColor {
+    #[inline]
+    fn ambient<L: Lane>(&self, material: &Material<L>, _s_ambient: Rgb) -> Rgb<L> {
+        material.ambient
+    }
+
+    #[inline(always)]
+    fn direct<L: Lane>(
+        &self,
+        _material: &Material<L>,
+        _surface: &Surface<L>,
+        _light: &Incident<L>,
+    ) -> Rgb<L> {
+        Rgb::black()
+    }
 }
 
 /// A model's environment term alone: no ambient, no direct light.
@@ -364,6 +396,7 @@ mod tests {
             Aov::Normal,
             Aov::Depth,
             Aov::NDotL,
+            Aov::BaseColor,
         ]
         .map(|a| match a {
             Aov::Ambient
@@ -372,7 +405,8 @@ mod tests {
             | Aov::Environment
             | Aov::Normal
             | Aov::Depth
-            | Aov::NDotL => a,
+            | Aov::NDotL
+            | Aov::BaseColor => a,
         });
         assert_eq!(AOVS.len(), all.len());
         for a in all {

@@ -48,7 +48,10 @@
 //!   scene). Orthographic cameras are skipped. The image's aspect ratio is the render's.
 //!
 //! Problems are reported as `file: 'key': message` with the glTF key (e.g.
-//! `meshes[0].primitives[1].indices`).
+//! `meshes[0].primitives[1].indices`). A required extension that is not one of
+//! [`SUPPORTED`] (Draco, meshopt, ...) is one such error, naming it; the optional ones that
+//! are not, and skins and animations, are drawn without and named in one warning line on
+//! stderr.
 
 use crate::camera::Camera;
 use crate::confine;
@@ -70,6 +73,9 @@ use illume_lighting::{
 };
 use std::path::Path;
 use std::sync::Arc;
+
+/// The glTF extensions illume reads.
+pub const SUPPORTED: [&str; 2] = ["KHR_lights_punctual", "KHR_materials_ior"];
 
 /// Reads the glTF (`.gltf`) or binary glTF (`.glb`) file at `path`; buffers in other files
 /// are read relative to its folder.
@@ -100,6 +106,19 @@ pub fn parse_gltf(bytes: &[u8], path: &Path) -> Result<Imported, InputError> {
         let raw = ::gltf::Gltf::from_slice_without_validation(bytes)
             .map_err(|e| file_err(format!("not valid glTF 2.0: {e}")))?;
         let root = raw.document.as_json();
+        // A required extension illume cannot read: one line that names it.
+        if let Some((i, ext)) =
+            root.extensions_required.iter().enumerate().find(|(_, e)| !SUPPORTED.contains(&e.as_str()))
+        {
+            return Err(InputError::at_key(
+                format!("extensionsRequired[{i}]"),
+                format!(
+                    "the file needs the extension {ext}, which illume does not read (it reads {})",
+                    SUPPORTED.join(", ")
+                ),
+            )
+            .with_path(path));
+        }
         for (mi, mesh) in root.meshes.iter().enumerate() {
             for (pi, prim) in mesh.primitives.iter().enumerate() {
                 if prim.attributes.values().any(|a| a.value() >= root.accessors.len()) {
@@ -149,6 +168,21 @@ pub fn parse_gltf(bytes: &[u8], path: &Path) -> Result<Imported, InputError> {
         meshes.push(prims);
     }
 
+    // Optional features drawn without: one line for the file.
+    let mut without: Vec<String> =
+        doc.extensions_used().filter(|e| !SUPPORTED.contains(e)).map(str::to_string).collect();
+    for (what, n) in [("skins", doc.skins().len()), ("animations", doc.animations().len())] {
+        if n > 0 {
+            without.push(format!("{what} ({n})"));
+        }
+    }
+    if !without.is_empty() {
+        eprintln!(
+            "illume: warning: {}: drawn without what illume does not read: {}",
+            path.display(),
+            without.join(", ")
+        );
+    }
     if !textures.problems.is_empty() {
         // One line for the file: what is drawn without its texture, and why.
         eprintln!("illume: warning: {}: drawn without {}", path.display(), textures.problems.join("; "));

@@ -428,3 +428,14 @@ fn valid_obj_statements_are_read() {
     assert!(uvs.iter().all(|uv| uv.y == 0.0) && uvs.iter().any(|uv| uv.x == 0.25), "{uvs:?}");
     std::fs::remove_dir_all(&d).unwrap();
 }
+
+#[test]
+fn an_unsupported_required_extension_is_one_error_naming_it() {
+    let json = r#"{"asset":{"version":"2.0"},"extensionsUsed":["KHR_draco_mesh_compression"],
+        "extensionsRequired":["KHR_draco_mesh_compression"],"scenes":[{"nodes":[0]}],"nodes":[{"mesh":0}],
+        "meshes":[{"primitives":[{"attributes":{"POSITION":0}}]}],"accessors":[{"componentType":5126,"count":3,"type":"VEC3"}]}"#;
+    let e = gltf::parse_gltf(json.as_bytes(), std::path::Path::new("draco.gltf")).unwrap_err();
+    let text = e.to_string();
+    assert!(text.contains("KHR_draco_mesh_compression") && text.contains("extensionsRequired[0]"), "{text}");
+    assert_eq!(text.lines().count(), 1, "{text}");
+}

@@ -249,3 +249,35 @@ fn an_obj_with_a_clamped_map_kd_is_the_bilinear_blend_of_its_two_texels() {
     let imported = load::load_file(&dir.join("quad.obj")).unwrap();
     assert!(imported.objects[0].maps.base_color.is_none());
 }
+
+#[test]
+fn the_base_colour_aov_is_the_texel_unlit() {
+    use illume_raster::aov::{render_aov, Aov};
+    let dir = tempdir("aov");
+    let n = 4;
+    write_quad(&dir, n, true, r#"{ "magFilter": 9728, "minFilter": 9728 }"#);
+    let mut scene = load::scene_of(load::load_file(&dir.join("quad.gltf")).unwrap());
+    let cam = Camera { eye: Vec3::new(0.0, 0.0, 3.0), fov_y_deg: 40.0, ..Camera::default() };
+    scene.camera = Some(cam);
+    let (w, h) = (48, 48);
+    let settings =
+        RenderSettings { width: w, height: h, samples: 1, background: Rgb::BLACK, cull_back_faces: false };
+    let img = render_aov(&scene, &settings, Aov::BaseColor, None).unwrap();
+    let mut checked = 0;
+    for y in 0..h {
+        for x in 0..w {
+            let (o, d) = pixel_ray(&cam, w, h, x, y);
+            let q = o + d * (-o.z / d.z);
+            let (s, t) = ((q.x + 1.0) / 2.0 * n as f32, (1.0 - q.y) / 2.0 * n as f32);
+            let near_edge = |c: f32| (c - c.round()).abs() < 0.05;
+            if !(0.0..n as f32).contains(&s) || !(0.0..n as f32).contains(&t) || near_edge(s) || near_edge(t)
+            {
+                continue;
+            }
+            let want = rgb(texel(s as u32, t as u32, true));
+            assert!(diff(img.get(x, y), want) < 1e-5, "({x}, {y}): {:?} vs {want:?}", img.get(x, y));
+            checked += 1;
+        }
+    }
+    assert!(checked > 500, "{checked}");
+}
