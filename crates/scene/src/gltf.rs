@@ -8,7 +8,7 @@
 //!
 //! - **Meshes**: every primitive with mode triangles, triangle strip or triangle fan (points
 //!   and lines are skipped): `POSITION`, `NORMAL` (normalized; dropped and recomputed if any
-//!   is zero), `TEXCOORD_0` (flipped to OBJ's convention, `v = 1 − v_glTF`), indices
+//!   is zero), `TEXCOORD_0` or the base-colour texture's set (flipped to OBJ's convention, `v = 1 − v_glTF`), indices
 //!   (`u8`/`u16`/`u32`, or none). glTF's counter-clockwise front faces are illume's.
 //! - **Materials** (pbrMetallicRoughness factors and the base-colour texture), mapped to the
 //!   Phong illumination model with the Blinn-Phong lobe by [`metallic_roughness`], with
@@ -24,10 +24,11 @@
 //!   `KHR_materials_ior` gives the index of refraction (default 1.5, glTF's too). A primitive without a material gets
 //!   glTF's default (white, m = 1, r = 1).
 //! - **Textures**: `baseColorTexture` (its image from a bufferView, a `data:` URI or a file
-//!   in the folder; PNG; sRGB decoded) with its sampler's wrap modes and filters, on
-//!   `TEXCOORD_0`; it multiplies the base colour `C` wherever the mapping uses it
+//!   in the folder; PNG; sRGB decoded) with its sampler's wrap modes and filters, on its
+//!   `texCoord` set through its `KHR_texture_transform` (offset, rotation, scale; applied to
+//!   the mesh's texture coordinates at load); it multiplies the base colour `C` wherever the mapping uses it
 //!   ([`Maps`]: `M_a·t`, `M_d·t`, `M_s + C·m·(t − 1)`). A texture that cannot be used (another
-//!   format, another `texCoord` set, a broken image) is left out and named in one warning
+//!   format, a broken image) is left out and named in one warning
 //!   line on stderr for the file; the object is drawn with the factors alone.
 //! - **Lights** (`KHR_lights_punctual`), at the node's world position, pointing along its
 //!   world −z, in the file's photometric units converted to the lecture's `S` as the
@@ -75,7 +76,7 @@ use std::path::Path;
 use std::sync::Arc;
 
 /// The glTF extensions illume reads.
-pub const SUPPORTED: [&str; 2] = ["KHR_lights_punctual", "KHR_materials_ior"];
+pub const SUPPORTED: [&str; 3] = ["KHR_lights_punctual", "KHR_materials_ior", "KHR_texture_transform"];
 
 /// Reads the glTF (`.gltf`) or binary glTF (`.glb`) file at `path`; buffers in other files
 /// are read relative to its folder.
@@ -367,13 +368,17 @@ fn primitive(prim: &::gltf::Primitive, buffers: &[Vec<u8>]) -> Result<Option<Mes
         }
         None => None,
     };
-    let uvs = match prim.get(&Semantic::TexCoords(0)) {
+    // The set the base-colour texture reads (TEXCOORD_0 without one), through its
+    // KHR_texture_transform; then flipped to OBJ's convention.
+    let (set, transform) = base_uv(prim);
+    let name = format!("TEXCOORD_{set}");
+    let uvs = match prim.get(&Semantic::TexCoords(set)) {
         Some(acc) => {
-            let v = read_floats::<2>(&acc, buffers, true).map_err(|m| (attr("TEXCOORD_0"), m))?;
+            let v = read_floats::<2>(&acc, buffers, true).map_err(|m| (attr(&name), m))?;
             if v.len() != n {
-                return Err((attr("TEXCOORD_0"), format!("has {} entries for {n} positions", v.len())));
+                return Err((attr(&name), format!("has {} entries for {n} positions", v.len())));
             }
-            Some(v.into_iter().map(|[u, v]| Vec2::new(u, 1.0 - v)).collect())
+            Some(v.into_iter().map(&transform).map(|[u, v]| Vec2::new(u, 1.0 - v)).collect())
         }
         None => None,
     };
@@ -403,6 +408,34 @@ fn primitive(prim: &::gltf::Primitive, buffers: &[Vec<u8>]) -> Result<Option<Mes
     let mesh = Mesh { positions, normals, uvs, indices };
     mesh.validate().map_err(|e| (String::new(), e.to_string()))?;
     Ok(Some(mesh))
+}
+
+/// The texture coordinate set of a primitive's base-colour texture and its
+/// `KHR_texture_transform`, `uv' = T·R·S·uv` in glTF's texture space with
+/// `R = [[cos r, sin r], [−sin r, cos r]]` (the extension's matrices): `u' = sx·cos r·u +
+/// sy·sin r·v + ox`, `v' = −sx·sin r·u + sy·cos r·v + oy`. The set is `texCoord` (the
+/// transform's, if it gives one); without a texture, TEXCOORD_0 as it is.
+fn base_uv(prim: &::gltf::Primitive) -> (u32, impl Fn([f32; 2]) -> [f32; 2]) {
+    let info = prim.material().pbr_metallic_roughness().base_color_texture();
+    let transform = info.as_ref().and_then(|i| i.texture_transform());
+    let set = match (&info, &transform) {
+        (Some(i), Some(t)) => t.tex_coord().unwrap_or(i.tex_coord()),
+        (Some(i), None) => i.tex_coord(),
+        _ => 0,
+    };
+    let (offset, rotation, scale) = match &transform {
+        Some(t) => (
+            t.offset().map(|x| finite_or(x, 0.0)),
+            finite_or(t.rotation(), 0.0),
+            t.scale().map(|x| finite_or(x, 1.0)),
+        ),
+        None => ([0.0; 2], 0.0, [1.0; 2]),
+    };
+    let (sin, cos) = rotation.sin_cos();
+    (set, move |[u, v]: [f32; 2]| {
+        let (su, sv) = (u * scale[0], v * scale[1]);
+        [cos * su + sin * sv + offset[0], -sin * su + cos * sv + offset[1]]
+    })
 }
 
 /// The bytes of an accessor's elements: `count` slices of `size` bytes, `stride` apart,
@@ -620,13 +653,6 @@ fn read_texture(tex: &::gltf::Texture, buffers: &[Vec<u8>], dir: &Path) -> Resul
 fn maps(m: &::gltf::Material, textures: &mut Textures) -> Maps {
     let pbr = m.pbr_metallic_roughness();
     let Some(info) = pbr.base_color_texture() else { return Maps::default() };
-    if info.tex_coord() != 0 {
-        let t = info.texture().index();
-        textures
-            .problems
-            .push(format!("textures[{t}] (it uses TEXCOORD_{}; only TEXCOORD_0 is read)", info.tex_coord()));
-        return Maps::default();
-    }
     let [r, g, b, _] = pbr.base_color_factor().map(|x| if x.is_finite() { x.clamp(0.0, 1.0) } else { 1.0 });
     let metallic = finite_or(pbr.metallic_factor(), 1.0).clamp(0.0, 1.0);
     Maps { base_color: textures.color(&info.texture()), metal: Rgb::new(r, g, b) * metallic }

@@ -46,6 +46,11 @@ fn texel(x: u32, y: u32, corner: bool) -> [u8; 3] {
 /// bottom-right, white base colour, metallic 0, roughness 1, the `n × n` checker with
 /// `sampler` (JSON), and a directional light of π lux along −z (S = 1).
 fn write_quad(dir: &Path, n: u32, corner: bool, sampler: &str) {
+    write_quad_with(dir, n, corner, sampler, r#"{ "index": 0 }"#);
+}
+
+/// [`write_quad`] with the base colour's texture info `info` (JSON).
+fn write_quad_with(dir: &Path, n: u32, corner: bool, sampler: &str, info: &str) {
     let img = image::RgbImage::from_fn(n, n, |x, y| image::Rgb(texel(x, y, corner)));
     img.save(dir.join("checker.png")).unwrap();
     let mut bin = Vec::new();
@@ -84,7 +89,7 @@ fn write_quad(dir: &Path, n: u32, corner: bool, sampler: &str) {
   "scenes": [ {{ "nodes": [0, 1] }} ],
   "nodes": [ {{ "mesh": 0 }}, {{ "extensions": {{ "KHR_lights_punctual": {{ "light": 0 }} }} }} ],
   "meshes": [ {{ "primitives": [ {{ "attributes": {{ "POSITION": 0, "NORMAL": 1, "TEXCOORD_0": 2 }}, "indices": 3, "material": 0 }} ] }} ],
-  "materials": [ {{ "pbrMetallicRoughness": {{ "baseColorTexture": {{ "index": 0 }}, "metallicFactor": 0, "roughnessFactor": 1 }} }} ],
+  "materials": [ {{ "pbrMetallicRoughness": {{ "baseColorTexture": {info}, "metallicFactor": 0, "roughnessFactor": 1 }} }} ],
   "textures": [ {{ "source": 0, "sampler": 0 }} ],
   "samplers": [ {sampler} ],
   "images": [ {{ "uri": "checker.png" }} ],
@@ -280,4 +285,34 @@ fn the_base_colour_aov_is_the_texel_unlit() {
         }
     }
     assert!(checked > 500, "{checked}");
+}
+
+#[test]
+fn a_texture_transform_moves_the_texture_as_the_extension_says() {
+    // offset (0.5, 0), scale (0.5, 1): u' = 0.5·u + 0.5, v' = v: the quad shows the right
+    // half of the checker, columns 2 and 3, stretched over its width.
+    let dir = tempdir("transform");
+    let n = 4;
+    let info = r#"{ "index": 0, "extensions": { "KHR_texture_transform": { "offset": [0.5, 0], "scale": [0.5, 1] } } }"#;
+    write_quad_with(&dir, n, true, r#"{ "magFilter": 9728, "minFilter": 9728 }"#, info);
+    let (img, cam) = render_quad(&dir, 3.0, ShadingModel::Phong, 64);
+    let (w, h) = (64, 64);
+    let mut checked = 0;
+    for y in 0..h {
+        for x in 0..w {
+            let (o, d) = pixel_ray(&cam, w, h, x, y);
+            let q = o + d * (-o.z / d.z);
+            let (u, v) = ((q.x + 1.0) / 2.0, (1.0 - q.y) / 2.0);
+            let (s, t) = ((0.5 * u + 0.5) * n as f32, v * n as f32);
+            let near_edge = |c: f32| (c - c.round()).abs() < 0.05;
+            if !(0.0..1.0).contains(&u) || !(0.0..1.0).contains(&v) || near_edge(s) || near_edge(t) {
+                continue;
+            }
+            let want = expected(rgb(texel(s as u32, t as u32, true)));
+            let got = img.get(x, y);
+            assert!(diff(got, want) < 1e-4, "({x}, {y}) texel ({s}, {t}): {got:?} vs {want:?}");
+            checked += 1;
+        }
+    }
+    assert!(checked > 1000, "{checked}");
 }
