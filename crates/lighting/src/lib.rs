@@ -37,6 +37,7 @@ pub mod material;
 pub mod reflection;
 pub mod shadow;
 pub mod surface;
+pub mod texture;
 pub mod tonemap;
 
 pub use color::Rgb;
@@ -51,4 +52,5 @@ pub use reflection::{
 };
 pub use shadow::{Shadow, Unshadowed, Visibility};
 pub use surface::Surface;
+pub use texture::{Maps, Texture};
 pub use tonemap::{Display, ToneMap};

@@ -98,6 +98,7 @@ impl Fixture {
             eye: self.eye,
             mirroring: false,
             shadows: None,
+            maps: None,
         }
     }
 

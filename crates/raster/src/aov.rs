@@ -11,6 +11,7 @@
 //! | `depth` | `1 − (d − d_min) / (d_max − d_min)` of the eye distance d: near white, far black, background black | linear |
 //! | `n_dot_l` | n·l of the first light: grey `n·l` where positive, blue `−n·l` where the light is behind, black outside a spot's cone | linear |
 //! | `shadow` | the first light's visibility V (grey: 1 lit, 0 in shadow; 1 where it casts no shadow or the object receives none), black outside a spot's cone | linear |
+//! | `base_color` | M_a after the textures, unlit: glTF's base colour `C·t`; for the lecture's materials their ambient colour (M_d unless set apart) | like the beauty image |
 //!
 //! The four term AOVs are exact parts of the beauty image of objects lit by the Phong
 //! illumination model or an environment-mapped model (which adds its environment term to
@@ -56,6 +57,8 @@ pub enum Aov {
     NDotL,
     /// The first light's visibility V.
     Shadow,
+    /// The base colour after textures (M_a), unlit.
+    BaseColor,
 }
 
 /// Every AOV, in the order of the formula, then geometry: the names on the command line
@@ -90,6 +93,12 @@ pub const AOVS: &[Choice<Aov>] = &[
         aliases: &[],
         doc: "The first light's visibility V: white where lit, black in its shadow.",
         value: Aov::Shadow,
+    },
+    Choice {
+        name: "base_color",
+        aliases: &["base-color"],
+        doc: "The base colour after textures (M_a; glTF's C·t), unlit.",
+        value: Aov::BaseColor,
     },
 ];
 
@@ -146,6 +155,8 @@ pub fn render_aov(
         Aov::Diffuse => render_with_model(scene, &data, term(false, true, false), progress)?,
         Aov::Specular => render_with_model(scene, &data, term(false, false, true), progress)?,
         Aov::Environment => render_environment(scene, &data, progress)?,
+        // Sampled where each object's shading model evaluates its model, as in the image.
+        Aov::BaseColor => render_with_model(scene, &data, |_| BaseColor, progress)?,
         Aov::Normal => render_with_shader(scene, &data, |o, eye| Probe::new(o, NormalProbe, eye), progress)?,
         Aov::NDotL => {
             render_with_shader(scene, &data, |o, eye| Probe::new(o, NDotLProbe { light }, eye), progress)?
@@ -207,6 +218,27 @@ fn render_environment(
     )
 }
 
+/// The material's base colour M_a (as its textures make it), unlit: `ambient` with
+/// `S_ambient = 1`, nothing else.
+pub struct BaseColor;
+
+impl ReflectionModel for BaseColor {
+    #[inline]
+    fn ambient<L: Lane>(&self, material: &Material<L>, _s_ambient: Rgb) -> Rgb<L> {
+        material.ambient
+    }
+
+    #[inline(always)]
+    fn direct<L: Lane>(
+        &self,
+        _material: &Material<L>,
+        _surface: &Surface<L>,
+        _light: &Incident<L>,
+    ) -> Rgb<L> {
+        Rgb::black()
+    }
+}
+
 /// A model's environment term alone: no ambient, no direct light.
 pub struct EnvironmentOnly<'m, R>(pub &'m R);
 
@@ -214,17 +246,22 @@ impl<R: ReflectionModel> ReflectionModel for EnvironmentOnly<'_, R> {
     const BATCHED: bool = R::BATCHED;
 
     #[inline]
-    fn ambient(&self, _material: &Material, _s_ambient: Rgb) -> Rgb {
-        Rgb::BLACK
-    }
-
-    #[inline(always)]
-    fn direct<L: Lane>(&self, _material: &Material, _surface: &Surface<L>, _light: &Incident<L>) -> Rgb<L> {
+    fn ambient<L: Lane>(&self, _material: &Material<L>, _s_ambient: Rgb) -> Rgb<L> {
         Rgb::black()
     }
 
     #[inline(always)]
-    fn environment<L: Lane>(&self, material: &Material, surface: &Surface<L>) -> Rgb<L> {
+    fn direct<L: Lane>(
+        &self,
+        _material: &Material<L>,
+        _surface: &Surface<L>,
+        _light: &Incident<L>,
+    ) -> Rgb<L> {
+        Rgb::black()
+    }
+
+    #[inline(always)]
+    fn environment<L: Lane>(&self, material: &Material<L>, surface: &Surface<L>) -> Rgb<L> {
         self.0.environment(material, surface)
     }
 }
@@ -403,6 +440,7 @@ mod tests {
             Aov::Depth,
             Aov::NDotL,
             Aov::Shadow,
+            Aov::BaseColor,
         ]
         .map(|a| match a {
             Aov::Ambient
@@ -413,6 +451,7 @@ mod tests {
             | Aov::Depth
             | Aov::NDotL
             | Aov::Shadow => a,
+            Aov::BaseColor => a,
         });
         assert_eq!(AOVS.len(), all.len());
         for a in all {

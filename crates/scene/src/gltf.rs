@@ -8,17 +8,28 @@
 //!
 //! - **Meshes**: every primitive with mode triangles, triangle strip or triangle fan (points
 //!   and lines are skipped): `POSITION`, `NORMAL` (normalized; dropped and recomputed if any
-//!   is zero), `TEXCOORD_0` (flipped to OBJ's convention, `v = 1 − v_glTF`), indices
+//!   is zero), `TEXCOORD_0` or the base-colour texture's set (flipped to OBJ's convention, `v = 1 − v_glTF`), indices
 //!   (`u8`/`u16`/`u32`, or none). glTF's counter-clockwise front faces are illume's.
-//! - **Materials** (pbrMetallicRoughness factors; textures are not read), mapped to the
-//!   Phong illumination model with base colour `C`, metallic `m` and roughness `r`:
-//!   `M_a = C`, `M_d = C·(1 − m)`, `M_s = 0.04·(1 − m) + C·m` (the usual reflectance at
-//!   normal incidence), and the exponent `p = 2/α² − 2` with `α = max(r², 0.01)` (the
-//!   Blinn-Phong exponent whose lobe matches a microfacet distribution of roughness α; r = 1
-//!   gives p = 0, r = 0.5 gives p = 30, r = 0.2 gives p ≈ 1250, r = 0 gives p = 19 998).
+//! - **Materials** (pbrMetallicRoughness factors and the base-colour texture), mapped to the
+//!   Phong illumination model with the Blinn-Phong lobe by [`metallic_roughness`], with
+//!   base colour `C`, metallic `m` and roughness `r`: `M_a = C`, `M_d = C·(1 − m)`,
+//!   `M_s = 0.04·(1 − m) + C·m` (the usual reflectance at normal incidence), the exponent
+//!   `p = 2/α² − 2` with `α = max(r², 0.01)` (the Blinn-Phong exponent whose lobe matches a
+//!   microfacet distribution of roughness α; r = 1 gives p = 0, r = 0.5 gives p = 30,
+//!   r = 0.2 gives p ≈ 1250, r = 0 gives p = 19 998), a normalised highlight
+//!   ([`Material::normalized`]: `N·M_s` with `N = (p + 8)/8`, so a rough surface is dull and
+//!   a smooth one has a small bright highlight) and the glossiness whose environment lobe
+//!   matches p ([`glossiness_from_shininess`]). docs/scene-format.md has the table.
 //!   The base colour's alpha is the opacity α in `BLEND` mode (1 otherwise);
 //!   `KHR_materials_ior` gives the index of refraction (default 1.5, glTF's too). A primitive without a material gets
 //!   glTF's default (white, m = 1, r = 1).
+//! - **Textures**: `baseColorTexture` (its image from a bufferView, a `data:` URI or a file
+//!   in the folder; PNG; sRGB decoded) with its sampler's wrap modes and filters, on its
+//!   `texCoord` set through its `KHR_texture_transform` (offset, rotation, scale; applied to
+//!   the mesh's texture coordinates at load); it multiplies the base colour `C` wherever the mapping uses it
+//!   ([`Maps`]: `M_a·t`, `M_d·t`, `M_s + C·m·(t − 1)`). A texture that cannot be used (another
+//!   format, a broken image) is left out and named in one warning
+//!   line on stderr for the file; the object is drawn with the factors alone.
 //! - **Lights** (`KHR_lights_punctual`), at the node's world position, pointing along its
 //!   world −z, in the file's photometric units converted to the lecture's `S` as the
 //!   Khronos glTF sample viewer does: `S = color · intensity / π`. glTF's intensity is lux
@@ -38,7 +49,10 @@
 //!   scene). Orthographic cameras are skipped. The image's aspect ratio is the render's.
 //!
 //! Problems are reported as `file: 'key': message` with the glTF key (e.g.
-//! `meshes[0].primitives[1].indices`).
+//! `meshes[0].primitives[1].indices`). A required extension that is not one of
+//! [`SUPPORTED`] (Draco, meshopt, ...) is one such error, naming it; the optional ones that
+//! are not, and skins and animations, are drawn without and named in one warning line on
+//! stderr.
 
 use crate::camera::Camera;
 use crate::confine;
@@ -47,14 +61,22 @@ use crate::load::Imported;
 use crate::mesh::Mesh;
 use crate::normals::normalize_robust;
 use crate::scene::Object;
+use crate::texture::Encoding;
 use crate::transform::Transform;
 use ::gltf::accessor::{DataType, Dimensions};
 use ::gltf::mesh::Mode;
 use ::gltf::Semantic;
 use base64::Engine as _;
 use glam::{Mat4, Vec2, Vec3};
-use illume_lighting::{Attenuation, Directional, Light, Material, Point, Rgb, Spot};
+use illume_lighting::texture::{Filter, Maps, Sampler, Texture, Wrap};
+use illume_lighting::{
+    Attenuation, Directional, Light, Material, PhongIllumination, Point, Reflection, Rgb, Specular, Spot,
+};
 use std::path::Path;
+use std::sync::Arc;
+
+/// The glTF extensions illume reads.
+pub const SUPPORTED: [&str; 3] = ["KHR_lights_punctual", "KHR_materials_ior", "KHR_texture_transform"];
 
 /// Reads the glTF (`.gltf`) or binary glTF (`.glb`) file at `path`; buffers in other files
 /// are read relative to its folder.
@@ -85,6 +107,19 @@ pub fn parse_gltf(bytes: &[u8], path: &Path) -> Result<Imported, InputError> {
         let raw = ::gltf::Gltf::from_slice_without_validation(bytes)
             .map_err(|e| file_err(format!("not valid glTF 2.0: {e}")))?;
         let root = raw.document.as_json();
+        // A required extension illume cannot read: one line that names it.
+        if let Some((i, ext)) =
+            root.extensions_required.iter().enumerate().find(|(_, e)| !SUPPORTED.contains(&e.as_str()))
+        {
+            return Err(InputError::at_key(
+                format!("extensionsRequired[{i}]"),
+                format!(
+                    "the file needs the extension {ext}, which illume does not read (it reads {})",
+                    SUPPORTED.join(", ")
+                ),
+            )
+            .with_path(path));
+        }
         for (mi, mesh) in root.meshes.iter().enumerate() {
             for (pi, prim) in mesh.primitives.iter().enumerate() {
                 if prim.attributes.values().any(|a| a.value() >= root.accessors.len()) {
@@ -106,6 +141,8 @@ pub fn parse_gltf(bytes: &[u8], path: &Path) -> Result<Imported, InputError> {
     let buffers = load_buffers(doc, gltf.blob.as_deref(), dir, path)?;
     let key_err = |key: String, m: String| InputError::at_key(key, m).with_path(path);
 
+    let mut textures =
+        Textures { buffers: &buffers, dir, cache: vec![None; doc.textures().len()], problems: vec![] };
     // Each primitive once, shared by every node that uses its mesh.
     let mut meshes: Vec<Vec<Object>> = Vec::new();
     for mesh in doc.meshes() {
@@ -121,9 +158,34 @@ pub fn parse_gltf(bytes: &[u8], path: &Path) -> Result<Imported, InputError> {
             let name = if count == 1 { base } else { format!("{base}.{}", prim.index()) };
             let mut object = Object::new(name, m, Transform::IDENTITY);
             object.material = material(&prim.material());
+            object.maps = maps(&prim.material(), &mut textures);
+            // The exponent from roughness is Blinn-Phong's (module docs).
+            object.reflection = Reflection::Phong(PhongIllumination {
+                specular: Specular::BlinnPhong,
+                ..PhongIllumination::default()
+            });
             prims.push(object);
         }
         meshes.push(prims);
+    }
+
+    // Optional features drawn without: one line for the file.
+    let mut without: Vec<String> =
+        doc.extensions_used().filter(|e| !SUPPORTED.contains(e)).map(str::to_string).collect();
+    for (what, n) in [("skins", doc.skins().len()), ("animations", doc.animations().len())] {
+        if n > 0 {
+            without.push(format!("{what} ({n})"));
+        }
+    }
+    // Warnings travel with the import (the front end prints them; --strict refuses them).
+    let mut warnings = Vec::new();
+    if !without.is_empty() {
+        let what = format!("drawn without what illume does not read: {}", without.join(", "));
+        warnings.push(InputError::in_file(path, what));
+    }
+    if !textures.problems.is_empty() {
+        // One line for the file: what is drawn without its texture, and why.
+        warnings.push(InputError::in_file(path, format!("drawn without {}", textures.problems.join("; "))));
     }
 
     let roots: Vec<::gltf::Node> = match doc.default_scene().or_else(|| doc.scenes().next()) {
@@ -138,7 +200,7 @@ pub fn parse_gltf(bytes: &[u8], path: &Path) -> Result<Imported, InputError> {
             doc.nodes().filter(|n| !child[n.index()]).collect()
         }
     };
-    let mut out = Imported::default();
+    let mut out = Imported { warnings, ..Imported::default() };
     // The cameras met, with the world transforms of their nodes.
     let mut cameras: Vec<(::gltf::Camera, Mat4)> = Vec::new();
     let mut visited = vec![false; doc.nodes().len()];
@@ -312,13 +374,17 @@ fn primitive(prim: &::gltf::Primitive, buffers: &[Vec<u8>]) -> Result<Option<Mes
         }
         None => None,
     };
-    let uvs = match prim.get(&Semantic::TexCoords(0)) {
+    // The set the base-colour texture reads (TEXCOORD_0 without one), through its
+    // KHR_texture_transform; then flipped to OBJ's convention.
+    let (set, transform) = base_uv(prim);
+    let name = format!("TEXCOORD_{set}");
+    let uvs = match prim.get(&Semantic::TexCoords(set)) {
         Some(acc) => {
-            let v = read_floats::<2>(&acc, buffers, true).map_err(|m| (attr("TEXCOORD_0"), m))?;
+            let v = read_floats::<2>(&acc, buffers, true).map_err(|m| (attr(&name), m))?;
             if v.len() != n {
-                return Err((attr("TEXCOORD_0"), format!("has {} entries for {n} positions", v.len())));
+                return Err((attr(&name), format!("has {} entries for {n} positions", v.len())));
             }
-            Some(v.into_iter().map(|[u, v]| Vec2::new(u, 1.0 - v)).collect())
+            Some(v.into_iter().map(&transform).map(|[u, v]| Vec2::new(u, 1.0 - v)).collect())
         }
         None => None,
     };
@@ -348,6 +414,34 @@ fn primitive(prim: &::gltf::Primitive, buffers: &[Vec<u8>]) -> Result<Option<Mes
     let mesh = Mesh { positions, normals, uvs, indices };
     mesh.validate().map_err(|e| (String::new(), e.to_string()))?;
     Ok(Some(mesh))
+}
+
+/// The texture coordinate set of a primitive's base-colour texture and its
+/// `KHR_texture_transform`, `uv' = T·R·S·uv` in glTF's texture space with
+/// `R = [[cos r, sin r], [−sin r, cos r]]` (the extension's matrices): `u' = sx·cos r·u +
+/// sy·sin r·v + ox`, `v' = −sx·sin r·u + sy·cos r·v + oy`. The set is `texCoord` (the
+/// transform's, if it gives one); without a texture, TEXCOORD_0 as it is.
+fn base_uv(prim: &::gltf::Primitive) -> (u32, impl Fn([f32; 2]) -> [f32; 2]) {
+    let info = prim.material().pbr_metallic_roughness().base_color_texture();
+    let transform = info.as_ref().and_then(|i| i.texture_transform());
+    let set = match (&info, &transform) {
+        (Some(i), Some(t)) => t.tex_coord().unwrap_or(i.tex_coord()),
+        (Some(i), None) => i.tex_coord(),
+        _ => 0,
+    };
+    let (offset, rotation, scale) = match &transform {
+        Some(t) => (
+            t.offset().map(|x| finite_or(x, 0.0)),
+            finite_or(t.rotation(), 0.0),
+            t.scale().map(|x| finite_or(x, 1.0)),
+        ),
+        None => ([0.0; 2], 0.0, [1.0; 2]),
+    };
+    let (sin, cos) = rotation.sin_cos();
+    (set, move |[u, v]: [f32; 2]| {
+        let (su, sv) = (u * scale[0], v * scale[1]);
+        [cos * su + sin * sv + offset[0], -sin * su + cos * sv + offset[1]]
+    })
 }
 
 /// The bytes of an accessor's elements: `count` slices of `size` bytes, `stride` apart,
@@ -445,25 +539,146 @@ fn material(m: &::gltf::Material) -> Material {
     let [r, g, b, a] = pbr.base_color_factor().map(|x| if x.is_finite() { x.clamp(0.0, 1.0) } else { 1.0 });
     let metallic = finite_or(pbr.metallic_factor(), 1.0).clamp(0.0, 1.0);
     let roughness = finite_or(pbr.roughness_factor(), 1.0).clamp(0.0, 1.0);
-    let base = Rgb::new(r, g, b);
-    let defaults = Material::default();
     Material {
-        ambient: base,
-        diffuse: base * (1.0 - metallic),
-        specular: Rgb::splat(0.04 * (1.0 - metallic)) + base * metallic,
-        shininess: shininess_from_roughness(roughness),
         // glTF's default index of refraction is 1.5, as ours.
         ior: m.ior().filter(|x| x.is_finite() && *x > 0.0).unwrap_or(1.5),
         // Alpha is opacity only in blend mode; opaque and masked materials draw opaque.
         opacity: if m.alpha_mode() == ::gltf::material::AlphaMode::Blend { a } else { 1.0 },
-        ..defaults
+        ..metallic_roughness(Rgb::new(r, g, b), metallic, roughness)
     }
 }
 
-/// The Phong exponent for glTF roughness `r` in [0, 1]: `p = 2/α² − 2`, `α = max(r², 0.01)`.
+/// The lecture's material for glTF's metallic-roughness material with base colour `base`
+/// (linear), `metallic` and `roughness` in [0, 1] (the table in the module docs and in
+/// docs/scene-format.md): `M_a = C`, `M_d = C·(1 − m)`, `M_s = 0.04·(1 − m) + C·m`,
+/// p from [`shininess_from_roughness`], a [normalised](Material::normalized) highlight, and
+/// the glossiness whose pre-filtered environment lobe matches p
+/// ([`glossiness_from_shininess`]).
+pub fn metallic_roughness(base: Rgb, metallic: f32, roughness: f32) -> Material {
+    let p = shininess_from_roughness(roughness);
+    Material {
+        ambient: base,
+        diffuse: base * (1.0 - metallic),
+        specular: Rgb::splat(0.04 * (1.0 - metallic)) + base * metallic,
+        shininess: p,
+        normalized: true,
+        glossiness: glossiness_from_shininess(p),
+        ..Material::default()
+    }
+}
+
+/// The textures of a glTF file, each decoded once (by texture index) when a material first
+/// uses it, and what could not be used.
+struct Textures<'b> {
+    buffers: &'b [Vec<u8>],
+    dir: &'b Path,
+    cache: Vec<Option<Option<Arc<Texture>>>>,
+    problems: Vec<String>,
+}
+
+impl Textures<'_> {
+    /// The texture `tex` as colour (sRGB); `None` (and a problem noted) if it cannot be read.
+    fn color(&mut self, tex: &::gltf::Texture) -> Option<Arc<Texture>> {
+        if let Some(done) = &self.cache[tex.index()] {
+            return done.clone();
+        }
+        let read = match read_texture(tex, self.buffers, self.dir) {
+            Ok(t) => Some(Arc::new(t)),
+            Err(m) => {
+                self.problems.push(format!("textures[{}] (its image {m})", tex.index()));
+                None
+            }
+        };
+        self.cache[tex.index()] = Some(read.clone());
+        read
+    }
+}
+
+/// A glTF sampler as the renderer's: wrap modes, filters (glTF's defaults where the file
+/// gives none: linear, and trilinear minification as the Khronos sample viewer).
+fn sampler(s: &::gltf::texture::Sampler) -> Sampler {
+    use ::gltf::texture::{MagFilter, MinFilter, WrappingMode};
+    let wrap = |w: WrappingMode| match w {
+        WrappingMode::ClampToEdge => Wrap::Clamp,
+        WrappingMode::MirroredRepeat => Wrap::Mirror,
+        WrappingMode::Repeat => Wrap::Repeat,
+    };
+    let mag = match s.mag_filter() {
+        Some(MagFilter::Nearest) => Filter::Nearest,
+        _ => Filter::Linear,
+    };
+    let (min, mip) = match s.min_filter() {
+        Some(MinFilter::Nearest) => (Filter::Nearest, None),
+        Some(MinFilter::Linear) => (Filter::Linear, None),
+        Some(MinFilter::NearestMipmapNearest) => (Filter::Nearest, Some(Filter::Nearest)),
+        Some(MinFilter::LinearMipmapNearest) => (Filter::Linear, Some(Filter::Nearest)),
+        Some(MinFilter::NearestMipmapLinear) => (Filter::Nearest, Some(Filter::Linear)),
+        Some(MinFilter::LinearMipmapLinear) | None => (Filter::Linear, Some(Filter::Linear)),
+    };
+    Sampler { wrap_u: wrap(s.wrap_s()), wrap_v: wrap(s.wrap_t()), mag, min, mip }
+}
+
+/// The image of `tex` decoded as colour with its sampler; the message says what is wrong
+/// (it follows "its image").
+fn read_texture(tex: &::gltf::Texture, buffers: &[Vec<u8>], dir: &Path) -> Result<Texture, String> {
+    let image = tex.source();
+    let which = format!("images[{}]", image.index());
+    let bytes: std::borrow::Cow<[u8]> = match image.source() {
+        ::gltf::image::Source::View { view, .. } => {
+            let data = &buffers[view.buffer().index()];
+            let end = view.offset().checked_add(view.length()).filter(|&e| e <= data.len());
+            let end = end.ok_or_else(|| format!("{which}: its bufferView lies outside its buffer"))?;
+            std::borrow::Cow::Borrowed(&data[view.offset()..end])
+        }
+        ::gltf::image::Source::Uri { uri, .. } if uri.starts_with("data:") => {
+            let (_, payload) = uri
+                .split_once(";base64,")
+                .ok_or_else(|| format!("{which}: a data URI must be base64 (data:...;base64,...)"))?;
+            let bytes = base64::engine::general_purpose::STANDARD
+                .decode(payload)
+                .map_err(|e| format!("{which}: its data URI is not valid base64: {e}"))?;
+            std::borrow::Cow::Owned(bytes)
+        }
+        ::gltf::image::Source::Uri { uri, .. } => {
+            if confine::has_scheme(uri) {
+                return Err(format!("{which} '{uri}': only data: URIs and relative file paths are read"));
+            }
+            let name = confine::percent_decode(uri)
+                .ok_or_else(|| format!("{which} '{uri}' is not a valid URI (a bad % escape)"))?;
+            std::borrow::Cow::Owned(
+                confine::read_referenced(dir, &name).map_err(|m| format!("{which} {m}"))?.1,
+            )
+        }
+    };
+    crate::texture::decode(&bytes, Encoding::Srgb, sampler(&tex.sampler()))
+        .map_err(|m| format!("{which} {m}"))
+}
+
+/// The textures of a glTF material (module docs): the base-colour texture, which multiplies
+/// the base colour (`metal = C·m` is the part of M_s it multiplies).
+fn maps(m: &::gltf::Material, textures: &mut Textures) -> Maps {
+    let pbr = m.pbr_metallic_roughness();
+    let Some(info) = pbr.base_color_texture() else { return Maps::default() };
+    let [r, g, b, _] = pbr.base_color_factor().map(|x| if x.is_finite() { x.clamp(0.0, 1.0) } else { 1.0 });
+    let metallic = finite_or(pbr.metallic_factor(), 1.0).clamp(0.0, 1.0);
+    Maps { base_color: textures.color(&info.texture()), metal: Rgb::new(r, g, b) * metallic }
+}
+
+/// The Blinn-Phong exponent for glTF roughness `r` in [0, 1]: `p = 2/α² − 2`,
+/// `α = max(r², 0.01)`: the exponent whose `(n·h)^p` lobe has the shape of the Beckmann
+/// microfacet distribution of roughness α (Walter et al. 2007), α being glTF's `r²`.
 pub fn shininess_from_roughness(r: f32) -> f32 {
     let alpha = (r * r).max(0.01);
     2.0 / (alpha * alpha) - 2.0
+}
+
+/// The glossiness g whose pre-filtered environment lobe `cos^n` around the reflected
+/// direction, `n = 4^(7g)`, matches the Blinn-Phong exponent p: a `(n·h)^p` lobe is about a
+/// `(v·r)^(p/4)` one (the halfway angle is half the angle to the mirror direction), so
+/// `g = log₄(max(p/4, 1))/7`, in [0, 1]: r = 1 (p = 0) is the widest level, r ≤ 0.2 nearly
+/// the sharpest.
+pub fn glossiness_from_shininess(p: f32) -> f32 {
+    ((p / 4.0).max(1.0).log2() / 2.0 / 7.0).clamp(0.0, 1.0)
 }
 
 fn finite_or(x: f32, default: f32) -> f32 {

@@ -31,6 +31,7 @@ pub mod overrides;
 pub mod polygon;
 pub mod scene;
 pub mod text;
+pub mod texture;
 pub mod transform;
 
 pub use camera::Camera;

@@ -9,7 +9,9 @@ use crate::normals;
 use crate::outline::Outline;
 use crate::transform::Transform;
 use glam::Vec3;
-use illume_lighting::{Directional, Environment, Light, Material, Point, Reflection, Rgb, Shadow, Spot};
+use illume_lighting::{
+    Directional, Environment, Light, Maps, Material, Point, Reflection, Rgb, Shadow, Spot,
+};
 use std::path::PathBuf;
 use std::sync::Arc;
 
@@ -56,6 +58,9 @@ pub struct Object {
     pub transform: Transform,
     /// Material colours and exponent.
     pub material: Material,
+    /// The material's textures (none by default): what of `material` varies over the
+    /// surface, sampled at the mesh's texture coordinates.
+    pub maps: Maps,
     /// How light is reflected.
     pub reflection: Reflection,
     /// When the reflection model is evaluated.
@@ -80,6 +85,7 @@ impl Object {
             mesh: Arc::new(normals::ensure_normals(mesh)),
             transform,
             material: Material::default(),
+            maps: Maps::default(),
             reflection: Reflection::default(),
             shading: ShadingModel::default(),
             outline: false,

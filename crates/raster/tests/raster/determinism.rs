@@ -122,6 +122,7 @@ fn the_vertex_stage_per_batch_gives_the_image_of_the_vertex_stage_of_the_whole_m
         eye: cam.eye,
         mirroring: false,
         shadows: None,
+        maps: None,
     };
     let progress = Progress::new(0, None);
     let batched = |f: &dyn Fn(&mut Framebuffer)| {
@@ -153,4 +154,29 @@ fn the_vertex_stage_per_batch_gives_the_image_of_the_vertex_stage_of_the_whole_m
     assert!(whole_phong.iter().filter(|c| **c != Rgb::BLACK).count() > 5000, "the sphere is drawn");
     assert!(batched(&|fb| pipeline::draw(fb, &gouraud, &params, &progress)) == whole_gouraud, "Gouraud");
     assert!(batched(&|fb| pipeline::draw_lanes(fb, &phong, &params, &progress)) == whole_phong, "Phong");
+}
+
+#[test]
+fn textured_objects_do_not_depend_on_threads() {
+    use illume_lighting::texture::{Maps, Sampler, Texture};
+    use illume_lighting::Rgb;
+    use illume_scene::ShadingModel;
+    use std::sync::Arc;
+    let texels = (0..32 * 32).map(|i| [(i % 32) as f32 / 31.0, (i / 32) as f32 / 31.0, 0.5, 1.0]).collect();
+    let texture = Arc::new(Texture::new(32, 32, texels, Sampler::default()).unwrap());
+    let settings = RenderSettings { width: 120, height: 90, samples: 4, ..RenderSettings::default() };
+    let bytes = |threads: usize| {
+        let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
+        let mut scene = Scene::showcase();
+        for (k, o) in scene.objects.iter_mut().enumerate() {
+            o.maps = Maps { base_color: Some(texture.clone()), metal: Rgb::splat(0.1) };
+            o.shading = ShadingModel::ALL[k % 3];
+        }
+        let img = pool.install(|| render(&scene, &settings).unwrap());
+        output::encode(&img, output::Format::Png8, output::Encoding::Srgb).unwrap()
+    };
+    let one = bytes(1);
+    for n in [2, 7] {
+        assert!(one == bytes(n), "{n} threads differ from 1");
+    }
 }

@@ -8,11 +8,13 @@ mod depth;
 mod determinism;
 mod environment;
 mod golden;
+mod materials;
 mod npr;
 mod robustness;
 mod rules;
 mod shadow;
 mod simd;
+mod textures;
 mod transparency;
 
 use glam::{Mat4, Vec3};
