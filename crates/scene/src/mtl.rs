@@ -306,11 +306,15 @@ mod tests {
 
     #[test]
     fn maps_every_statement() {
-        let m = parse(
-            "# comment\nnewmtl red\nKa 0.1 0 0\nKd 0.8 0.1 0.1\nKs 0.5\nNs 96\nd 0.25\nNi 1.45\nillum 2\n\
-             map_Kd red.png\nnewmtl plain\nKd 0.2 0.3 0.4\nTr 0.75\n",
-        )
-        .unwrap();
+        // The map names a file that is not there: read past with one warning (an error of
+        // the strict form).
+        let text = "# comment\nnewmtl red\nKa 0.1 0 0\nKd 0.8 0.1 0.1\nKs 0.5\nNs 96\nd 0.25\nNi 1.45\nillum 2\n\
+             map_Kd red.png\nnewmtl plain\nKd 0.2 0.3 0.4\nTr 0.75\n";
+        assert!(parse(text).unwrap_err().to_string().contains("map_Kd"));
+        let mut warnings = Vec::new();
+        let m = parse_mtl_bytes(text.as_bytes(), Path::new("t.mtl"), &mut warnings).unwrap();
+        assert_eq!(warnings.len(), 1, "{warnings:?}");
+        assert!(warnings[0].to_string().contains("map_Kd ('red.png': no such file)"), "{}", warnings[0]);
         assert_eq!(m.len(), 2);
         assert_eq!(m[0].name, "red");
         assert_eq!(m[0].material.ambient, Rgb::new(0.1, 0.0, 0.0));
