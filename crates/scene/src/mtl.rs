@@ -308,7 +308,8 @@ mod tests {
     fn maps_every_statement() {
         // The map names a file that is not there: read past with one warning (an error of
         // the strict form).
-        let text = "# comment\nnewmtl red\nKa 0.1 0 0\nKd 0.8 0.1 0.1\nKs 0.5\nNs 96\nd 0.25\nNi 1.45\nillum 2\n\
+        let text =
+            "# comment\nnewmtl red\nKa 0.1 0 0\nKd 0.8 0.1 0.1\nKs 0.5\nNs 96\nd 0.25\nNi 1.45\nillum 2\n\
              map_Kd red.png\nnewmtl plain\nKd 0.2 0.3 0.4\nTr 0.75\n";
         assert!(parse(text).unwrap_err().to_string().contains("map_Kd"));
         let mut warnings = Vec::new();
