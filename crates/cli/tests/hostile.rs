@@ -398,15 +398,17 @@ fn closed_pipes_and_full_disks_end_cleanly() {
     // the messages are dropped, the run succeeds.
     let corpus = Path::new(env!("CARGO_MANIFEST_DIR")).join("../scene/tests/corpus/missing-mtl.obj");
     fs::copy(corpus, d.join("m.obj")).unwrap();
-    let mut child = Command::new(env!("CARGO_BIN_EXE_illume"))
+    // Its stderr is a pipe whose reader is gone before the run starts: every write fails
+    // (EPIPE), with no race.
+    let (reader, writer) = std::io::pipe().unwrap();
+    drop(reader);
+    let o = Command::new(env!("CARGO_BIN_EXE_illume"))
         .args(["render", "m.obj", "--width", "16", "--height", "12", "--out", "m.png"])
         .current_dir(&d)
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
-        .spawn()
+        .stderr(writer)
+        .output()
         .unwrap();
-    drop(child.stderr.take());
-    assert_eq!(child.wait_with_output().unwrap().status.code(), Some(0));
+    assert_eq!(o.status.code(), Some(0), "{o:?}");
     assert!(d.join("m.png").is_file());
     #[cfg(target_os = "linux")]
     {

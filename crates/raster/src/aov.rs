@@ -32,10 +32,7 @@ use crate::shadow::ShadowMaps;
 use crate::simd::Lane;
 use crate::{Image, RenderSettings};
 use glam::Vec3;
-use illume_lighting::reflection::RefractOptions;
-use illume_lighting::{
-    Incident, Light, Material, PhongIllumination, Reflection, ReflectionModel, Rgb, Surface, Terms,
-};
+use illume_lighting::{Incident, Light, Material, PhongIllumination, ReflectionModel, Rgb, Surface, Terms};
 use illume_scene::{Choice, InputError, Named, Object, Scene, ShadingModel};
 
 /// One per-term image.
@@ -203,14 +200,13 @@ fn render_environment(
         settings,
         |o, d| {
             // The object's own environment-mapped model with its Phong terms left out.
-            let own = match o.reflection {
-                Reflection::Mirror(_) => Reflection::Mirror(none),
-                Reflection::Glossy(_) => Reflection::Glossy(none),
-                Reflection::Refract(options) => {
-                    Reflection::Refract(RefractOptions { phong: none, ..options })
-                }
-                _ => return d.with_model(&none),
-            };
+            if !o.reflection.uses_environment() {
+                return d.with_model(&none);
+            }
+            let mut own = o.reflection;
+            if let Some(phong) = own.phong_mut() {
+                *phong = none;
+            }
             let env = d.environment();
             with_model(env.as_deref(), &own, Only(d));
         },

@@ -114,9 +114,7 @@ impl<'a> Frame<'a> {
             _ => settings.background,
         };
         let uses_environment = scene.background == Some(Background::Environment)
-            || scene.objects.iter().any(|o| {
-                matches!(o.reflection, Reflection::Mirror(_) | Reflection::Glossy(_) | Reflection::Refract(_))
-            });
+            || scene.objects.iter().any(|o| o.reflection.uses_environment());
         ShadowMaps::validate(scene)?;
         let shadows = scene.lights.iter().any(|l| l.shadow().is_some()).then(|| match cache {
             Some(cache) => cache.maps(scene),
