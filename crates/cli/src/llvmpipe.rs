@@ -209,7 +209,14 @@ pub fn relief(side: usize) -> Mesh {
             indices.push([v(i, j), v(i + 1, j + 1), v(i, j + 1)]);
         }
     }
-    illume_scene::normals::ensure_normals(Mesh { positions, normals: None, uvs: None, indices })
+    illume_scene::normals::ensure_normals(Mesh {
+        positions,
+        normals: None,
+        uvs: None,
+        colors: None,
+        tangents: None,
+        indices,
+    })
 }
 
 /// Writes the scene's objects as one OBJ in world space (positions and unit normals).

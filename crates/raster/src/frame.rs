@@ -206,6 +206,8 @@ impl<'a> Frame<'a> {
                 positions: mesh.positions.clone(),
                 normals: mesh.normals.clone(),
                 uvs: mesh.uvs.clone(),
+                colors: mesh.colors.clone(),
+                tangents: mesh.tangents.clone(),
                 indices: tris.into_iter().map(|(_, t)| t).collect(),
             };
             order.push((o, Some(sorted)));

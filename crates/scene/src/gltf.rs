@@ -411,7 +411,7 @@ fn primitive(prim: &::gltf::Primitive, buffers: &[Vec<u8>]) -> Result<Option<Mes
             .collect(),
         _ => (1..order.len().saturating_sub(1)).map(|i| [order[0], order[i], order[i + 1]]).collect(),
     };
-    let mesh = Mesh { positions, normals, uvs, indices };
+    let mesh = Mesh { positions, normals, uvs, colors: None, tangents: None, indices };
     mesh.validate().map_err(|e| (String::new(), e.to_string()))?;
     Ok(Some(mesh))
 }

@@ -6,7 +6,7 @@
 //! [`Mesh::validate`] has only finite coordinates and in-range indices; the renderer relies
 //! on that and does not check again.
 
-use glam::{Vec2, Vec3};
+use glam::{Vec2, Vec3, Vec4};
 
 /// An indexed triangle mesh in object space.
 #[derive(Clone, Debug, Default, PartialEq)]
@@ -18,6 +18,15 @@ pub struct Mesh {
     pub normals: Option<Vec<Vec3>>,
     /// Per-vertex texture coordinates (same length as `positions`), if the source had them.
     pub uvs: Option<Vec<Vec2>>,
+    /// Per-vertex colours (same length as `positions`), linear RGBA, if the source had them
+    /// (glTF `COLOR_0`, OBJ's `v x y z r g b`). RGB multiplies the material's diffuse (and
+    /// ambient) colour, A its opacity, as glTF specifies for `COLOR_0`.
+    pub colors: Option<Vec<Vec4>>,
+    /// Per-vertex tangents (same length as `positions`), if the source had them (glTF
+    /// `TANGENT`) or they were generated: xyz a unit object-space vector along +u of the
+    /// texture coordinates, perpendicular to the normal; w = ±1, the sign of the bitangent
+    /// `b = w·(n × t)`, glTF's convention. Normal maps need them.
+    pub tangents: Option<Vec<Vec4>>,
     /// Triangles as indices into the vertex arrays, counter-clockwise seen from the front.
     pub indices: Vec<[u32; 3]>,
 }
@@ -75,9 +84,9 @@ pub enum MeshError {
     NonFinite {
         /// Index of the vertex.
         vertex: usize,
-        /// `"position"`, `"normal"` or `"texture coordinate"`.
+        /// `"position"`, `"normal"`, `"texture coordinate"`, `"colour"` or `"tangent"`.
         what: &'static str,
-        /// The offending value, for the message.
+        /// The offending value, for the message (its first three components).
         value: [f32; 3],
     },
     /// A triangle refers to a vertex that does not exist.
@@ -93,7 +102,7 @@ pub enum MeshError {
     /// A per-vertex array does not have one entry per position.
     #[error("the mesh has {positions} positions but {count} {what}")]
     LengthMismatch {
-        /// `"normals"` or `"texture coordinates"`.
+        /// `"normals"`, `"texture coordinates"`, `"colours"` or `"tangents"`.
         what: &'static str,
         /// Length of that array.
         count: usize,
@@ -127,6 +136,24 @@ impl Mesh {
     pub fn triangle(&self, t: usize) -> [Vec3; 3] {
         let [a, b, c] = self.indices[t];
         [self.positions[a as usize], self.positions[b as usize], self.positions[c as usize]]
+    }
+
+    /// Appends a copy of vertex `v` of `from` (position and whichever of texture coordinates,
+    /// colour and tangent both meshes have; not the normal) and returns its index: how a
+    /// loader splits a vertex that needs two normals.
+    pub fn push_copy_of(&mut self, from: &Mesh, v: usize) -> u32 {
+        let index = self.positions.len() as u32;
+        self.positions.push(from.positions[v]);
+        if let (Some(out), Some(src)) = (&mut self.uvs, &from.uvs) {
+            out.push(src[v]);
+        }
+        if let (Some(out), Some(src)) = (&mut self.colors, &from.colors) {
+            out.push(src[v]);
+        }
+        if let (Some(out), Some(src)) = (&mut self.tangents, &from.tangents) {
+            out.push(src[v]);
+        }
+        index
     }
 
     /// Checks what the renderer assumes: at least one triangle, finite coordinates, in-range
@@ -173,6 +200,23 @@ impl Mesh {
                 }
             }
         }
+        for (what, each, array) in
+            [("colour", "colours", &self.colors), ("tangent", "tangents", &self.tangents)]
+        {
+            let Some(array) = array else { continue };
+            if array.len() != self.positions.len() {
+                return Err(MeshError::LengthMismatch {
+                    what: each,
+                    count: array.len(),
+                    positions: self.positions.len(),
+                });
+            }
+            for (i, c) in array.iter().enumerate() {
+                if !c.is_finite() {
+                    return Err(MeshError::NonFinite { vertex: i, what, value: c.truncate().to_array() });
+                }
+            }
+        }
         let n = self.positions.len();
         for (t, tri) in self.indices.iter().enumerate() {
             for &index in tri {
@@ -194,6 +238,8 @@ mod tests {
             positions: vec![Vec3::ZERO, Vec3::X, Vec3::Y],
             normals: None,
             uvs: None,
+            colors: None,
+            tangents: None,
             indices: vec![[0, 1, 2]],
         }
     }
@@ -217,6 +263,12 @@ mod tests {
         let mut m = tri();
         m.normals = Some(vec![Vec3::Z]);
         assert!(matches!(m.validate(), Err(MeshError::LengthMismatch { .. })));
+        let mut m = tri();
+        m.colors = Some(vec![Vec4::ONE; 2]);
+        assert!(matches!(m.validate(), Err(MeshError::LengthMismatch { what: "colours", .. })));
+        let mut m = tri();
+        m.tangents = Some(vec![Vec4::X, Vec4::X, Vec4::new(f32::INFINITY, 0.0, 0.0, 1.0)]);
+        assert!(matches!(m.validate(), Err(MeshError::NonFinite { vertex: 2, what: "tangent", .. })));
     }
 
     #[test]

@@ -201,6 +201,8 @@ fn with_crease(mesh: &Mesh, smooth: &Smooth, angle_deg: f32) -> Mesh {
         positions: mesh.positions.clone(),
         normals: None,
         uvs: mesh.uvs.clone(),
+        colors: mesh.colors.clone(),
+        tangents: mesh.tangents.clone(),
         indices: Vec::with_capacity(mesh.indices.len()),
     };
     // First normal assigned to each input vertex (kept at its index) and further ones
@@ -236,12 +238,8 @@ fn with_crease(mesh: &Mesh, smooth: &Smooth, angle_deg: f32) -> Mesh {
                 }
                 Some(a) if a.to_array().map(f32::to_bits) == n.to_array().map(f32::to_bits) => v,
                 Some(_) => *extra.entry((v, n.to_array().map(f32::to_bits))).or_insert_with(|| {
-                    out.positions.push(mesh.positions[v as usize]);
-                    if let Some(uvs) = &mut out.uvs {
-                        uvs.push(uvs[v as usize]);
-                    }
                     normals.push(n);
-                    (out.positions.len() - 1) as u32
+                    out.push_copy_of(mesh, v as usize)
                 }),
             };
         }
@@ -293,7 +291,7 @@ mod tests {
                 indices.extend([[q[0], q[1], q[3]], [q[1], q[2], q[3]]]);
             }
         }
-        Mesh { positions, normals: None, uvs: None, indices }
+        Mesh { positions, normals: None, uvs: None, colors: None, tangents: None, indices }
     }
 
     fn normals_of(m: &Mesh) -> &[Vec3] {
@@ -394,6 +392,8 @@ mod tests {
             positions: vec![Vec3::ZERO, Vec3::X, Vec3::X * 2.0, Vec3::Y, Vec3::new(5.0, 5.0, 5.0)],
             normals: None,
             uvs: None,
+            colors: None,
+            tangents: None,
             // A line (0, 1, 2), a proper triangle (0, 1, 3), a repeated index (4, 4, 4).
             indices: vec![[0, 1, 2], [0, 1, 3], [4, 4, 4]],
         };
@@ -419,6 +419,8 @@ mod tests {
             positions: vec![Vec3::ZERO, Vec3::X, Vec3::Y],
             normals: None,
             uvs: None,
+            colors: None,
+            tangents: None,
             indices: vec![[0, 1, 2], [0, 2, 1]],
         };
         let out = compute_vertex_normals(&m, &NormalOptions::default());
@@ -461,6 +463,8 @@ mod tests {
             positions: vec![Vec3::ZERO, Vec3::X, Vec3::Y, Vec3::new(-0.0, 0.0, -0.0), Vec3::Z],
             normals: None,
             uvs: None,
+            colors: None,
+            tangents: None,
             indices: vec![[0, 1, 2], [3, 4, 1]],
         };
         let out = compute_vertex_normals(&m, &NormalOptions { weld: true, crease_angle_deg: None });

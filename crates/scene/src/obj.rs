@@ -478,6 +478,8 @@ fn merge<'a>(meshes: impl Iterator<Item = &'a tobj::Mesh>, path: &Path) -> Resul
         positions: Vec::with_capacity(vertices),
         normals: with_normals.then(|| Vec::with_capacity(vertices)),
         uvs: with_uvs.then(|| Vec::with_capacity(vertices)),
+        colors: None,
+        tangents: None,
         indices: Vec::with_capacity(triangles),
     };
     let mut clipper = crate::polygon::EarClipper::default();

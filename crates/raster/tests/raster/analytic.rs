@@ -241,6 +241,8 @@ fn flat_shading_is_one_colour_per_triangle_from_the_centroid() {
         positions: vec![Vec3::new(-1.0, -1.0, 0.0), Vec3::new(1.0, -0.8, -0.5), Vec3::new(0.0, 1.0, 0.3)],
         normals: Some(vec![Vec3::X, Vec3::Y, Vec3::Z]),
         uvs: None,
+        colors: None,
+        tangents: None,
         indices: vec![[0, 1, 2]],
     };
     let light = Point::new(Vec3::new(0.5, 0.5, 2.0), Rgb::WHITE);
@@ -274,6 +276,8 @@ fn gouraud_interpolates_vertex_colours_linearly() {
         positions: pos.to_vec(),
         normals: Some(normals.to_vec()),
         uvs: None,
+        colors: None,
+        tangents: None,
         indices: vec![[0, 1, 2]],
     };
     let light = Directional::new(Vec3::new(-0.3, -0.2, -1.0), Rgb::WHITE);

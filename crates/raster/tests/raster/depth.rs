@@ -36,7 +36,14 @@ fn at_screen(w: u32, h: u32, sx: f32, sy: f32, z: f32) -> Vec3 {
 }
 
 fn triangle(corners: [Vec3; 3], normal: Vec3) -> Mesh {
-    Mesh { positions: corners.to_vec(), normals: Some(vec![normal; 3]), uvs: None, indices: vec![[0, 1, 2]] }
+    Mesh {
+        positions: corners.to_vec(),
+        normals: Some(vec![normal; 3]),
+        uvs: None,
+        colors: None,
+        tangents: None,
+        indices: vec![[0, 1, 2]],
+    }
 }
 
 #[test]

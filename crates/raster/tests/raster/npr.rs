@@ -314,8 +314,14 @@ fn where_front_and_back_faces_meet_is_a_silhouette() {
         Vec3::new(1.0, 1.0, 0.0),
         Vec3::new(-1.0, 1.0, 0.0),
     ];
-    let square =
-        |indices: Vec<[u32; 3]>| Mesh { positions: positions.clone(), normals: None, uvs: None, indices };
+    let square = |indices: Vec<[u32; 3]>| Mesh {
+        positions: positions.clone(),
+        normals: None,
+        uvs: None,
+        colors: None,
+        tangents: None,
+        indices,
+    };
     let consistent = square(vec![[0, 1, 2], [0, 2, 3]]);
     let flipped = square(vec![[0, 2, 1], [0, 2, 3]]);
     let lights = vec![Directional::new(Vec3::NEG_Z, Rgb::WHITE).into()];

@@ -15,6 +15,8 @@ fn degenerate_triangles_and_zero_normals_give_finite_pixels() {
         ],
         normals: Some(vec![Vec3::ZERO, Vec3::ZERO, Vec3::Z, Vec3::ZERO, Vec3::X]),
         uvs: None,
+        colors: None,
+        tangents: None,
         // A normal triangle with zero normals at two corners, a zero-area triangle and a
         // triangle with a repeated vertex.
         indices: vec![[0, 1, 2], [3, 4, 3], [0, 1, 1], [3, 4, 2]],

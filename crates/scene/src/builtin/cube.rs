@@ -26,6 +26,8 @@ pub fn cube() -> Mesh {
         positions: Vec::with_capacity(24),
         normals: Some(Vec::with_capacity(24)),
         uvs: Some(Vec::with_capacity(24)),
+        colors: None,
+        tangents: None,
         indices: Vec::with_capacity(12),
     };
     for (n, u, v) in FACES {

@@ -67,7 +67,7 @@ pub fn icosphere(subdivisions: u32) -> Mesh {
         indices = next;
     }
 
-    Mesh { normals: Some(positions.clone()), positions, uvs: None, indices }
+    Mesh { normals: Some(positions.clone()), positions, uvs: None, colors: None, tangents: None, indices }
 }
 
 #[cfg(test)]

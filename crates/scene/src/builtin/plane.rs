@@ -37,7 +37,14 @@ pub fn plane(subdivisions: u32) -> Mesh {
             indices.extend([[a, b, c], [a, c, d]]);
         }
     }
-    Mesh { normals: Some(vec![Vec3::Y; positions.len()]), positions, uvs: Some(uvs), indices }
+    Mesh {
+        normals: Some(vec![Vec3::Y; positions.len()]),
+        positions,
+        uvs: Some(uvs),
+        colors: None,
+        tangents: None,
+        indices,
+    }
 }
 
 #[cfg(test)]

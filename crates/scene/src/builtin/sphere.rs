@@ -72,7 +72,14 @@ pub fn uv_sphere(segments: u32, rings: u32) -> Mesh {
         }
     }
 
-    Mesh { normals: Some(positions.clone()), positions, uvs: Some(uvs), indices }
+    Mesh {
+        normals: Some(positions.clone()),
+        positions,
+        uvs: Some(uvs),
+        colors: None,
+        tangents: None,
+        indices,
+    }
 }
 
 #[cfg(test)]

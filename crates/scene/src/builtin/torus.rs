@@ -65,7 +65,7 @@ pub fn torus(major_segments: u32, minor_segments: u32) -> Mesh {
             indices.extend([[a, b, c], [a, c, d]]);
         }
     }
-    Mesh { positions, normals: Some(normals), uvs: Some(uvs), indices }
+    Mesh { positions, normals: Some(normals), uvs: Some(uvs), colors: None, tangents: None, indices }
 }
 
 #[cfg(test)]
