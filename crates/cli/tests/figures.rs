@@ -31,7 +31,7 @@ fn gallery_writes_every_sheet_and_an_index_in_order() {
         .filter(|n| n.ends_with(".png"))
         .collect();
     sheets.sort();
-    assert_eq!(sheets.len(), 15, "{sheets:?}");
+    assert_eq!(sheets.len(), illume_gallery::FIGURES.len(), "{sheets:?}");
     let mut last = 0;
     for name in &sheets {
         let img = image::open(d.join("g").join(name)).unwrap();

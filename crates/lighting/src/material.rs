@@ -26,7 +26,8 @@ pub struct Material<L = f32> {
     /// colour is then `N·M_s`, with the lobe's normalisation N
     /// ([`Specular::normalization`](crate::Specular::normalization): `(p + 2)/2` for Phong,
     /// `(p + 8)/8` for Blinn-Phong), so that a wide (rough) lobe is dim and a narrow (smooth)
-    /// one bright, each reflecting about the same light. The environment keeps the weight
+    /// one bright, each reflecting about the same light; the normalised lobe, a BRDF, is
+    /// weighted by `max(0, n·l)` as the diffuse term is. The environment keeps the weight
     /// M_s. `false` for the lecture's materials (its formula exactly, `N = 1`); the glTF
     /// loader sets it.
     pub normalized: bool,

@@ -17,8 +17,8 @@
 //!   `p = 2/α² − 2` with `α = max(r², 0.01)` (the Blinn-Phong exponent whose lobe matches a
 //!   microfacet distribution of roughness α; r = 1 gives p = 0, r = 0.5 gives p = 30,
 //!   r = 0.2 gives p ≈ 1250, r = 0 gives p = 19 998), a normalised highlight
-//!   ([`Material::normalized`]: `N·M_s` with `N = (p + 8)/8`, so a rough surface is dull and
-//!   a smooth one has a small bright highlight) and the glossiness whose environment lobe
+//!   ([`Material::normalized`]: `N·M_s` with `N = (p + 8)/8`, weighted by `n·l`, so a rough
+//!   surface is dull and a smooth one has a small bright highlight) and the glossiness whose environment lobe
 //!   matches p ([`glossiness_from_shininess`]). docs/scene-format.md has the table.
 //!   The base colour's alpha is the opacity α in `BLEND` mode (1 otherwise);
 //!   `KHR_materials_ior` gives the index of refraction (default 1.5, glTF's too). A primitive without a material gets

@@ -9,6 +9,7 @@
 //! | environment mapping | [`environment`] | a sphere: mirror, glossy at 3 levels, refraction at 3 ratios and with Fresnel; the teapot: mirror, glossy, refraction, glass |
 //! | flat / Gouraud / Phong, vertex normals, transforming normals | [`shading`] | whole and close-up; normals as lines; M vs (M^T)^-1 |
 //! | shading is not shadowing | [`shadows`] | directional, spot and point light: shading only, hard and soft shadows |
+//! | textures, glTF's metallic-roughness | [`materials`] | a textured torus under five models; spheres from smooth to rough, dielectric to metal |
 //! | exposure and tone mapping | [`tonemap`] | one bright scene under each operator |
 //!
 //! Every panel is an ordinary illume render ([`illume_raster::render`], per-term
@@ -18,6 +19,7 @@
 pub mod color;
 pub mod environment;
 pub mod lights;
+pub mod materials;
 pub mod npr;
 pub mod phong;
 pub mod shading;
@@ -31,7 +33,7 @@ use illume_raster::{passes, Image, RenderSettings};
 use illume_scene::{Camera, InputError, Scene};
 
 /// Every figure, in the lecture's order.
-pub const ALL: [FigureSpec; 15] = [
+pub const ALL: [FigureSpec; 17] = [
     color::COLOR_MULTIPLICATION,
     lights::LIGHT_SOURCES,
     lights::SPOT_ANGLE,
@@ -46,6 +48,8 @@ pub const ALL: [FigureSpec; 15] = [
     shading::VERTEX_NORMALS,
     shading::TRANSFORMING_NORMALS,
     shadows::SHADOWS,
+    materials::TEXTURED,
+    materials::METAL_ROUGH,
     tonemap::TONE_MAPPING,
 ];
 

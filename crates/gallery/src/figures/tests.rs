@@ -158,3 +158,64 @@ fn glossier_is_closer_to_the_mirror() {
     // GLOSSINESS runs from sharp to dull: the error to the mirror grows.
     assert!(errors.windows(2).all(|w| w[1] > w[0]), "{errors:?}");
 }
+
+/// The sphere's pixels of a metal-rough panel: those within 0.8 of the half height from the
+/// centre (the sphere of radius 1 seen from 3.4 with a 40° field of view fills 0.85).
+fn sphere_pixels(image: &Image) -> Vec<illume_lighting::Rgb> {
+    let (w, h) = (image.width as f32, image.height as f32);
+    let r = 0.8 * h / 2.0;
+    (0..image.pixels.len())
+        .filter(|&i| {
+            let (x, y) = ((i % image.width as usize) as f32 + 0.5, (i / image.width as usize) as f32 + 0.5);
+            (x - w / 2.0).hypot(y - h / 2.0) < r
+        })
+        .map(|i| image.pixels[i])
+        .collect()
+}
+
+#[test]
+fn rough_metals_are_dull_and_smooth_ones_bright() {
+    // The normalised lobe: the highlight's peak falls as the roughness grows, in every row
+    // (the roughest metals are the dullest, as in every other renderer).
+    let opts = Options { panel_width: 96, panel_height: 96, samples: 1 };
+    let base = illume_lighting::Rgb::new(0.95, 0.64, 0.37);
+    for m in materials::METALLIC {
+        let peaks: Vec<f32> = materials::ROUGHNESS
+            .iter()
+            .map(|&r| {
+                let image = beauty(&materials::metal_rough_sphere(base, m, r), &opts).unwrap();
+                sphere_pixels(&image).iter().map(|c| c.max_channel()).fold(0.0, f32::max)
+            })
+            .collect();
+        // Where the highlight has spread below the diffuse maximum (rough dielectrics), the
+        // peak is that maximum, the same in every column: 2% covers its rounding.
+        for k in 1..peaks.len() {
+            assert!(
+                peaks[k] < peaks[k - 1] * 1.02,
+                "metallic {m}: peaks {peaks:?} do not fall with roughness"
+            );
+        }
+        if m > 0.0 {
+            assert!(peaks.windows(2).all(|p| p[1] < p[0]), "metallic {m}: {peaks:?}");
+        }
+    }
+}
+
+#[test]
+fn the_textured_torus_shows_its_texture_under_every_model() {
+    // Terracotta tiles are red-dominated (r/g ≥ 3.4 in M_d, still above 1.3 in Gooch's warm
+    // tone), cream ones are not (r/g = 1.15): both kinds appear on
+    // the torus under every model, as they would not with the texture ignored (M = white).
+    let fig = materials::TEXTURED.render(&SMALL, &|| {}).unwrap();
+    for p in &fig.panels {
+        let lit: Vec<_> = p.image.pixels.iter().filter(|c| c.max_channel() > 0.1).collect();
+        let red = lit.iter().filter(|c| c.r > 1.3 * c.g).count();
+        let cream = lit.iter().filter(|c| c.r < 1.2 * c.g && c.g > 0.1).count();
+        assert!(
+            red > lit.len() / 10 && cream > lit.len() / 10,
+            "{}: {red} red, {cream} cream of {}",
+            p.label,
+            lit.len()
+        );
+    }
+}

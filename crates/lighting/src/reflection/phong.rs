@@ -8,9 +8,12 @@
 //!          = M_s * S · max(0, n·h)^p,  h = (l + v) / |l + v|      (Blinn-Phong)
 //! ```
 //!
-//! A [normalised](Material::normalized) material (glTF's) puts `N·M_s` in place of M_s in
-//! the specular term, with the lobe's normalisation N ([`Specular::normalization`]); the
-//! lecture's materials are not normalised, and the formula is exactly as above.
+//! A [normalised](Material::normalized) material (glTF's) has the specular term
+//! `N·M_s * S · lobe · max(0, n·l)`: the lobe's normalisation N ([`Specular::normalization`])
+//! makes it a BRDF, and a BRDF is weighted by the cosine n·l as the diffuse term is, so a
+//! rough surface (p → 0) is shaded like a Lambertian one instead of being uniformly bright
+//! wherever it faces the light. The lecture's materials are not normalised, and the formula
+//! is exactly as above.
 //!
 //! with n the unit normal, l the unit direction to the light, v the unit direction to the
 //! eye, S the light colour, M_* the material colours and p the specular exponent. Where
@@ -136,12 +139,13 @@ impl ReflectionModel for PhongIllumination {
         }
         if self.terms.specular {
             let lobe = self.specular.lobe(surface, light.to_light, n_dot_l, material.shininess);
-            let m_s = if material.normalized {
-                material.specular * L::splat(self.specular.normalization(material.shininess))
+            // A normalised lobe is a BRDF: it is weighted by n·l as the diffuse term is.
+            let lobe = if material.normalized {
+                lobe * L::splat(self.specular.normalization(material.shininess)) * lambert(n_dot_l)
             } else {
-                material.specular
+                lobe
             };
-            c += m_s * light.color * lobe;
+            c += material.specular * light.color * lobe;
         }
         Rgb::select(lit, c, Rgb::black())
     }
@@ -246,11 +250,39 @@ mod tests {
                 // Head-on: the lobe is 1, the plain term M_s * S, the normalised N·M_s * S.
                 assert_eq!(model.direct(&plain, &surf, &light), plain.specular * s);
                 let got = model.direct(&normalized, &surf, &light);
-                assert_eq!(got, plain.specular * n(p) * s, "{spec:?} p = {p}");
+                let want = plain.specular * n(p) * s;
+                let close = |g: f32, w: f32| (g - w).abs() <= 1e-6 * w;
+                assert!(
+                    close(got.r, want.r) && close(got.g, want.g) && close(got.b, want.b),
+                    "{spec:?} p = {p}"
+                );
                 assert!(got.r > last || p == 0.0, "the peak grows with p");
                 last = got.r;
             }
             assert_eq!(spec.normalization(0.0), 1.0);
+        }
+    }
+
+    #[test]
+    fn a_normalised_lobe_is_weighted_by_the_cosine_so_a_rough_surface_is_lambertian() {
+        // p = 0 (roughness 1): the lobe is 1 wherever n·l > 0. Light at 60° from the normal
+        // (n·l = ½), eye along the normal: the normalised term is N·M_s * S · ½ with N = 1,
+        // the lecture's (not normalised) M_s * S, whatever the angle.
+        let s = Rgb::new(1.0, 0.9, 0.8);
+        let to_light = Vec3::new(3f32.sqrt() / 2.0, 0.0, 0.5);
+        let light = Incident { to_light, color: s, distance: 1.0 };
+        let surf = facing(Vec3::Z, Vec3::Z);
+        let only_specular = Terms { ambient: false, diffuse: false, specular: true };
+        for spec in [Specular::Phong, Specular::BlinnPhong] {
+            let model = PhongIllumination { specular: spec, terms: only_specular };
+            let plain = Material { shininess: 0.0, ..mat() };
+            let normalized = Material { normalized: true, ..plain };
+            let want = plain.specular * s * 0.5;
+            let got = model.direct(&normalized, &surf, &light);
+            for (g, w) in [(got.r, want.r), (got.g, want.g), (got.b, want.b)] {
+                assert!((g - w).abs() < 1e-6, "{spec:?}: {got:?} against {want:?}");
+            }
+            assert_eq!(model.direct(&plain, &surf, &light), plain.specular * s);
         }
     }
 
