@@ -1,5 +1,5 @@
-//! Texture images as loaders read them: decoded with the `image` crate (PNG; the formats the
-//! build enables), colour images converted from sRGB to linear light once, here, and the
+//! Texture images as loaders read them: decoded with the `image` crate (PNG and JPEG, and
+//! the other formats the build enables: Radiance HDR, OpenEXR), colour images converted from sRGB to linear light once, here, and the
 //! mip chain built ([`illume_lighting::texture`]).
 //!
 //! An image is a stranger's file too: it is decoded with limits (at most
@@ -30,7 +30,7 @@ pub fn decode(bytes: &[u8], encoding: Encoding, sampler: Sampler) -> Result<Text
         .with_guessed_format()
         .map_err(|e| format!("cannot be read: {e}"))?;
     if reader.format().is_none() {
-        return Err("is not an image format illume reads (PNG)".into());
+        return Err("is not an image format illume reads (PNG, JPEG)".into());
     }
     let mut limits = image::Limits::default();
     limits.max_image_width = Some(MAX_TEXTURE_SIZE);
@@ -78,6 +78,30 @@ mod tests {
         assert!((t[3] - 128.0 / 255.0).abs() < 1e-6, "alpha stays linear");
         let linear = decode(&bytes, Encoding::Linear, Sampler::default()).unwrap();
         assert!((linear.levels()[0].texel(0, 0)[0] - 128.0 / 255.0).abs() < 1e-6);
+    }
+
+    #[test]
+    fn jpeg_textures_decode() {
+        // An 16×8 JPEG, left half one colour, right half another, at quality 100: each half
+        // decodes to its colour within a few levels (JPEG is lossy), sRGB decoded.
+        let (a, b) = ([200u8, 60, 20], [10u8, 100, 240]);
+        let img = image::RgbImage::from_fn(16, 8, |x, _| image::Rgb(if x < 8 { a } else { b }));
+        let mut bytes = Vec::new();
+        image::codecs::jpeg::JpegEncoder::new_with_quality(&mut bytes, 100).encode_image(&img).unwrap();
+        assert!(bytes.starts_with(&[0xFF, 0xD8]), "a JPEG");
+        let t = decode(&bytes, Encoding::Srgb, Sampler::default()).unwrap();
+        let table = srgb_to_linear_table();
+        let level = &t.levels()[0];
+        for (x, want) in [(2, a), (13, b)] {
+            let got = level.texel(x, 4);
+            for c in 0..3 {
+                // Within ±3 of the 8-bit value, in linear terms.
+                let (lo, hi) =
+                    (table[want[c].saturating_sub(3) as usize], table[want[c].saturating_add(3) as usize]);
+                assert!((lo..=hi).contains(&got[c]), "texel {x} channel {c}: {} not in [{lo}, {hi}]", got[c]);
+            }
+            assert_eq!(got[3], 1.0);
+        }
     }
 
     #[test]
