@@ -14,8 +14,10 @@
 //! normals face normals, the flat look Blender and three.js give it (each vertex split
 //! where its faces' normals differ: [`crate::normals::compute_vertex_normals`] with a crease
 //! angle of 0), unless [`set_average_missing_normals`] asks for averaged ones (the CLI's
-//! `--normals average`). Materials
-//! are ignored by [`load_obj`]; vertex colours, lines (`l`) and everything else always.
+//! `--normals average`). Vertex colours (`v x y z r g b`) go into [`Mesh::colors`],
+//! sRGB-decoded to linear ([`vertex_color`]), when every vertex has one (else they are
+//! dropped). Materials are ignored by [`load_obj`]; lines
+//! (`l`) and everything else always.
 //!
 //! `tobj` reports no line numbers, so the text is first scanned once for what can be checked
 //! per line: the numbers of `v`, `vt` and `vn` (present, parseable and finite, also after the
@@ -29,7 +31,7 @@ use std::collections::HashMap;
 use std::path::Path;
 use std::sync::atomic::{AtomicBool, Ordering};
 
-use glam::{Vec2, Vec3};
+use glam::{Vec2, Vec3, Vec4};
 
 use crate::confine;
 use crate::error::InputError;
@@ -296,7 +298,7 @@ struct Counts {
 /// Checks every line `tobj` would trip over, with its line number, and returns the text to
 /// hand to `tobj`: the input, or a copy in which lines and statements that are ignored here
 /// anyway are blanked (lines, which `tobj` would turn into faces; malformed `usemtl`) or
-/// trimmed (vertex colours, which `tobj` rejects unless every vertex has one). Blank lines
+/// trimmed (vertex colours when not every vertex has one, which `tobj` rejects). Blank lines
 /// keep the line numbers.
 fn prescan<'a>(text: &'a str, path: &Path) -> Result<Cow<'a, str>, InputError> {
     let mut total = Counts::default();
@@ -311,6 +313,8 @@ fn prescan<'a>(text: &'a str, path: &Path) -> Result<Cow<'a, str>, InputError> {
 
     let mut seen = Counts::default();
     let mut rewrite = false;
+    // Vertices with a colour: kept if every vertex has one, else trimmed (tobj refuses a mix).
+    let mut colored = 0;
     for (i, line) in text.lines().enumerate() {
         let err = |message: String| InputError::at_line(path, i + 1, message);
         let mut words = line.split_whitespace();
@@ -329,7 +333,10 @@ fn prescan<'a>(text: &'a str, path: &Path) -> Result<Cow<'a, str>, InputError> {
                             return Err(err("a vertex ('v') is out of range after dividing by w".into()));
                         }
                     }
-                    6 => rewrite = true,
+                    6 => {
+                        numbers_at(&numbers, 6, "").map_err(err)?;
+                        colored += 1;
+                    }
                     n => {
                         return Err(err(format!(
                             "a vertex ('v') has x y z, optionally w or r g b; this one has {n} numbers"
@@ -371,7 +378,8 @@ fn prescan<'a>(text: &'a str, path: &Path) -> Result<Cow<'a, str>, InputError> {
             _ => {}
         }
     }
-    if !rewrite {
+    let trim_colors = colored > 0 && colored < total.v;
+    if !rewrite && !trim_colors {
         return Ok(Cow::Borrowed(text));
     }
 
@@ -385,7 +393,7 @@ fn prescan<'a>(text: &'a str, path: &Path) -> Result<Cow<'a, str>, InputError> {
                 copy.push_str(line.trim_end());
                 copy.push_str(" 0");
             }
-            Some("v") if line.split_whitespace().count() == 7 => {
+            Some("v") if trim_colors && line.split_whitespace().count() == 7 => {
                 copy.push('v');
                 for word in words.take(3) {
                     copy.push(' ');
@@ -456,6 +464,22 @@ fn check_reference(reference: &str, seen: Counts, total: Counts) -> Result<(), S
     Ok(())
 }
 
+/// An OBJ vertex colour (`v x y z r g b`) as the mesh keeps it: linear RGBA, opaque. The
+/// values are sRGB-encoded, as Blender's OBJ importer and exporter treat them (and as the
+/// 8-bit colours of scanners and MeshLab are), so they are clamped to [0, 1] and decoded with
+/// the sRGB curve.
+fn vertex_color(c: [f32; 3]) -> Vec4 {
+    let decode = |x: f32| {
+        let x = if x.is_finite() { x.clamp(0.0, 1.0) } else { 0.0 };
+        if x <= 0.04045 {
+            x / 12.92
+        } else {
+            ((x + 0.055) / 1.055).powf(2.4)
+        }
+    };
+    Vec4::new(decode(c[0]), decode(c[1]), decode(c[2]), 1.0)
+}
+
 /// Concatenates `tobj`'s meshes into one mesh, offsetting their indices.
 fn merge<'a>(meshes: impl Iterator<Item = &'a tobj::Mesh>, path: &Path) -> Result<Mesh, InputError> {
     let models: Vec<&tobj::Mesh> = meshes.filter(|m| !m.indices.is_empty()).collect();
@@ -473,12 +497,13 @@ fn merge<'a>(meshes: impl Iterator<Item = &'a tobj::Mesh>, path: &Path) -> Resul
     let triangles: usize = models.iter().map(|m| m.indices.len()).sum();
     let with_normals = models.iter().all(|m| m.normals.len() == m.positions.len());
     let with_uvs = models.iter().all(|m| m.texcoords.len() / 2 == m.positions.len() / 3);
+    let with_colors = models.iter().all(|m| m.vertex_color.len() == m.positions.len());
 
     let mut mesh = Mesh {
         positions: Vec::with_capacity(vertices),
         normals: with_normals.then(|| Vec::with_capacity(vertices)),
         uvs: with_uvs.then(|| Vec::with_capacity(vertices)),
-        colors: None,
+        colors: with_colors.then(|| Vec::with_capacity(vertices)),
         tangents: None,
         indices: Vec::with_capacity(triangles),
     };
@@ -493,6 +518,10 @@ fn merge<'a>(meshes: impl Iterator<Item = &'a tobj::Mesh>, path: &Path) -> Resul
         }
         if let Some(uvs) = &mut mesh.uvs {
             uvs.extend(m.texcoords.chunks_exact(2).take(count).map(Vec2::from_slice));
+        }
+        if let Some(colors) = &mut mesh.colors {
+            colors
+                .extend(m.vertex_color.chunks_exact(3).take(count).map(|c| vertex_color([c[0], c[1], c[2]])));
         }
         if m.indices.iter().any(|&i| i as usize >= count) {
             return Err(InputError::in_file(path, "a face refers to a vertex that does not exist"));
@@ -599,6 +628,7 @@ mod tests {
         let m = parse(text).unwrap();
         assert_eq!(m.triangle_count(), 1);
         assert_eq!(m.positions[1], Vec3::X);
+        assert_eq!(m.colors, None, "colours on some vertices only are dropped");
     }
 
     #[test]
