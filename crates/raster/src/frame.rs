@@ -221,7 +221,7 @@ impl<'a> Frame<'a> {
             mesh,
             transform: &object.transform,
             clip_from_world: self.clip_from_world,
-            cull_back_faces: self.settings.cull_back_faces,
+            cull_back_faces: self.settings.cull_back_faces || !object.double_sided,
             opacity: object.material.opacity,
         }
     }
@@ -275,7 +275,7 @@ impl<'a> Frame<'a> {
         match object.shading {
             ShadingModel::Flat => pipeline::draw(fb, &Flat { ctx }, params, progress),
             ShadingModel::Gouraud => {
-                let two_sided = !self.settings.cull_back_faces;
+                let two_sided = !params.cull_back_faces;
                 pipeline::draw(fb, &Gouraud { ctx, two_sided }, params, progress)
             }
             ShadingModel::Phong if R::BATCHED => {

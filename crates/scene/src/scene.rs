@@ -74,6 +74,10 @@ pub struct Object {
     /// Whether the shadows of the lights that cast them fall on it (default `true`); `false`
     /// lights it as if no light cast a shadow.
     pub receive_shadows: bool,
+    /// Whether both sides are drawn (default `true`: illume lights the side the camera sees);
+    /// `false` culls the triangles whose back faces the camera, as glTF specifies for a
+    /// material that is not `doubleSided`.
+    pub double_sided: bool,
 }
 
 impl Object {
@@ -91,6 +95,7 @@ impl Object {
             outline: false,
             cast_shadows: true,
             receive_shadows: true,
+            double_sided: true,
         }
     }
 
