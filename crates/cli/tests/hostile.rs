@@ -494,3 +494,20 @@ fn tiny_huge_and_invisible_scenes_are_told() {
     assert!(stderr(&o).contains("huge.obj") && stderr(&o).contains("cannot be framed"), "{}", stderr(&o));
     fs::remove_dir_all(&d).unwrap();
 }
+
+#[test]
+fn a_required_extension_illume_does_not_read_is_one_line_and_exit_2() {
+    let d = tempdir("required");
+    let json = r#"{"asset":{"version":"2.0"},"extensionsUsed":["KHR_mesh_quantization","EXT_meshopt_compression"],
+        "extensionsRequired":["KHR_mesh_quantization","EXT_meshopt_compression"],"scenes":[{"nodes":[0]}],"nodes":[{"mesh":0}],
+        "meshes":[{"primitives":[{"attributes":{"POSITION":0}}]}],"accessors":[{"componentType":5126,"count":3,"type":"VEC3"}]}"#;
+    fs::write(d.join("meshopt.gltf"), json).unwrap();
+    let (o, _) =
+        illume_within(&["render", "--quiet", "meshopt.gltf", "--out", "x.png"], &d, Duration::from_secs(10));
+    let e = stderr(&o);
+    assert_eq!(o.status.code(), Some(2), "{e}");
+    assert_eq!(e.trim_end().lines().count(), 1, "{e}");
+    assert!(e.contains("meshopt.gltf") && e.contains("EXT_meshopt_compression"), "{e}");
+    assert!(e.contains("'extensionsRequired[1]'"), "the one illume does not read: {e}");
+    assert!(!d.join("x.png").exists(), "nothing written");
+}

@@ -7,9 +7,17 @@
 //! its translation · rotation · scale):
 //!
 //! - **Meshes**: every primitive with mode triangles, triangle strip or triangle fan (points
-//!   and lines are skipped): `POSITION`, `NORMAL` (normalized; dropped and recomputed if any
-//!   is zero), `TEXCOORD_0` or the base-colour texture's set (flipped to OBJ's convention, `v = 1 − v_glTF`), indices
-//!   (`u8`/`u16`/`u32`, or none). glTF's counter-clockwise front faces are illume's.
+//!   and lines are skipped, and named in the warning): `POSITION`, `NORMAL` (normalized; dropped and recomputed if any
+//!   is zero), `TEXCOORD_0` or the base-colour texture's set (flipped to OBJ's convention, `v = 1 − v_glTF`),
+//!   `COLOR_0` (linear RGBA, clamped to [0, 1]), `TANGENT` (xyz normalized, w ±1), indices
+//!   (`u8`/`u16`/`u32`, or none), quantized (`KHR_mesh_quantization`) or sparse (the
+//!   `accessor` module), with the default morph weights applied (the node's `weights`, else
+//!   the mesh's). glTF's counter-clockwise front faces are illume's; a material that is
+//!   not `doubleSided` (glTF's default) makes the object one-sided
+//!   ([`Object::double_sided`]: back faces culled).
+//! - **Instances** (`EXT_mesh_gpu_instancing`): the node's mesh once per instance, at
+//!   `world · T·R·S` from the instance's `TRANSLATION`, `ROTATION` and `SCALE`, sharing the
+//!   mesh.
 //! - **Materials** (pbrMetallicRoughness factors and the base-colour texture), mapped to the
 //!   Phong illumination model with the Blinn-Phong lobe by [`metallic_roughness`], with
 //!   base colour `C`, metallic `m` and roughness `r`: `M_a = C`, `M_d = C·(1 − m)`,
@@ -43,16 +51,18 @@
 //!   far beyond 1: render such files with an exposure and a tone curve
 //!   ([`illume_lighting::tonemap`]). A spot's `outerConeAngle` is θ and its
 //!   `innerConeAngle` (default 0) θ_i, glTF's own soft edge ([`Spot::with_inner_angle`]).
-//! - **Camera**: the first perspective camera met in the walk, at the node's world position,
-//!   looking along its world −z with its world +y up; `yfov` is the vertical field of view,
-//!   `znear`/`zfar` the planes (no `zfar`: twice the distance to the far side of the
-//!   scene). Orthographic cameras are skipped. The image's aspect ratio is the render's.
+//! - **Cameras**: every camera met in the walk (the first is the default), at the node's
+//!   world position, looking along its world −z with its world +y up; perspective: `yfov`
+//!   is the vertical field of view, `znear`/`zfar` the planes (no `zfar`: fitted to the
+//!   scene); orthographic: the view `2·ymag` tall, `znear` (0: 10⁻⁶·`zfar`) and `zfar`.
+//!   The image's aspect ratio is the render's.
 //!
 //! Problems are reported as `file: 'key': message` with the glTF key (e.g.
 //! `meshes[0].primitives[1].indices`). A required extension that is not one of
 //! [`SUPPORTED`] (Draco, meshopt, ...) is one such error, naming it; the optional ones that
-//! are not, and skins and animations, are drawn without and named in one warning line on
-//! stderr.
+//! are not, skins, animations and point and line primitives, are drawn without and named
+//! in one warning line on stderr. The `gltf` crate's validation refuses every required
+//! extension it does not parse itself; `validate` keeps the rest of it.
 
 use crate::camera::Camera;
 use crate::confine;
@@ -63,11 +73,11 @@ use crate::normals::normalize_robust;
 use crate::scene::Object;
 use crate::texture::Encoding;
 use crate::transform::Transform;
-use ::gltf::accessor::{DataType, Dimensions};
+use ::gltf::accessor::Dimensions;
 use ::gltf::mesh::Mode;
 use ::gltf::Semantic;
 use base64::Engine as _;
-use glam::{Mat4, Vec2, Vec3};
+use glam::{Mat4, Vec2, Vec3, Vec4};
 use illume_lighting::texture::{Filter, Maps, Sampler, Texture, Wrap};
 use illume_lighting::{
     Attenuation, Directional, Light, Material, PhongIllumination, Point, Reflection, Rgb, Specular, Spot,
@@ -75,8 +85,17 @@ use illume_lighting::{
 use std::path::Path;
 use std::sync::Arc;
 
+mod accessor;
+use accessor::{read_floats, read_indices, Kind};
+
 /// The glTF extensions illume reads.
-pub const SUPPORTED: [&str; 3] = ["KHR_lights_punctual", "KHR_materials_ior", "KHR_texture_transform"];
+pub const SUPPORTED: [&str; 5] = [
+    "EXT_mesh_gpu_instancing",
+    "KHR_lights_punctual",
+    "KHR_materials_ior",
+    "KHR_mesh_quantization",
+    "KHR_texture_transform",
+];
 
 /// Reads the glTF (`.gltf`) or binary glTF (`.glb`) file at `path`; buffers in other files
 /// are read relative to its folder.
@@ -103,10 +122,10 @@ pub fn parse_gltf(bytes: &[u8], path: &Path) -> Result<Imported, InputError> {
     }
     // gltf-json 1.4's validation indexes the accessors with a primitive's POSITION index
     // before checking it: check that first, on an unvalidated parse.
+    let gltf = ::gltf::Gltf::from_slice_without_validation(bytes)
+        .map_err(|e| file_err(format!("not valid glTF 2.0: {e}")))?;
     {
-        let raw = ::gltf::Gltf::from_slice_without_validation(bytes)
-            .map_err(|e| file_err(format!("not valid glTF 2.0: {e}")))?;
-        let root = raw.document.as_json();
+        let root = gltf.document.as_json();
         // A required extension illume cannot read: one line that names it.
         if let Some((i, ext)) =
             root.extensions_required.iter().enumerate().find(|(_, e)| !SUPPORTED.contains(&e.as_str()))
@@ -135,7 +154,7 @@ pub fn parse_gltf(bytes: &[u8], path: &Path) -> Result<Imported, InputError> {
             }
         }
     }
-    let gltf = ::gltf::Gltf::from_slice(bytes).map_err(|e| file_err(format!("not valid glTF 2.0: {e}")))?;
+    validate(&gltf.document).map_err(|e| file_err(format!("not valid glTF 2.0: {e}")))?;
     let doc = &gltf.document;
     let dir = confine::folder_of(path);
     let buffers = load_buffers(doc, gltf.blob.as_deref(), dir, path)?;
@@ -145,13 +164,20 @@ pub fn parse_gltf(bytes: &[u8], path: &Path) -> Result<Imported, InputError> {
         Textures { buffers: &buffers, dir, cache: vec![None; doc.textures().len()], problems: vec![] };
     // Each primitive once, shared by every node that uses its mesh.
     let mut meshes: Vec<Vec<Object>> = Vec::new();
+    // The primitive each object is, to read it again under a node's own morph weights.
+    let mut prim_of: Vec<Vec<usize>> = Vec::new();
+    let mut points_and_lines = 0;
     for mesh in doc.meshes() {
         let mut prims = Vec::new();
+        let mut indices = Vec::new();
         let count = mesh.primitives().len();
         for prim in mesh.primitives() {
             let key = format!("meshes[{}].primitives[{}]", mesh.index(), prim.index());
-            let Some(m) = primitive(&prim, &buffers).map_err(|(k, m)| key_err(format!("{key}{k}"), m))?
+            let weights = mesh.weights().unwrap_or_default();
+            let Some(m) =
+                primitive(&prim, &buffers, weights).map_err(|(k, m)| key_err(format!("{key}{k}"), m))?
             else {
+                points_and_lines += 1;
                 continue;
             };
             let base = mesh.name().map_or_else(|| format!("mesh{}", mesh.index()), str::to_string);
@@ -164,9 +190,13 @@ pub fn parse_gltf(bytes: &[u8], path: &Path) -> Result<Imported, InputError> {
                 specular: Specular::BlinnPhong,
                 ..PhongIllumination::default()
             });
+            // glTF's default is one-sided: back faces culled (doubleSided false).
+            object.double_sided = prim.material().double_sided();
             prims.push(object);
+            indices.push(prim.index());
         }
         meshes.push(prims);
+        prim_of.push(indices);
     }
 
     // Optional features drawn without: one line for the file.
@@ -176,6 +206,10 @@ pub fn parse_gltf(bytes: &[u8], path: &Path) -> Result<Imported, InputError> {
         if n > 0 {
             without.push(format!("{what} ({n})"));
         }
+    }
+    if points_and_lines > 0 {
+        let s = if points_and_lines == 1 { "" } else { "s" };
+        without.push(format!("points and lines ({points_and_lines} primitive{s})"));
     }
     // Warnings travel with the import (the front end prints them; --strict refuses them).
     let mut warnings = Vec::new();
@@ -217,16 +251,47 @@ pub fn parse_gltf(bytes: &[u8], path: &Path) -> Result<Imported, InputError> {
             return Err(key_err(key, "its transform is not finite".into()));
         }
         if let Some(mesh) = node.mesh() {
-            let transform = Transform::new(world).ok_or_else(|| {
-                key_err(
-                    key.clone(),
-                    "its transform is singular or not affine, so it cannot place a mesh".into(),
-                )
-            })?;
-            for o in &meshes[mesh.index()] {
-                let mut o = o.clone();
-                o.transform = transform;
-                out.objects.push(o);
+            // The node's own morph weights read its mesh's primitives again.
+            let own: Option<Vec<Object>> = match node.weights() {
+                Some(w) if Some(w) != mesh.weights() => {
+                    let mut objects = Vec::new();
+                    for (o, &p) in meshes[mesh.index()].iter().zip(&prim_of[mesh.index()]) {
+                        let Some(prim) = mesh.primitives().nth(p) else { continue };
+                        let prim_key = format!("meshes[{}].primitives[{p}]", mesh.index());
+                        let read = primitive(&prim, &buffers, w)
+                            .map_err(|(k, m)| key_err(format!("{prim_key}{k} (with {key}.weights)"), m))?;
+                        if let Some(m) = read {
+                            objects.push(Object {
+                                mesh: Arc::new(crate::normals::ensure_normals(m)),
+                                ..o.clone()
+                            });
+                        }
+                    }
+                    Some(objects)
+                }
+                _ => None,
+            };
+            let objects = own.as_ref().unwrap_or(&meshes[mesh.index()]);
+            // EXT_mesh_gpu_instancing: one placement per instance, else the node's.
+            let places = match node.extension_value("EXT_mesh_gpu_instancing") {
+                Some(ext) => instances(ext, doc, &buffers)
+                    .map_err(|(k, m)| key_err(format!("{key}.extensions.EXT_mesh_gpu_instancing{k}"), m))?,
+                None => vec![Mat4::IDENTITY],
+            };
+            for (i, place) in places.iter().enumerate() {
+                let transform = Transform::new(world * *place).ok_or_else(|| {
+                    let which = if places.len() > 1 { format!(" (instance {i})") } else { String::new() };
+                    key_err(
+                        key.clone(),
+                        format!("its transform{which} is singular or not affine, so it cannot place a mesh"),
+                    )
+                })?;
+                for o in objects {
+                    // Clones share the mesh (an Arc).
+                    let mut o = o.clone();
+                    o.transform = transform;
+                    out.objects.push(o);
+                }
             }
         }
         if let Some(light) = node.light() {
@@ -277,6 +342,25 @@ pub fn parse_gltf(bytes: &[u8], path: &Path) -> Result<Imported, InputError> {
         out.cameras.push((name, camera_of));
     }
     Ok(out)
+}
+
+/// The `gltf` crate's validation, less its refusal of the required extensions it does not
+/// parse itself: every required extension was checked to be one of [`SUPPORTED`] before.
+fn validate(doc: &::gltf::Document) -> Result<(), ::gltf::Error> {
+    use ::gltf::json::validation::{Error, Validate};
+    let root = doc.as_json();
+    let mut errors = Vec::new();
+    root.validate(root, ::gltf::json::Path::new, &mut |path, error| {
+        let path = path();
+        if !(error == Error::Unsupported && path.as_str().starts_with("extensionsRequired")) {
+            errors.push((path, error));
+        }
+    });
+    if errors.is_empty() {
+        Ok(())
+    } else {
+        Err(::gltf::Error::Validation(errors))
+    }
 }
 
 /// The data of every buffer: the GLB's binary chunk, a `data:` URI or a file in the glTF's
@@ -350,7 +434,15 @@ fn read_buffer_file(file: &Path, declared: usize) -> Result<Vec<u8>, String> {
 type PrimError = (String, String);
 
 /// The mesh of one primitive; `None` for points and lines.
-fn primitive(prim: &::gltf::Primitive, buffers: &[Vec<u8>]) -> Result<Option<Mesh>, PrimError> {
+///
+/// `weights` are the morph targets' weights (the node's, else the mesh's; missing ones 0):
+/// `POSITION`, `NORMAL` and `TANGENT` are `base + Σ wᵢ·Δᵢ` over the targets, once, here
+/// (normals and tangents normalized after).
+fn primitive(
+    prim: &::gltf::Primitive,
+    buffers: &[Vec<u8>],
+    weights: &[f32],
+) -> Result<Option<Mesh>, PrimError> {
     let mode = prim.mode();
     if !matches!(mode, Mode::Triangles | Mode::TriangleStrip | Mode::TriangleFan) {
         return Ok(None);
@@ -358,19 +450,19 @@ fn primitive(prim: &::gltf::Primitive, buffers: &[Vec<u8>]) -> Result<Option<Mes
     let attr = |name: &str| format!(".attributes.{name}");
     let positions_acc =
         prim.get(&Semantic::Positions).ok_or_else(|| (attr("POSITION"), "is missing".to_string()))?;
-    let positions: Vec<Vec3> = read_floats::<3>(&positions_acc, buffers, false)
+    let mut positions: Vec<Vec3> = read_floats::<3>(&positions_acc, buffers, Kind::Quantized)
         .map_err(|m| (attr("POSITION"), m))?
         .into_iter()
         .map(Vec3::from_array)
         .collect();
     let n = positions.len();
-    let normals = match prim.get(&Semantic::Normals) {
+    let mut normals: Option<Vec<Vec3>> = match prim.get(&Semantic::Normals) {
         Some(acc) => {
-            let v = read_floats::<3>(&acc, buffers, false).map_err(|m| (attr("NORMAL"), m))?;
+            let v = read_floats::<3>(&acc, buffers, Kind::Unit).map_err(|m| (attr("NORMAL"), m))?;
             if v.len() != n {
                 return Err((attr("NORMAL"), format!("has {} entries for {n} positions", v.len())));
             }
-            v.into_iter().map(|a| normalize_robust(Vec3::from_array(a))).collect::<Option<Vec<_>>>()
+            Some(v.into_iter().map(Vec3::from_array).collect())
         }
         None => None,
     };
@@ -380,7 +472,7 @@ fn primitive(prim: &::gltf::Primitive, buffers: &[Vec<u8>]) -> Result<Option<Mes
     let name = format!("TEXCOORD_{set}");
     let uvs = match prim.get(&Semantic::TexCoords(set)) {
         Some(acc) => {
-            let v = read_floats::<2>(&acc, buffers, true).map_err(|m| (attr(&name), m))?;
+            let v = read_floats::<2>(&acc, buffers, Kind::Quantized).map_err(|m| (attr(&name), m))?;
             if v.len() != n {
                 return Err((attr(&name), format!("has {} entries for {n} positions", v.len())));
             }
@@ -388,6 +480,66 @@ fn primitive(prim: &::gltf::Primitive, buffers: &[Vec<u8>]) -> Result<Option<Mes
         }
         None => None,
     };
+    let colors = match prim.get(&Semantic::Colors(0)) {
+        Some(acc) => {
+            let v: Vec<Vec4> = match acc.dimensions() {
+                Dimensions::Vec3 => read_floats::<3>(&acc, buffers, Kind::Color)
+                    .map(|v| v.into_iter().map(|c| Vec3::from_array(c).extend(1.0)).collect()),
+                _ => read_floats::<4>(&acc, buffers, Kind::Color)
+                    .map(|v| v.into_iter().map(Vec4::from_array).collect()),
+            }
+            .map_err(|m| (attr("COLOR_0"), m))?;
+            // In [0, 1], as the base colour factor it multiplies.
+            let v: Vec<Vec4> = v.into_iter().map(|c| c.clamp(Vec4::ZERO, Vec4::ONE)).collect();
+            if v.len() != n {
+                return Err((attr("COLOR_0"), format!("has {} entries for {n} positions", v.len())));
+            }
+            Some(v)
+        }
+        None => None,
+    };
+    let mut tangents: Option<Vec<[f32; 4]>> = match prim.get(&Semantic::Tangents) {
+        Some(acc) => {
+            let v = read_floats::<4>(&acc, buffers, Kind::Unit).map_err(|m| (attr("TANGENT"), m))?;
+            if v.len() != n {
+                return Err((attr("TANGENT"), format!("has {} entries for {n} positions", v.len())));
+            }
+            Some(v)
+        }
+        None => None,
+    };
+    for (t, target) in prim.morph_targets().enumerate() {
+        let Some(w) = weights.get(t).copied().filter(|w| w.is_finite() && *w != 0.0) else { continue };
+        let deltas =
+            |acc: Option<::gltf::Accessor>, what: &str, kind: Kind| -> Result<Option<Vec<Vec3>>, PrimError> {
+                let key = || format!(".targets[{t}].{what}");
+                let Some(acc) = acc else { return Ok(None) };
+                let d = read_floats::<3>(&acc, buffers, kind).map_err(|m| (key(), m))?;
+                if d.len() != n {
+                    return Err((key(), format!("has {} entries for {n} positions", d.len())));
+                }
+                Ok(Some(d.into_iter().map(|d| Vec3::from_array(d) * w).collect()))
+            };
+        if let Some(d) = deltas(target.positions(), "POSITION", Kind::SignedQuantized)? {
+            positions.iter_mut().zip(d).for_each(|(p, d)| *p += d);
+        }
+        if let (Some(d), Some(normals)) = (deltas(target.normals(), "NORMAL", Kind::Unit)?, &mut normals) {
+            normals.iter_mut().zip(d).for_each(|(v, d)| *v += d);
+        }
+        if let (Some(d), Some(tangents)) = (deltas(target.tangents(), "TANGENT", Kind::Unit)?, &mut tangents)
+        {
+            tangents
+                .iter_mut()
+                .zip(d)
+                .for_each(|(v, d)| (v[0], v[1], v[2]) = (v[0] + d.x, v[1] + d.y, v[2] + d.z));
+        }
+        if let Some(i) = positions.iter().position(|p| !p.is_finite()) {
+            return Err((format!(".targets[{t}].POSITION"), format!("moves vertex {i} out of range")));
+        }
+    }
+    // Unit normals; one that cannot be normalized drops them all (they are recomputed).
+    let normals = normals.and_then(|v| v.into_iter().map(normalize_robust).collect::<Option<Vec<_>>>());
+    let tangents = tangents.and_then(|v| tangents_of(&v));
     let order: Vec<u32> = match prim.indices() {
         Some(acc) => read_indices(&acc, buffers).map_err(|m| (".indices".to_string(), m))?,
         None => (0..n as u32).collect(),
@@ -411,9 +563,89 @@ fn primitive(prim: &::gltf::Primitive, buffers: &[Vec<u8>]) -> Result<Option<Mes
             .collect(),
         _ => (1..order.len().saturating_sub(1)).map(|i| [order[0], order[i], order[i + 1]]).collect(),
     };
-    let mesh = Mesh { positions, normals, uvs, colors: None, tangents: None, indices };
+    let mesh = Mesh { positions, normals, uvs, colors, tangents, indices };
     mesh.validate().map_err(|e| (String::new(), e.to_string()))?;
     Ok(Some(mesh))
+}
+
+/// The instances of an `EXT_mesh_gpu_instancing` node, each `T·R·S` from its
+/// `TRANSLATION`, `ROTATION` (a unit quaternion, normalized here) and `SCALE` (defaults 0,
+/// identity, 1), in the node's space; all the attributes given have the same count.
+fn instances(
+    ext: &::gltf::json::Value,
+    doc: &::gltf::Document,
+    buffers: &[Vec<u8>],
+) -> Result<Vec<Mat4>, PrimError> {
+    let attributes = ext.get("attributes").and_then(|a| a.as_object());
+    let attributes = attributes.ok_or_else(|| (".attributes".to_string(), "is missing".to_string()))?;
+    let accessor = |name: &str| -> Result<Option<::gltf::Accessor>, PrimError> {
+        let key = || format!(".attributes.{name}");
+        let Some(v) = attributes.get(name) else { return Ok(None) };
+        let i = v.as_u64().ok_or_else(|| (key(), format!("must be an accessor index, not {v}")))?;
+        let found = usize::try_from(i).ok().and_then(|i| doc.accessors().nth(i));
+        found.map(Some).ok_or_else(|| {
+            (
+                key(),
+                format!(
+                    "refers to accessor {i}, which the file does not have (it has {})",
+                    doc.accessors().len()
+                ),
+            )
+        })
+    };
+    let read3 = |name: &str, kind: Kind| -> Result<Option<Vec<Vec3>>, PrimError> {
+        let Some(acc) = accessor(name)? else { return Ok(None) };
+        let v = read_floats::<3>(&acc, buffers, kind).map_err(|m| (format!(".attributes.{name}"), m))?;
+        Ok(Some(v.into_iter().map(Vec3::from_array).collect()))
+    };
+    let translation = read3("TRANSLATION", Kind::Quantized)?;
+    let scale = read3("SCALE", Kind::Quantized)?;
+    let rotation = match accessor("ROTATION")? {
+        Some(acc) => {
+            let v = read_floats::<4>(&acc, buffers, Kind::Unit)
+                .map_err(|m| (".attributes.ROTATION".to_string(), m))?;
+            let mut out = Vec::with_capacity(v.len());
+            for (i, q) in v.into_iter().enumerate() {
+                let v = glam::Vec4::from_array(q);
+                let unit = v.try_normalize().ok_or_else(|| {
+                    (
+                        ".attributes.ROTATION".to_string(),
+                        format!("element {i} is not a rotation (a zero quaternion)"),
+                    )
+                })?;
+                out.push(glam::Quat::from_vec4(unit));
+            }
+            Some(out)
+        }
+        None => None,
+    };
+    let counts =
+        [translation.as_ref().map(Vec::len), rotation.as_ref().map(Vec::len), scale.as_ref().map(Vec::len)];
+    let count = counts.iter().flatten().copied().max().ok_or_else(|| {
+        (".attributes".to_string(), "gives none of TRANSLATION, ROTATION and SCALE".to_string())
+    })?;
+    if counts.iter().flatten().any(|&c| c != count) {
+        return Err((".attributes".into(), format!("its accessors have different counts ({counts:?})")));
+    }
+    Ok((0..count)
+        .map(|i| {
+            Mat4::from_scale_rotation_translation(
+                scale.as_ref().map_or(Vec3::ONE, |s| s[i]),
+                rotation.as_ref().map_or(glam::Quat::IDENTITY, |r| r[i]),
+                translation.as_ref().map_or(Vec3::ZERO, |t| t[i]),
+            )
+        })
+        .collect())
+}
+
+/// glTF `TANGENT`s as the mesh keeps them: xyz normalized, w the sign ±1 (a w of 0 is taken
+/// as +1). `None` (the tangents dropped, to be generated) if any xyz cannot be normalized.
+fn tangents_of(v: &[[f32; 4]]) -> Option<Vec<Vec4>> {
+    v.iter()
+        .map(|&[x, y, z, w]| {
+            normalize_robust(Vec3::new(x, y, z)).map(|t| t.extend(if w < 0.0 { -1.0 } else { 1.0 }))
+        })
+        .collect()
 }
 
 /// The texture coordinate set of a primitive's base-colour texture and its
@@ -442,95 +674,6 @@ fn base_uv(prim: &::gltf::Primitive) -> (u32, impl Fn([f32; 2]) -> [f32; 2]) {
         let (su, sv) = (u * scale[0], v * scale[1]);
         [cos * su + sin * sv + offset[0], -sin * su + cos * sv + offset[1]]
     })
-}
-
-/// The bytes of an accessor's elements: `count` slices of `size` bytes, `stride` apart,
-/// all checked to lie in the buffer.
-fn accessor_bytes<'b>(
-    acc: &::gltf::Accessor,
-    buffers: &'b [Vec<u8>],
-    size: usize,
-) -> Result<(&'b [u8], usize, usize), String> {
-    if acc.sparse().is_some() {
-        return Err("sparse accessors are not supported".into());
-    }
-    let view = acc.view().ok_or("an accessor without a bufferView is not supported")?;
-    let data = &buffers[view.buffer().index()];
-    let stride = view.stride().unwrap_or(size);
-    if stride < size {
-        return Err(format!("its byteStride {stride} is smaller than an element ({size} bytes)"));
-    }
-    let count = acc.count();
-    let view_end = view.offset().checked_add(view.length()).filter(|&e| e <= data.len());
-    let view_end = view_end.ok_or("its bufferView lies outside its buffer")?;
-    let start = view.offset().checked_add(acc.offset()).ok_or("offset overflows")?;
-    let end = match count {
-        0 => start,
-        c => (c - 1)
-            .checked_mul(stride)
-            .and_then(|x| x.checked_add(size))
-            .and_then(|x| x.checked_add(start))
-            .ok_or("size overflows")?,
-    };
-    if end > view_end {
-        return Err(format!(
-            "{count} elements of {size} bytes, {stride} apart, do not fit in its bufferView"
-        ));
-    }
-    Ok((&data[start..end], stride, count))
-}
-
-/// `N`-component float vectors; with `normalized_ints`, also normalized `u8`/`u16`.
-fn read_floats<const N: usize>(
-    acc: &::gltf::Accessor,
-    buffers: &[Vec<u8>],
-    normalized_ints: bool,
-) -> Result<Vec<[f32; N]>, String> {
-    let dims = match acc.dimensions() {
-        Dimensions::Vec2 => 2,
-        Dimensions::Vec3 => 3,
-        _ => 0,
-    };
-    if dims != N {
-        return Err(format!("must be VEC{N}, not {:?}", acc.dimensions()));
-    }
-    let (component, decode): (usize, fn(&[u8]) -> f32) = match acc.data_type() {
-        DataType::F32 => (4, |b| f32::from_le_bytes([b[0], b[1], b[2], b[3]])),
-        DataType::U8 if normalized_ints && acc.normalized() => (1, |b| b[0] as f32 / 255.0),
-        DataType::U16 if normalized_ints && acc.normalized() => {
-            (2, |b| u16::from_le_bytes([b[0], b[1]]) as f32 / 65535.0)
-        }
-        t => return Err(format!("component type {t:?} is not supported here (expected FLOAT)")),
-    };
-    let (bytes, stride, count) = accessor_bytes(acc, buffers, component * N)?;
-    let mut out = Vec::with_capacity(count);
-    for i in 0..count {
-        let e = &bytes[i * stride..];
-        let mut v = [0.0; N];
-        for (c, slot) in v.iter_mut().enumerate() {
-            *slot = decode(&e[c * component..]);
-        }
-        if v.iter().any(|x| !x.is_finite()) {
-            return Err(format!("element {i} is not finite ({v:?})"));
-        }
-        out.push(v);
-    }
-    Ok(out)
-}
-
-/// Scalar `u8`, `u16` or `u32` indices.
-fn read_indices(acc: &::gltf::Accessor, buffers: &[Vec<u8>]) -> Result<Vec<u32>, String> {
-    if acc.dimensions() != Dimensions::Scalar {
-        return Err(format!("must be SCALAR, not {:?}", acc.dimensions()));
-    }
-    let (size, decode): (usize, fn(&[u8]) -> u32) = match acc.data_type() {
-        DataType::U8 => (1, |b| b[0] as u32),
-        DataType::U16 => (2, |b| u16::from_le_bytes([b[0], b[1]]) as u32),
-        DataType::U32 => (4, |b| u32::from_le_bytes([b[0], b[1], b[2], b[3]])),
-        t => return Err(format!("component type {t:?} is not an index type (u8, u16, u32)")),
-    };
-    let (bytes, stride, count) = accessor_bytes(acc, buffers, size)?;
-    Ok((0..count).map(|i| decode(&bytes[i * stride..])).collect())
 }
 
 /// The material for a glTF material (module docs).

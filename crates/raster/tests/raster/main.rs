@@ -7,6 +7,7 @@ mod assets;
 mod depth;
 mod determinism;
 mod environment;
+mod gltf_files;
 mod golden;
 mod materials;
 mod npr;
