@@ -1,6 +1,7 @@
 //! glTF files the tests write themselves, drawn and counted: `EXT_mesh_gpu_instancing` draws
-//! every instance where the node's transform times the instance's puts it, and `doubleSided`
-//! false culls back faces as glTF specifies.
+//! every instance where the node's transform times the instance's puts it, a quantized
+//! (`KHR_mesh_quantization`) mesh covers what its float twin does, and `doubleSided` false
+//! culls back faces as glTF specifies.
 
 use super::*;
 use base64::Engine as _;
@@ -11,6 +12,12 @@ use std::path::Path;
 /// `matrix` and 27 instances at (3i, 3j, k), i, j, k in 0..3; `material` (JSON) is its only
 /// material; a directional light along −z (a file with a light keeps its coordinates).
 fn grid_file(matrix: [f32; 16], material: &str) -> String {
+    grid_file_with(matrix, material, false)
+}
+
+/// [`grid_file`]; with `quantized`, the square's positions are `UNSIGNED_BYTE` integers
+/// padded to 4 bytes (byteStride 4), `KHR_mesh_quantization` required.
+fn grid_file_with(matrix: [f32; 16], material: &str, quantized: bool) -> String {
     let mut bin: Vec<u8> = Vec::new();
     let mut push = |v: &[f32]| v.iter().for_each(|x| bin.extend_from_slice(&x.to_le_bytes()));
     push(&[0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 1.0, 1.0, 0.0, 0.0, 1.0, 0.0]);
@@ -21,9 +28,17 @@ fn grid_file(matrix: [f32; 16], material: &str) -> String {
     for i in [0u16, 1, 2, 0, 2, 3] {
         bin.extend_from_slice(&i.to_le_bytes());
     }
+    // At 432: the quantized positions.
+    bin.extend_from_slice(&[0, 0, 0, 0xEE, 1, 0, 0, 0xEE, 1, 1, 0, 0xEE, 0, 1, 0, 0xEE]);
+    let (position_view, position_type, required) = if quantized {
+        (4, 5121, r#""extensionsRequired": ["KHR_mesh_quantization"], "#)
+    } else {
+        (0, 5126, "")
+    };
     let data = base64::engine::general_purpose::STANDARD.encode(&bin);
     format!(
-        r#"{{ "asset": {{ "version": "2.0" }}, "extensionsUsed": ["EXT_mesh_gpu_instancing", "KHR_lights_punctual"],
+        r#"{{ "asset": {{ "version": "2.0" }}, {required}
+  "extensionsUsed": ["EXT_mesh_gpu_instancing", "KHR_lights_punctual", "KHR_mesh_quantization"],
   "extensions": {{ "KHR_lights_punctual": {{ "lights": [ {{ "type": "directional", "intensity": 1 }} ] }} }},
   "scene": 0, "scenes": [ {{ "nodes": [0, 1] }} ],
   "nodes": [ {{ "mesh": 0, "matrix": {matrix:?},
@@ -36,10 +51,11 @@ fn grid_file(matrix: [f32; 16], material: &str) -> String {
     {{ "buffer": 0, "byteOffset": 0, "byteLength": 48 }},
     {{ "buffer": 0, "byteOffset": 48, "byteLength": 48 }},
     {{ "buffer": 0, "byteOffset": 96, "byteLength": 324 }},
-    {{ "buffer": 0, "byteOffset": 420, "byteLength": 12 }}
+    {{ "buffer": 0, "byteOffset": 420, "byteLength": 12 }},
+    {{ "buffer": 0, "byteOffset": 432, "byteLength": 16, "byteStride": 4 }}
   ],
   "accessors": [
-    {{ "bufferView": 0, "componentType": 5126, "count": 4, "type": "VEC3", "min": [0, 0, 0], "max": [1, 1, 0] }},
+    {{ "bufferView": {position_view}, "componentType": {position_type}, "count": 4, "type": "VEC3", "min": [0, 0, 0], "max": [1, 1, 0] }},
     {{ "bufferView": 1, "componentType": 5126, "count": 4, "type": "VEC3" }},
     {{ "bufferView": 2, "componentType": 5126, "count": 27, "type": "VEC3" }},
     {{ "bufferView": 3, "componentType": 5123, "count": 6, "type": "SCALAR" }}
@@ -76,6 +92,14 @@ fn twenty_seven_instances_cover_twenty_seven_squares() {
     // Without the shear the three layers coincide in the view: 9 squares.
     let identity = Mat4::IDENTITY.to_cols_array();
     assert_eq!(drawn(&grid_file(identity, r#"{ "doubleSided": true }"#), false), 9 * 16);
+}
+
+#[test]
+fn a_quantized_square_covers_what_the_float_one_does() {
+    // UNSIGNED_BYTE corners 0 and 1 are the float square's: 27 · 16 pixels again.
+    let text = grid_file_with(SHEAR, r#"{ "doubleSided": true }"#, true);
+    assert!(text.contains("5121"));
+    assert_eq!(drawn(&text, false), 27 * 16);
 }
 
 #[test]
