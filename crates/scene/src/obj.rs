@@ -16,7 +16,7 @@
 //! angle of 0), unless [`set_average_missing_normals`] asks for averaged ones (the CLI's
 //! `--normals average`). Vertex colours (`v x y z r g b`) go into [`Mesh::colors`],
 //! sRGB-decoded to linear ([`vertex_color`]), when every vertex has one (else they are
-//! dropped). Materials are ignored by [`load_obj`]; lines
+//! dropped, and [`load_obj_objects`] says so in a warning). Materials are ignored by [`load_obj`]; lines
 //! (`l`) and everything else always.
 //!
 //! `tobj` reports no line numbers, so the text is first scanned once for what can be checked
@@ -187,6 +187,12 @@ pub fn parse_obj_objects(text: &str, path: &Path) -> Result<Imported, InputError
         }
     }
     let (models, materials) = parse_models(text, path, &libraries)?;
+    if let Some((some, all)) = partly_coloured(text) {
+        warnings.push(InputError::in_file(
+            path,
+            format!("drawn without vertex colours: {some} of the {all} vertices ('v') have one, and each needs one"),
+        ));
+    }
     // Group the models by material, in order of first use.
     let mut groups: Vec<(Option<usize>, Vec<&tobj::Mesh>)> = Vec::new();
     let mut group_of: HashMap<Option<usize>, usize> = HashMap::new();
@@ -462,6 +468,20 @@ fn check_reference(reference: &str, seen: Counts, total: Counts) -> Result<(), S
         }
     }
     Ok(())
+}
+
+/// `(with, all)` when some but not all vertices (`v` lines) have a colour (`v x y z r g b`):
+/// the colours are then dropped.
+fn partly_coloured(text: &str) -> Option<(usize, usize)> {
+    let (mut with, mut all) = (0, 0);
+    for line in text.lines() {
+        let mut words = line.split_whitespace();
+        if words.next() == Some("v") {
+            all += 1;
+            with += usize::from(words.count() == 6);
+        }
+    }
+    (with > 0 && with < all).then_some((with, all))
 }
 
 /// An OBJ vertex colour (`v x y z r g b`) as the mesh keeps it: linear RGBA, opaque. The

@@ -347,6 +347,16 @@ fn obj_vertex_colours_are_srgb_decoded() {
     assert_eq!(c[0], Vec4::new(1.0, srgb(0.5), 0.0, 1.0));
     assert!((c[1].z - 0.04045 / 12.92).abs() < 1e-7, "the linear segment: {:?}", c[1]);
     assert!((c[2].x - srgb(0.2)).abs() < 1e-6 && (c[2].x - 0.0331).abs() < 1e-3, "{:?}", c[2]);
+    // Colours on some vertices only: dropped, with one warning that says so.
+    let text = "v 0 0 0 1 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n";
+    let out = illume_scene::obj::parse_obj_objects(text, Path::new("some.obj")).unwrap();
+    assert_eq!(out.objects[0].mesh.colors, None);
+    assert_eq!(out.warnings.len(), 1, "{:?}", out.warnings);
+    assert!(out.warnings[0].to_string().contains("1 of the 3 vertices"), "{}", out.warnings[0]);
+    let text = "v 0 0 0 1 0 0\nv 1 0 0 0 1 0\nv 0 1 0 0 0 1\nf 1 2 3\n";
+    let out = illume_scene::obj::parse_obj_objects(text, Path::new("all.obj")).unwrap();
+    assert!(out.warnings.is_empty(), "{:?}", out.warnings);
+    assert_eq!(out.objects[0].mesh.colors.as_ref().map(Vec::len), Some(3));
     // Without colours, none.
     let mesh =
         illume_scene::obj::parse_obj("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n", Path::new("p.obj")).unwrap();
