@@ -97,6 +97,10 @@ pub const SUPPORTED: [&str; 5] = [
     "KHR_texture_transform",
 ];
 
+/// The most objects (primitives placed by nodes and instances) one file may make: nodes,
+/// primitives and instances multiply, so a small file could otherwise ask for billions.
+pub const MAX_OBJECTS: usize = 1 << 20;
+
 /// Reads the glTF (`.gltf`) or binary glTF (`.glb`) file at `path`; buffers in other files
 /// are read relative to its folder.
 pub fn load_gltf(path: &Path) -> Result<Imported, InputError> {
@@ -278,6 +282,16 @@ pub fn parse_gltf(bytes: &[u8], path: &Path) -> Result<Imported, InputError> {
                     .map_err(|(k, m)| key_err(format!("{key}.extensions.EXT_mesh_gpu_instancing{k}"), m))?,
                 None => vec![Mat4::IDENTITY],
             };
+            if places.len().saturating_mul(objects.len()).saturating_add(out.objects.len()) > MAX_OBJECTS {
+                return Err(key_err(
+                    key.clone(),
+                    format!(
+                        "places {} primitives {} times, more than the {MAX_OBJECTS} objects a file may make",
+                        objects.len(),
+                        places.len()
+                    ),
+                ));
+            }
             for (i, place) in places.iter().enumerate() {
                 let transform = Transform::new(world * *place).ok_or_else(|| {
                     let which = if places.len() > 1 { format!(" (instance {i})") } else { String::new() };

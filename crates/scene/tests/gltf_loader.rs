@@ -434,6 +434,30 @@ fn gpu_instancing_places_the_mesh_once_per_instance_sharing_it() {
 }
 
 #[test]
+fn instances_times_primitives_are_limited() {
+    // 65 536 instances without a bufferView (zeros, one sparse value) of a mesh of 17
+    // primitives: 1 114 112 objects from a file of a few hundred bytes, refused.
+    let mut b = Builder::default();
+    let (positions, indices) = triangle(&mut b);
+    let si = b.view(&[0], None);
+    let sv = b.view(&le(&[1.0, 2.0, 3.0]), None);
+    let t = b.accessor(format!(
+        r#""componentType": 5126, "count": 65536, "type": "VEC3",
+        "sparse": {{ "count": 1, "indices": {{ "bufferView": {si}, "componentType": 5121 }}, "values": {{ "bufferView": {sv} }} }}"#
+    ));
+    let prim = format!(r#"{{ "attributes": {{ "POSITION": {positions} }}, "indices": {indices} }}"#);
+    let many = vec![prim; 17].join(", ");
+    let text = instanced(&b, positions, indices, &format!(r#""TRANSLATION": {t}"#), false).replace(
+        &format!(r#"[ {{ "attributes": {{ "POSITION": {positions} }}, "indices": {indices} }} ]"#),
+        &format!("[ {many} ]"),
+    );
+    assert!(text.len() < 4096, "a small file: {} bytes", text.len());
+    let e = parse(&text).unwrap_err();
+    assert_eq!(key_of(&e), "nodes[0]", "{e}");
+    assert!(e.to_string().contains(&format!("{} objects", gltf::MAX_OBJECTS)), "{e}");
+}
+
+#[test]
 fn default_morph_weights_move_positions_and_normals_once_at_load() {
     let mut b = Builder::default();
     let (positions, indices) = triangle(&mut b);
