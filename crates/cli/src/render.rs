@@ -22,10 +22,13 @@ pub fn run(a: &RenderArgs) -> Result<(), Failure> {
 
     let bar = Bar::new("rendering", a.quiet);
     let report = |done: u64, total: u64| bar.update(done, total);
-    let image = with_threads(a.image.threads, || {
-        illume_raster::render_with_progress(&scene, &settings, Some(&report))
+    // The canvas keeps the frame's shadow maps for the AOVs below.
+    let mut canvas = illume_raster::Canvas::new();
+    with_threads(a.image.threads, || {
+        illume_raster::render_samples_into(&scene, &settings, &mut canvas, Some(&report))
     })?
     .map_err(flag_names)?;
+    let image = canvas.framebuffer().resolve(settings.grid());
     bar.finish();
     if !unseen {
         warn_if_blank(&image, &scene, &settings);
@@ -61,8 +64,10 @@ pub fn run(a: &RenderArgs) -> Result<(), Failure> {
         done.push(aov);
         let bar = Bar::new(aov.name(), a.quiet);
         let report = |d: u64, t: u64| bar.update(d, t);
-        let image = with_threads(a.image.threads, || aov::render_aov(&scene, &settings, aov, Some(&report)))?
-            .map_err(flag_names)?;
+        let image = with_threads(a.image.threads, || {
+            aov::render_aov_cached(&scene, &settings, aov, canvas.shadow_cache_mut(), Some(&report))
+        })?
+        .map_err(flag_names)?;
         bar.finish();
         let path = aov_path(&a.out, aov);
         let (enc, image) = if aov.is_data() {

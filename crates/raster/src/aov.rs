@@ -26,9 +26,9 @@
 //! Each AOV is an extra pass through the ordinary pipeline ([`passes`](crate::passes)).
 
 use crate::frame::{with_model, UseModel};
-use crate::passes::{render_each, render_with_model, render_with_shader, ObjectDraw};
+use crate::passes::{render_each_cached, render_with_model_cached, render_with_shader_cached, ObjectDraw};
 use crate::shading::{face_normal, Shader};
-use crate::shadow::ShadowMaps;
+use crate::shadow::{ShadowCache, ShadowMaps};
 use crate::simd::Lane;
 use crate::{Image, RenderSettings};
 use glam::Vec3;
@@ -127,6 +127,19 @@ pub fn render_aov(
     aov: Aov,
     progress: Option<&(dyn Fn(u64, u64) + Sync)>,
 ) -> Result<Image, InputError> {
+    render_aov_cached(scene, settings, aov, &mut ShadowCache::default(), progress)
+}
+
+/// [`render_aov`] with the shadow maps taken from `shadows` when nothing they depend on
+/// changed (the image's own, kept by its [`Canvas`](crate::Canvas): the AOVs of a render
+/// draw no maps of their own), and kept there otherwise.
+pub fn render_aov_cached(
+    scene: &Scene,
+    settings: &RenderSettings,
+    aov: Aov,
+    shadows: &mut ShadowCache,
+    progress: Option<&(dyn Fn(u64, u64) + Sync)>,
+) -> Result<Image, InputError> {
     let s = settings.grid();
     let term = |ambient, diffuse, specular| {
         let only = Terms { ambient, diffuse, specular };
@@ -148,32 +161,60 @@ pub fn render_aov(
     let data = RenderSettings { background: Rgb::BLACK, ..*settings };
     let light = scene.lights.first().copied();
     let fb = match aov {
-        Aov::Ambient => render_with_model(scene, &data, term(true, false, false), progress)?,
-        Aov::Diffuse => render_with_model(scene, &data, term(false, true, false), progress)?,
-        Aov::Specular => render_with_model(scene, &data, term(false, false, true), progress)?,
-        Aov::Environment => render_environment(scene, &data, progress)?,
-        // Sampled where each object's shading model evaluates its model, as in the image.
-        Aov::BaseColor => render_with_model(scene, &data, |_| BaseColor, progress)?,
-        Aov::Normal => render_with_shader(scene, &data, |o, eye| Probe::new(o, NormalProbe, eye), progress)?,
-        Aov::NDotL => {
-            render_with_shader(scene, &data, |o, eye| Probe::new(o, NDotLProbe { light }, eye), progress)?
+        Aov::Ambient => {
+            render_with_model_cached(scene, &data, term(true, false, false), progress, Some(shadows))?
         }
+        Aov::Diffuse => {
+            render_with_model_cached(scene, &data, term(false, true, false), progress, Some(shadows))?
+        }
+        Aov::Specular => {
+            render_with_model_cached(scene, &data, term(false, false, true), progress, Some(shadows))?
+        }
+        Aov::Environment => render_environment(scene, &data, progress, shadows)?,
+        // Sampled where each object's shading model evaluates its model, as in the image.
+        Aov::BaseColor => render_with_model_cached(scene, &data, |_| BaseColor, progress, Some(shadows))?,
+        Aov::Normal => render_with_shader_cached(
+            scene,
+            &data,
+            |o, eye| Probe::new(o, NormalProbe, eye),
+            progress,
+            Some(shadows),
+        )?,
+        Aov::NDotL => render_with_shader_cached(
+            scene,
+            &data,
+            |o, eye| Probe::new(o, NDotLProbe { light }, eye),
+            progress,
+            Some(shadows),
+        )?,
         Aov::Shadow => {
-            let maps = ShadowMaps::build(scene);
-            render_with_shader(
+            ShadowMaps::validate(scene)?;
+            let maps = if scene.lights.iter().any(|l| l.shadow().is_some()) {
+                shadows.maps(scene)
+            } else {
+                std::sync::Arc::new(ShadowMaps::none())
+            };
+            render_with_shader_cached(
                 scene,
                 &data,
                 |o, eye| {
                     let maps =
-                        (o.receive_shadows && light.is_some_and(|l| l.shadow().is_some())).then_some(&maps);
+                        (o.receive_shadows && light.is_some_and(|l| l.shadow().is_some())).then_some(&*maps);
                     Probe::new(o, ShadowProbe { light, maps }, eye)
                 },
                 progress,
+                Some(shadows),
             )?
         }
         Aov::Depth => {
-            let img = render_with_shader(scene, &data, |o, eye| Probe::new(o, DepthProbe, eye), progress)?
-                .resolve(s);
+            let img = render_with_shader_cached(
+                scene,
+                &data,
+                |o, eye| Probe::new(o, DepthProbe, eye),
+                progress,
+                Some(shadows),
+            )?
+            .resolve(s);
             return Ok(normalize_depth(img));
         }
     };
@@ -186,6 +227,7 @@ fn render_environment(
     scene: &Scene,
     settings: &RenderSettings,
     progress: Option<&(dyn Fn(u64, u64) + Sync)>,
+    shadows: &mut ShadowCache,
 ) -> Result<crate::Framebuffer, InputError> {
     let none = PhongIllumination { terms: NO_TERMS, ..Default::default() };
     /// Draws with a model's environment term alone.
@@ -195,7 +237,7 @@ fn render_environment(
             self.0.with_model(&EnvironmentOnly(model));
         }
     }
-    render_each(
+    render_each_cached(
         scene,
         settings,
         |o, d| {
@@ -211,6 +253,7 @@ fn render_environment(
             with_model(env.as_deref(), &own, Only(d));
         },
         progress,
+        Some(shadows),
     )
 }
 

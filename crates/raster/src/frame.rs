@@ -53,6 +53,12 @@ impl Canvas {
         &self.shadows
     }
 
+    /// The shadow maps kept from the last frame, for passes over the same scene
+    /// ([`aov::render_aov_cached`](crate::aov::render_aov_cached)) to reuse.
+    pub fn shadow_cache_mut(&mut self) -> &mut ShadowCache {
+        &mut self.shadows
+    }
+
     /// The last frame's samples, without the scratch.
     pub fn into_framebuffer(self) -> Framebuffer {
         self.fb
@@ -90,13 +96,8 @@ pub(crate) struct Frame<'a> {
 }
 
 impl<'a> Frame<'a> {
-    /// Validates `settings`, the camera and the background; draws the shadow maps.
-    pub fn new(scene: &'a Scene, settings: &'a RenderSettings) -> Result<Frame<'a>, InputError> {
-        Frame::new_cached(scene, settings, None)
-    }
-
-    /// [`Frame::new`], the shadow maps taken from `cache` when nothing they depend on has
-    /// changed since its last frame.
+    /// Validates `settings`, the camera and the background; draws the shadow maps, or takes
+    /// them from `cache` when nothing they depend on has changed since its last frame.
     pub fn new_cached(
         scene: &'a Scene,
         settings: &'a RenderSettings,

@@ -11,6 +11,7 @@
 use crate::frame::Frame;
 use crate::pipeline::{self, Progress};
 use crate::shading::Shader;
+use crate::shadow::ShadowCache;
 use crate::{Framebuffer, RenderSettings};
 use glam::Vec3;
 use illume_lighting::environment::Environment;
@@ -31,8 +32,9 @@ impl<'a> Pass<'a> {
         scene: &'a Scene,
         settings: &'a RenderSettings,
         report: Option<&'a (dyn Fn(u64, u64) + Sync)>,
+        shadows: Option<&mut ShadowCache>,
     ) -> Result<Pass<'a>, InputError> {
-        let frame = Frame::new(scene, settings)?.on_background(settings.background);
+        let frame = Frame::new_cached(scene, settings, shadows)?.on_background(settings.background);
         let fb = frame.framebuffer();
         let progress = Progress::new(frame.work_units(&fb, |_| 1), report);
         Ok(Pass { frame, fb, progress })
@@ -67,10 +69,21 @@ impl ObjectDraw<'_, '_> {
 pub fn render_each(
     scene: &Scene,
     settings: &RenderSettings,
-    mut draw: impl FnMut(&Object, &mut ObjectDraw),
+    draw: impl FnMut(&Object, &mut ObjectDraw),
     progress: Option<&(dyn Fn(u64, u64) + Sync)>,
 ) -> Result<Framebuffer, InputError> {
-    let mut pass = Pass::new(scene, settings, progress)?;
+    render_each_cached(scene, settings, draw, progress, None)
+}
+
+/// [`render_each`], the shadow maps taken from `shadows` (and kept there) when given.
+pub fn render_each_cached(
+    scene: &Scene,
+    settings: &RenderSettings,
+    mut draw: impl FnMut(&Object, &mut ObjectDraw),
+    progress: Option<&(dyn Fn(u64, u64) + Sync)>,
+    shadows: Option<&mut ShadowCache>,
+) -> Result<Framebuffer, InputError> {
+    let mut pass = Pass::new(scene, settings, progress, shadows)?;
     for (object, sorted) in pass.frame.order() {
         let mesh = sorted.as_ref().unwrap_or(&object.mesh);
         draw(object, &mut ObjectDraw { pass: &mut pass, object, mesh });
@@ -87,7 +100,18 @@ pub fn render_with_model<R: ReflectionModel>(
     model_for: impl Fn(&Object) -> R,
     progress: Option<&(dyn Fn(u64, u64) + Sync)>,
 ) -> Result<Framebuffer, InputError> {
-    render_each(scene, settings, |o, d| d.with_model(&model_for(o)), progress)
+    render_with_model_cached(scene, settings, model_for, progress, None)
+}
+
+/// [`render_with_model`], the shadow maps taken from `shadows` (and kept there) when given.
+pub fn render_with_model_cached<R: ReflectionModel>(
+    scene: &Scene,
+    settings: &RenderSettings,
+    model_for: impl Fn(&Object) -> R,
+    progress: Option<&(dyn Fn(u64, u64) + Sync)>,
+    shadows: Option<&mut ShadowCache>,
+) -> Result<Framebuffer, InputError> {
+    render_each_cached(scene, settings, |o, d| d.with_model(&model_for(o)), progress, shadows)
 }
 
 /// Renders `scene` drawing each object with the shader `shader_for(object, eye)` (`eye`
@@ -98,7 +122,18 @@ pub fn render_with_shader<S: Shader>(
     shader_for: impl Fn(&Object, Vec3) -> S,
     progress: Option<&(dyn Fn(u64, u64) + Sync)>,
 ) -> Result<Framebuffer, InputError> {
-    let mut pass = Pass::new(scene, settings, progress)?;
+    render_with_shader_cached(scene, settings, shader_for, progress, None)
+}
+
+/// [`render_with_shader`], the shadow maps taken from `shadows` (and kept there) when given.
+pub fn render_with_shader_cached<S: Shader>(
+    scene: &Scene,
+    settings: &RenderSettings,
+    shader_for: impl Fn(&Object, Vec3) -> S,
+    progress: Option<&(dyn Fn(u64, u64) + Sync)>,
+    shadows: Option<&mut ShadowCache>,
+) -> Result<Framebuffer, InputError> {
+    let mut pass = Pass::new(scene, settings, progress, shadows)?;
     for (object, sorted) in pass.frame.order() {
         let shader = shader_for(object, pass.frame.eye);
         let params = pass.frame.params(object, sorted.as_ref().unwrap_or(&object.mesh));

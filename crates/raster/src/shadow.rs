@@ -12,7 +12,7 @@
 //! |---|---|---|
 //! | directional | orthographic, looking along the light, fitted to the scene's bounds | distance along the light's direction |
 //! | spot, θ ≤ 80° | perspective, field of view 2θ (the cone's), square | distance along the cone's axis |
-//! | point, or spot with θ > 80° | cube map: six 90° faces in the environment cube maps' order and orientation ([`face_coordinates`]) | distance along the face's axis (the major axis) |
+//! | point, or spot with θ > 80° | cube map: six 90° faces in the environment cube maps' order and orientation ([`face_coordinates`](illume_lighting::environment::cubemap::face_coordinates)) | distance along the face's axis (the major axis) |
 //!
 //! A lookup at a surface point `p` with unit normal `n` under a light at `l`
 //! ([`Shadow`]'s biases, in filter footprints `f·t`, `t` the world size of one texel at `p`):
@@ -22,18 +22,34 @@
 //! (percentage-closer filtering) spread evenly over `[−softness, softness]²` texels, with
 //! `N = min(⌈2·softness⌉ + 1, 9)` so that neighbouring taps are at most a texel apart. The
 //! kernel depends only on the light's settings: the same at every pixel and every run.
-//! Lookups beyond a map's edge take its edge texels (clamped); a point behind a spot map's
-//! light is lit (the spot does not reach it anyway).
 //!
-//! Evaluated per point of each lane, as the cube-map lookups are: the same scalar code for
-//! one point and for eight, so lanes and one-at-a-time give the same bits. No allocation, no
-//! trigonometry (tangents from `√(1 − c²)/c`) and no dynamic dispatch per pixel.
+//! Where `2·softness` is integral (the default 1 among them) the taps are exactly one texel
+//! apart and share their fractions: the grid is one block of `N + 1` texels per axis with
+//! separable weights `[1 − f, 1, …, 1, f]`, read once (16 texels for softness 1, not 36).
+//! Each map also keeps, per tile of 2 × 2 texels, the smallest and largest depth that a
+//! block starting in the tile can read: a point whose depth is below the smallest is lit
+//! (V = 1) and one beyond the largest is shadowed (V = 0) without reading its block; the
+//! sums are arranged so that a block read in full gives exactly 1 and 0 there too, so the
+//! shortcut changes no value.
+//!
+//! Each map is drawn `⌈softness⌉ + 1` texels (1 for a hard shadow) beyond its edges (the
+//! frustum widened to match), so a kernel near an edge reads drawn depth; for a cube map
+//! this border holds, on each face's plane, what the neighbouring faces see next to the
+//! seam, so the filter continues across the seams instead of stopping at them. A block
+//! beyond the border (only at points outside what the map covers) is moved inside it; a
+//! point behind a spot map's light is lit (the spot does not reach it anyway).
+//!
+//! Evaluated in lanes ([`Lane`]: one point or eight): the projections, offsets, slope and
+//! weights are lane arithmetic, only the texel reads are per point, and the same generic code
+//! serves one point and eight, so both give the same bits. No allocation, no trigonometry
+//! (tangents from `√(1 − c²)/c`) and no dynamic dispatch per pixel.
 
 use crate::framebuffer::Framebuffer;
 use crate::pipeline::{self, DrawParams, Progress};
 use crate::shading::Shader;
 use glam::{Mat4, Vec3, Vec4};
-use illume_lighting::environment::cubemap::{face_coordinates, Face};
+use illume_lane::LANES;
+use illume_lighting::environment::cubemap::Face;
 use illume_lighting::{Incident, Lane, Light, Rgb, Shadow, Surface, Vector, Visibility};
 use illume_scene::{Aabb, InputError, Scene};
 
@@ -98,16 +114,44 @@ enum Projection {
     Cube { origin: Vec3 },
 }
 
-/// One light's shadow map: depth per texel, row-major, faces one after another.
+/// One light's shadow map: depth per texel, row-major, faces one after another, each face
+/// drawn [`ShadowMap::border`] texels beyond its edges.
 #[derive(Clone, Debug)]
 pub struct ShadowMap {
     shadow: Shadow,
     projection: Projection,
+    /// Texels per side of the map proper (of a face, for a cube map).
     size: usize,
+    /// Texels drawn beyond each edge of the map proper: the kernel's reach.
+    border: usize,
+    /// Texels per side as stored: `size + 2·border`.
+    side: usize,
     depth: Vec<f32>,
-    /// Bilinear tap offsets of the kernel in texels (empty: a hard shadow).
-    taps: Vec<f32>,
+    kernel: Kernel,
+    /// Tiles per side of the min/max bounds (0 for a hard shadow, which reads one texel).
+    tiles: usize,
+    /// Per tile of `TILE × TILE` stored texels (row-major, faces one after another): the
+    /// smallest and largest depth over every texel a kernel whose block starts in the tile
+    /// reads.
+    bounds: Vec<[f32; 2]>,
 }
+
+/// What a lookup reads around the point's texel coordinates.
+#[derive(Clone, Debug, PartialEq)]
+enum Kernel {
+    /// The nearest texel.
+    Hard,
+    /// `taps × taps` bilinear comparisons exactly one texel apart (`2·softness` integral):
+    /// together a block of `taps + 1` texels per axis with separable weights
+    /// `[1 − f, 1, …, 1, f]`, read once.
+    Unit { taps: usize },
+    /// Taps at these offsets in texels from the block's first column (and row), each a
+    /// bilinear comparison of its own.
+    Spread { offsets: Vec<f32> },
+}
+
+/// Texels per side of a tile of the min/max bounds.
+const TILE: usize = 2;
 
 /// The shadow maps of a frame's lights, by light index (`None`: the light casts no shadow).
 #[derive(Clone, Debug, Default)]
@@ -214,11 +258,12 @@ impl ShadowMaps {
             shadow
                 .check()
                 .map_err(|(key, message)| InputError::at_key(format!("light[{i}].{key}"), message))?;
-            let texels = shadow.map_size as u64 * shadow.map_size as u64;
-            bytes += texels * 4 * if cube(light) { 6 } else { 1 };
-            largest = largest.max(texels);
+            let (side, face) = stored(&shadow);
+            bytes += face * if cube(light) { 6 } else { 1 };
+            largest = largest.max(side * side);
         }
-        // The maps, and one framebuffer (colour and depth, 16 bytes a texel) to draw them.
+        // The maps (with their borders and min/max bounds), and one framebuffer (colour and
+        // depth, 16 bytes a texel) to draw them.
         bytes += largest * 16;
         if bytes > crate::settings::MAX_BYTES {
             return Err(InputError::at_key(
@@ -319,9 +364,145 @@ fn cube(light: &Light) -> bool {
     }
 }
 
+/// A perspective projection (OpenGL's clip space) with `tan` the tangent of the half field
+/// of view, square: what `Mat4::perspective_rh_gl` builds, from the tangent itself.
+fn perspective(tan: f32, near: f32, far: f32) -> Mat4 {
+    let f = 1.0 / tan;
+    let r = 1.0 / (near - far);
+    Mat4::from_cols(
+        Vec4::new(f, 0.0, 0.0, 0.0),
+        Vec4::new(0.0, f, 0.0, 0.0),
+        Vec4::new(0.0, 0.0, (near + far) * r, -1.0),
+        Vec4::new(0.0, 0.0, 2.0 * near * far * r, 0.0),
+    )
+}
+
+/// The kernel of a shadow's softness: hard at 0; `N = min(⌈2r⌉ + 1, 9)` taps per axis
+/// spread evenly over `[−r, r]` above.
+fn kernel(softness: f32) -> Kernel {
+    if softness.is_nan() || softness <= 0.0 {
+        return Kernel::Hard;
+    }
+    let n = ((2.0 * softness).ceil() as usize + 1).min(MAX_TAPS);
+    if (2.0 * softness).fract() == 0.0 && n == (2.0 * softness) as usize + 1 {
+        return Kernel::Unit { taps: n };
+    }
+    // Offsets from the block's first column, `−r`.
+    Kernel::Spread { offsets: (0..n).map(|k| 2.0 * softness * k as f32 / (n - 1) as f32).collect() }
+}
+
+/// Texels per axis that a lookup reads from its block's first one: 1 for a hard shadow,
+/// `⌈2r⌉ + 2` for a soft one (its taps span `2r`, each bilinear tap one texel more).
+fn reach(softness: f32) -> usize {
+    if softness.is_nan() || softness <= 0.0 {
+        1
+    } else {
+        (2.0 * softness).ceil() as usize + 2
+    }
+}
+
+/// Texels drawn beyond each edge of a map: enough that every lookup at a point the map
+/// proper covers reads drawn texels (`⌈r⌉ + 1`, 1 for a hard shadow).
+fn border(softness: f32) -> usize {
+    if softness.is_nan() || softness <= 0.0 {
+        1
+    } else {
+        softness.ceil() as usize + 1
+    }
+}
+
+/// Stored texels per side and per-face bytes (depth and min/max bounds) of a map.
+fn stored(shadow: &Shadow) -> (u64, u64) {
+    let side = (shadow.map_size as usize + 2 * border(shadow.softness)) as u64;
+    let tiles = side.div_ceil(TILE as u64);
+    (side, side * side * 4 + if reach(shadow.softness) > 1 { tiles * tiles * 8 } else { 0 })
+}
+
+/// `|x|` per lane.
+#[inline(always)]
+fn abs<L: Lane>(x: L) -> L {
+    x.max(-x)
+}
+
+/// The depth at `offset` texels from each lane's `base` index.
+#[inline(always)]
+fn gather<L: Lane>(data: &[f32], base: &[usize; LANES], offset: usize) -> L {
+    L::from_fn(|k| data[base[k] + offset])
+}
+
+/// Each lane's index of stored texel `(i, j)` of face `face` (integral values in range).
+#[inline(always)]
+fn indices<L: Lane>(face: L, i: L, j: L, side: usize) -> [usize; LANES] {
+    std::array::from_fn(|k| {
+        if k < L::N {
+            (face.lane(k) as usize * side + j.lane(k) as usize) * side + i.lane(k) as usize
+        } else {
+            0
+        }
+    })
+}
+
+/// The smallest and largest depth over the texels that a block of `reach` texels per
+/// axis starting in each tile reads (clamped to the face).
+fn tile_bounds(depth: &[f32], side: usize, faces: usize, reach: usize) -> (usize, Vec<[f32; 2]>) {
+    let tiles = side.div_ceil(TILE);
+    let span = (TILE - 1 + reach).div_ceil(TILE);
+    let none = [f32::INFINITY, f32::NEG_INFINITY];
+    let merge = |a: [f32; 2], b: [f32; 2]| [a[0].min(b[0]), a[1].max(b[1])];
+    let mut out = Vec::with_capacity(tiles * tiles * faces);
+    let mut own = vec![none; tiles * tiles];
+    let mut rows = vec![none; tiles * tiles];
+    for face in depth.chunks_exact(side * side) {
+        own.fill(none);
+        for (j, row) in face.chunks_exact(side).enumerate() {
+            for (i, &d) in row.iter().enumerate() {
+                let t = &mut own[(j / TILE) * tiles + i / TILE];
+                *t = merge(*t, [d, d]);
+            }
+        }
+        for tj in 0..tiles {
+            for ti in 0..tiles {
+                rows[tj * tiles + ti] =
+                    (ti..(ti + span).min(tiles)).fold(none, |m, k| merge(m, own[tj * tiles + k]));
+            }
+        }
+        for tj in 0..tiles {
+            for ti in 0..tiles {
+                out.push((tj..(tj + span).min(tiles)).fold(none, |m, k| merge(m, rows[k * tiles + ti])));
+            }
+        }
+    }
+    (tiles, out)
+}
+
+/// The face, `(s, t)` in `[0, 1]²` and major-axis distance of direction `q`, per lane: the
+/// environment cube maps' [`face_coordinates`](illume_lighting::environment::cubemap::face_coordinates), as selects (the face as 0 to 5, in
+/// [`Face::ALL`] order).
+#[inline(always)]
+fn cube_coordinates<L: Lane>(q: L::Vec3) -> (L, L, L, L) {
+    let (x, y, z) = (q.x(), q.y(), q.z());
+    let (ax, ay, az) = (abs(x), abs(y), abs(z));
+    let zero = L::splat(0.0);
+    let on_x = L::and(ax.ge(ay), ax.ge(az));
+    let on_y = ay.ge(az);
+    let (px, py, pz) = (x.ge(zero), y.ge(zero), z.ge(zero));
+    let pick = |m, a: f32, b: f32| L::select(m, L::splat(a), L::splat(b));
+    let face = L::select(on_x, pick(px, 0.0, 1.0), L::select(on_y, pick(py, 2.0, 3.0), pick(pz, 4.0, 5.0)));
+    let sc = L::select(on_x, L::select(px, -z, z), L::select(on_y, x, L::select(pz, x, -x)));
+    let tc = L::select(on_x, -y, L::select(on_y, L::select(py, z, -z), -y));
+    let major = L::select(on_x, ax, L::select(on_y, ay, az));
+    let inv = L::splat(0.5) / major;
+    let half = L::splat(0.5);
+    ((face), (sc * inv + half).clamp(0.0, 1.0), (tc * inv + half).clamp(0.0, 1.0), major)
+}
+
 impl ShadowMap {
     fn build(scene: &Scene, light: &Light, shadow: Shadow, bounds: &Aabb, fb: &mut Framebuffer) -> ShadowMap {
         let size = shadow.map_size as usize;
+        let border = border(shadow.softness);
+        let side = size + 2 * border;
+        // The map proper widened by the border on each side.
+        let widen = side as f32 / size as f32;
         let (projection, views): (Projection, Vec<(Basis, Mat4)>) = match light {
             Light::Directional(d) => {
                 let center = (bounds.min + bounds.max) * 0.5;
@@ -339,15 +520,16 @@ impl ShadowMap {
                 // One texel of margin on each side, so that no point of the scene is at the edge.
                 let half = (half * (1.0 + 2.0 / size as f32)).max(1e-3);
                 let far = 2.0 * (radius * 1.01 + 1e-3);
-                let clip = Mat4::orthographic_rh_gl(-half, half, -half, half, 0.0, far) * basis.view();
+                let w = half * widen;
+                let clip = Mat4::orthographic_rh_gl(-w, w, -w, w, 0.0, far) * basis.view();
                 (Projection::Orthographic { basis, half }, vec![(basis, clip)])
             }
             Light::Spot(s) if !cube(light) => {
                 let basis = Basis::looking(s.position, s.direction());
                 let (near, far) = depth_range(s.position, bounds);
-                let fov = 2.0 * s.angle();
-                let clip = Mat4::perspective_rh_gl(fov, 1.0, near, far) * basis.view();
-                (Projection::Perspective { basis, tan: s.angle().tan() }, vec![(basis, clip)])
+                let tan = s.angle().tan();
+                let clip = perspective(tan * widen, near, far) * basis.view();
+                (Projection::Perspective { basis, tan }, vec![(basis, clip)])
             }
             Light::Spot(_) | Light::Point(_) => {
                 let origin = match light {
@@ -356,7 +538,9 @@ impl ShadowMap {
                     Light::Directional(_) => unreachable!("a directional light has an orthographic map"),
                 };
                 let (near, far) = depth_range(origin, bounds);
-                let projection = Mat4::perspective_rh_gl(std::f32::consts::FRAC_PI_2, 1.0, near, far);
+                // Each 90° face widened: its border holds what the neighbouring faces see
+                // next to the seam, drawn as seen on this face's plane.
+                let projection = perspective(widen, near, far);
                 let views = Face::ALL
                     .iter()
                     .map(|&face| {
@@ -367,14 +551,14 @@ impl ShadowMap {
                 (Projection::Cube { origin }, views)
             }
         };
-        let mut depth = vec![f32::INFINITY; size * size * views.len()];
+        let mut depth = vec![f32::INFINITY; side * side * views.len()];
         let background = Rgb::new(f32::INFINITY, 0.0, 0.0);
         let progress = Progress::new(0, None);
         for (face, (basis, clip)) in views.iter().enumerate() {
-            if fb.width == size as i32 && fb.height == size as i32 {
+            if fb.width == side as i32 && fb.height == side as i32 {
                 fb.clear(background);
             } else {
-                *fb = Framebuffer::new(size as i32, size as i32, background);
+                *fb = Framebuffer::new(side as i32, side as i32, background);
             }
             let shader = DepthShader { basis: *basis };
             for o in scene.objects.iter().filter(|o| o.cast_shadows) {
@@ -387,26 +571,45 @@ impl ShadowMap {
                 };
                 pipeline::draw(fb, &shader, &params, &progress);
             }
-            let out = &mut depth[face * size * size..(face + 1) * size * size];
+            let out = &mut depth[face * side * side..(face + 1) * side * side];
             for tile in fb.tiles() {
                 if tile.is_blank() {
                     continue;
                 }
                 let (w, h) = (tile.width as usize, tile.height as usize);
                 for y in 0..h {
-                    let row = (tile.y0 as usize + y) * size + tile.x0 as usize;
+                    let row = (tile.y0 as usize + y) * side + tile.x0 as usize;
                     for (d, c) in out[row..row + w].iter_mut().zip(&tile.color()[y * w..(y + 1) * w]) {
                         *d = c.r;
                     }
                 }
             }
         }
-        ShadowMap { shadow, projection, size, depth, taps: kernel(shadow.softness) }
+        let reach = reach(shadow.softness);
+        let (tiles, bounds) =
+            if reach > 1 { tile_bounds(&depth, side, views.len(), reach) } else { (0, Vec::new()) };
+        ShadowMap {
+            shadow,
+            projection,
+            size,
+            border,
+            side,
+            depth,
+            kernel: kernel(shadow.softness),
+            tiles,
+            bounds,
+        }
     }
 
-    /// The map's resolution, texels per side.
+    /// The map's resolution, texels per side of the map proper.
     pub fn size(&self) -> usize {
         self.size
+    }
+
+    /// Texels drawn beyond each edge of the map proper (`⌈softness⌉ + 1`, 1 for a hard
+    /// shadow), so that a kernel near an edge (or a cube face's seam) reads drawn depth.
+    pub fn border(&self) -> usize {
+        self.border
     }
 
     /// The light's shadow settings.
@@ -414,106 +617,177 @@ impl ShadowMap {
         self.shadow
     }
 
-    /// The stored depth of texel `(column, row)` of face `face` (0 unless a cube map).
-    pub fn texel(&self, face: usize, column: usize, row: usize) -> f32 {
-        self.depth[(face * self.size + row) * self.size + column]
+    /// The stored depth of texel `(column, row)` of face `face` (0 unless a cube map), in the
+    /// map proper's texels: −[`ShadowMap::border`] to `size + border − 1`.
+    pub fn texel(&self, face: usize, column: isize, row: isize) -> f32 {
+        let b = self.border as isize;
+        self.depth[(face * self.side + (row + b) as usize) * self.side + (column + b) as usize]
     }
 
     /// `(face, column, row, depth)` of world point `p` in the map, columns and rows in
-    /// texels (texel `i` spans `[i, i + 1)`), or `None` behind a perspective map's light.
-    #[inline]
+    /// texels of the map proper (texel `i` spans `[i, i + 1)`), or `None` behind a perspective
+    /// map's light.
     pub fn project(&self, p: Vec3) -> Option<(usize, f32, f32, f32)> {
+        let (face, x, y, d, reached) = self.locate::<f32>(p);
+        reached.then_some((face as usize, x, y, d))
+    }
+
+    /// [`ShadowMap::project`] per lane: the face (as 0 to 5), column, row and depth, and
+    /// whether the point is in front of the light (always, but for a perspective map).
+    #[inline(always)]
+    fn locate<L: Lane>(&self, p: L::Vec3) -> (L, L, L, L, L::Mask) {
         let n = self.size as f32;
+        let zero = L::splat(0.0);
+        let local = |basis: &Basis| {
+            let q = p - L::Vec3::uniform(basis.origin);
+            let along = |v: Vec3| L::Vec3::uniform(v).dot(q);
+            (along(basis.right), along(basis.up), along(basis.forward))
+        };
         match self.projection {
             Projection::Orthographic { basis, half } => {
-                let q = basis.local(p);
-                Some((0, (q.x / half * 0.5 + 0.5) * n, (0.5 - q.y / half * 0.5) * n, q.z))
+                let (x, y, z) = local(&basis);
+                let k = L::splat(0.5 * n / half);
+                let c = L::splat(0.5 * n);
+                (zero, x * k + c, c - y * k, z, L::all_set())
             }
             Projection::Perspective { basis, tan } => {
-                let q = basis.local(p);
-                if q.z.is_nan() || q.z <= 0.0 {
-                    return None;
-                }
-                let s = 1.0 / (q.z * tan);
-                Some((0, (q.x * s * 0.5 + 0.5) * n, (0.5 - q.y * s * 0.5) * n, q.z))
+                let (x, y, z) = local(&basis);
+                let k = L::splat(0.5 * n / tan) / z;
+                let c = L::splat(0.5 * n);
+                (zero, x * k + c, c - y * k, z, z.gt(zero))
             }
             Projection::Cube { origin } => {
-                let q = p - origin;
-                let (face, s, t) = face_coordinates(q);
-                let d = q.x.abs().max(q.y.abs()).max(q.z.abs());
-                Some((face as usize, s * n, t * n, d))
+                let (face, s, t, d) = cube_coordinates::<L>(p - L::Vec3::uniform(origin));
+                (face, s * L::splat(n), t * L::splat(n), d, L::all_set())
             }
         }
     }
 
     /// The world-space size of one texel at depth `depth`.
-    #[inline]
-    fn texel_size(&self, depth: f32) -> f32 {
+    #[inline(always)]
+    fn texel_size<L: Lane>(&self, depth: L) -> L {
         let n = self.size as f32;
         match self.projection {
-            Projection::Orthographic { half, .. } => 2.0 * half / n,
-            Projection::Perspective { tan, .. } => 2.0 * depth.max(0.0) * tan / n,
-            Projection::Cube { .. } => 2.0 * depth.max(0.0) / n,
+            Projection::Orthographic { half, .. } => L::splat(2.0 * half / n),
+            Projection::Perspective { tan, .. } => depth.max(L::splat(0.0)) * L::splat(2.0 * tan / n),
+            Projection::Cube { .. } => depth.max(L::splat(0.0)) * L::splat(2.0 / n),
         }
     }
 
-    /// 1 where the stored depth of texel `(i, j)` (clamped to the face) is not nearer than
-    /// `depth`, else 0.
-    #[inline]
-    fn lit(&self, face: usize, i: i32, j: i32, depth: f32) -> f32 {
-        let last = self.size as i32 - 1;
-        let (i, j) = (i.clamp(0, last) as usize, j.clamp(0, last) as usize);
-        if depth <= self.texel(face, i, j) {
-            1.0
-        } else {
-            0.0
-        }
-    }
-
-    /// The bilinear comparison at `(x, y)` in texels.
-    #[inline]
-    fn bilinear(&self, face: usize, x: f32, y: f32, depth: f32) -> f32 {
-        let (x, y) = (x - 0.5, y - 0.5);
-        let (x0, y0) = (x.floor(), y.floor());
-        let (fx, fy) = (x - x0, y - y0);
-        let (i, j) = (x0 as i32, y0 as i32);
-        let top = self.lit(face, i, j, depth) * (1.0 - fx) + self.lit(face, i + 1, j, depth) * fx;
-        let bottom = self.lit(face, i, j + 1, depth) * (1.0 - fx) + self.lit(face, i + 1, j + 1, depth) * fx;
-        top * (1.0 - fy) + bottom * fy
-    }
-
-    /// V at one world point `p` with unit normal `n`, for the unit direction to the light `l`.
-    #[inline]
+    /// V at one world point `p` with unit normal `n`, for the unit direction to the light `l`:
+    /// [`ShadowMap::visibility`] for one point, the same bits as each lane of eight.
     pub fn visibility_at(&self, p: Vec3, n: Vec3, l: Vec3) -> f32 {
-        let Some((_, _, _, d0)) = self.project(p) else { return 1.0 };
-        let c = n.dot(l);
-        let (n_l, c) = if c >= 0.0 { (n, c) } else { (-n, -c) };
-        let step = self.shadow.footprint() * self.texel_size(d0);
-        let moved = p + n_l * (self.shadow.normal_offset * step);
-        let Some((face, x, y, d)) = self.project(moved) else { return 1.0 };
-        let slope = if c > 0.0 { ((1.0 - c * c).max(0.0).sqrt() / c).min(MAX_SLOPE) } else { MAX_SLOPE };
-        let depth = d - self.shadow.depth_bias * step * slope;
-        if self.taps.is_empty() {
-            return self.lit(face, x.floor() as i32, y.floor() as i32, depth);
-        }
-        let mut sum = 0.0;
-        for &oy in &self.taps {
-            for &ox in &self.taps {
-                sum += self.bilinear(face, x + ox, y + oy, depth);
-            }
-        }
-        sum / (self.taps.len() * self.taps.len()) as f32
+        self.visibility::<f32>(p, n, l)
     }
-}
 
-/// The tap offsets per axis of a soft shadow's kernel: `N = min(⌈2r⌉ + 1, 9)` taps spread
-/// evenly over `[−r, r]`; none for a hard shadow.
-fn kernel(softness: f32) -> Vec<f32> {
-    if softness.is_nan() || softness <= 0.0 {
-        return Vec::new();
+    /// V per lane at world points `p` with unit normals `n`, for unit directions to the light
+    /// `l`: the offsets, projections and weights computed in lanes, only the texel reads per
+    /// point.
+    #[inline(always)]
+    pub fn visibility<L: Lane>(&self, p: L::Vec3, n: L::Vec3, l: L::Vec3) -> L {
+        let (_, _, _, d0, reached0) = self.locate::<L>(p);
+        let c = n.dot(l);
+        let front = c.ge(L::splat(0.0));
+        let n_l = L::Vec3::select(front, n, -n);
+        let c = L::select(front, c, -c);
+        let step = L::splat(self.shadow.footprint()) * self.texel_size(d0);
+        let moved = p + n_l * (L::splat(self.shadow.normal_offset) * step);
+        let (face, x, y, d, reached) = self.locate::<L>(moved);
+        let tan = ((L::splat(1.0) - c * c).max(L::splat(0.0)).sqrt() / c).min(L::splat(MAX_SLOPE));
+        let slope = L::select(c.gt(L::splat(0.0)), tan, L::splat(MAX_SLOPE));
+        let depth = d - L::splat(self.shadow.depth_bias) * step * slope;
+        let v = self.filter(face, x, y, depth);
+        L::select(L::and(reached0, reached), v, L::splat(1.0))
     }
-    let n = ((2.0 * softness).ceil() as usize + 1).min(MAX_TAPS);
-    (0..n).map(|k| -softness + 2.0 * softness * k as f32 / (n - 1) as f32).collect()
+
+    /// The kernel's V at `(x, y)` (texels of the map proper) on face `face` for `depth`.
+    #[inline(always)]
+    fn filter<L: Lane>(&self, face: L, x: L, y: L, depth: L) -> L {
+        let (one, zero) = (L::splat(1.0), L::splat(0.0));
+        let side = self.side;
+        let lit = |t: L| L::select(t.ge(depth), one, zero);
+        let soft = match &self.kernel {
+            Kernel::Hard => {
+                // The nearest texel; beyond the border, the edge's.
+                let b = L::splat(self.border as f32);
+                let last = (side - 1) as f32;
+                let (i, j) = ((x + b).clamp(0.0, last).floor(), (y + b).clamp(0.0, last).floor());
+                return lit(gather(&self.depth, &indices(face, i, j, side), 0));
+            }
+            Kernel::Unit { .. } | Kernel::Spread { .. } => self.shadow.softness,
+        };
+        // The block's first texel (its first tap's, half a texel before the tap); a block
+        // beyond the border (only points outside what the map covers) is moved inside.
+        let w = reach(soft);
+        let start = L::splat(self.border as f32 - 0.5 - soft);
+        let last = (side - w) as f32;
+        let (u, v) = (x + start, y + start);
+        let (i0, j0) = (u.floor().clamp(0.0, last), v.floor().clamp(0.0, last));
+        // The fractions within the first texel (0 or 1 for a block moved inside).
+        let (fx, fy) = ((u - i0).clamp(0.0, 1.0), (v - j0).clamp(0.0, 1.0));
+        // Surely lit or surely shadowed where the bounds of the tile say so.
+        let half = L::splat(1.0 / TILE as f32);
+        let tile = indices(face, (i0 * half).floor(), (j0 * half).floor(), self.tiles);
+        let low = L::from_fn(|k| self.bounds[tile[k]][0]);
+        let high = L::from_fn(|k| self.bounds[tile[k]][1]);
+        let known = L::select(low.ge(depth), one, L::select(depth.gt(high), zero, L::splat(-1.0)));
+        let open = zero.gt(known);
+        if !L::any(open) {
+            return known;
+        }
+        let base = indices(face, i0, j0, side);
+        let full = match &self.kernel {
+            Kernel::Unit { taps } => {
+                // Σ_j w_j Σ_i w_i lit(i, j) with w = [1 − f, 1, …, 1, f], summed as
+                // lit_1 + … + lit_last + (lit_0 − lit_last)·(1 − f): exactly the number of
+                // taps (squared) where all are lit, 0 where none is.
+                let (gx, gy) = (one - fx, one - fy);
+                let row = |r: usize| {
+                    let o = r * side;
+                    let first = lit(gather(&self.depth, &base, o));
+                    let end = lit(gather(&self.depth, &base, o + w - 1));
+                    let mut sum = lit(gather(&self.depth, &base, o + 1));
+                    for di in 2..w - 1 {
+                        sum = sum + lit(gather(&self.depth, &base, o + di));
+                    }
+                    sum + end + (first - end) * gx
+                };
+                let first = row(0);
+                let end = row(w - 1);
+                let mut sum = row(1);
+                for r in 2..w - 1 {
+                    sum = sum + row(r);
+                }
+                (sum + end + (first - end) * gy) / L::splat((taps * taps) as f32)
+            }
+            Kernel::Spread { offsets } => {
+                // Each tap a bilinear comparison of its own (taps more than a texel apart,
+                // or a fraction of one).
+                let top = L::splat((side - 1) as f32);
+                let (u, v) = (i0 + fx, j0 + fy);
+                let mut sum = zero;
+                for &oy in offsets {
+                    let ty = v + L::splat(oy);
+                    let j = ty.floor().min(top - one);
+                    let gy = one - (ty - j);
+                    for &ox in offsets {
+                        let tx = u + L::splat(ox);
+                        let i = tx.floor().min(top - one);
+                        let gx = one - (tx - i);
+                        let at = indices(face, i, j, side);
+                        let t = |o| lit(gather(&self.depth, &at, o));
+                        let (a, b, c, d) = (t(0), t(1), t(side), t(side + 1));
+                        let upper = b + (a - b) * gx;
+                        let lower = d + (c - d) * gx;
+                        sum = sum + lower + (upper - lower) * gy;
+                    }
+                }
+                sum / L::splat((offsets.len() * offsets.len()) as f32)
+            }
+            Kernel::Hard => unreachable!("a hard shadow returned above"),
+        };
+        L::select(open, full.clamp(0.0, 1.0), known)
+    }
 }
 
 impl Visibility for ShadowMaps {
@@ -521,9 +795,133 @@ impl Visibility for ShadowMaps {
     fn visibility<L: Lane>(&self, light: usize, surface: &Surface<L>, incident: &Incident<L>) -> L {
         match self.map(light) {
             None => L::splat(1.0),
-            Some(map) => L::from_fn(|k| {
-                map.visibility_at(surface.position.lane(k), surface.normal.lane(k), incident.to_light.lane(k))
-            }),
+            Some(map) => map.visibility::<L>(surface.position, surface.normal, incident.to_light),
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use illume_lane::F32x8;
+
+    /// The showcase with every light shadowed at `softness` (small maps), and points spread
+    /// over its bounds with their normals and directions to each light.
+    fn setup(softness: f32) -> (Scene, ShadowMaps) {
+        let mut s = Scene::showcase();
+        for l in &mut s.lights {
+            l.set_shadow(Some(Shadow { map_size: 64, softness, ..Shadow::default() }));
+        }
+        let maps = ShadowMaps::build(&s);
+        (s, maps)
+    }
+
+    /// Points on the objects' triangles (random barycentric, the face normal) and in the
+    /// air around them (random normals).
+    fn points(scene: &Scene) -> Vec<(Vec3, Vec3)> {
+        let b = scene_bounds(scene);
+        let mut state = 0x9e37_79b9_u64;
+        let mut unit = || {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            (state >> 40) as f32 / (1u64 << 24) as f32
+        };
+        let mut out = Vec::new();
+        for o in &scene.objects {
+            let m = o.transform.world_from_object();
+            let step = o.mesh.indices.len().div_ceil(1500).max(1);
+            for t in o.mesh.indices.iter().step_by(step) {
+                let [a, b, c] = t.map(|i| m.transform_point3(o.mesh.positions[i as usize]));
+                let (u, v) = (unit(), unit());
+                let (u, v) = if u + v > 1.0 { (1.0 - u, 1.0 - v) } else { (u, v) };
+                let n = (b - a).cross(c - a).try_normalize().unwrap_or(Vec3::Y);
+                out.push((a + (b - a) * u + (c - a) * v, n));
+            }
+        }
+        for _ in 0..1000 {
+            let p = b.min + (b.max - b.min) * Vec3::new(unit(), unit(), unit());
+            let n = Vec3::new(unit() - 0.5, unit() - 0.5, unit() - 0.5).try_normalize().unwrap_or(Vec3::Y);
+            out.push((p, n));
+        }
+        out.truncate(out.len() / 8 * 8);
+        out
+    }
+
+    fn to_light(light: &Light, p: Vec3) -> Vec3 {
+        match light {
+            Light::Directional(d) => -d.direction(),
+            Light::Point(q) => (q.position - p).normalize_or(Vec3::Y),
+            Light::Spot(s) => (s.position - p).normalize_or(Vec3::Y),
+        }
+    }
+
+    #[test]
+    fn the_tile_bounds_change_no_value() {
+        // The same map with bounds that decide nothing reads every block in full.
+        for softness in [0.5, 1.0, 1.3, 2.0] {
+            let (s, maps) = setup(softness);
+            for (i, light) in s.lights.iter().enumerate() {
+                let map = maps.map(i).unwrap();
+                let mut open = map.clone();
+                open.bounds.fill([f32::NEG_INFINITY, f32::INFINITY]);
+                let (mut lit, mut dark) = (0, 0);
+                for (p, n) in points(&s) {
+                    let l = to_light(light, p);
+                    let v = map.visibility_at(p, n, l);
+                    assert_eq!(v.to_bits(), open.visibility_at(p, n, l).to_bits(), "{softness} {p} {n}");
+                    lit += (v == 1.0) as usize;
+                    dark += (v == 0.0) as usize;
+                }
+                assert!(lit > 100 && dark > 10, "softness {softness}, light {i}: {lit} lit, {dark} dark");
+            }
+        }
+    }
+
+    #[test]
+    fn the_unit_block_is_the_grid_of_bilinear_taps() {
+        // Taps one texel apart read as one block give what each tap's own bilinear
+        // comparison gives, up to rounding.
+        for softness in [0.5, 1.0, 2.0] {
+            let (s, maps) = setup(softness);
+            for (i, light) in s.lights.iter().enumerate() {
+                let map = maps.map(i).unwrap();
+                let Kernel::Unit { taps } = map.kernel else {
+                    panic!("softness {softness} is a unit kernel")
+                };
+                let mut spread = map.clone();
+                spread.kernel = Kernel::Spread { offsets: (0..taps).map(|k| k as f32).collect() };
+                let mut between = 0;
+                for (p, n) in points(&s) {
+                    let l = to_light(light, p);
+                    let (a, b) = (map.visibility_at(p, n, l), spread.visibility_at(p, n, l));
+                    assert!((a - b).abs() < 1e-5, "softness {softness} at {p}: {a} vs {b}");
+                    between += (a > 0.0 && a < 1.0) as usize;
+                }
+                assert!(between > 10, "softness {softness}, light {i}: {between} points in a penumbra");
+            }
+        }
+    }
+
+    #[test]
+    fn eight_lanes_give_each_points_bits() {
+        for softness in [0.0, 1.0, 1.3] {
+            let (s, maps) = setup(softness);
+            for (i, light) in s.lights.iter().enumerate() {
+                let map = maps.map(i).unwrap();
+                for chunk in points(&s).chunks_exact(8) {
+                    let ls: Vec<Vec3> = chunk.iter().map(|(p, _)| to_light(light, *p)).collect();
+                    let v = map.visibility::<F32x8>(
+                        Vector::from_fn(|k| chunk[k].0),
+                        Vector::from_fn(|k| chunk[k].1),
+                        Vector::from_fn(|k| ls[k]),
+                    );
+                    for k in 0..8 {
+                        let one = map.visibility_at(chunk[k].0, chunk[k].1, ls[k]);
+                        assert_eq!(v.lane(k).to_bits(), one.to_bits(), "softness {softness}, lane {k}");
+                    }
+                }
+            }
         }
     }
 }

@@ -95,25 +95,40 @@ fn a_spots_shadow_of_a_square_has_the_projected_corners_within_a_texel() {
     let s = scene(vec![square, floor], vec![spot], Rgb::BLACK, Camera::default());
     let maps = ShadowMaps::build(&s);
     let map = maps.map(0).expect("the spot's map");
+    let v = |p: Vec3| map.visibility_at(p, Vec3::Y, (Vec3::new(0.0, 4.0, 0.0) - p).normalize());
+    // Where the shadow ends along the ray from `at` in direction `out`: it must be dark 3
+    // texels inside and lit 3 texels outside; bisected to 1/1000 of a texel.
+    let boundary = |at: Vec3, out: Vec3, t: f32| {
+        let (mut dark, mut lit) = (-3.0 * t, 3.0 * t);
+        assert_eq!(v(at + out * dark), 0.0, "3 texels inside {at}");
+        assert_eq!(v(at + out * lit), 1.0, "3 texels outside {at}");
+        while lit - dark > t * 1e-3 {
+            let mid = 0.5 * (dark + lit);
+            if v(at + out * mid) == 0.0 {
+                dark = mid;
+            } else {
+                lit = mid;
+            }
+        }
+        0.5 * (dark + lit)
+    };
+    // Each corner: the shadow's corner, found along the diagonal through it, is within one
+    // texel (of the map, on the floor) of the projected corner.
     for corner in [
         Vec3::new(1.0, 0.0, 1.0),
         Vec3::new(-1.0, 0.0, 1.0),
         Vec3::new(1.0, 0.0, -1.0),
         Vec3::new(-1.0, 0.0, -1.0),
     ] {
-        let out = Vec3::new(corner.x, 0.0, corner.z).normalize();
         let t = texel_at(map, corner, Vec3::X);
-        let v = |p: Vec3| map.visibility_at(p, Vec3::Y, (Vec3::new(0.0, 4.0, 0.0) - p).normalize());
-        // One texel inside the corner (diagonally) is in shadow, one texel outside is lit.
-        assert_eq!(v(corner - out * (t * 1.5)), 0.0, "inside {corner}");
-        assert_eq!(v(corner + out * (t * 1.5)), 1.0, "outside {corner}");
+        let off = boundary(corner, Vec3::new(corner.x, 0.0, corner.z).normalize(), t);
+        assert!(off.abs() <= t, "the corner {corner} is {:.2} texels off", off / t);
     }
-    // The middle of each edge: inside in shadow, outside lit.
+    // The middle of each edge: within one texel too.
     for edge in [Vec3::X, Vec3::NEG_X, Vec3::Z, Vec3::NEG_Z] {
         let t = texel_at(map, edge, Vec3::X);
-        let v = |p: Vec3| map.visibility_at(p, Vec3::Y, (Vec3::new(0.0, 4.0, 0.0) - p).normalize());
-        assert_eq!(v(edge * (1.0 - 1.5 * t)), 0.0, "inside the edge at {edge}");
-        assert_eq!(v(edge * (1.0 + 1.5 * t)), 1.0, "outside the edge at {edge}");
+        let off = boundary(edge, edge, t);
+        assert!(off.abs() <= t, "the edge at {edge} is {:.2} texels off", off / t);
     }
 }
 
@@ -321,4 +336,59 @@ fn a_canvas_keeps_its_shadow_maps_while_lights_and_geometry_stay() {
     assert!(!canvas.shadow_cache().is_current(&lifted));
     render_into(&lifted, &settings, &mut canvas, &mut image).unwrap();
     assert_eq!(image.pixels, render(&lifted, &settings).unwrap().pixels);
+}
+
+#[test]
+fn a_soft_shadow_continues_across_a_cube_faces_seam() {
+    // A point light at the origin, the floor at y = −1 and a plate at y = −0.5 over x ≥ 0.5:
+    // the plate's shadow edge on the floor is the line x = 1, under the seam between the
+    // cube map's −y and +x faces (both see it at 45°). A filter clamped at the faces' edges
+    // would cut the penumbra there (lit on one side, dark on the other); with the faces'
+    // borders it is one continuous ramp across the seam.
+    let lamp = Light::from(Point::new(Vec3::ZERO, Rgb::WHITE))
+        .with_shadow(Some(Shadow { map_size: 256, ..Shadow::default() }));
+    let plate =
+        Object::new("plate", builtin::plane(1), at(Vec3::new(1.5, -0.5, 0.0), Vec3::new(1.0, 1.0, 1.5)));
+    let floor = Object::new("floor", builtin::plane(4), at(Vec3::new(0.0, -1.0, 0.0), Vec3::splat(4.0)));
+    let s = scene(vec![plate, floor], vec![lamp], Rgb::BLACK, Camera::default());
+    let maps = ShadowMaps::build(&s);
+    let map = maps.map(0).expect("the point light's map");
+    // One texel of the −y face on the floor (depth 1).
+    let t = 2.0 / map.size() as f32;
+    for z in [0.0, 0.4, -0.7] {
+        let v = |x: f32| {
+            let p = Vec3::new(x, -1.0, z);
+            map.visibility_at(p, Vec3::Y, -p.normalize())
+        };
+        let profile: Vec<f32> = (-128..=128).map(|k| v(1.0 + k as f32 * t / 16.0)).collect();
+        assert_eq!(profile[0], 1.0, "lit 8 texels before the edge, z {z}");
+        assert_eq!(profile[256], 0.0, "dark 8 texels beyond it, z {z}");
+        let mut penumbra = 0;
+        for (k, pair) in profile.windows(2).enumerate() {
+            // Darker and darker towards +x, by small steps (a filter cut at the seam would
+            // jump by about 1/2).
+            assert!(pair[1] <= pair[0] + 1e-6, "z {z}: brighter at step {k}: {pair:?}");
+            assert!(pair[0] - pair[1] <= 0.08, "z {z}: a jump at step {k}: {pair:?}");
+            penumbra += (pair[0] > 0.05 && pair[0] < 0.95) as usize;
+        }
+        // The ramp is some texels wide (16 samples a texel).
+        assert!(penumbra > 32, "z {z}: {penumbra} samples in the penumbra");
+    }
+}
+
+#[test]
+fn a_floor_under_a_low_point_light_shows_no_seam() {
+    // A light 1 above a wide floor: the floor is seen by the −y face and the four side
+    // faces. Nothing shadows it, so with shadows on (hard and soft) every pixel is the one
+    // without: no line along the faces' seams.
+    let floor = diffuse(builtin::plane(16), at(Vec3::ZERO, Vec3::splat(6.0)), Rgb::splat(0.8));
+    let light = Light::from(Point::new(Vec3::new(0.2, 1.0, -0.1), Rgb::WHITE));
+    let cam = Camera { eye: Vec3::new(0.0, 7.0, 0.01), target: Vec3::ZERO, ..Camera::default() };
+    let plain = draw(&scene(vec![floor.clone()], vec![light], Rgb::BLACK, cam), 160, 160);
+    for softness in [0.0, 1.0, 2.5] {
+        let lamp = light.with_shadow(Some(Shadow { map_size: 128, softness, ..Shadow::default() }));
+        let img = draw(&scene(vec![floor.clone()], vec![lamp], Rgb::BLACK, cam), 160, 160);
+        let wrong = img.pixels.iter().zip(&plain.pixels).filter(|(a, b)| a != b).count();
+        assert_eq!(wrong, 0, "softness {softness}: {wrong} pixels differ");
+    }
 }
