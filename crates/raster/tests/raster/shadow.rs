@@ -392,3 +392,21 @@ fn a_floor_under_a_low_point_light_shows_no_seam() {
         assert_eq!(wrong, 0, "softness {softness}: {wrong} pixels differ");
     }
 }
+
+#[test]
+fn the_aovs_of_a_render_use_its_shadow_maps() {
+    use illume_raster::aov::{render_aov, render_aov_cached, Aov};
+    use illume_raster::{render_into, Canvas, Image};
+    let s = Scene::showcase();
+    let settings = RenderSettings { width: 64, height: 48, samples: 1, ..RenderSettings::default() };
+    let mut canvas = Canvas::new();
+    let mut image = Image { width: 0, height: 0, pixels: vec![] };
+    render_into(&s, &settings, &mut canvas, &mut image).unwrap();
+    let maps = canvas.shadow_cache_mut().maps(&s);
+    for aov in [Aov::Shadow, Aov::Diffuse, Aov::Specular] {
+        let cached = render_aov_cached(&s, &settings, aov, canvas.shadow_cache_mut(), None).unwrap();
+        // The same image as drawing its own maps, from the very maps of the render.
+        assert_eq!(cached.pixels, render_aov(&s, &settings, aov, None).unwrap().pixels, "{aov:?}");
+        assert!(std::sync::Arc::ptr_eq(&maps, &canvas.shadow_cache_mut().maps(&s)), "{aov:?}");
+    }
+}
