@@ -91,7 +91,8 @@ impl Shadow {
     pub const DEFAULT_MAP_SIZE: u32 = 2048;
     /// The smallest map size.
     pub const MIN_MAP_SIZE: u32 = 16;
-    /// The largest map size (a point light's cube map at this size holds 1.5 GiB).
+    /// The largest map size (a point light's cube map at this size, with its border and
+    /// its min/max tiles, holds about 2.3 GiB).
     pub const MAX_MAP_SIZE: u32 = 8192;
     /// The largest filter radius, in texels.
     pub const MAX_SOFTNESS: f32 = 16.0;
