@@ -261,7 +261,7 @@ fn standard_cases(suite: BenchSuite, base: RenderSettings, threads: Option<usize
             let mesh = builtin::by_name("sphere", Detail::Triangles(1_000_000)).expect("built in");
             let plain = bench_scene("sphere", mesh, 2);
             let mut textured = plain.clone();
-            let maps = Maps { base_color: Some(Arc::new(bench_texture(1024))), metal: Rgb::BLACK };
+            let maps = Maps { base_color: Some(Arc::new(bench_texture(1024))), ..Maps::default() };
             for o in &mut textured.objects {
                 o.maps = maps.clone();
             }

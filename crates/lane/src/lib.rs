@@ -432,6 +432,24 @@ pub fn pow<L: Lane>(x: L, p: f32) -> L {
     if p == 0.0 {
         return L::splat(1.0);
     }
+    pow_positive(x, L::splat(p))
+}
+
+/// [`pow`] with an exponent per lane (`p ≥ 0` in every lane; a textured material's exponent
+/// varies from point to point): the same operations, so a uniform `p` gives the bits of
+/// [`pow`], and each lane those of `pow` at its own exponent.
+#[inline(always)]
+pub fn pow_lanes<L: Lane>(x: L, p: L) -> L {
+    let positive_p = p.gt(L::splat(0.0));
+    if !L::any(positive_p) {
+        return L::splat(1.0);
+    }
+    L::select(positive_p, pow_positive(x, p), L::splat(1.0))
+}
+
+/// `x^p` for `p > 0` in every lane (the code of [`pow`]).
+#[inline(always)]
+fn pow_positive<L: Lane>(x: L, p: L) -> L {
     let positive = x.gt(L::splat(0.0));
     let (m, e) = x.max(L::splat(f32::MIN_POSITIVE)).split_exponent();
     let big = m.gt(L::splat(std::f32::consts::SQRT_2));
@@ -443,7 +461,7 @@ pub fn pow<L: Lane>(x: L, p: f32) -> L {
         + s2 * (L::splat(1.0 / 3.0)
             + s2 * (L::splat(1.0 / 5.0) + s2 * (L::splat(1.0 / 7.0) + s2 * L::splat(1.0 / 9.0))));
     let log2x = e + s * series * L::splat(2.0 * std::f32::consts::LOG2_E);
-    let t = (L::splat(p) * log2x).max(L::splat(-126.0)).min(L::splat(127.0));
+    let t = (p * log2x).max(L::splat(-126.0)).min(L::splat(127.0));
     let n = t.floor();
     let g = (t - n) * L::splat(std::f32::consts::LN_2);
     let mut poly = L::splat(1.0 / 5040.0);
@@ -474,6 +492,24 @@ mod tests {
         assert_eq!(pow(0.0f32, 3.0), 0.0);
         assert_eq!(pow(-0.5f32, 3.0), 0.0);
         assert_eq!(pow(1.0f32, 37.0), 1.0);
+    }
+
+    #[test]
+    fn an_exponent_per_lane_gives_each_lane_its_own_power() {
+        let xs = F32x8::new([0.0, 1e-30, 0.1, 0.5, 0.7072, 0.99, 1.0, 0.3]);
+        let ps = [0.0f32, 1.0, 7.5, 40.0, 900.0, 0.0, 3.0, 2.0];
+        let got = pow_lanes(xs, F32x8::new(ps)).to_array();
+        for k in 0..8 {
+            assert_eq!(got[k].to_bits(), pow(xs.to_array()[k], ps[k]).to_bits(), "lane {k}");
+        }
+        // A uniform exponent: the bits of the uniform pow.
+        for p in [0.0f32, 1.0, 40.0] {
+            let a = pow_lanes(xs, F32x8::splat(p)).to_array();
+            let b = pow(xs, p).to_array();
+            assert_eq!(a.map(f32::to_bits), b.map(f32::to_bits));
+        }
+        assert_eq!(pow_lanes(0.3f32, 2.0), pow(0.3f32, 2.0));
+        assert!((pow_lanes(0.5f32, 2.0) - 0.25).abs() < 1e-6);
     }
 
     #[test]

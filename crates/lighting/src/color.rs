@@ -84,6 +84,12 @@ impl<L: Lane> Rgb<L> {
         Rgb { r: L::splat(c.r), g: L::splat(c.g), b: L::splat(c.b) }
     }
 
+    /// Grey `v` (per lane) in all three channels.
+    #[inline(always)]
+    pub fn splat_lanes(v: L) -> Rgb<L> {
+        Rgb { r: v, g: v, b: v }
+    }
+
     /// Black in every lane.
     #[inline(always)]
     pub fn black() -> Rgb<L> {

@@ -20,8 +20,9 @@ pub struct Material<L = f32> {
     /// M_s: specular reflectance, `specular = M_s * S · (v·r)^p`. Also the weight of the
     /// environment seen by the environment-mapped models. Linear RGB, ≥ 0.
     pub specular: Rgb<L>,
-    /// p: the specular exponent; large is shiny, small is dull. ≥ 0.
-    pub shininess: f32,
+    /// p: the specular exponent; large is shiny, small is dull. ≥ 0. Per lane, as a
+    /// metallic-roughness texture changes it from point to point.
+    pub shininess: L,
     /// Whether the lights' highlight is normalised: the direct specular term's material
     /// colour is then `N·M_s`, with the lobe's normalisation N
     /// ([`Specular::normalization`](crate::Specular::normalization): `(p + 2)/2` for Phong,
@@ -32,20 +33,24 @@ pub struct Material<L = f32> {
     pub normalized: bool,
     /// g: how sharp the glossy environment reflection is, in [0, 1]: 1 is the sharpest
     /// pre-filtered level (cos^16384 lobe), 0 the widest (cos^1); the lobe exponent is
-    /// `n = 4^(7g)` (see `environment::prefilter`).
-    pub glossiness: f32,
+    /// `n = 4^(7g)` (see `environment::prefilter`). Per lane, as the shininess.
+    pub glossiness: L,
     /// Index of refraction η2 of the material, seen from a medium of index η1 = 1 (air):
     /// the refraction ratio is `η1/η2 = 1/ior`. > 0; 1 passes light straight through.
     pub ior: f32,
     /// α: opacity in [0, 1]; 1 is opaque, below 1 the object is blended over what lies
     /// behind it, `C = α·C_object + (1 − α)·C_behind`.
     pub opacity: f32,
+    /// Emitted light, linear RGB ≥ 0 (glTF's `emissiveFactor` times
+    /// `KHR_materials_emissive_strength`, an MTL `Ke`): added to the reflected light after
+    /// lighting, not shadowed and not reflected; black for the lecture's materials.
+    pub emission: Rgb<L>,
 }
 
 impl Material {
     /// A material whose ambient and diffuse colours are `color`, with a white specular
-    /// reflectance of 0.5, p = 32, no highlight normalisation, glossiness 0.75, the index of refraction of glass (1.5)
-    /// and full opacity.
+    /// reflectance of 0.5, p = 32, no highlight normalisation, glossiness 0.75, the index of
+    /// refraction of glass (1.5), full opacity and no emission.
     pub fn new(color: Rgb) -> Material {
         Material {
             ambient: color,
@@ -56,6 +61,7 @@ impl Material {
             glossiness: 0.75,
             ior: 1.5,
             opacity: 1.0,
+            emission: Rgb::BLACK,
         }
     }
 }
@@ -68,11 +74,12 @@ impl<L: Lane> Material<L> {
             ambient: Rgb::uniform(m.ambient),
             diffuse: Rgb::uniform(m.diffuse),
             specular: Rgb::uniform(m.specular),
-            shininess: m.shininess,
+            shininess: L::splat(m.shininess),
             normalized: m.normalized,
-            glossiness: m.glossiness,
+            glossiness: L::splat(m.glossiness),
             ior: m.ior,
             opacity: m.opacity,
+            emission: Rgb::uniform(m.emission),
         }
     }
 
@@ -83,11 +90,12 @@ impl<L: Lane> Material<L> {
             ambient: self.ambient.lane(i),
             diffuse: self.diffuse.lane(i),
             specular: self.specular.lane(i),
-            shininess: self.shininess,
+            shininess: self.shininess.lane(i),
             normalized: self.normalized,
-            glossiness: self.glossiness,
+            glossiness: self.glossiness.lane(i),
             ior: self.ior,
             opacity: self.opacity,
+            emission: self.emission.lane(i),
         }
     }
 }
@@ -97,4 +105,24 @@ impl Default for Material {
     fn default() -> Material {
         Material::new(Rgb::splat(0.8))
     }
+}
+
+/// The Blinn-Phong exponent for glTF roughness `r` in [0, 1]: `p = 2/α² − 2`,
+/// `α = max(r², 0.01)`: the exponent whose `(n·h)^p` lobe has the shape of the Beckmann
+/// microfacet distribution of roughness α (Walter et al. 2007), α being glTF's `r²`. Per
+/// lane (a metallic-roughness texture gives a roughness per point).
+#[inline(always)]
+pub fn shininess_from_roughness<L: Lane>(r: L) -> L {
+    let alpha = (r * r).max(L::splat(0.01));
+    L::splat(2.0) / (alpha * alpha) - L::splat(2.0)
+}
+
+/// The glossiness g whose pre-filtered environment lobe `cos^n` around the reflected
+/// direction, `n = 4^(7g)`, matches the Blinn-Phong exponent p: a `(n·h)^p` lobe is about a
+/// `(v·r)^(p/4)` one (the halfway angle is half the angle to the mirror direction), so
+/// `g = log₄(max(p/4, 1))/7`, in [0, 1]: r = 1 (p = 0) is the widest level, r ≤ 0.2 nearly
+/// the sharpest. Point by point (a logarithm per lane).
+#[inline]
+pub fn glossiness_from_shininess<L: Lane>(p: L) -> L {
+    L::from_fn(|k| ((p.lane(k) / 4.0).max(1.0).log2() / 2.0 / 7.0).clamp(0.0, 1.0))
 }

@@ -1,4 +1,5 @@
-//! Textures: images that give a material input (here the base colour) per surface point.
+//! Textures: images that give material inputs (base colour, metallic and roughness,
+//! specular colour, normal, emission, occlusion, alpha) per surface point.
 //!
 //! ```text
 //! texel space   x = u·W − ½,  y = (1 − v)·H − ½        (v up, OBJ's convention; row 0 on top)
@@ -23,40 +24,215 @@
 //! of the image, never outside it.
 
 use crate::{Material, Rgb};
-use illume_lane::Lane;
+use illume_lane::{Lane, Vector};
 use std::sync::Arc;
 
-/// A material's textures: what of the lecture's M varies over the surface.
+/// A material's textures: what of the lecture's M varies over the surface, and how.
 ///
-/// With a base-colour texture t (linear RGB, sampled where the shading model evaluates the
-/// reflection model) the material becomes `M_a·t`, `M_d·t` and `M_s + metal·(t − 1)`: the
-/// base colour C multiplies every term that glTF's mapping takes from it, `M_s = 0.04·(1 − m)
-/// + C·m` included (`metal = C·m`; 0 where the texture is a diffuse map, as MTL's `map_Kd`).
+/// Every texture is sampled where the shading model evaluates the reflection model, at the
+/// same coordinates; a tint t_v (the vertex colour, interpolated) multiplies the base
+/// colour as a texture does. With C' = t·t_v (t the base-colour texture, 1 without):
+///
+/// | texture | channels | changes |
+/// |---|---|---|
+/// | `base_color` (sRGB) | RGB, A | `M_a·C'`, `M_d·C'`, `M_s + metal·(C' − 1)` (glTF's `M_s = 0.04·(1 − m) + C·m`, `metal = C·m`; 0 for a diffuse map, MTL's `map_Kd`); A: alpha for [`Mask`] |
+/// | `metallic_roughness` (linear) | B metallic, G roughness | m = m_f·B, r = r_f·G, C = C_f·C': `M_a = C`, `M_d = C·(1 − m)`, `M_s = 0.04·(1 − m) + C·m`, p = [`shininess_from_roughness`](crate::material::shininess_from_roughness)(r), g from p (glTF's mapping at every point) |
+/// | `specular` (sRGB) | RGB | `M_s·t` (MTL `map_Ks`) |
+/// | `normal` (linear) | RGB | the shading normal ([`Maps::normal`]) |
+/// | `emissive` (sRGB) | RGB | the material's emission times t |
+/// | `occlusion` (linear) | R | `M_a·(1 + s·(R − 1))`: the ambient term only |
+///
+/// The footprint ρ² the renderer gives is in texels of the largest texture
+/// ([`Maps::texels`]); each texture scales it by its own area, exact for textures of the same
+/// aspect ratio (the usual case: one size, or powers of two of it).
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct Maps {
     /// The base colour (glTF `baseColorTexture`, sRGB decoded), if any.
     pub base_color: Option<Arc<Texture>>,
     /// The part of M_s that the base colour multiplies: glTF's `C·m` (linear RGB, ≥ 0).
     pub metal: Rgb,
+    /// glTF's `metallicRoughnessTexture` with its material's factors.
+    pub metallic_roughness: Option<MetallicRoughness>,
+    /// A specular-colour texture (MTL `map_Ks`, sRGB): multiplies M_s.
+    pub specular: Option<Arc<Texture>>,
+    /// A tangent-space normal map.
+    pub normal: Option<NormalMap>,
+    /// An emission texture (sRGB): multiplies the material's emission.
+    pub emissive: Option<Arc<Texture>>,
+    /// An ambient-occlusion texture (its R channel) with its strength.
+    pub occlusion: Option<Occlusion>,
+    /// glTF's `alphaMode: MASK`: points whose alpha is below the cutoff are not drawn.
+    pub mask: Option<Mask>,
+}
+
+/// glTF's metallic-roughness texture (B metallic, G roughness, linear) and the factors it
+/// multiplies, from which the material is mapped again at every point ([`Maps`]).
+#[derive(Clone, Debug, PartialEq)]
+pub struct MetallicRoughness {
+    /// The texture.
+    pub texture: Arc<Texture>,
+    /// The base colour factor C_f (linear RGB).
+    pub base: Rgb,
+    /// The metallic factor m_f in [0, 1].
+    pub metallic: f32,
+    /// The roughness factor r_f in [0, 1].
+    pub roughness: f32,
+}
+
+/// A tangent-space normal map (linear RGB: `n_t = (2·rgb − 1)`, x and y scaled by `scale`).
+#[derive(Clone, Debug, PartialEq)]
+pub struct NormalMap {
+    /// The texture.
+    pub texture: Arc<Texture>,
+    /// glTF's `normalTexture.scale`: multiplies the tangent-space x and y.
+    pub scale: f32,
+}
+
+/// An ambient-occlusion texture: its R channel, blended in by `strength` (glTF
+/// `occlusionTexture.strength`, in [0, 1]).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Occlusion {
+    /// The texture.
+    pub texture: Arc<Texture>,
+    /// 0 ignores the texture, 1 applies it fully.
+    pub strength: f32,
+}
+
+/// glTF's `alphaMode: MASK`: a point is drawn where `alpha = a_f·A_t·A_v ≥ cutoff` (base
+/// colour factor, base-colour texture and vertex alpha), else discarded before the depth
+/// write.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Mask {
+    /// glTF's `alphaCutoff` (default 0.5).
+    pub cutoff: f32,
+    /// The base colour factor's alpha a_f.
+    pub alpha: f32,
 }
 
 impl Maps {
-    /// Whether there is anything to sample.
+    /// Whether there is nothing to sample (and nothing to discard).
     pub fn is_empty(&self) -> bool {
-        self.base_color.is_none()
+        self.textures().next().is_none() && self.mask.is_none()
     }
 
-    /// The material at texture coordinates `uv` with squared footprint `rho2` (see
-    /// [`Texture::sample`]), per lane: `material` as the textures change it.
+    /// Every texture the maps hold.
+    fn textures(&self) -> impl Iterator<Item = &Texture> {
+        [
+            self.base_color.as_deref(),
+            self.metallic_roughness.as_ref().map(|m| &*m.texture),
+            self.specular.as_deref(),
+            self.normal.as_ref().map(|m| &*m.texture),
+            self.emissive.as_deref(),
+            self.occlusion.as_ref().map(|m| &*m.texture),
+        ]
+        .into_iter()
+        .flatten()
+    }
+
+    /// The size (width, height) of the largest texture's level 0: what the renderer's
+    /// footprint is measured in; `None` without textures.
+    pub fn texels(&self) -> Option<(usize, usize)> {
+        self.textures().map(|t| t.size()).max_by_key(|&(w, h)| w * h)
+    }
+
+    /// `rho2` (in texels of [`Maps::texels`]) in texels of `t`.
     #[inline(always)]
-    pub fn apply<L: Lane>(&self, material: &mut Material<L>, uv: [L; 2], rho2: L) {
-        if let Some(base) = &self.base_color {
-            let t = base.sample_lanes(uv[0], uv[1], rho2);
+    fn footprint<L: Lane>(&self, t: &Texture, rho2: L) -> L {
+        let (w, h) = t.size();
+        let (rw, rh) = self.texels().unwrap_or((w, h));
+        rho2 * L::splat((w * h) as f32 / (rw * rh) as f32)
+    }
+
+    /// The material at texture coordinates `uv` with squared footprint `rho2` (texels of
+    /// [`Maps::texels`], see [`Texture::sample`]) and the vertex colour `tint` (RGB), per
+    /// lane: `material` as the textures change it (the table above).
+    #[inline(always)]
+    pub fn apply<L: Lane>(&self, material: &mut Material<L>, uv: [L; 2], rho2: L, tint: Option<Rgb<L>>) {
+        let base = self.base_color.as_ref().map(|t| t.sample_lanes(uv[0], uv[1], self.footprint(t, rho2)));
+        let c = match (base, tint) {
+            (Some(t), Some(v)) => Some(t * v),
+            (t, v) => t.or(v),
+        };
+        if let Some(mr) = &self.metallic_roughness {
+            let s = mr.texture.sample_lanes(uv[0], uv[1], self.footprint(&mr.texture, rho2));
+            let m = (L::splat(mr.metallic) * s.b).clamp(0.0, 1.0);
+            let r = (L::splat(mr.roughness) * s.g).clamp(0.0, 1.0);
+            let base = match c {
+                Some(c) => Rgb::uniform(mr.base) * c,
+                None => Rgb::uniform(mr.base),
+            };
+            let dielectric = L::splat(1.0) - m;
+            material.ambient = base;
+            material.diffuse = base * dielectric;
+            material.specular = Rgb::splat_lanes(L::splat(0.04) * dielectric) + base * m;
+            material.shininess = crate::material::shininess_from_roughness(r);
+            material.glossiness = crate::material::glossiness_from_shininess(material.shininess);
+        } else if let Some(t) = c {
             material.ambient *= t;
             material.diffuse *= t;
             material.specular += Rgb::uniform(self.metal) * (t - Rgb::uniform(Rgb::WHITE));
         }
+        if let Some(t) = &self.specular {
+            material.specular *= t.sample_lanes(uv[0], uv[1], self.footprint(t, rho2));
+        }
+        if let Some(t) = &self.emissive {
+            material.emission *= t.sample_lanes(uv[0], uv[1], self.footprint(t, rho2));
+        }
+        if let Some(o) = &self.occlusion {
+            let ao = o.texture.sample_lanes(uv[0], uv[1], self.footprint(&o.texture, rho2)).r;
+            material.ambient *= L::splat(1.0) + L::splat(o.strength) * (ao - L::splat(1.0));
+        }
     }
+
+    /// The shading normal at `uv` from the interpolated normal `n` (any length), tangent `t`
+    /// (any length) and bitangent sign `sign` (glTF's `w`), per lane: with the unit normal
+    /// n̂, the tangent made perpendicular to it `t̂ = normalize(t − n̂(n̂·t))` and the
+    /// bitangent `b = sign·(n̂ × t̂)`, the map's `(x, y, z) = 2·rgb − 1` (x, y times the
+    /// scale) gives `normalize(x·t̂ + y·b + z·n̂)`. Without a normal map, or where the tangent
+    /// is zero or parallel to the normal, `n` itself.
+    #[inline(always)]
+    pub fn normal<L: Lane>(&self, n: L::Vec3, t: L::Vec3, sign: L, uv: [L; 2], rho2: L) -> L::Vec3 {
+        let Some(map) = &self.normal else { return n };
+        let (n_hat, n_ok) = n.normalized();
+        let (t_hat, t_ok) = (t - n_hat * n_hat.dot(t)).normalized();
+        let b = cross::<L>(n_hat, t_hat) * sign;
+        let c = map.texture.sample_lanes(uv[0], uv[1], self.footprint(&map.texture, rho2));
+        let one = L::splat(1.0);
+        let two = L::splat(2.0);
+        let scale = L::splat(map.scale);
+        let x = (c.r * two - one) * scale;
+        let y = (c.g * two - one) * scale;
+        let z = c.b * two - one;
+        let (mapped, ok) = (t_hat * x + b * y + n_hat * z).normalized();
+        L::Vec3::select(L::and(L::and(n_ok, t_ok), ok), mapped, n)
+    }
+
+    /// Whether each lane at `uv` with the vertex alpha `vertex` is kept by the [`Mask`] (`alpha ≥ cutoff`); every lane is kept without a mask.
+    #[inline(always)]
+    pub fn kept<L: Lane>(&self, uv: [L; 2], rho2: L, vertex: L) -> L::Mask {
+        match self.mask {
+            Some(mask) => self.alpha(uv, rho2, vertex).ge(L::splat(mask.cutoff)),
+            None => L::all_set(),
+        }
+    }
+
+    /// The alpha `a_f·A_t·A_v` at `uv` with vertex alpha `vertex` (`a_f` = 1 without a
+    /// mask, `A_t` = 1 without a base-colour texture).
+    #[inline(always)]
+    pub fn alpha<L: Lane>(&self, uv: [L; 2], rho2: L, vertex: L) -> L {
+        let factor = self.mask.map_or(1.0, |m| m.alpha);
+        let alpha = L::splat(factor) * vertex;
+        match &self.base_color {
+            Some(t) => alpha * t.sample_alpha_lanes(uv[0], uv[1], self.footprint(t, rho2)),
+            None => alpha,
+        }
+    }
+}
+
+/// `a × b` per lane.
+#[inline(always)]
+fn cross<L: Lane>(a: L::Vec3, b: L::Vec3) -> L::Vec3 {
+    L::Vec3::new(a.y() * b.z() - a.z() * b.y(), a.z() * b.x() - a.x() * b.z(), a.x() * b.y() - a.y() * b.x())
 }
 
 /// How a coordinate outside [0, 1] maps into the image (glTF's `wrapS` / `wrapT`).
@@ -243,6 +419,12 @@ impl Texture {
         Rgb::from_fn(|k| self.sample(u.lane(k), v.lane(k), rho2.lane(k)))
     }
 
+    /// The alpha channel of [`Texture::sample_rgba`] at each lane's point.
+    #[inline]
+    pub fn sample_alpha_lanes<L: Lane>(&self, u: L, v: L, rho2: L) -> L {
+        L::from_fn(|k| self.sample_rgba(u.lane(k), v.lane(k), rho2.lane(k))[3])
+    }
+
     /// Level `level` at `(u, v)` with `filter`.
     fn sample_level(&self, level: usize, u: f32, v: f32, filter: Filter) -> [f32; 4] {
         let l = &self.levels[level.min(self.levels.len() - 1)];
@@ -411,10 +593,10 @@ mod tests {
     #[test]
     fn the_base_colour_multiplies_every_term_taken_from_it() {
         let t = Texture::new(1, 1, vec![[0.5, 0.25, 1.0, 1.0]], nearest()).unwrap();
-        let maps = Maps { base_color: Some(Arc::new(t)), metal: Rgb::new(0.4, 0.2, 0.0) };
+        let maps = Maps { base_color: Some(Arc::new(t)), metal: Rgb::new(0.4, 0.2, 0.0), ..Maps::default() };
         let m = Material { specular: Rgb::new(0.5, 0.3, 0.04), ..Material::default() };
         let mut got = m;
-        maps.apply::<f32>(&mut got, [0.3, 0.3], 0.0);
+        maps.apply::<f32>(&mut got, [0.3, 0.3], 0.0, None);
         let tex = Rgb::new(0.5, 0.25, 1.0);
         assert_eq!(got.diffuse, m.diffuse * tex);
         assert_eq!(got.ambient, m.ambient * tex);
@@ -422,7 +604,7 @@ mod tests {
         let want = Rgb::new(0.1 + 0.4 * 0.5, 0.1 + 0.2 * 0.25, 0.04);
         assert!((got.specular - want).to_array().iter().all(|d| d.abs() < 1e-6), "{:?}", got.specular);
         let mut none = m;
-        Maps::default().apply::<f32>(&mut none, [0.3, 0.3], 0.0);
+        Maps::default().apply::<f32>(&mut none, [0.3, 0.3], 0.0, None);
         assert_eq!(none, m);
     }
 

@@ -99,6 +99,8 @@ impl Fixture {
             mirroring: false,
             shadows: None,
             maps: None,
+            vertex_colors: false,
+            tangents: false,
         }
     }
 

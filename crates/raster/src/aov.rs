@@ -12,12 +12,14 @@
 //! | `n_dot_l` | n·l of the first light: grey `n·l` where positive, blue `−n·l` where the light is behind, black outside a spot's cone | linear |
 //! | `shadow` | the first light's visibility V (grey: 1 lit, 0 in shadow; 1 where it casts no shadow or the object receives none), black outside a spot's cone | linear |
 //! | `base_color` | M_a after the textures, unlit: glTF's base colour `C·t`; for the lecture's materials their ambient colour (M_d unless set apart) | like the beauty image |
+//! | `emission` | the material's emission (glTF `emissiveFactor` × texture × strength) | like the beauty image |
+//! | `shading_normal` | `(n + 1) / 2` of the shading normal after the normal map, where the shading model evaluates the model (per pixel, per vertex, per triangle) | linear |
 //!
 //! The four term AOVs are exact parts of the beauty image of objects lit by the Phong
 //! illumination model or an environment-mapped model (which adds its environment term to
 //! the Phong model's): each is the same object, material and shading model rendered with
 //! only that term switched on (only the terms the object itself sums), so
-//! `ambient + diffuse + specular + environment` is the beauty image, before clamping,
+//! `ambient + diffuse + specular + environment + emission` is the beauty image, before clamping,
 //! on a black background (every AOV has a black background: it is no term and no value;
 //! blending with opacity is linear, so transparent objects keep the sum exact).
 //! Objects with other reflection models (Gooch, toon, cel) are drawn black in them (they
@@ -29,7 +31,7 @@ use crate::frame::{with_model, UseModel};
 use crate::passes::{render_each, render_with_model, render_with_shader, ObjectDraw};
 use crate::shading::{face_normal, Shader};
 use crate::shadow::ShadowMaps;
-use crate::simd::Lane;
+use crate::simd::{Lane, Vector};
 use crate::{Image, RenderSettings};
 use glam::Vec3;
 use illume_lighting::{Incident, Light, Material, PhongIllumination, ReflectionModel, Rgb, Surface, Terms};
@@ -56,6 +58,10 @@ pub enum Aov {
     Shadow,
     /// The base colour after textures (M_a), unlit.
     BaseColor,
+    /// The emission, added after lighting.
+    Emission,
+    /// The shading normal after the normal map.
+    ShadingNormal,
 }
 
 /// Every AOV, in the order of the formula, then geometry: the names on the command line
@@ -97,6 +103,18 @@ pub const AOVS: &[Choice<Aov>] = &[
         doc: "The base colour after textures (M_a; glTF's C·t), unlit.",
         value: Aov::BaseColor,
     },
+    Choice {
+        name: "emission",
+        aliases: &[],
+        doc: "The emission (glTF's emissive factor × texture × strength).",
+        value: Aov::Emission,
+    },
+    Choice {
+        name: "shading_normal",
+        aliases: &["shading-normal"],
+        doc: "The shading normal after the normal map, (n + 1) / 2.",
+        value: Aov::ShadingNormal,
+    },
 ];
 
 impl Named for Aov {
@@ -113,7 +131,7 @@ impl Aov {
     /// Whether the image holds data rather than light, and is written without a transfer
     /// function (so that the stored value is the value).
     pub fn is_data(self) -> bool {
-        matches!(self, Aov::Normal | Aov::Depth | Aov::NDotL | Aov::Shadow)
+        matches!(self, Aov::Normal | Aov::Depth | Aov::NDotL | Aov::Shadow | Aov::ShadingNormal)
     }
 }
 
@@ -132,16 +150,18 @@ pub fn render_aov(
         let only = Terms { ambient, diffuse, specular };
         // The Phong terms of the Phong model and of the environment-mapped models (which add
         // to it); none for the models without them.
-        move |o: &Object| match o.reflection.phong() {
-            Some(m) => PhongIllumination {
-                specular: m.specular,
-                terms: Terms {
-                    ambient: only.ambient && m.terms.ambient,
-                    diffuse: only.diffuse && m.terms.diffuse,
-                    specular: only.specular && m.terms.specular,
+        move |o: &Object| {
+            NoEmission(match o.reflection.phong() {
+                Some(m) => PhongIllumination {
+                    specular: m.specular,
+                    terms: Terms {
+                        ambient: only.ambient && m.terms.ambient,
+                        diffuse: only.diffuse && m.terms.diffuse,
+                        specular: only.specular && m.terms.specular,
+                    },
                 },
-            },
-            None => PhongIllumination { terms: NO_TERMS, ..Default::default() },
+                None => PhongIllumination { terms: NO_TERMS, ..Default::default() },
+            })
         }
     };
     // Every pass starts from black: the background is no term and no value.
@@ -154,6 +174,13 @@ pub fn render_aov(
         Aov::Environment => render_environment(scene, &data, progress)?,
         // Sampled where each object's shading model evaluates its model, as in the image.
         Aov::BaseColor => render_with_model(scene, &data, |_| BaseColor, progress)?,
+        Aov::Emission => render_with_model(
+            scene,
+            &data,
+            |_| PhongIllumination { terms: NO_TERMS, ..Default::default() },
+            progress,
+        )?,
+        Aov::ShadingNormal => render_with_model(scene, &data, |_| ShadingNormal, progress)?,
         Aov::Normal => render_with_shader(scene, &data, |o, eye| Probe::new(o, NormalProbe, eye), progress)?,
         Aov::NDotL => {
             render_with_shader(scene, &data, |o, eye| Probe::new(o, NDotLProbe { light }, eye), progress)?
@@ -201,7 +228,7 @@ fn render_environment(
         |o, d| {
             // The object's own environment-mapped model with its Phong terms left out.
             if !o.reflection.uses_environment() {
-                return d.with_model(&none);
+                return d.with_model(&NoEmission(none));
             }
             let mut own = o.reflection;
             if let Some(phong) = own.phong_mut() {
@@ -219,6 +246,7 @@ fn render_environment(
 pub struct BaseColor;
 
 impl ReflectionModel for BaseColor {
+    const EMITS: bool = false;
     #[inline]
     fn ambient<L: Lane>(&self, material: &Material<L>, _s_ambient: Rgb) -> Rgb<L> {
         material.ambient
@@ -235,11 +263,72 @@ impl ReflectionModel for BaseColor {
     }
 }
 
+/// The shading normal as a colour, `(n + 1)/2`, where the shading model evaluates the
+/// reflection model, with the object's maps (so after its normal map); nothing else.
+pub struct ShadingNormal;
+
+impl ReflectionModel for ShadingNormal {
+    const EMITS: bool = false;
+
+    #[inline]
+    fn ambient<L: Lane>(&self, _material: &Material<L>, _s_ambient: Rgb) -> Rgb<L> {
+        Rgb::black()
+    }
+
+    #[inline(always)]
+    fn direct<L: Lane>(
+        &self,
+        _material: &Material<L>,
+        _surface: &Surface<L>,
+        _light: &Incident<L>,
+    ) -> Rgb<L> {
+        Rgb::black()
+    }
+
+    #[inline(always)]
+    fn shade_visible<L: Lane, V: illume_lighting::Visibility>(
+        &self,
+        _material: &Material<L>,
+        surface: &Surface<L>,
+        _lights: &[Light],
+        _s_ambient: Rgb,
+        _visibility: &V,
+    ) -> Rgb<L> {
+        let half = L::splat(0.5);
+        let n = surface.normal;
+        Rgb { r: n.x() * half + half, g: n.y() * half + half, b: n.z() * half + half }
+    }
+}
+
+/// A model without the emission: one of the per-term images.
+pub struct NoEmission<R>(pub R);
+
+impl<R: ReflectionModel> ReflectionModel for NoEmission<R> {
+    const BATCHED: bool = R::BATCHED;
+    const EMITS: bool = false;
+
+    #[inline]
+    fn ambient<L: Lane>(&self, material: &Material<L>, s_ambient: Rgb) -> Rgb<L> {
+        self.0.ambient(material, s_ambient)
+    }
+
+    #[inline(always)]
+    fn direct<L: Lane>(&self, material: &Material<L>, surface: &Surface<L>, light: &Incident<L>) -> Rgb<L> {
+        self.0.direct(material, surface, light)
+    }
+
+    #[inline(always)]
+    fn environment<L: Lane>(&self, material: &Material<L>, surface: &Surface<L>) -> Rgb<L> {
+        self.0.environment(material, surface)
+    }
+}
+
 /// A model's environment term alone: no ambient, no direct light.
 pub struct EnvironmentOnly<'m, R>(pub &'m R);
 
 impl<R: ReflectionModel> ReflectionModel for EnvironmentOnly<'_, R> {
     const BATCHED: bool = R::BATCHED;
+    const EMITS: bool = false;
 
     #[inline]
     fn ambient<L: Lane>(&self, _material: &Material<L>, _s_ambient: Rgb) -> Rgb<L> {
@@ -437,6 +526,8 @@ mod tests {
             Aov::NDotL,
             Aov::Shadow,
             Aov::BaseColor,
+            Aov::Emission,
+            Aov::ShadingNormal,
         ]
         .map(|a| match a {
             Aov::Ambient
@@ -447,7 +538,7 @@ mod tests {
             | Aov::Depth
             | Aov::NDotL
             | Aov::Shadow => a,
-            Aov::BaseColor => a,
+            Aov::BaseColor | Aov::Emission | Aov::ShadingNormal => a,
         });
         assert_eq!(AOVS.len(), all.len());
         for a in all {

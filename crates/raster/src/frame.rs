@@ -13,7 +13,7 @@
 
 use crate::pipeline::{self, DrawParams, Progress};
 use crate::post::outline::OutlineScratch;
-use crate::shading::{Flat, Gouraud, PhongShading, PhongTextured, ShadeContext};
+use crate::shading::{Flat, Gouraud, PhongMapped, PhongShading, PhongTextured, ShadeContext};
 use crate::shadow::{ShadowCache, ShadowMaps};
 use crate::{Framebuffer, RenderSettings};
 use glam::{Mat4, Vec3};
@@ -257,18 +257,29 @@ impl<'a> Frame<'a> {
             eye: self.eye,
             mirroring: object.transform.is_mirroring(),
             shadows: self.shadows.as_deref().filter(|_| object.receive_shadows),
-            maps: (!object.maps.is_empty()).then_some(&object.maps),
+            maps: None,
+            vertex_colors: params.mesh.colors.is_some(),
+            tangents: object.maps.normal.is_some() && params.mesh.tangents.is_some(),
         };
-        // A textured object under Phong shading samples its textures per pixel, at the level
-        // of the pixel's footprint.
-        let texels = object.maps.base_color.as_ref().map(|t| t.size());
-        if let (ShadingModel::Phong, Some((tw, th))) = (object.shading, texels) {
+        // Maps are sampled where the object has textures, a mask or vertex colours; the
+        // rest draws through the untextured shaders, unchanged.
+        let ctx = ShadeContext {
+            maps: (!object.maps.is_empty() || ctx.vertex_colors).then_some(&object.maps),
+            ..ctx
+        };
+        // A textured (or vertex-coloured) object under Phong shading samples its textures
+        // per pixel, at the level of the pixel's footprint; with vertex colours or a normal
+        // map its colour and tangent are interpolated too.
+        if let (ShadingModel::Phong, Some(maps)) = (object.shading, ctx.maps) {
+            let (tw, th) = maps.texels().unwrap_or((1, 1));
             let texels = glam::Vec2::new(tw as f32, th as f32);
+            let mapped = ctx.vertex_colors || ctx.tangents;
             let shader = PhongTextured::new(ctx, self.clip_from_world, fb.width, fb.height, texels);
-            if R::BATCHED {
-                pipeline::draw_lanes(fb, &shader, params, progress)
-            } else {
-                pipeline::draw(fb, &shader, params, progress)
+            match (mapped, R::BATCHED) {
+                (false, true) => pipeline::draw_lanes(fb, &shader, params, progress),
+                (false, false) => pipeline::draw(fb, &shader, params, progress),
+                (true, true) => pipeline::draw_lanes(fb, &PhongMapped { textured: shader }, params, progress),
+                (true, false) => pipeline::draw(fb, &PhongMapped { textured: shader }, params, progress),
             }
             return;
         }

@@ -68,7 +68,9 @@ use ::gltf::mesh::Mode;
 use ::gltf::Semantic;
 use base64::Engine as _;
 use glam::{Mat4, Vec2, Vec3};
-use illume_lighting::texture::{Filter, Maps, Sampler, Texture, Wrap};
+use illume_lighting::texture::{
+    Filter, Maps, Mask, MetallicRoughness, NormalMap, Occlusion, Sampler, Texture, Wrap,
+};
 use illume_lighting::{
     Attenuation, Directional, Light, Material, PhongIllumination, Point, Reflection, Rgb, Specular, Spot,
 };
@@ -76,7 +78,8 @@ use std::path::Path;
 use std::sync::Arc;
 
 /// The glTF extensions illume reads.
-pub const SUPPORTED: [&str; 3] = ["KHR_lights_punctual", "KHR_materials_ior", "KHR_texture_transform"];
+pub const SUPPORTED: [&str; 4] =
+    ["KHR_lights_punctual", "KHR_materials_emissive_strength", "KHR_materials_ior", "KHR_texture_transform"];
 
 /// Reads the glTF (`.gltf`) or binary glTF (`.glb`) file at `path`; buffers in other files
 /// are read relative to its folder.
@@ -142,7 +145,7 @@ pub fn parse_gltf(bytes: &[u8], path: &Path) -> Result<Imported, InputError> {
     let key_err = |key: String, m: String| InputError::at_key(key, m).with_path(path);
 
     let mut textures =
-        Textures { buffers: &buffers, dir, cache: vec![None; doc.textures().len()], problems: vec![] };
+        Textures { buffers: &buffers, dir, cache: vec![None; 2 * doc.textures().len()], problems: vec![] };
     // Each primitive once, shared by every node that uses its mesh.
     let mut meshes: Vec<Vec<Object>> = Vec::new();
     for mesh in doc.meshes() {
@@ -544,6 +547,14 @@ fn material(m: &::gltf::Material) -> Material {
         ior: m.ior().filter(|x| x.is_finite() && *x > 0.0).unwrap_or(1.5),
         // Alpha is opacity only in blend mode; opaque and masked materials draw opaque.
         opacity: if m.alpha_mode() == ::gltf::material::AlphaMode::Blend { a } else { 1.0 },
+        // Emission: the factor times KHR_materials_emissive_strength, bounded as colours are.
+        emission: {
+            let strength = m.emissive_strength().filter(|s| s.is_finite() && *s >= 0.0).unwrap_or(1.0);
+            let [er, eg, eb] = m
+                .emissive_factor()
+                .map(|x| (finite_or(x, 0.0).max(0.0) * strength).min(crate::limits::MAX_COLOR));
+            Rgb::new(er, eg, eb)
+        },
         ..metallic_roughness(Rgb::new(r, g, b), metallic, roughness)
     }
 }
@@ -577,19 +588,21 @@ struct Textures<'b> {
 }
 
 impl Textures<'_> {
-    /// The texture `tex` as colour (sRGB); `None` (and a problem noted) if it cannot be read.
-    fn color(&mut self, tex: &::gltf::Texture) -> Option<Arc<Texture>> {
-        if let Some(done) = &self.cache[tex.index()] {
+    /// The texture `tex` as colour (sRGB) or data (linear); `None` (and a problem noted) if
+    /// it cannot be read.
+    fn get(&mut self, tex: &::gltf::Texture, encoding: Encoding) -> Option<Arc<Texture>> {
+        let slot = 2 * tex.index() + usize::from(encoding == Encoding::Linear);
+        if let Some(done) = &self.cache[slot] {
             return done.clone();
         }
-        let read = match read_texture(tex, self.buffers, self.dir) {
+        let read = match read_texture(tex, self.buffers, self.dir, encoding) {
             Ok(t) => Some(Arc::new(t)),
             Err(m) => {
                 self.problems.push(format!("textures[{}] (its image {m})", tex.index()));
                 None
             }
         };
-        self.cache[tex.index()] = Some(read.clone());
+        self.cache[slot] = Some(read.clone());
         read
     }
 }
@@ -618,9 +631,14 @@ fn sampler(s: &::gltf::texture::Sampler) -> Sampler {
     Sampler { wrap_u: wrap(s.wrap_s()), wrap_v: wrap(s.wrap_t()), mag, min, mip }
 }
 
-/// The image of `tex` decoded as colour with its sampler; the message says what is wrong
+/// The image of `tex` decoded as colour or data with its sampler; the message says what is wrong
 /// (it follows "its image").
-fn read_texture(tex: &::gltf::Texture, buffers: &[Vec<u8>], dir: &Path) -> Result<Texture, String> {
+fn read_texture(
+    tex: &::gltf::Texture,
+    buffers: &[Vec<u8>],
+    dir: &Path,
+    encoding: Encoding,
+) -> Result<Texture, String> {
     let image = tex.source();
     let which = format!("images[{}]", image.index());
     let bytes: std::borrow::Cow<[u8]> = match image.source() {
@@ -650,35 +668,53 @@ fn read_texture(tex: &::gltf::Texture, buffers: &[Vec<u8>], dir: &Path) -> Resul
             )
         }
     };
-    crate::texture::decode(&bytes, Encoding::Srgb, sampler(&tex.sampler()))
-        .map_err(|m| format!("{which} {m}"))
+    crate::texture::decode(&bytes, encoding, sampler(&tex.sampler())).map_err(|m| format!("{which} {m}"))
 }
 
-/// The textures of a glTF material (module docs): the base-colour texture, which multiplies
-/// the base colour (`metal = C·m` is the part of M_s it multiplies).
+/// The textures of a glTF material (module docs): base colour (`metal = C·m` is the part of
+/// M_s it multiplies), metallic-roughness (with the factors it multiplies), normal (with its
+/// scale), emissive (multiplying the material's emission), occlusion (with its strength),
+/// and `alphaMode: MASK` with its cutoff. Every texture samples the base colour's
+/// coordinates (its `texCoord` set and transform).
 fn maps(m: &::gltf::Material, textures: &mut Textures) -> Maps {
     let pbr = m.pbr_metallic_roughness();
-    let Some(info) = pbr.base_color_texture() else { return Maps::default() };
-    let [r, g, b, _] = pbr.base_color_factor().map(|x| if x.is_finite() { x.clamp(0.0, 1.0) } else { 1.0 });
+    let [r, g, b, a] = pbr.base_color_factor().map(|x| if x.is_finite() { x.clamp(0.0, 1.0) } else { 1.0 });
     let metallic = finite_or(pbr.metallic_factor(), 1.0).clamp(0.0, 1.0);
-    Maps { base_color: textures.color(&info.texture()), metal: Rgb::new(r, g, b) * metallic }
+    let roughness = finite_or(pbr.roughness_factor(), 1.0).clamp(0.0, 1.0);
+    let base = Rgb::new(r, g, b);
+    let mask = (m.alpha_mode() == ::gltf::material::AlphaMode::Mask)
+        .then(|| Mask { cutoff: m.alpha_cutoff().filter(|c| c.is_finite()).unwrap_or(0.5), alpha: a });
+    Maps {
+        base_color: pbr.base_color_texture().and_then(|i| textures.get(&i.texture(), Encoding::Srgb)),
+        metal: base * metallic,
+        metallic_roughness: pbr.metallic_roughness_texture().and_then(|i| {
+            let texture = textures.get(&i.texture(), Encoding::Linear)?;
+            Some(MetallicRoughness { texture, base, metallic, roughness })
+        }),
+        specular: None,
+        normal: m.normal_texture().and_then(|n| {
+            let texture = textures.get(&n.texture(), Encoding::Linear)?;
+            Some(NormalMap { texture, scale: finite_or(n.scale(), 1.0) })
+        }),
+        emissive: m.emissive_texture().and_then(|i| textures.get(&i.texture(), Encoding::Srgb)),
+        occlusion: m.occlusion_texture().and_then(|o| {
+            let texture = textures.get(&o.texture(), Encoding::Linear)?;
+            Some(Occlusion { texture, strength: finite_or(o.strength(), 1.0).clamp(0.0, 1.0) })
+        }),
+        mask,
+    }
 }
 
-/// The Blinn-Phong exponent for glTF roughness `r` in [0, 1]: `p = 2/α² − 2`,
-/// `α = max(r², 0.01)`: the exponent whose `(n·h)^p` lobe has the shape of the Beckmann
-/// microfacet distribution of roughness α (Walter et al. 2007), α being glTF's `r²`.
+/// The Blinn-Phong exponent for glTF roughness `r` in [0, 1]
+/// ([`illume_lighting::material::shininess_from_roughness`]: `p = 2/α² − 2`, `α = max(r², 0.01)`).
 pub fn shininess_from_roughness(r: f32) -> f32 {
-    let alpha = (r * r).max(0.01);
-    2.0 / (alpha * alpha) - 2.0
+    illume_lighting::material::shininess_from_roughness(r)
 }
 
-/// The glossiness g whose pre-filtered environment lobe `cos^n` around the reflected
-/// direction, `n = 4^(7g)`, matches the Blinn-Phong exponent p: a `(n·h)^p` lobe is about a
-/// `(v·r)^(p/4)` one (the halfway angle is half the angle to the mirror direction), so
-/// `g = log₄(max(p/4, 1))/7`, in [0, 1]: r = 1 (p = 0) is the widest level, r ≤ 0.2 nearly
-/// the sharpest.
+/// The glossiness whose pre-filtered environment lobe matches the Blinn-Phong exponent p
+/// ([`illume_lighting::material::glossiness_from_shininess`]).
 pub fn glossiness_from_shininess(p: f32) -> f32 {
-    ((p / 4.0).max(1.0).log2() / 2.0 / 7.0).clamp(0.0, 1.0)
+    illume_lighting::material::glossiness_from_shininess(p)
 }
 
 fn finite_or(x: f32, default: f32) -> f32 {

@@ -30,6 +30,7 @@ pub mod outline;
 pub mod overrides;
 pub mod polygon;
 pub mod scene;
+pub mod tangents;
 pub mod text;
 pub mod texture;
 pub mod transform;

@@ -161,10 +161,18 @@ pub fn mesh_objects(spec: &str, detail: Option<u32>, base_dir: &Path) -> Result<
 }
 
 /// Loads a mesh file by its extension: `.obj` (with materials) or `.gltf` / `.glb`.
+/// Objects with a normal map and texture coordinates but no tangents get MikkTSpace ones
+/// ([`crate::tangents`]).
 pub fn load_file(path: &Path) -> Result<Imported, InputError> {
-    match FileKind::of(path) {
+    let mut imported = match FileKind::of(path) {
         Some(FileKind::Obj) => crate::obj::load_obj_objects(path),
         Some(FileKind::Gltf) => crate::gltf::load_gltf(path),
         _ => Err(InputError::in_file(path, "not a mesh file (.obj, .gltf or .glb)")),
+    }?;
+    for o in &mut imported.objects {
+        if o.maps.normal.is_some() && o.mesh.tangents.is_none() {
+            crate::tangents::generate(std::sync::Arc::make_mut(&mut o.mesh));
+        }
     }
+    Ok(imported)
 }

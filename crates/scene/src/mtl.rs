@@ -10,6 +10,10 @@
 //! | `d x` / `Tr x` | dissolve / transparency (`d = 1 − Tr`) | opacity α in [0, 1] (default 1) |
 //! | `Ni n` | optical density | index of refraction, > 0 (default 1.5) |
 //! | `map_Kd [-clamp on] FILE` | diffuse texture t (PNG, sRGB) | multiplies M_d and M_a ([`Maps`]); `-clamp on` clamps to the edge, else it repeats |
+//! | `map_Ks [-clamp on] FILE` | specular texture (sRGB) | multiplies M_s |
+//! | `Ke r [g b]` | emission | the material's emission, added after lighting (default black; white where only `map_Ke` is given) |
+//! | `map_Ke [-clamp on] FILE` | emission texture (sRGB) | multiplies the emission |
+//! | `norm`, `map_Bump`, `bump` `[-bm s] [-clamp on] FILE` | a tangent-space normal map (linear), as Blender and three.js read `map_Bump` | the shading normal, x and y times `-bm` (default 1); tangents generated (MikkTSpace) |
 //!
 //! A colour with one number is a grey (`g` and `b` default to `r`, as the format says).
 //! Out-of-range but harmless values, as exporters write them, are read with a warning (one
@@ -23,13 +27,13 @@
 //! A `map_Kd` image is read relative to the MTL file's folder, confined to it
 //! ([`crate::confine`]); one that cannot be used (another format, missing, other options
 //! than `-clamp`) is left out, and one warning line on stderr names each such map of the
-//! file. Other statements (`illum`, `Ke`, other maps `map_*`, ...) are read past. Parsed by
+//! file. Other statements (`illum`, `map_d`, `map_Ka`, ...) are read past. Parsed by
 //! hand rather than by `tobj`, so that every problem is reported with its line, and no input
 //! panics.
 
 use crate::error::InputError;
 use crate::texture::Encoding;
-use illume_lighting::texture::{Maps, Sampler, Texture, Wrap};
+use illume_lighting::texture::{Maps, NormalMap, Sampler, Texture, Wrap};
 use illume_lighting::{Material, Rgb};
 use std::collections::HashMap;
 use std::path::Path;
@@ -85,6 +89,10 @@ struct Partial {
     opacity: Option<f32>,
     ior: Option<f32>,
     diffuse_map: Option<Arc<Texture>>,
+    specular_map: Option<Arc<Texture>>,
+    ke: Option<Rgb>,
+    emissive_map: Option<Arc<Texture>>,
+    normal_map: Option<(Arc<Texture>, f32)>,
 }
 
 impl Partial {
@@ -100,9 +108,20 @@ impl Partial {
                 shininess: self.ns.unwrap_or(d.shininess),
                 ior: self.ior.unwrap_or(d.ior),
                 opacity: self.opacity.unwrap_or(d.opacity),
+                emission: self.ke.unwrap_or(if self.emissive_map.is_some() {
+                    Rgb::WHITE
+                } else {
+                    Rgb::BLACK
+                }),
                 ..d
             },
-            maps: Maps { base_color: self.diffuse_map, metal: Rgb::BLACK },
+            maps: Maps {
+                base_color: self.diffuse_map,
+                specular: self.specular_map,
+                emissive: self.emissive_map,
+                normal: self.normal_map.map(|(texture, scale)| NormalMap { texture, scale }),
+                ..Maps::default()
+            },
         }
     }
 }
@@ -125,7 +144,7 @@ pub fn parse_mtl_lenient(
     let mut done = Vec::new();
     let mut current: Option<Partial> = None;
     // Each map file read once; what could not be used, for the one warning line.
-    let mut maps: HashMap<(String, bool), Option<Arc<Texture>>> = HashMap::new();
+    let mut maps: TextureCache = HashMap::new();
     let mut problems: Vec<String> = Vec::new();
     for (i, line) in text.lines().enumerate() {
         let err = |m: String| InputError::at_line(path, i + 1, m);
@@ -143,7 +162,8 @@ pub fn parse_mtl_lenient(
             current = Some(Partial { name: name.to_string(), ..Partial::default() });
             continue;
         }
-        let known = matches!(keyword, "Ka" | "Kd" | "Ks" | "Ns" | "d" | "Tr" | "Ni" | "map_Kd");
+        let map = matches!(keyword, "map_Kd" | "map_Ks" | "map_Ke" | "norm" | "map_Bump" | "bump");
+        let known = map || matches!(keyword, "Ka" | "Kd" | "Ks" | "Ke" | "Ns" | "d" | "Tr" | "Ni");
         if !known {
             continue;
         }
@@ -152,17 +172,24 @@ pub fn parse_mtl_lenient(
             warnings.push(err(format!("'{keyword}' before any 'newmtl': ignored")));
             continue;
         };
-        if keyword == "map_Kd" {
-            let args = line.trim_start().strip_prefix("map_Kd").unwrap_or("").trim();
-            match diffuse_map(args, path, &mut maps) {
-                Ok(t) => m.diffuse_map = t,
-                Err(why) => problems.push(format!("line {}: map_Kd ({why})", i + 1)),
+        if map {
+            let args = line.trim_start().strip_prefix(keyword).unwrap_or("").trim();
+            let normal = matches!(keyword, "norm" | "map_Bump" | "bump");
+            let encoding = if normal { Encoding::Linear } else { Encoding::Srgb };
+            match texture_map(args, path, &mut maps, encoding, normal) {
+                Ok((t, scale)) => match keyword {
+                    "map_Kd" => m.diffuse_map = t,
+                    "map_Ks" => m.specular_map = t,
+                    "map_Ke" => m.emissive_map = t,
+                    _ => m.normal_map = t.map(|t| (t, scale)),
+                },
+                Err(why) => problems.push(format!("line {}: {keyword} ({why})", i + 1)),
             }
             continue;
         }
         let numbers: Vec<&str> = words.collect();
         match keyword {
-            "Ka" | "Kd" | "Ks" => {
+            "Ka" | "Kd" | "Ks" | "Ke" => {
                 let c = color(&numbers).map_err(|e| err(format!("'{keyword}': {e}")))?;
                 // A reflectance out of range (a negative one from a careless exporter):
                 // clamped, with a warning.
@@ -179,6 +206,7 @@ pub fn parse_mtl_lenient(
                 match keyword {
                     "Ka" => m.ka = Some(c),
                     "Kd" => m.kd = Some(c),
+                    "Ke" => m.ke = Some(c),
                     _ => m.ks = Some(c),
                 }
             }
@@ -227,21 +255,29 @@ pub fn parse_mtl_lenient(
     Ok(done)
 }
 
-/// The texture of `map_Kd ARGS` in the MTL file `path` (options, then the file name),
-/// from `cache` if read before.
-fn diffuse_map(
+/// Map files read once: by name, clamping and encoding.
+type TextureCache = HashMap<(String, bool, bool), Option<Arc<Texture>>>;
+
+/// The texture of a map statement's `ARGS` in the MTL file `path` (options, then the file
+/// name) decoded as `encoding`, from `cache` if read before, and its `-bm` scale (1 unless
+/// given; only where `bump_scale` allows the option).
+fn texture_map(
     args: &str,
     path: &Path,
-    cache: &mut HashMap<(String, bool), Option<Arc<Texture>>>,
-) -> Result<Option<Arc<Texture>>, String> {
+    cache: &mut TextureCache,
+    encoding: Encoding,
+    bump_scale: bool,
+) -> Result<(Option<Arc<Texture>>, f32), String> {
     let mut rest = args;
     let mut clamp = false;
+    let mut scale = 1.0;
     while rest.starts_with('-') {
         let (option, after) = rest.split_once(char::is_whitespace).unwrap_or((rest, ""));
         let (value, after) = after.trim_start().split_once(char::is_whitespace).unwrap_or((after.trim(), ""));
         match (option, value) {
             ("-clamp", "on") => clamp = true,
             ("-clamp", "off") => clamp = false,
+            ("-bm", v) if bump_scale => scale = number(v)?,
             _ => return Err(format!("the option '{option}' is not supported")),
         }
         rest = after.trim_start();
@@ -250,19 +286,19 @@ fn diffuse_map(
     if name.is_empty() {
         return Err("it needs a file name".into());
     }
-    let key = (name.to_string(), clamp);
+    let key = (name.to_string(), clamp, encoding == Encoding::Linear);
     if let Some(done) = cache.get(&key) {
-        return Ok(done.clone());
+        return Ok((done.clone(), scale));
     }
     let wrap = if clamp { Wrap::Clamp } else { Wrap::Repeat };
     let sampler = Sampler { wrap_u: wrap, wrap_v: wrap, ..Sampler::default() };
     let read =
         crate::confine::read_referenced(crate::confine::folder_of(path), name).and_then(|(_, bytes)| {
-            crate::texture::decode(&bytes, Encoding::Srgb, sampler).map_err(|m| format!("'{name}' {m}"))
+            crate::texture::decode(&bytes, encoding, sampler).map_err(|m| format!("'{name}' {m}"))
         });
     let texture = read.map(Arc::new);
     cache.insert(key, texture.as_ref().ok().cloned());
-    texture.map(Some)
+    texture.map(|t| (Some(t), scale))
 }
 
 fn number(word: &str) -> Result<f32, String> {

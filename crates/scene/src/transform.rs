@@ -87,6 +87,13 @@ impl Transform {
         self.world_from_object.transform_point3(p)
     }
 
+    /// `M·v` for a direction (a tangent: it follows the surface as positions do), not
+    /// normalized.
+    #[inline]
+    pub fn vector(&self, v: Vec3) -> Vec3 {
+        self.world_from_object.transform_vector3(v)
+    }
+
     /// `(M^T)^-1·n` for a normal, not normalized (the caller normalizes once, after any
     /// interpolation).
     #[inline]

@@ -47,6 +47,11 @@ pub trait ReflectionModel: Send + Sync {
     /// per lane) may say `false`.
     const BATCHED: bool = true;
 
+    /// Whether the renderer adds the material's emission ([`Material::emission`]) after the
+    /// model's colour: true for every model of the image; false for the per-term images
+    /// that are not the emission.
+    const EMITS: bool = true;
+
     /// The ambient term for the global ambient light colour `s_ambient`.
     fn ambient<L: Lane>(&self, material: &Material<L>, s_ambient: Rgb) -> Rgb<L>;
 

@@ -22,7 +22,7 @@
 
 use super::ReflectionModel;
 use crate::{Incident, Material, Rgb, Surface};
-use illume_lane::{pow, Lane, Vector};
+use illume_lane::{pow_lanes, Lane, Vector};
 
 /// Which specular lobe the model uses.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
@@ -71,19 +71,19 @@ pub fn lambert<L: Lane>(n_dot_l: L) -> L {
     n_dot_l.max(L::splat(0.0))
 }
 
-/// Phong's lobe `max(0, v·r)^p` with `r = 2(n·l)n − l`; `x^p` is [`pow`] (within
-/// [`POW_MAX_ERROR`](illume_lane::POW_MAX_ERROR) of `powf`).
+/// Phong's lobe `max(0, v·r)^p` with `r = 2(n·l)n − l` and an exponent per lane; `x^p` is
+/// [`pow_lanes`] (within [`POW_MAX_ERROR`](illume_lane::POW_MAX_ERROR) of `powf`).
 #[inline(always)]
-pub fn phong_lobe<L: Lane>(surface: &Surface<L>, to_light: L::Vec3, n_dot_l: L, p: f32) -> L {
+pub fn phong_lobe<L: Lane>(surface: &Surface<L>, to_light: L::Vec3, n_dot_l: L, p: L) -> L {
     let r = surface.normal * (L::splat(2.0) * n_dot_l) - to_light;
-    pow(surface.to_eye.dot(r).max(L::splat(0.0)), p)
+    pow_lanes(surface.to_eye.dot(r).max(L::splat(0.0)), p)
 }
 
 /// Blinn-Phong's lobe `max(0, n·h)^p` with `h = (l + v) / |l + v|`; zero when l = −v.
 #[inline(always)]
-pub fn blinn_phong_lobe<L: Lane>(surface: &Surface<L>, to_light: L::Vec3, p: f32) -> L {
+pub fn blinn_phong_lobe<L: Lane>(surface: &Surface<L>, to_light: L::Vec3, p: L) -> L {
     let (h, ok) = (to_light + surface.to_eye).normalized();
-    L::select(ok, pow(surface.normal.dot(h).max(L::splat(0.0)), p), L::splat(0.0))
+    L::select(ok, pow_lanes(surface.normal.dot(h).max(L::splat(0.0)), p), L::splat(0.0))
 }
 
 impl Specular {
@@ -97,15 +97,22 @@ impl Specular {
     /// lights). Both are 1 at p = 0.
     #[inline]
     pub fn normalization(self, p: f32) -> f32 {
+        self.normalization_lanes(p)
+    }
+
+    /// [`Specular::normalization`] with an exponent per lane.
+    #[inline(always)]
+    pub fn normalization_lanes<L: Lane>(self, p: L) -> L {
         match self {
-            Specular::Phong => (p + 2.0) / 2.0,
-            Specular::BlinnPhong => (p + 8.0) / 8.0,
+            Specular::Phong => (p + L::splat(2.0)) / L::splat(2.0),
+            Specular::BlinnPhong => (p + L::splat(8.0)) / L::splat(8.0),
         }
     }
 
-    /// This lobe for the light direction `to_light` (with `n_dot_l` = n·l) and exponent `p`.
+    /// This lobe for the light direction `to_light` (with `n_dot_l` = n·l) and exponent `p`
+    /// (per lane).
     #[inline(always)]
-    pub fn lobe<L: Lane>(self, surface: &Surface<L>, to_light: L::Vec3, n_dot_l: L, p: f32) -> L {
+    pub fn lobe<L: Lane>(self, surface: &Surface<L>, to_light: L::Vec3, n_dot_l: L, p: L) -> L {
         match self {
             Specular::Phong => phong_lobe(surface, to_light, n_dot_l, p),
             Specular::BlinnPhong => blinn_phong_lobe(surface, to_light, p),
@@ -137,7 +144,7 @@ impl ReflectionModel for PhongIllumination {
         if self.terms.specular {
             let lobe = self.specular.lobe(surface, light.to_light, n_dot_l, material.shininess);
             let m_s = if material.normalized {
-                material.specular * L::splat(self.specular.normalization(material.shininess))
+                material.specular * self.specular.normalization_lanes(material.shininess)
             } else {
                 material.specular
             };
@@ -225,7 +232,7 @@ mod tests {
         let expect = 10f32.to_radians().cos().powf(20.0);
         assert!((got - expect).abs() < 1e-5);
         // Blinn-Phong: h bisects l and v, at -5° from n.
-        let got_b = blinn_phong_lobe::<f32>(&surf, l, 20.0);
+        let got_b = blinn_phong_lobe::<f32>(&surf, l, 20.0f32);
         assert!((got_b - 5f32.to_radians().cos().powf(20.0)).abs() < 1e-5);
     }
 

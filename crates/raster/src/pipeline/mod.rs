@@ -6,7 +6,7 @@
 //!     outcodes ─▶ cull (homogeneous orientation) ─▶ clip (rare) ─▶ Edges ─▶ Setup,
 //!     binned into the tiles its bounding box touches
 //! tiles ──par──▶ for each chunk in order, for each of its triangles in order:
-//!     edge test (top-left rule) ─▶ depth test (less) ─▶ Shader::fragment
+//!     edge test (top-left rule) ─▶ depth test (less) ─▶ alpha mask (Shader::kept) ─▶ Shader::fragment
 //!     ─▶ write colour and depth, or (opacity α < 1) blend α·C + (1 − α)·C_dst, no depth write
 //! ```
 //!

@@ -58,13 +58,14 @@ pub(super) fn raster_tile_scalar<S: Shader>(
     let rect = [tile.x0, tile.y0, tile.x0 + tile.width - 1, tile.y0 + tile.height - 1];
     let (tx0, ty0, tw) = (tile.x0, tile.y0, tile.width);
     let Samples { depth, color } = tile.samples_mut();
+    let masks = shader.masks();
     for chunk in chunks {
         for &i in chunk.bin(index) {
             let s = &chunk.setups[i as usize];
             for_each_covered(&s.edges, rect, |x, y, l| {
                 let idx = ((y - ty0) * tw + (x - tx0)) as usize;
                 let (z, b) = depth_and_weights(s, l);
-                if z < depth[idx] {
+                if z < depth[idx] && (!masks || shader.kept(&s.face, &s.vary, b)) {
                     if opacity >= 1.0 {
                         depth[idx] = z;
                     }

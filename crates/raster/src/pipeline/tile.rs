@@ -1,5 +1,5 @@
 //! The fast pixel loop over one tile: SIMD edge functions, a SIMD depth test before any
-//! shading, and the pixels that pass shaded one by one ([`PerPixel`]) or packed into full
+//! shading (and, for a masked material, [`Shader::kept_lanes`] before the depth write), and the pixels that pass shaded one by one ([`PerPixel`]) or packed into full
 //! lanes ([`Packed`]).
 
 use super::bin::Chunk;
@@ -137,6 +137,7 @@ pub(super) fn raster_tile<S: Shader, K: Sink<S>>(
     let lane_index = I32x8::new([0, 1, 2, 3, 4, 5, 6, 7]);
     // Blended (transparent) draws test depth but do not write it.
     let opaque = opacity >= 1.0;
+    let masks = shader.masks();
     for chunk in chunks {
         for &i in chunk.bin(index) {
             let s = &chunk.setups[i as usize];
@@ -154,7 +155,7 @@ pub(super) fn raster_tile<S: Shader, K: Sink<S>>(
                 for_each_covered(e, [x0, y0, x1, y1], |x, y, l| {
                     let idx = ((y - ty0) * tw + (x - tx0)) as usize;
                     let (z, b) = depth_and_weights(s, l);
-                    if z < depth[idx] {
+                    if z < depth[idx] && (!masks || shader.kept(&s.face, &s.vary, b)) {
                         if opaque {
                             depth[idx] = z;
                         }
@@ -199,6 +200,14 @@ pub(super) fn raster_tile<S: Shader, K: Sink<S>>(
                     if pass == 0 {
                         continue;
                     }
+                    let q = [l[0] * siw[0], l[1] * siw[1], l[2] * siw[2]];
+                    let inv_sum = F32x8::splat(1.0) / (q[0] + q[1] + q[2]);
+                    let b = q.map(|q| q * inv_sum);
+                    // Discarded fragments (alpha masks) leave depth as it was.
+                    let pass = if masks { pass & shader.kept_lanes(&s.face, &s.vary, b) } else { pass };
+                    if pass == 0 {
+                        continue;
+                    }
                     if opaque {
                         let z = z.to_array();
                         let mut bits = pass;
@@ -208,9 +217,7 @@ pub(super) fn raster_tile<S: Shader, K: Sink<S>>(
                             depth[at + k] = z[k];
                         }
                     }
-                    let q = [l[0] * siw[0], l[1] * siw[1], l[2] * siw[2]];
-                    let inv_sum = F32x8::splat(1.0) / (q[0] + q[1] + q[2]);
-                    sink.span(shader, s, at, pass, q.map(|q| q * inv_sum), color);
+                    sink.span(shader, s, at, pass, b, color);
                 }
                 row[0] += e.step_y[0];
                 row[1] += e.step_y[1];

@@ -3,7 +3,7 @@
 
 use super::edges::to_fixed;
 use super::setup::Target;
-use crate::shading::Shader;
+use crate::shading::{Shader, VertexInput};
 use crate::simd::LANES;
 use glam::{Mat4, Vec4};
 use illume_scene::{Mesh, Transform};
@@ -64,7 +64,20 @@ pub(super) fn vertex_stage<S: Shader>(
         let normal = normals.map_or(glam::Vec3::ZERO, |n| t.normal(n[i]).normalize_or_zero());
         (t.point(mesh.positions[i]), normal)
     };
-    let uv = |i: usize| uvs.map_or(glam::Vec2::ZERO, |u| u[at(i)]);
+    let colors = mesh.colors.as_deref();
+    let tangents = mesh.tangents.as_deref();
+    // A mirroring transform reverses the bitangent n × t relative to the transformed one.
+    let handedness = if t.is_mirroring() { -1.0 } else { 1.0 };
+    let input = |i: usize| {
+        let i = at(i);
+        VertexInput {
+            uv: uvs.map_or(glam::Vec2::ZERO, |u| u[i]),
+            color: colors.map_or(Vec4::ONE, |c| c[i]),
+            tangent: tangents.map_or(Vec4::ZERO, |tg| {
+                t.vector(tg[i].truncate()).normalize_or_zero().extend(tg[i].w * handedness)
+            }),
+        }
+    };
     let vert = |world: glam::Vec3, out: S::Vertex| {
         let clip = clip_from_world * world.extend(1.0);
         let code = planes.outcode(clip);
@@ -83,7 +96,7 @@ pub(super) fn vertex_stage<S: Shader>(
             .map(|g| {
                 let i: [usize; LANES] = std::array::from_fn(|k| (g * LANES + k).min(n - 1));
                 let w = i.map(world);
-                shader.vertices_uv(w.map(|w| w.0), w.map(|w| w.1), i.map(uv))
+                shader.vertices_uv(w.map(|w| w.0), w.map(|w| w.1), i.map(input))
             })
             .collect_into_vec(&mut groups);
         (0..n)
@@ -96,7 +109,7 @@ pub(super) fn vertex_stage<S: Shader>(
         .into_par_iter()
         .map(|i| {
             let (world, normal) = world(i);
-            vert(world, shader.vertex_uv(world, normal, uv(i)))
+            vert(world, shader.vertex_uv(world, normal, &input(i)))
         })
         .collect_into_vec(&mut verts);
     verts

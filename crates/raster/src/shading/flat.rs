@@ -7,11 +7,13 @@
 //! eight triangles at once ([`Shader::faces`]), with the same code as one. A textured
 //! material is sampled once per triangle too, at the centroid's texture coordinates
 //! `(uv0 + uv1 + uv2)/3`, from the texture's base level (the triangle's one colour has no
-//! screen-space footprint to pick a level by).
+//! screen-space footprint to pick a level by), with the corners' mean vertex colour and
+//! tangent (the normal map tilts the face normal), and an alpha mask keeps or discards the
+//! whole triangle by the alpha there.
 
-use super::{face_normal, ShadeContext, Shader};
+use super::{face_normal, At, ShadeContext, Shader, VertexInput};
 use crate::simd::{F32x8, Lane, Vec3x8, Vector, LANES};
-use glam::{Vec2, Vec3};
+use glam::{Vec3, Vec4};
 use illume_lighting::{ReflectionModel, Rgb};
 
 /// The flat shading model.
@@ -20,64 +22,126 @@ pub struct Flat<'a, R> {
     pub ctx: ShadeContext<'a, R>,
 }
 
+/// A flat-shaded triangle: its one colour, and whether an alpha mask keeps it.
+#[derive(Clone, Copy, Debug)]
+pub struct FlatFace {
+    /// The colour of every pixel.
+    pub color: Rgb,
+    /// Whether it is drawn.
+    pub kept: bool,
+}
+
+/// The centroid, the (unnormalized) normal of the side the camera sees, and the mean of
+/// the corners' inputs.
+struct Centroid {
+    position: Vec3,
+    normal: Vec3,
+    input: VertexInput,
+}
+
 impl<R> Flat<'_, R> {
-    /// The centroid, the (unnormalized) normal of the side the camera sees and the
-    /// centroid's texture coordinates.
     #[inline(always)]
-    fn centroid_and_normal(&self, c: [&(Vec3, Vec2); 3], front: bool) -> (Vec3, Vec3, Vec2) {
+    fn centroid(&self, c: [&(Vec3, VertexInput); 3], front: bool) -> Centroid {
         let p = c.map(|c| c.0);
-        let centroid = (p[0] + p[1] + p[2]) / 3.0;
+        let position = (p[0] + p[1] + p[2]) / 3.0;
         let out_of_front = face_normal(p, self.ctx.mirroring);
-        let uv = (c[0].1 + c[1].1 + c[2].1) / 3.0;
-        (centroid, if front { out_of_front } else { -out_of_front }, uv)
+        let mean4 = |f: fn(&VertexInput) -> Vec4| (f(&c[0].1) + f(&c[1].1) + f(&c[2].1)) / 3.0;
+        let uv = (c[0].1.uv + c[1].1.uv + c[2].1.uv) / 3.0;
+        let mut tangent = mean4(|v| v.tangent);
+        if !front {
+            tangent = -tangent;
+        }
+        let input = VertexInput { uv, color: mean4(|v| v.color), tangent };
+        Centroid { position, normal: if front { out_of_front } else { -out_of_front }, input }
+    }
+
+    /// The sampling point of `L::N` centroids.
+    #[inline(always)]
+    fn at<L: Lane>(&self, input: impl Fn(usize) -> VertexInput) -> (At<L>, L) {
+        let uv = [L::from_fn(|k| input(k).uv.x), L::from_fn(|k| input(k).uv.y)];
+        let color = self.ctx.vertex_colors.then(|| Rgb {
+            r: L::from_fn(|k| input(k).color.x),
+            g: L::from_fn(|k| input(k).color.y),
+            b: L::from_fn(|k| input(k).color.z),
+        });
+        let tangent = self
+            .ctx
+            .tangents
+            .then(|| (L::Vec3::from_fn(|k| input(k).tangent.truncate()), L::from_fn(|k| input(k).tangent.w)));
+        (At { uv, rho2: L::splat(0.0), color, tangent }, L::from_fn(|k| input(k).color.w))
     }
 }
 
 impl<R: ReflectionModel> Shader for Flat<'_, R> {
-    /// World position and texture coordinates.
-    type Vertex = (Vec3, Vec2);
-    type Face = Rgb;
+    /// World position and the vertex's inputs.
+    type Vertex = (Vec3, VertexInput);
+    type Face = FlatFace;
     type Varying = ();
     const FACE_BATCHED: bool = R::BATCHED;
 
     #[inline]
-    fn vertex(&self, world_position: Vec3, _world_normal: Vec3) -> (Vec3, Vec2) {
-        (world_position, Vec2::ZERO)
+    fn vertex(&self, world_position: Vec3, _world_normal: Vec3) -> (Vec3, VertexInput) {
+        (world_position, VertexInput::default())
     }
 
     #[inline]
-    fn vertex_uv(&self, world_position: Vec3, _world_normal: Vec3, uv: Vec2) -> (Vec3, Vec2) {
-        (world_position, uv)
+    fn vertex_uv(
+        &self,
+        world_position: Vec3,
+        _world_normal: Vec3,
+        input: &VertexInput,
+    ) -> (Vec3, VertexInput) {
+        (world_position, *input)
     }
 
     #[inline]
-    fn face(&self, c: [&(Vec3, Vec2); 3], front: bool) -> Rgb {
-        let (centroid, normal, uv) = self.centroid_and_normal(c, front);
-        self.ctx.shade_at::<f32>(centroid, normal, [uv.x, uv.y], 0.0)
+    fn face(&self, c: [&(Vec3, VertexInput); 3], front: bool) -> FlatFace {
+        let cn = self.centroid(c, front);
+        let (at, alpha) = self.at::<f32>(|_| cn.input);
+        let color = self.ctx.shade_at::<f32>(cn.position, cn.normal, &at);
+        FlatFace { color, kept: !self.ctx.masks() || self.ctx.kept(&at, alpha) }
     }
 
     #[inline]
-    fn faces(&self, corners: [[&(Vec3, Vec2); 3]; LANES], front: [bool; LANES]) -> [Rgb; LANES] {
-        let cn: [(Vec3, Vec3, Vec2); LANES] =
-            std::array::from_fn(|k| self.centroid_and_normal(corners[k], front[k]));
-        let uv = [F32x8::from_fn(|k| cn[k].2.x), F32x8::from_fn(|k| cn[k].2.y)];
+    fn faces(&self, corners: [[&(Vec3, VertexInput); 3]; LANES], front: [bool; LANES]) -> [FlatFace; LANES] {
+        let cn: [Centroid; LANES] = std::array::from_fn(|k| self.centroid(corners[k], front[k]));
+        let (at, alpha) = self.at::<F32x8>(|k| cn[k].input);
         let colors = self.ctx.shade_at::<F32x8>(
-            Vec3x8::from_fn(|k| cn[k].0),
-            Vec3x8::from_fn(|k| cn[k].1),
-            uv,
-            F32x8::splat(0.0),
+            Vec3x8::from_fn(|k| cn[k].position),
+            Vec3x8::from_fn(|k| cn[k].normal),
+            &at,
         );
-        std::array::from_fn(|k| colors.lane(k))
+        let kept = if self.ctx.masks() { self.ctx.kept(&at, alpha).to_bitmask() } else { u32::MAX };
+        std::array::from_fn(|k| FlatFace { color: colors.lane(k), kept: kept & (1 << k) != 0 })
     }
 
     #[inline]
-    fn varying(&self, _v: &(Vec3, Vec2), _front: bool) {}
+    fn varying(&self, _v: &(Vec3, VertexInput), _front: bool) {}
 
     #[inline]
     fn blend(_v: &[(); 3], _w: [f32; 3]) {}
 
     #[inline]
-    fn fragment(&self, face: &Rgb, _c: &[(); 3], _b: [f32; 3]) -> Rgb {
-        *face
+    fn fragment(&self, face: &FlatFace, _c: &[(); 3], _b: [f32; 3]) -> Rgb {
+        face.color
+    }
+
+    #[inline(always)]
+    fn masks(&self) -> bool {
+        self.ctx.masks()
+    }
+
+    #[inline(always)]
+    fn kept(&self, face: &FlatFace, _c: &[(); 3], _b: [f32; 3]) -> bool {
+        face.kept
+    }
+
+    #[inline(always)]
+    fn kept_lanes(&self, face: &FlatFace, _c: &[(); 3], _b: [F32x8; 3]) -> u32 {
+        if face.kept {
+            u32::MAX
+        } else {
+            0
+        }
     }
 }

@@ -9,11 +9,13 @@
 //! stage evaluates it for eight vertices at once ([`Shader::vertices`]), with the same code
 //! as one. A textured material is sampled per vertex too, at the vertex's texture
 //! coordinates, from the texture's base level (a vertex has no screen-space footprint to
-//! pick a level by); the colours, texture included, are then interpolated.
+//! pick a level by); the colours, texture included, are then interpolated. Vertex colours
+//! and a normal map (with the vertex's tangent) apply at the vertex too; an alpha mask's
+//! alpha is taken at the vertices and interpolated, and tested per pixel.
 
-use super::{blend_rgb, ShadeContext, Shader};
+use super::{At, ShadeContext, Shader, VertexInput};
 use crate::simd::{F32x8, Lane, Vec3x8, Vector, LANES};
-use glam::{Vec2, Vec3};
+use glam::Vec3;
 use illume_lighting::{ReflectionModel, Rgb};
 
 /// The Gouraud shading model.
@@ -24,72 +26,123 @@ pub struct Gouraud<'a, R> {
     pub two_sided: bool,
 }
 
-/// A vertex's colours for its front and back side.
+/// A vertex's colours for its front and back side, and its alpha for a mask.
 #[derive(Clone, Copy, Debug)]
 pub struct VertexColors {
     pub(crate) front: Rgb,
     pub(crate) back: Rgb,
+    pub(crate) alpha: f32,
+}
+
+/// What Gouraud shading interpolates: a colour, and the alpha an alpha mask tests per pixel.
+#[derive(Clone, Copy, Debug)]
+pub struct GouraudColor {
+    /// The lit colour.
+    pub color: Rgb,
+    /// `a_f·A_t·A_v` at the vertex (1 without a mask).
+    pub alpha: f32,
 }
 
 impl<R: ReflectionModel> Gouraud<'_, R> {
-    /// Front and back colours of `L::N` vertices.
+    /// Front and back colours and the mask's alpha of `L::N` vertices.
     #[inline(always)]
-    fn colors<L: Lane>(&self, p: L::Vec3, n: L::Vec3, uv: [L; 2]) -> (Rgb<L>, Rgb<L>) {
+    fn colors<L: Lane>(
+        &self,
+        p: L::Vec3,
+        n: L::Vec3,
+        input: impl Fn(usize) -> VertexInput,
+    ) -> (Rgb<L>, Rgb<L>, L) {
+        let uv = [L::from_fn(|k| input(k).uv.x), L::from_fn(|k| input(k).uv.y)];
+        let color = self.ctx.vertex_colors.then(|| Rgb {
+            r: L::from_fn(|k| input(k).color.x),
+            g: L::from_fn(|k| input(k).color.y),
+            b: L::from_fn(|k| input(k).color.z),
+        });
+        let t = L::Vec3::from_fn(|k| input(k).tangent.truncate());
+        let sign = L::from_fn(|k| input(k).tangent.w);
         let base = L::splat(0.0);
-        let front = self.ctx.shade_at::<L>(p, n, uv, base);
-        let back = if self.two_sided { self.ctx.shade_at::<L>(p, -n, uv, base) } else { front };
-        (front, back)
+        let mut at = At { uv, rho2: base, color, tangent: self.ctx.tangents.then_some((t, sign)) };
+        let front = self.ctx.shade_at::<L>(p, n, &at);
+        let back = if self.two_sided {
+            // The back side's frame is the front's turned over: −t, −n and −sign.
+            at.tangent = self.ctx.tangents.then_some((-t, -sign));
+            self.ctx.shade_at::<L>(p, -n, &at)
+        } else {
+            front
+        };
+        let alpha = match self.ctx.maps {
+            Some(m) if m.mask.is_some() => m.alpha(uv, base, L::from_fn(|k| input(k).color.w)),
+            _ => L::splat(1.0),
+        };
+        (front, back, alpha)
     }
 }
 
 impl<R: ReflectionModel> Shader for Gouraud<'_, R> {
     type Vertex = VertexColors;
     type Face = ();
-    type Varying = Rgb;
+    type Varying = GouraudColor;
     const VERTEX_BATCHED: bool = R::BATCHED;
 
     #[inline]
     fn vertex(&self, world_position: Vec3, world_normal: Vec3) -> VertexColors {
-        self.vertex_uv(world_position, world_normal, Vec2::ZERO)
+        self.vertex_uv(world_position, world_normal, &VertexInput::default())
     }
 
     #[inline]
-    fn vertex_uv(&self, world_position: Vec3, world_normal: Vec3, uv: Vec2) -> VertexColors {
-        let (front, back) = self.colors::<f32>(world_position, world_normal, [uv.x, uv.y]);
-        VertexColors { front, back }
+    fn vertex_uv(&self, world_position: Vec3, world_normal: Vec3, input: &VertexInput) -> VertexColors {
+        let (front, back, alpha) = self.colors::<f32>(world_position, world_normal, |_| *input);
+        VertexColors { front, back, alpha }
     }
 
     #[inline]
     fn vertices(&self, p: [Vec3; LANES], n: [Vec3; LANES]) -> [VertexColors; LANES] {
-        self.vertices_uv(p, n, [Vec2::ZERO; LANES])
+        self.vertices_uv(p, n, [VertexInput::default(); LANES])
     }
 
     #[inline]
-    fn vertices_uv(&self, p: [Vec3; LANES], n: [Vec3; LANES], uv: [Vec2; LANES]) -> [VertexColors; LANES] {
-        let uv = [F32x8::from_fn(|k| uv[k].x), F32x8::from_fn(|k| uv[k].y)];
-        let (f, b) = self.colors::<F32x8>(Vec3x8::from_fn(|k| p[k]), Vec3x8::from_fn(|k| n[k]), uv);
-        std::array::from_fn(|k| VertexColors { front: f.lane(k), back: b.lane(k) })
+    fn vertices_uv(
+        &self,
+        p: [Vec3; LANES],
+        n: [Vec3; LANES],
+        input: [VertexInput; LANES],
+    ) -> [VertexColors; LANES] {
+        let (f, b, a) =
+            self.colors::<F32x8>(Vec3x8::from_fn(|k| p[k]), Vec3x8::from_fn(|k| n[k]), |k| input[k]);
+        std::array::from_fn(|k| VertexColors { front: f.lane(k), back: b.lane(k), alpha: a.lane(k) })
     }
 
     #[inline]
     fn face(&self, _c: [&VertexColors; 3], _front: bool) {}
 
     #[inline]
-    fn varying(&self, v: &VertexColors, front: bool) -> Rgb {
-        if front {
-            v.front
-        } else {
-            v.back
+    fn varying(&self, v: &VertexColors, front: bool) -> GouraudColor {
+        GouraudColor { color: if front { v.front } else { v.back }, alpha: v.alpha }
+    }
+
+    #[inline]
+    fn blend(v: &[GouraudColor; 3], w: [f32; 3]) -> GouraudColor {
+        GouraudColor {
+            color: blend_rgb(v.map(|v| v.color), w),
+            alpha: v[0].alpha * w[0] + v[1].alpha * w[1] + v[2].alpha * w[2],
         }
     }
 
     #[inline]
-    fn blend(v: &[Rgb; 3], w: [f32; 3]) -> Rgb {
-        blend_rgb(*v, w)
+    fn fragment(&self, _face: &(), c: &[GouraudColor; 3], b: [f32; 3]) -> Rgb {
+        blend_rgb(c.map(|v| v.color), b)
     }
 
-    #[inline]
-    fn fragment(&self, _face: &(), c: &[Rgb; 3], b: [f32; 3]) -> Rgb {
-        blend_rgb(*c, b)
+    #[inline(always)]
+    fn masks(&self) -> bool {
+        self.ctx.masks()
+    }
+
+    #[inline(always)]
+    fn kept(&self, _face: &(), c: &[GouraudColor; 3], b: [f32; 3]) -> bool {
+        let alpha = c[0].alpha * b[0] + c[1].alpha * b[1] + c[2].alpha * b[2];
+        self.ctx.maps.and_then(|m| m.mask).is_none_or(|m| alpha >= m.cutoff)
     }
 }
+
+use super::blend_rgb;

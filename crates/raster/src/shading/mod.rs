@@ -32,12 +32,16 @@ mod gouraud;
 mod phong;
 
 pub use flat::Flat;
+pub use flat::FlatFace;
+pub use gouraud::GouraudColor;
 pub use gouraud::{Gouraud, VertexColors};
-pub use phong::{PhongShading, PhongTextured, PositionNormal, TexturedVertex, UvGradient};
+pub use phong::{
+    MappedVertex, PhongMapped, PhongShading, PhongTextured, PositionNormal, TexturedVertex, UvGradient,
+};
 
 use crate::shadow::ShadowMaps;
 use crate::simd::{F32x8, Lane, LANES};
-use glam::{Vec2, Vec3};
+use glam::{Vec2, Vec3, Vec4};
 use illume_lighting::texture::Maps;
 use illume_lighting::{Light, Material, ReflectionModel, Rgb, Surface};
 
@@ -58,9 +62,63 @@ pub struct ShadeContext<'a, R> {
     pub mirroring: bool,
     /// The lights' shadow maps, where the object receives shadows; `None`: unshadowed.
     pub shadows: Option<&'a ShadowMaps>,
-    /// The object's textures, if it has any: the material is then sampled where the
-    /// shading model evaluates the reflection model ([`ShadeContext::shade_at`]).
+    /// The object's textures, if it has any or its mesh has vertex colours: the material is
+    /// then sampled where the shading model evaluates the reflection model
+    /// ([`ShadeContext::shade_at`]).
     pub maps: Option<&'a Maps>,
+    /// Whether the mesh's vertex colours tint the base colour ([`At::color`]).
+    pub vertex_colors: bool,
+    /// Whether a normal map is applied with the mesh's tangents ([`At::tangent`]).
+    pub tangents: bool,
+}
+
+/// Where a textured material is sampled, per lane: texture coordinates, footprint, and the
+/// interpolated vertex colour and tangent where the object has them.
+#[derive(Clone, Copy)]
+pub struct At<L: Lane> {
+    /// Texture coordinates (u, v).
+    pub uv: [L; 2],
+    /// Squared footprint in texels of [`Maps::texels`] (0: the base level).
+    pub rho2: L,
+    /// The vertex colour (linear RGB), multiplying the base colour.
+    pub color: Option<Rgb<L>>,
+    /// World tangent (any length) and bitangent sign, for the normal map.
+    pub tangent: Option<(L::Vec3, L)>,
+}
+
+impl<L: Lane> At<L> {
+    /// Coordinates `uv` with footprint `rho2`, no vertex colour, no tangent.
+    #[inline(always)]
+    pub fn uv(uv: [L; 2], rho2: L) -> At<L> {
+        At { uv, rho2, color: None, tangent: None }
+    }
+}
+
+/// What the vertex stage gives a shader beside position and normal: the vertex's texture
+/// coordinates (zero where the mesh has none), colour (linear RGBA; white where none) and
+/// world tangent (xyz, not normalized; w the bitangent sign, already flipped for a
+/// mirroring transform; zero where none).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct VertexInput {
+    /// Texture coordinates.
+    pub uv: Vec2,
+    /// Linear RGBA.
+    pub color: Vec4,
+    /// World tangent and bitangent sign.
+    pub tangent: Vec4,
+}
+
+impl Default for VertexInput {
+    fn default() -> VertexInput {
+        VertexInput { uv: Vec2::ZERO, color: Vec4::ONE, tangent: Vec4::ZERO }
+    }
+}
+
+impl VertexInput {
+    /// Texture coordinates `uv`, white, no tangent.
+    pub fn from_uv(uv: Vec2) -> VertexInput {
+        VertexInput { uv, ..VertexInput::default() }
+    }
 }
 
 impl<R: ReflectionModel> ShadeContext<'_, R> {
@@ -69,20 +127,60 @@ impl<R: ReflectionModel> ShadeContext<'_, R> {
     #[inline(always)]
     pub fn shade<L: Lane>(&self, position: L::Vec3, normal: L::Vec3) -> Rgb<L> {
         let surface = Surface::seen_from(position, normal, self.eye);
-        self.lit(&Material::uniform(self.material), &surface)
+        let c = self.lit(&Material::uniform(self.material), &surface);
+        // Emission is added after lighting (unshadowed); most materials emit nothing.
+        if !R::EMITS || self.material.emission == Rgb::BLACK {
+            c
+        } else {
+            c + Rgb::uniform(self.material.emission)
+        }
     }
 
-    /// [`ShadeContext::shade`] with the material sampled from the object's textures at
-    /// texture coordinates `uv` with squared footprint `rho2` (texels of level 0 per pixel,
-    /// 0 for the base level: [`illume_lighting::texture`]); without textures, `shade`.
+    /// [`ShadeContext::shade`] with the material sampled from the object's textures at `at`
+    /// (texture coordinates, footprint in texels of level 0 per pixel, 0 for the base level:
+    /// [`illume_lighting::texture`]; vertex colour; tangent for the normal map), the
+    /// emission added after lighting; without maps, `shade`.
     #[inline(always)]
-    pub fn shade_at<L: Lane>(&self, position: L::Vec3, normal: L::Vec3, uv: [L; 2], rho2: L) -> Rgb<L> {
+    pub fn shade_at<L: Lane>(&self, position: L::Vec3, normal: L::Vec3, at: &At<L>) -> Rgb<L> {
+        let Some(maps) = self.maps else { return self.shade(position, normal) };
+        let normal = match at.tangent {
+            Some((t, sign)) => maps.normal(normal, t, sign, at.uv, at.rho2),
+            None => normal,
+        };
         let surface = Surface::seen_from(position, normal, self.eye);
         let mut material = Material::uniform(self.material);
-        if let Some(maps) = self.maps {
-            maps.apply(&mut material, uv, rho2);
+        maps.apply(&mut material, at.uv, at.rho2, at.color);
+        let c = self.lit(&material, &surface);
+        if R::EMITS {
+            c + material.emission
+        } else {
+            c
         }
-        self.lit(&material, &surface)
+    }
+
+    /// Whether the object's material masks by alpha (glTF `alphaMode: MASK`).
+    #[inline(always)]
+    pub fn masks(&self) -> bool {
+        self.maps.is_some_and(|m| m.mask.is_some())
+    }
+
+    /// Which lanes are kept by the mask at `at` with vertex alpha `alpha` (all without one).
+    #[inline(always)]
+    pub fn kept<L: Lane>(&self, at: &At<L>, alpha: L) -> L::Mask {
+        match self.maps {
+            Some(maps) => maps.kept(at.uv, at.rho2, alpha),
+            None => L::all_set(),
+        }
+    }
+
+    /// The shading normal at `at` (the normal map applied where there is one and a
+    /// tangent): what the shading-normal AOV shows.
+    #[inline(always)]
+    pub fn shading_normal<L: Lane>(&self, normal: L::Vec3, at: &At<L>) -> L::Vec3 {
+        match (self.maps, at.tangent) {
+            (Some(maps), Some((t, sign))) => maps.normal(normal, t, sign, at.uv, at.rho2),
+            _ => normal,
+        }
     }
 
     /// The reflection model under the lights, with the shadow maps' visibility where the
@@ -121,10 +219,10 @@ pub trait Shader: Sync {
     /// The vertex stage, from the world-space position and unit (or zero) world normal.
     fn vertex(&self, world_position: Vec3, world_normal: Vec3) -> Self::Vertex;
 
-    /// The vertex stage with the vertex's texture coordinates (zero where the mesh has
-    /// none); what the pipeline calls. The default ignores them.
+    /// The vertex stage with the vertex's texture coordinates, colour and tangent
+    /// ([`VertexInput`]); what the pipeline calls. The default ignores them.
     #[inline]
-    fn vertex_uv(&self, world_position: Vec3, world_normal: Vec3, _uv: Vec2) -> Self::Vertex {
+    fn vertex_uv(&self, world_position: Vec3, world_normal: Vec3, _input: &VertexInput) -> Self::Vertex {
         self.vertex(world_position, world_normal)
     }
 
@@ -144,14 +242,14 @@ pub trait Shader: Sync {
         std::array::from_fn(|k| self.vertex(world_positions[k], world_normals[k]))
     }
 
-    /// [`Shader::vertices`] with texture coordinates, as [`Shader::vertex_uv`]; the default
-    /// ignores them.
+    /// [`Shader::vertices`] with the vertices' [`VertexInput`]s, as [`Shader::vertex_uv`];
+    /// the default ignores them.
     #[inline]
     fn vertices_uv(
         &self,
         world_positions: [Vec3; LANES],
         world_normals: [Vec3; LANES],
-        _uvs: [Vec2; LANES],
+        _inputs: [VertexInput; LANES],
     ) -> [Self::Vertex; LANES] {
         self.vertices(world_positions, world_normals)
     }
@@ -183,6 +281,30 @@ pub trait Shader: Sync {
 
     /// The colour at a pixel with perspective-correct barycentric coordinates `b`.
     fn fragment(&self, face: &Self::Face, corners: &[Self::Varying; 3], b: [f32; 3]) -> Rgb;
+
+    /// Whether this draw may discard fragments ([`Shader::kept`]; glTF's `alphaMode:
+    /// MASK`): checked once per span, so a draw that never discards pays nothing more.
+    #[inline(always)]
+    fn masks(&self) -> bool {
+        false
+    }
+
+    /// Whether the fragment at `b` is drawn: asked (where [`Shader::masks`]) after the depth
+    /// test and before the depth write, so that what lies behind a discarded fragment shows.
+    #[inline(always)]
+    fn kept(&self, _face: &Self::Face, _corners: &[Self::Varying; 3], _b: [f32; 3]) -> bool {
+        true
+    }
+
+    /// [`Shader::kept`] for eight pixels, as a bit mask (bit k: lane k kept); must give
+    /// what `kept` gives for each lane. The default calls it.
+    #[inline(always)]
+    fn kept_lanes(&self, face: &Self::Face, corners: &[Self::Varying; 3], b: [F32x8; 3]) -> u32 {
+        let b = b.map(|v| v.to_array());
+        (0..LANES)
+            .filter(|&k| self.kept(face, corners, [b[0][k], b[1][k], b[2][k]]))
+            .fold(0, |m, k| m | 1 << k)
+    }
 }
 
 /// Floats per pixel that [`PhongShading`] interpolates (position and normal).
@@ -191,6 +313,10 @@ pub const ATTRIBUTES: usize = 6;
 /// Floats per pixel that [`PhongTextured`] interpolates (position, normal, texture
 /// coordinates and the texture footprint ρ²).
 pub const TEXTURED_ATTRIBUTES: usize = 9;
+
+/// Floats per pixel that [`PhongMapped`] interpolates (those of [`PhongTextured`], the
+/// vertex colour RGBA and the tangent with its sign).
+pub const MAPPED_ATTRIBUTES: usize = 17;
 
 /// A [`LaneShader`]'s attributes for eight pixels, `[F32x8; N]` for N floats per pixel: how
 /// the rasterizer stores them per lane while it packs pixels into full lanes.

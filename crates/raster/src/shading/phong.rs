@@ -29,9 +29,12 @@
 //! multiplications; the level `λ = ½·log₂ ρ²` is taken by the sampler. The derivatives are
 //! per sample of the framebuffer (with supersampling, finer than a pixel).
 
-use super::{blend3, LaneShader, ShadeContext, Shader, ATTRIBUTES, TEXTURED_ATTRIBUTES};
+use super::{
+    blend3, At, LaneShader, ShadeContext, Shader, VertexInput, ATTRIBUTES, MAPPED_ATTRIBUTES,
+    TEXTURED_ATTRIBUTES,
+};
 use crate::simd::{F32x8, Lane, Vec3x8, Vector};
-use glam::{Mat3, Mat4, Vec2, Vec3};
+use glam::{Mat3, Mat4, Vec2, Vec3, Vec4};
 use illume_lighting::{ReflectionModel, Rgb};
 
 /// The Phong shading model.
@@ -242,13 +245,13 @@ impl<R: ReflectionModel> Shader for PhongTextured<'_, R> {
 
     #[inline]
     fn vertex(&self, position: Vec3, normal: Vec3) -> TexturedVertex {
-        self.vertex_uv(position, normal, Vec2::ZERO)
+        self.vertex_uv(position, normal, &VertexInput::default())
     }
 
     #[inline]
-    fn vertex_uv(&self, position: Vec3, normal: Vec3, uv: Vec2) -> TexturedVertex {
+    fn vertex_uv(&self, position: Vec3, normal: Vec3, input: &VertexInput) -> TexturedVertex {
         let w = self.pixel_from_world.row(3).dot(position.extend(1.0));
-        TexturedVertex { position, normal, uv, w }
+        TexturedVertex { position, normal, uv: input.uv, w }
     }
 
     #[inline]
@@ -277,7 +280,24 @@ impl<R: ReflectionModel> Shader for PhongTextured<'_, R> {
         let p = interpolate::<f32>(c.map(|v| v.position), b);
         let n = interpolate::<f32>(c.map(|v| v.normal), b);
         let [u, v, rho2] = self.texturing(face, c, b);
-        self.ctx.shade_at::<f32>(p, n, [u, v], rho2)
+        self.ctx.shade_at::<f32>(p, n, &At::uv([u, v], rho2))
+    }
+
+    #[inline(always)]
+    fn masks(&self) -> bool {
+        self.ctx.masks()
+    }
+
+    #[inline(always)]
+    fn kept(&self, face: &UvGradient, c: &[TexturedVertex; 3], b: [f32; 3]) -> bool {
+        let [u, v, rho2] = self.texturing(face, c, b);
+        self.ctx.kept::<f32>(&At::uv([u, v], rho2), 1.0)
+    }
+
+    #[inline(always)]
+    fn kept_lanes(&self, face: &UvGradient, c: &[TexturedVertex; 3], b: [F32x8; 3]) -> u32 {
+        let [u, v, rho2] = self.texturing(face, c, b);
+        self.ctx.kept::<F32x8>(&At::uv([u, v], rho2), F32x8::splat(1.0)).to_bitmask()
     }
 }
 
@@ -301,7 +321,160 @@ impl<R: ReflectionModel> LaneShader for PhongTextured<'_, R> {
     fn shade_lanes(&self, a: [F32x8; TEXTURED_ATTRIBUTES]) -> [F32x8; 3] {
         let p = Vec3x8 { x: a[0], y: a[1], z: a[2] };
         let n = Vec3x8 { x: a[3], y: a[4], z: a[5] };
-        let c = self.ctx.shade_at::<F32x8>(p, n, [a[6], a[7]], a[8]);
+        let c = self.ctx.shade_at::<F32x8>(p, n, &At::uv([a[6], a[7]], a[8]));
+        [c.r, c.g, c.b]
+    }
+}
+
+/// Phong shading of an object with vertex colours or a normal map: [`PhongTextured`] plus
+/// the vertex colour (RGBA) and the tangent (xyz and the bitangent sign) interpolated per
+/// pixel, the normal map's frame built per pixel from the interpolated normal and tangent
+/// ([`illume_lighting::texture::Maps::normal`]).
+pub struct PhongMapped<'a, R> {
+    /// What [`PhongTextured`] holds.
+    pub textured: PhongTextured<'a, R>,
+}
+
+/// A vertex for [`PhongMapped`]: [`TexturedVertex`]'s, the vertex colour and the tangent.
+#[derive(Clone, Copy, Debug)]
+pub struct MappedVertex {
+    /// Position, normal, texture coordinates and clip w.
+    pub base: TexturedVertex,
+    /// Linear RGBA.
+    pub color: Vec4,
+    /// World tangent (xyz) and bitangent sign (w).
+    pub tangent: Vec4,
+}
+
+impl<R> PhongMapped<'_, R> {
+    /// Where the pixels at barycentrics `b` sample, and their vertex alpha.
+    #[inline(always)]
+    fn at<L: Lane>(&self, face: &UvGradient, c: &[MappedVertex; 3], b: [L; 3]) -> (At<L>, L) {
+        let t = &self.textured;
+        let [u, v, rho2] = t.texturing(face, &c.map(|v| v.base), b);
+        let color = interpolate4(c.map(|v| v.color), b);
+        let tangent = interpolate4(c.map(|v| v.tangent), b);
+        let rgb = Rgb { r: color[0], g: color[1], b: color[2] };
+        let tangent = (L::Vec3::new(tangent[0], tangent[1], tangent[2]), tangent[3]);
+        let at = At {
+            uv: [u, v],
+            rho2,
+            color: t.ctx.vertex_colors.then_some(rgb),
+            tangent: t.ctx.tangents.then_some(tangent),
+        };
+        (at, color[3])
+    }
+
+    /// The sampling point from interpolated attributes.
+    #[inline(always)]
+    fn at_attributes(&self, a: &[F32x8; MAPPED_ATTRIBUTES]) -> At<F32x8> {
+        let ctx = &self.textured.ctx;
+        At {
+            uv: [a[6], a[7]],
+            rho2: a[8],
+            color: ctx.vertex_colors.then_some(Rgb { r: a[9], g: a[10], b: a[11] }),
+            tangent: ctx.tangents.then_some((Vec3x8 { x: a[13], y: a[14], z: a[15] }, a[16])),
+        }
+    }
+}
+
+/// `Σ b_i a_i` per lane for corner 4-vectors.
+#[inline(always)]
+fn interpolate4<L: Lane>(a: [Vec4; 3], b: [L; 3]) -> [L; 4] {
+    [
+        interpolate1(a.map(|v| v.x), b),
+        interpolate1(a.map(|v| v.y), b),
+        interpolate1(a.map(|v| v.z), b),
+        interpolate1(a.map(|v| v.w), b),
+    ]
+}
+
+impl<R: ReflectionModel> Shader for PhongMapped<'_, R> {
+    type Vertex = MappedVertex;
+    type Face = UvGradient;
+    type Varying = MappedVertex;
+
+    #[inline]
+    fn vertex(&self, position: Vec3, normal: Vec3) -> MappedVertex {
+        self.vertex_uv(position, normal, &VertexInput::default())
+    }
+
+    #[inline]
+    fn vertex_uv(&self, position: Vec3, normal: Vec3, input: &VertexInput) -> MappedVertex {
+        let base = self.textured.vertex_uv(position, normal, input);
+        MappedVertex { base, color: input.color, tangent: input.tangent }
+    }
+
+    #[inline]
+    fn face(&self, c: [&MappedVertex; 3], front: bool) -> UvGradient {
+        self.textured.face(c.map(|v| &v.base), front)
+    }
+
+    #[inline]
+    fn varying(&self, v: &MappedVertex, front: bool) -> MappedVertex {
+        // The back side's frame is the front's turned over: −n, −t and −sign.
+        let tangent = if front { v.tangent } else { -v.tangent };
+        MappedVertex { base: self.textured.varying(&v.base, front), tangent, ..*v }
+    }
+
+    #[inline]
+    fn blend(v: &[MappedVertex; 3], w: [f32; 3]) -> MappedVertex {
+        MappedVertex {
+            base: PhongTextured::<R>::blend(&v.map(|v| v.base), w),
+            color: v[0].color * w[0] + v[1].color * w[1] + v[2].color * w[2],
+            tangent: v[0].tangent * w[0] + v[1].tangent * w[1] + v[2].tangent * w[2],
+        }
+    }
+
+    #[inline]
+    fn fragment(&self, face: &UvGradient, c: &[MappedVertex; 3], b: [f32; 3]) -> Rgb {
+        let p = interpolate::<f32>(c.map(|v| v.base.position), b);
+        let n = interpolate::<f32>(c.map(|v| v.base.normal), b);
+        let (at, _) = self.at(face, c, b);
+        self.textured.ctx.shade_at::<f32>(p, n, &at)
+    }
+
+    #[inline(always)]
+    fn masks(&self) -> bool {
+        self.textured.ctx.masks()
+    }
+
+    #[inline(always)]
+    fn kept(&self, face: &UvGradient, c: &[MappedVertex; 3], b: [f32; 3]) -> bool {
+        let (at, alpha) = self.at(face, c, b);
+        self.textured.ctx.kept::<f32>(&at, alpha)
+    }
+
+    #[inline(always)]
+    fn kept_lanes(&self, face: &UvGradient, c: &[MappedVertex; 3], b: [F32x8; 3]) -> u32 {
+        let (at, alpha) = self.at(face, c, b);
+        self.textured.ctx.kept::<F32x8>(&at, alpha).to_bitmask()
+    }
+}
+
+impl<R: ReflectionModel> LaneShader for PhongMapped<'_, R> {
+    type Attributes = [F32x8; MAPPED_ATTRIBUTES];
+
+    #[inline(always)]
+    fn attributes(
+        &self,
+        face: &UvGradient,
+        c: &[MappedVertex; 3],
+        b: [F32x8; 3],
+    ) -> [F32x8; MAPPED_ATTRIBUTES] {
+        let p = interpolate(c.map(|v| v.base.position), b);
+        let n = interpolate(c.map(|v| v.base.normal), b);
+        let [u, v, rho2] = self.textured.texturing(face, &c.map(|v| v.base), b);
+        let k = interpolate4(c.map(|v| v.color), b);
+        let t = interpolate4(c.map(|v| v.tangent), b);
+        [p.x, p.y, p.z, n.x, n.y, n.z, u, v, rho2, k[0], k[1], k[2], k[3], t[0], t[1], t[2], t[3]]
+    }
+
+    #[inline(always)]
+    fn shade_lanes(&self, a: [F32x8; MAPPED_ATTRIBUTES]) -> [F32x8; 3] {
+        let p = Vec3x8 { x: a[0], y: a[1], z: a[2] };
+        let n = Vec3x8 { x: a[3], y: a[4], z: a[5] };
+        let c = self.textured.ctx.shade_at::<F32x8>(p, n, &self.at_attributes(&a));
         [c.r, c.g, c.b]
     }
 }

@@ -123,6 +123,8 @@ fn the_vertex_stage_per_batch_gives_the_image_of_the_vertex_stage_of_the_whole_m
         mirroring: false,
         shadows: None,
         maps: None,
+        vertex_colors: false,
+        tangents: false,
     };
     let progress = Progress::new(0, None);
     let batched = |f: &dyn Fn(&mut Framebuffer)| {
@@ -169,7 +171,7 @@ fn textured_objects_do_not_depend_on_threads() {
         let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
         let mut scene = Scene::showcase();
         for (k, o) in scene.objects.iter_mut().enumerate() {
-            o.maps = Maps { base_color: Some(texture.clone()), metal: Rgb::splat(0.1) };
+            o.maps = Maps { base_color: Some(texture.clone()), metal: Rgb::splat(0.1), ..Maps::default() };
             o.shading = ShadingModel::ALL[k % 3];
         }
         let img = pool.install(|| render(&scene, &settings).unwrap());

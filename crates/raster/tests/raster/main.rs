@@ -8,6 +8,7 @@ mod depth;
 mod determinism;
 mod environment;
 mod golden;
+mod maps;
 mod materials;
 mod npr;
 mod robustness;

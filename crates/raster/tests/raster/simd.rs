@@ -8,7 +8,7 @@
 use super::*;
 use glam::Vec2;
 use illume_lighting::environment::Environment;
-use illume_lighting::texture::{Maps, Sampler, Texture};
+use illume_lighting::texture::{Maps, Mask, MetallicRoughness, NormalMap, Occlusion, Sampler, Texture};
 use illume_lighting::Shadow;
 use illume_lighting::{
     Attenuation, Directional, Glossy, Gooch, Incident, Lane, Mirror, Point, ReflectionModel, RefractOptions,
@@ -16,8 +16,8 @@ use illume_lighting::{
 };
 use illume_raster::pipeline::{self, DrawParams, Progress};
 use illume_raster::shading::{
-    Flat, Gouraud, LaneShader, PhongShading, PhongTextured, PositionNormal, ShadeContext, Shader,
-    TexturedVertex,
+    Flat, Gouraud, LaneShader, PhongMapped, PhongShading, PhongTextured, PositionNormal, ShadeContext,
+    Shader, TexturedVertex, VertexInput,
 };
 use illume_raster::shadow::ShadowMaps;
 use illume_raster::simd::{F32x8, LANES};
@@ -90,16 +90,17 @@ fn flat_faces<R: ReflectionModel>(name: &str, ctx: ShadeContext<R>, rng: &mut Ra
     for mirroring in [false, true] {
         let shader = Flat { ctx: ShadeContext { mirroring, ..ctx } };
         for _ in 0..64 {
-            let tris: [[(Vec3, Vec2); 3]; LANES] = std::array::from_fn(|_| {
+            let tris: [[(Vec3, VertexInput); 3]; LANES] = std::array::from_fn(|_| {
                 let c = rng.vec3(1.5);
-                [c, c + rng.vec3(0.3), c + rng.vec3(0.3)].map(|p| (p, rng.vec3(2.0).truncate()))
+                [c, c + rng.vec3(0.3), c + rng.vec3(0.3)].map(|p| (p, random_input(rng)))
             });
             let front: [bool; LANES] = std::array::from_fn(|_| rng.unit() < 0.7);
             let corners = std::array::from_fn(|k| [&tris[k][0], &tris[k][1], &tris[k][2]]);
             let eight = shader.faces(corners, front);
             for k in 0..LANES {
                 let one = shader.face(corners[k], front[k]);
-                assert_eq!(bits(eight[k]), bits(one), "{name}, flat: triangle {k} of eight");
+                assert_eq!(bits(eight[k].color), bits(one.color), "{name}, flat: triangle {k} of eight");
+                assert_eq!(eight[k].kept, one.kept, "{name}, flat: the mask of triangle {k} of eight");
             }
         }
     }
@@ -111,13 +112,18 @@ fn gouraud_vertices<R: ReflectionModel>(name: &str, ctx: ShadeContext<R>, rng: &
     for _ in 0..64 {
         let p: [Vec3; LANES] = std::array::from_fn(|_| rng.vec3(1.5));
         let n: [Vec3; LANES] = std::array::from_fn(|_| rng.normal());
-        let uv: [Vec2; LANES] = std::array::from_fn(|_| rng.vec3(2.0).truncate());
-        let eight = shader.vertices_uv(p, n, uv);
+        let input: [VertexInput; LANES] = std::array::from_fn(|_| random_input(rng));
+        let eight = shader.vertices_uv(p, n, input);
         for k in 0..LANES {
-            let one = shader.vertex_uv(p[k], n[k], uv[k]);
+            let one = shader.vertex_uv(p[k], n[k], &input[k]);
             for front in [true, false] {
                 let (a, b) = (shader.varying(&eight[k], front), shader.varying(&one, front));
-                assert_eq!(bits(a), bits(b), "{name}, Gouraud: vertex {k} of eight, front {front}");
+                assert_eq!(
+                    bits(a.color),
+                    bits(b.color),
+                    "{name}, Gouraud: vertex {k} of eight, front {front}"
+                );
+                assert_eq!(a.alpha.to_bits(), b.alpha.to_bits(), "{name}, Gouraud: alpha of vertex {k}");
             }
         }
     }
@@ -152,7 +158,7 @@ fn textured_pixels<R: ReflectionModel>(name: &str, ctx: ShadeContext<R>, cam: &C
     for _ in 0..64 {
         let corners: [TexturedVertex; 3] = std::array::from_fn(|_| {
             let uv = rng.vec3(3.0).truncate();
-            shader.vertex_uv(rng.vec3(1.5), rng.normal(), uv)
+            shader.vertex_uv(rng.vec3(1.5), rng.normal(), &VertexInput::from_uv(uv))
         });
         let face = shader.face([&corners[0], &corners[1], &corners[2]], true);
         let b: [[f32; 3]; LANES] = std::array::from_fn(|_| {
@@ -237,6 +243,8 @@ fn check_model<R: ReflectionModel>(name: &str, model: &R, rng: &mut Random) {
             mirroring: false,
             shadows,
             maps: None,
+            vertex_colors: false,
+            tangents: false,
         };
         let name = &format!("{name}{}", if shadows.is_some() { ", shadowed" } else { "" });
         flat_faces(name, ctx(), rng);
@@ -252,7 +260,8 @@ fn check_model<R: ReflectionModel>(name: &str, model: &R, rng: &mut Random) {
             }
         });
         let checker = Texture::new(8, 8, texels.collect(), Sampler::default()).expect("a texture");
-        let maps = Maps { base_color: Some(Arc::new(checker)), metal: Rgb::new(0.2, 0.1, 0.05) };
+        let maps =
+            Maps { base_color: Some(Arc::new(checker)), metal: Rgb::new(0.2, 0.1, 0.05), ..Maps::default() };
         let textured = || ShadeContext { maps: Some(&maps), ..ctx() };
         let name = &format!("{name}, textured");
         flat_faces(name, textured(), rng);
@@ -267,7 +276,81 @@ fn check_model<R: ReflectionModel>(name: &str, model: &R, rng: &mut Random) {
             Vec2::new(8.0, 8.0),
         );
         phong_image(name, &shader, &sphere, &cam);
+        // Every map, vertex colours and tangents, and an alpha mask.
+        let maps = every_map();
+        let mapped = || ShadeContext { maps: Some(&maps), vertex_colors: true, tangents: true, ..ctx() };
+        let name = &format!("{name}, every map");
+        flat_faces(name, mapped(), rng);
+        gouraud_vertices(name, mapped(), rng);
+        let shader = PhongMapped {
+            textured: PhongTextured::new(
+                mapped(),
+                cam.clip_from_world(w as f32 / h as f32),
+                w,
+                h,
+                Vec2::new(8.0, 8.0),
+            ),
+        };
+        phong_image(name, &shader, &coloured(&sphere), &cam);
     }
+}
+
+/// Texture coordinates, a colour and a tangent, at random.
+fn random_input(rng: &mut Random) -> VertexInput {
+    let c = rng.vec3(1.0);
+    VertexInput {
+        uv: rng.vec3(2.0).truncate(),
+        color: (c * 0.5 + Vec3::splat(0.5)).extend(rng.unit()),
+        tangent: rng.normal().extend(if rng.unit() < 0.5 { -1.0 } else { 1.0 }),
+    }
+}
+
+/// A value in [0, 1] varying with texel `i` and channel `k`.
+fn wave(i: u32, k: u32) -> f32 {
+    ((i * (k + 3) % 11) as f32) / 10.0
+}
+
+/// Maps with every texture (8×8, values varying per texel) and a mask.
+fn every_map() -> Maps {
+    let tex = |f: fn(u32) -> [f32; 4]| {
+        Some(Arc::new(Texture::new(8, 8, (0..64).map(f).collect(), Sampler::default()).expect("a texture")))
+    };
+    Maps {
+        base_color: tex(|i| [wave(i, 0), wave(i, 1), wave(i, 2), wave(i, 5)]),
+        metal: Rgb::new(0.2, 0.1, 0.05),
+        metallic_roughness: Some(MetallicRoughness {
+            texture: tex(|i| [0.0, ((i * 7 % 11) as f32) / 10.0, ((i * 5 % 11) as f32) / 10.0, 1.0])
+                .expect("a texture"),
+            base: Rgb::new(0.9, 0.8, 0.7),
+            metallic: 0.8,
+            roughness: 0.9,
+        }),
+        specular: None,
+        normal: Some(NormalMap {
+            texture: tex(|i| [((i * 3 % 11) as f32) / 10.0, ((i * 7 % 11) as f32) / 10.0, 0.9, 1.0])
+                .expect("a texture"),
+            scale: 0.8,
+        }),
+        emissive: tex(|i| [((i % 3) as f32) * 0.2, 0.1, 0.0, 1.0]),
+        occlusion: Some(Occlusion {
+            texture: tex(|i| [((i * 9 % 11) as f32) / 10.0, 0.0, 0.0, 1.0]).expect("a texture"),
+            strength: 0.7,
+        }),
+        mask: Some(Mask { cutoff: 0.3, alpha: 0.9 }),
+    }
+}
+
+/// `object` with vertex colours and tangents made up from its positions.
+fn coloured(object: &Object) -> Object {
+    let mut o = object.clone();
+    let mesh = Arc::make_mut(&mut o.mesh);
+    let p = mesh.positions.clone();
+    mesh.colors =
+        Some(p.iter().map(|p| p.abs().min(Vec3::ONE).extend(0.5 + 0.5 * p.x.abs().min(1.0))).collect());
+    let tangent =
+        |p: &Vec3| Vec3::new(-p.z, 0.1, p.x).normalize_or(Vec3::X).extend(if p.y < 0.0 { -1.0 } else { 1.0 });
+    mesh.tangents = Some(p.iter().map(tangent).collect());
+    o
 }
 
 /// Every light of [`lights`] casting a shadow (hard and soft in turn), and their maps of the
