@@ -17,7 +17,7 @@ use criterion::{criterion_group, criterion_main, BatchSize, Criterion, Throughpu
 use illume_lighting::{Directional, Light, PhongIllumination, Point, Reflection, Rgb, Specular, Terms};
 use illume_raster::pipeline::{Chunk, DrawParams, Stages, CHUNK};
 use illume_raster::shading::{
-    Flat, Gouraud, LaneShader, PhongShading, PositionNormal, ShadeContext, Shader, ATTRIBUTES,
+    Flat, Gouraud, GouraudColor, LaneShader, PhongShading, PositionNormal, ShadeContext, Shader, ATTRIBUTES,
 };
 use illume_raster::simd::F32x8;
 use illume_raster::{render_into, render_samples, Canvas, Framebuffer, Image, RenderSettings};
@@ -209,8 +209,10 @@ fn fragments(c: &mut Criterion) {
             })
         })
         .collect();
-    let colors: Vec<[Rgb; 3]> =
-        corners.iter().map(|c| c.map(|v| ctx.shade::<f32>(v.position, v.normal))).collect();
+    let colors: Vec<[GouraudColor; 3]> = corners
+        .iter()
+        .map(|c| c.map(|v| GouraudColor { color: ctx.shade::<f32>(v.position, v.normal), alpha: 1.0 }))
+        .collect();
     // Barycentric coordinates on a regular grid inside the triangle.
     let weights: Vec<[f32; 3]> = (0..64)
         .map(|k| {

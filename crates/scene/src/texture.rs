@@ -14,6 +14,11 @@ pub const MAX_TEXTURE_SIZE: u32 = 8192;
 /// The most memory the decoder may allocate for one image.
 pub const MAX_TEXTURE_BYTES: u64 = 512 << 20;
 
+/// The linear value of the sRGB-encoded byte `b` (the decoder's table).
+pub fn srgb_byte(b: u8) -> f32 {
+    srgb_to_linear_table()[b as usize]
+}
+
 /// How a texture's channels are encoded.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Encoding {

@@ -460,11 +460,59 @@ fn transform(t: &S<TransformDef>, key: &str, cx: &Ctx) -> Result<Transform, Inpu
 /// The object's material colours, then its reflection model with the model's parameters
 /// and the material values, as [`Overrides`] named by this file's keys. Keys of other
 /// models are refused.
+/// A material's texture files (docs/scene-format.md), each read relative to the scene
+/// file's folder and confined to it ([`crate::confine`]), trilinear and repeating.
+fn maps(m: &MaterialDef, obj: &mut Object, k: &dyn Fn(&str) -> String, cx: &Ctx) -> Result<(), InputError> {
+    use crate::texture::Encoding;
+    use illume_lighting::texture::{NormalMap, Occlusion, Sampler};
+    use std::sync::Arc;
+    let read = |v: &Option<S<String>>, name: &str, encoding: Encoding| -> Result<_, InputError> {
+        let Some(v) = v else { return Ok(None) };
+        let (_, bytes) = crate::confine::read_referenced(crate::confine::folder_of(cx.path), v.get_ref())
+            .map_err(|msg| cx.err(v.span(), &k(name), msg))?;
+        let t = crate::texture::decode(&bytes, encoding, Sampler::default())
+            .map_err(|msg| cx.err(v.span(), &k(name), format!("'{}' {msg}", v.get_ref())))?;
+        Ok(Some(Arc::new(t)))
+    };
+    let unit = |v: &Option<S<f32>>, name: &str, lo: f32, hi: f32, default: f32| match v {
+        Some(x) if !(lo..=hi).contains(x.get_ref()) => {
+            Err(cx.err(x.span(), &k(name), format!("must be in [{lo}, {hi}], not {}", x.get_ref())))
+        }
+        Some(x) => Ok(*x.get_ref()),
+        None => Ok(default),
+    };
+    if let Some(t) = read(&m.diffuse_map, "diffuse_map", Encoding::Srgb)? {
+        obj.maps.base_color = Some(t);
+    }
+    if let Some(t) = read(&m.specular_map, "specular_map", Encoding::Srgb)? {
+        obj.maps.specular = Some(t);
+    }
+    let scale = unit(&m.normal_scale, "normal_scale", -100.0, 100.0, 1.0)?;
+    if let Some(texture) = read(&m.normal_map, "normal_map", Encoding::Linear)? {
+        obj.maps.normal = Some(NormalMap { texture, scale });
+        if obj.mesh.tangents.is_none() {
+            crate::tangents::generate(Arc::make_mut(&mut obj.mesh));
+        }
+    }
+    if let Some(t) = read(&m.emissive_map, "emissive_map", Encoding::Srgb)? {
+        obj.maps.emissive = Some(t);
+    }
+    let strength = unit(&m.occlusion_strength, "occlusion_strength", 0.0, 1.0, 1.0)?;
+    if let Some(texture) = read(&m.occlusion_map, "occlusion_map", Encoding::Linear)? {
+        obj.maps.occlusion = Some(Occlusion { texture, strength });
+    }
+    Ok(())
+}
+
 fn material(m: &S<MaterialDef>, obj: &mut Object, key: &str, cx: &Ctx) -> Result<(), InputError> {
     let span_all = m.span();
     let m = m.get_ref();
     let k = |name: &str| format!("{key}.{name}");
+    maps(m, obj, &k, cx)?;
     let material = &mut obj.material;
+    if let Some(c) = &m.emission {
+        material.emission = cx.color(c, &k("emission"))?;
+    }
     if let Some(c) = &m.color {
         let c = cx.color(c, &k("color"))?;
         material.ambient = c;

@@ -134,6 +134,42 @@ mod tests {
         }
     }
 
+    #[test]
+    fn material_maps_are_read_beside_the_file_and_a_missing_one_names_its_key() {
+        let dir = std::env::temp_dir().join(format!("illume-scene-maps-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&dir);
+        std::fs::create_dir_all(&dir).unwrap();
+        image::RgbImage::from_pixel(2, 2, image::Rgb([255, 128, 0])).save(dir.join("c.png")).unwrap();
+        image::RgbImage::from_pixel(1, 1, image::Rgb([128, 128, 255])).save(dir.join("n.png")).unwrap();
+        let file = dir.join("s.toml");
+        let text = "[[object]]\nmesh = \"plane\"\nmaterial = { diffuse_map = \"c.png\", normal_map = \"n.png\", \
+                    normal_scale = 0.5, emission = [0.1, 0.2, 0.3], occlusion_map = \"c.png\", occlusion_strength = 0.25 }\n";
+        std::fs::write(&file, text).unwrap();
+        let scene = load_scene(&file).unwrap();
+        let o = &scene.objects[0];
+        let c = o.maps.base_color.as_ref().expect("diffuse_map");
+        assert_eq!(c.size(), (2, 2));
+        // sRGB decoded: 255 → 1, 0 → 0.
+        assert_eq!(c.sample(0.5, 0.5, 0.0), Rgb::new(1.0, crate::texture::srgb_byte(128), 0.0));
+        assert_eq!(o.maps.normal.as_ref().map(|n| n.scale), Some(0.5));
+        assert!(o.mesh.tangents.is_some(), "MikkTSpace tangents for the normal map");
+        assert_eq!(o.maps.occlusion.as_ref().map(|n| n.strength), Some(0.25));
+        assert_eq!(o.material.emission, Rgb::new(0.1, 0.2, 0.3));
+        // A missing file: an error on its line naming the key.
+        std::fs::write(&file, "[[object]]\nmesh = \"plane\"\nmaterial = { specular_map = \"gone.png\" }\n")
+            .unwrap();
+        let e = load_scene(&file).unwrap_err();
+        assert_eq!(line(&e), Some(3), "{e}");
+        assert!(e.message.contains("object[0].material.specular_map"), "{e}");
+        // Outside the folder: refused as every path a scene file names.
+        std::fs::write(&file, "[[object]]\nmesh = \"plane\"\nmaterial = { normal_map = \"../n.png\" }\n")
+            .unwrap();
+        assert!(load_scene(&file).is_err());
+        std::fs::write(&file, "[[object]]\nmesh = \"plane\"\nmaterial = { occlusion_strength = 2 }\n")
+            .unwrap();
+        assert!(load_scene(&file).unwrap_err().message.contains("occlusion_strength"));
+    }
+
     const FULL: &str = r#"
 ambient = [0.1, 0.2, 0.3]
 

@@ -255,6 +255,22 @@ pub struct MaterialDef {
     pub fresnel: Option<S<bool>>,
     /// Refract: dispersion δ.
     pub dispersion: Option<S<f32>>,
+    /// Emission, added after lighting.
+    pub emission: Option<S<ColorDef>>,
+    /// A diffuse (base-colour) texture, sRGB: multiplies M_a and M_d.
+    pub diffuse_map: Option<S<String>>,
+    /// A specular texture, sRGB: multiplies M_s.
+    pub specular_map: Option<S<String>>,
+    /// A tangent-space normal map, linear.
+    pub normal_map: Option<S<String>>,
+    /// The normal map's x and y scale (default 1).
+    pub normal_scale: Option<S<f32>>,
+    /// An emission texture, sRGB: multiplies the emission.
+    pub emissive_map: Option<S<String>>,
+    /// An ambient-occlusion texture (R), linear.
+    pub occlusion_map: Option<S<String>>,
+    /// The occlusion's strength in [0, 1] (default 1).
+    pub occlusion_strength: Option<S<f32>>,
 }
 
 /// A colour: `[r, g, b]` or one number for a grey.
