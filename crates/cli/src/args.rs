@@ -190,7 +190,7 @@ pub struct RenderArgs {
     pub tonemap_exr: bool,
     /// Also write per-term images beside the output, one per name, comma-separated:
     /// render.png gets render.ambient.png, render.diffuse.png, ... Terms are written like
-    /// the image; normal, depth and n_dot_l as linear data.
+    /// the image; normal, depth, n_dot_l, shadow and shading_normal as linear data.
     #[arg(long, value_parser = Choices::<Aov>::new(), value_delimiter = ',', value_name = "AOVS")]
     pub aov: Vec<Aov>,
     /// No progress bar.

@@ -27,7 +27,12 @@
 //!   in the folder; PNG; sRGB decoded) with its sampler's wrap modes and filters, on its
 //!   `texCoord` set through its `KHR_texture_transform` (offset, rotation, scale; applied to
 //!   the mesh's texture coordinates at load); it multiplies the base colour `C` wherever the mapping uses it
-//!   ([`Maps`]: `M_a·t`, `M_d·t`, `M_s + C·m·(t − 1)`). A texture that cannot be used (another
+//!   ([`Maps`]: `M_a·t`, `M_d·t`, `M_s + C·m·(t − 1)`). Also `metallicRoughnessTexture`
+//!   (B·m, G·r mapped at every point), `normalTexture` (tangent space, its `scale`; tangents
+//!   from `TANGENT` or MikkTSpace at load), `emissiveTexture` times `emissiveFactor` and
+//!   `KHR_materials_emissive_strength`, `occlusionTexture` (R, its `strength`: the ambient
+//!   term only) and `alphaMode: MASK` with `alphaCutoff`; all sample the base colour's
+//!   coordinates; data textures are read linear, colour ones sRGB decoded. A texture that cannot be used (another
 //!   format, a broken image) is left out and named in one warning
 //!   line on stderr for the file; the object is drawn with the factors alone.
 //! - **Lights** (`KHR_lights_punctual`), at the node's world position, pointing along its
