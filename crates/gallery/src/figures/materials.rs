@@ -4,17 +4,18 @@
 //! ```text
 //! texture   M_a = M_a·t,  M_d = M_d·t  (t: the base-colour texel at the point, linear RGB,
 //!           sampled where the shading model evaluates the reflection model)
+//! normal    n = normalize(T·x + B·y + N·z),  (x, y, z) = 2·rgb − 1 from the normal map
 //! glTF      M_a = C,  M_d = C·(1 − m),  M_s = 0.04·(1 − m) + C·m,  p = 2/α² − 2 (α = r²),
 //!           highlight normalised by (p + 8)/8, glossy environment level from p
 //! ```
 //!
-//! The texture is procedural (tiles with grout lines), made here in linear light, so the
-//! figure needs no file.
+//! The textures are procedural (tiles with grout lines, and the tiles' bevels as a normal
+//! map), made here in linear light, so the figure needs no file.
 
 use super::{camera, panel, settings};
 use crate::{FigureSpec, Options, Panel};
 use glam::Vec3;
-use illume_lighting::texture::{Maps, Sampler, Texture};
+use illume_lighting::texture::{Maps, NormalMap, Sampler, Texture};
 use illume_lighting::{Directional, Gooch, PhongIllumination, Reflection, Rgb, Specular, Toon};
 use illume_scene::builtin;
 use illume_scene::gltf::metallic_roughness;
@@ -26,8 +27,9 @@ pub const TEXTURED: FigureSpec = FigureSpec {
     id: "textured-models",
     title: "A texture is a material input",
     caption: "A texture changes what M is from point to point: here a base-colour texture (tiles and \
-              grout, sampled per pixel with trilinear mipmaps) multiplies M_a and M_d of a torus, and \
-              every reflection model takes the textured M as it takes a uniform one: Phong and \
+              grout, sampled per pixel with trilinear mipmaps) multiplies M_a and M_d of a torus, a \
+              normal map tilts n at the tiles' bevelled edges (tangents by MikkTSpace), and every \
+              reflection model takes the textured M as it takes a uniform one: Phong and \
               Blinn-Phong illumination, Gooch (the texture tints k_cool and k_warm through M_d), toon \
               bands and cel outlines.",
     columns: 5,
@@ -82,8 +84,47 @@ pub fn tiles(size: usize) -> Texture {
     Texture::new(size, size, texels, Sampler::default()).expect("a valid texture")
 }
 
-/// A torus with the tiles texture (repeated twice around it), lit by `reflection`, under one
-/// key light, slightly from above.
+/// Texels per side of the figure's textures.
+const TEXELS: usize = 256;
+
+/// The tiles' height: 1 on a tile's face, falling linearly to 0 over `bevel` texels
+/// towards its edge, 0 in the grout (`tile` texels per tile, `line` of grout).
+fn tile_height(x: usize, y: usize, tile: usize, line: usize) -> f32 {
+    let bevel = (tile / 6).max(1) as f32;
+    let (fx, fy) = ((x % tile) as f32, (y % tile) as f32);
+    let inner = (tile - 1) as f32;
+    let l = line as f32;
+    // Distance into the tile from its nearest edge (the grout is below l).
+    let d = (fx - l).min(fy - l).min(inner - fx).min(inner - fy);
+    (d / bevel).clamp(0.0, 1.0)
+}
+
+/// The normal map of [`tiles`]' bevels (linear RGB, `n_t = 2·rgb − 1`): from the height's
+/// central differences, `n_t ∝ (−∂h/∂u, −∂h/∂v, 1)` with a bevel as steep as 45° (u along
+/// the columns, v up the rows: row 0 is the top of the image).
+pub fn tile_bevels(size: usize) -> Texture {
+    let tile = (size / 8).max(1);
+    let line = (tile / 12).max(1);
+    let bevel = (tile / 6).max(1) as f32;
+    let h = |x: isize, y: isize| {
+        let wrap = |c: isize| c.rem_euclid(size as isize) as usize;
+        tile_height(wrap(x), wrap(y), tile, line)
+    };
+    let texels = (0..size * size)
+        .map(|i| {
+            let (x, y) = ((i % size) as isize, (i / size) as isize);
+            // Per texel; one bevel rises by 1 over `bevel` texels, a slope of 1 (45°) here.
+            let du = (h(x + 1, y) - h(x - 1, y)) * 0.5 * bevel;
+            let dv = -(h(x, y + 1) - h(x, y - 1)) * 0.5 * bevel;
+            let n = Vec3::new(-du, -dv, 1.0).normalize();
+            [n.x * 0.5 + 0.5, n.y * 0.5 + 0.5, n.z * 0.5 + 0.5, 1.0]
+        })
+        .collect();
+    Texture::new(size, size, texels, Sampler::default()).expect("a valid texture")
+}
+
+/// A torus with the tiles texture and their bevels as a normal map (repeated twice around
+/// it), lit by `reflection`, under one key light, slightly from above.
 pub fn textured_torus(reflection: Reflection) -> Scene {
     let mut mesh = builtin::torus(96, 48);
     if let Some(uvs) = &mut mesh.uvs {
@@ -91,6 +132,7 @@ pub fn textured_torus(reflection: Reflection) -> Scene {
             uv.x *= 2.0;
         }
     }
+    illume_scene::tangents::generate(&mut mesh);
     let tilt = Transform::new(glam::Mat4::from_rotation_x(0.9)).expect("a rotation is invertible");
     let mut torus = Object::new("torus", mesh, tilt);
     torus.material = illume_lighting::Material {
@@ -100,7 +142,12 @@ pub fn textured_torus(reflection: Reflection) -> Scene {
         shininess: 40.0,
         ..illume_lighting::Material::default()
     };
-    torus.maps = Maps { base_color: Some(Arc::new(tiles(256))), metal: Rgb::BLACK };
+    torus.maps = Maps {
+        base_color: Some(Arc::new(tiles(TEXELS))),
+        metal: Rgb::BLACK,
+        normal: Some(NormalMap { texture: Arc::new(tile_bevels(TEXELS)), scale: 1.0 }),
+        ..Maps::default()
+    };
     torus.reflection = reflection;
     Scene {
         objects: vec![torus],

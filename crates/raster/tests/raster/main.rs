@@ -9,6 +9,7 @@ mod determinism;
 mod environment;
 mod gltf_files;
 mod golden;
+mod maps;
 mod materials;
 mod npr;
 mod robustness;
