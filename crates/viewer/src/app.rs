@@ -13,6 +13,7 @@ use crate::worker::{Job, Quality, Rendered, Worker};
 use crate::ViewError;
 use eframe::egui;
 use illume_lighting::{Display, Reflection, Specular, Terms, ToneMap};
+use illume_raster::aov::{Aov, AOVS};
 use illume_raster::output::{self, Encoding, Format};
 use illume_raster::{Image, RenderSettings};
 use illume_scene::names;
@@ -123,6 +124,8 @@ struct Viewer {
     overrides: Overrides,
     /// Exposure and tone curve, applied to every render before it is shown or saved.
     display: Display,
+    /// What the image area shows: the image (`None`) or one AOV of it, as `--aov` writes it.
+    aov: Option<Aov>,
     lights: Vec<LightControl>,
     orbit: Option<Orbit>,
     settings: RenderSettings,
@@ -178,6 +181,7 @@ impl Viewer {
             base: Arc::new(options.scene),
             overrides: Overrides::default(),
             display: options.display,
+            aov: None,
             lights,
             orbit: None,
             wanted_size: Some([options.settings.width, options.settings.height]),
@@ -359,14 +363,22 @@ impl Viewer {
             }
         };
         let scene = Arc::new(self.scene());
-        self.worker.submit(Job { id: self.generation, scene, settings, quality, display: self.display });
+        self.worker.submit(Job {
+            id: self.generation,
+            scene,
+            settings,
+            quality,
+            display: self.display,
+            aov: self.aov,
+        });
         self.submitted = Some((self.generation, quality));
         if quality == Quality::Preview {
             self.ctx.request_repaint_after(SETTLE);
         }
     }
 
-    /// Saves the current full image (the render `illume render` makes with these settings).
+    /// Saves the current full image (the render `illume render` makes with these settings,
+    /// or the AOV shown, as `--aov` writes it).
     fn save(&mut self, path: PathBuf) {
         let Some((_, image)) = self.full.as_ref().filter(|(id, _)| *id == self.generation) else {
             self.screenshot_wanted = Some(path);
@@ -374,6 +386,8 @@ impl Viewer {
         };
         let image = Arc::clone(image);
         let (format, encoding) = output_of(&self.base);
+        // Data AOVs (normals, depth, n·l, V) are written linear, as `--aov` writes them.
+        let encoding = if self.aov.is_some_and(Aov::is_data) { Encoding::Linear } else { encoding };
         let tx = self.saves.0.clone();
         let wake = self.ctx.clone();
         self.saves_pending += 1;
@@ -827,6 +841,23 @@ impl Viewer {
             if samples != self.settings.samples || cull != self.settings.cull_back_faces {
                 self.settings.samples = samples;
                 self.settings.cull_back_faces = cull;
+                self.changed();
+            }
+
+            ui.separator();
+            ui.label("Show: the image or one of its AOVs (as --aov writes them)");
+            let mut aov = self.aov;
+            egui::ComboBox::from_id_salt("aov").selected_text(aov.map_or("image", |a| a.name())).show_ui(
+                ui,
+                |ui| {
+                    ui.selectable_value(&mut aov, None, "image");
+                    for c in AOVS {
+                        ui.selectable_value(&mut aov, Some(c.value), c.name).on_hover_text(c.doc);
+                    }
+                },
+            );
+            if aov != self.aov {
+                self.aov = aov;
                 self.changed();
             }
 

@@ -34,6 +34,10 @@ pub struct Job {
     pub quality: Quality,
     /// The display step (exposure, tone curve) applied to the image before it is shown.
     pub display: illume_lighting::Display,
+    /// One AOV to render instead of the image (`None`: the image). Colour terms get the
+    /// display step as the image does; data AOVs are shown as their linear values, as
+    /// `illume render --aov` writes them.
+    pub aov: Option<illume_raster::aov::Aov>,
 }
 
 /// A finished render.
@@ -134,10 +138,18 @@ fn worker_loop(
             }
         };
         let start = Instant::now();
-        let mut render = || {
-            illume_raster::render_samples_into(&job.scene, &job.settings, &mut canvas, None)
-                .map(|()| canvas.framebuffer().resolve(job.settings.grid()))
+        let mut render = || match job.aov {
+            None => illume_raster::render_samples_into(&job.scene, &job.settings, &mut canvas, None)
+                .map(|()| canvas.framebuffer().resolve(job.settings.grid())),
+            Some(aov) => illume_raster::aov::render_aov_cached(
+                &job.scene,
+                &job.settings,
+                aov,
+                canvas.shadow_cache_mut(),
+                None,
+            ),
         };
+        let data = job.aov.is_some_and(|a| a.is_data());
         let image = match pool {
             Some(p) => p.install(render),
             None => render(),
@@ -146,12 +158,13 @@ fn worker_loop(
         // As `illume render` does before encoding a PNG: mapped unless it is the clamp the
         // encoder applies anyway.
         let image = image.map(|mut img| {
-            if !job.display.is_lecture() {
+            if !job.display.is_lecture() && !data {
                 job.display.map_all(&mut img.pixels);
             }
             img
         });
         let rgba = match &image {
+            Ok(img) if data => to_rgba8_linear(img),
             Ok(img) => to_rgba8(img),
             Err(_) => Vec::new(),
         };
@@ -172,7 +185,16 @@ fn worker_loop(
 
 /// The image as 8-bit sRGB RGBA, the same quantization `illume render` writes to PNG.
 pub fn to_rgba8(image: &Image) -> Vec<u8> {
-    let rgb = output::to_rgb8(image, Encoding::Srgb);
+    rgba8(image, Encoding::Srgb)
+}
+
+/// The values as 8-bit RGBA without the sRGB curve: how a data AOV is written and shown.
+pub fn to_rgba8_linear(image: &Image) -> Vec<u8> {
+    rgba8(image, Encoding::Linear)
+}
+
+fn rgba8(image: &Image, encoding: Encoding) -> Vec<u8> {
+    let rgb = output::to_rgb8(image, encoding);
     let mut rgba = Vec::with_capacity(rgb.len() / 3 * 4);
     for px in rgb.chunks_exact(3) {
         rgba.extend_from_slice(&[px[0], px[1], px[2], 255]);
@@ -201,7 +223,14 @@ mod tests {
         let settings = RenderSettings { width: 24, height: 16, samples: 1, ..RenderSettings::default() };
         let w = Worker::start(Some(1), || {}).unwrap();
         let display = illume_lighting::Display::new(1.5, illume_lighting::ToneMap::Aces);
-        w.submit(Job { id: 1, scene: Arc::clone(&scene), settings, quality: Quality::Full, display });
+        w.submit(Job {
+            id: 1,
+            scene: Arc::clone(&scene),
+            settings,
+            quality: Quality::Full,
+            display,
+            aov: None,
+        });
         let got = wait_for(&w, 1);
         let mut direct = illume_raster::render(&scene, &settings).unwrap();
         display.map_all(&mut direct.pixels);
@@ -210,12 +239,48 @@ mod tests {
     }
 
     #[test]
+    fn an_aov_job_shows_what_render_aov_gives_data_linear_and_colours_displayed() {
+        use illume_raster::aov::{render_aov, Aov};
+        let scene = Arc::new(Scene::showcase());
+        let settings = RenderSettings { width: 24, height: 16, samples: 1, ..RenderSettings::default() };
+        let w = Worker::start(Some(1), || {}).unwrap();
+        let display = illume_lighting::Display::new(1.0, illume_lighting::ToneMap::Reinhard);
+        for (id, aov) in [(1, Aov::Normal), (2, Aov::Diffuse)] {
+            w.submit(Job {
+                id,
+                scene: Arc::clone(&scene),
+                settings,
+                quality: Quality::Full,
+                display,
+                aov: Some(aov),
+            });
+            let got = wait_for(&w, 1);
+            let mut direct = render_aov(&scene, &settings, aov, None).unwrap();
+            if aov.is_data() {
+                // Normals are shown as their values: no exposure, no tone curve, no sRGB.
+                assert_eq!(got[0].rgba, to_rgba8_linear(&direct));
+            } else {
+                display.map_all(&mut direct.pixels);
+                assert_eq!(got[0].rgba, to_rgba8(&direct));
+            }
+            assert_eq!(**got[0].image.as_ref().unwrap(), direct, "{aov:?}");
+        }
+    }
+
+    #[test]
     fn renders_off_thread_the_same_image_as_render() {
         let scene = Arc::new(Scene::showcase());
         let settings = RenderSettings { width: 48, height: 32, samples: 4, ..RenderSettings::default() };
         let w = Worker::start(Some(2), || {}).unwrap();
         let display = illume_lighting::Display::LECTURE;
-        w.submit(Job { id: 7, scene: Arc::clone(&scene), settings, quality: Quality::Full, display });
+        w.submit(Job {
+            id: 7,
+            scene: Arc::clone(&scene),
+            settings,
+            quality: Quality::Full,
+            display,
+            aov: None,
+        });
         let got = wait_for(&w, 1);
         assert_eq!(got.len(), 1);
         let direct = illume_raster::render(&scene, &settings).unwrap();
@@ -237,7 +302,14 @@ mod tests {
         for id in 1..=20 {
             let s = if id == 20 { bad } else { settings };
             let display = illume_lighting::Display::LECTURE;
-            w.submit(Job { id, scene: Arc::clone(&scene), settings: s, quality: Quality::Preview, display });
+            w.submit(Job {
+                id,
+                scene: Arc::clone(&scene),
+                settings: s,
+                quality: Quality::Preview,
+                display,
+                aov: None,
+            });
         }
         let mut got = wait_for(&w, 1);
         let deadline = Instant::now() + Duration::from_secs(60);
