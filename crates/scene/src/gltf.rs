@@ -840,6 +840,35 @@ fn read_texture(
 /// coordinates (its `texCoord` set and transform).
 fn maps(m: &::gltf::Material, textures: &mut Textures) -> Maps {
     let pbr = m.pbr_metallic_roughness();
+    // Textures whose own coordinates (set or transform) differ from the base colour's are
+    // sampled at the base colour's: said once, in the file's one texture warning.
+    let base_uv = pbr.base_color_texture().map_or(UvKey::PLAIN, |i| UvKey::of(&i));
+    let mut own = |which: &str, key: UvKey| {
+        if key != base_uv {
+            let problem = format!(
+                "material {}'s {which} texture's own coordinates (TEXCOORD_{}{}; it is sampled at the \
+                 base colour's)",
+                m.index().map_or("default".to_string(), |i| i.to_string()),
+                key.set,
+                if key.transform == UvKey::PLAIN.transform { "" } else { " and a texture transform" },
+            );
+            if !textures.problems.contains(&problem) {
+                textures.problems.push(problem);
+            }
+        }
+    };
+    if let Some(i) = pbr.metallic_roughness_texture() {
+        own("metallic-roughness", UvKey::of(&i));
+    }
+    if let Some(i) = m.emissive_texture() {
+        own("emissive", UvKey::of(&i));
+    }
+    if let Some(n) = m.normal_texture() {
+        own("normal", UvKey { set: n.tex_coord(), ..UvKey::PLAIN });
+    }
+    if let Some(o) = m.occlusion_texture() {
+        own("occlusion", UvKey { set: o.tex_coord(), ..UvKey::PLAIN });
+    }
     let [r, g, b, a] = pbr.base_color_factor().map(|x| if x.is_finite() { x.clamp(0.0, 1.0) } else { 1.0 });
     let metallic = finite_or(pbr.metallic_factor(), 1.0).clamp(0.0, 1.0);
     let roughness = finite_or(pbr.roughness_factor(), 1.0).clamp(0.0, 1.0);
@@ -864,6 +893,33 @@ fn maps(m: &::gltf::Material, textures: &mut Textures) -> Maps {
             Some(Occlusion { texture, strength: finite_or(o.strength(), 1.0).clamp(0.0, 1.0) })
         }),
         mask,
+    }
+}
+
+/// A texture's coordinates: its `texCoord` set and `KHR_texture_transform` (offset,
+/// rotation, scale), as [`base_uv`] reads them.
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct UvKey {
+    set: u32,
+    transform: [f32; 5],
+}
+
+impl UvKey {
+    /// TEXCOORD_0 untransformed: the coordinates without a base-colour texture.
+    const PLAIN: UvKey = UvKey { set: 0, transform: [0.0, 0.0, 0.0, 1.0, 1.0] };
+
+    fn of(info: &::gltf::texture::Info) -> UvKey {
+        match info.texture_transform() {
+            Some(t) => {
+                let [ox, oy] = t.offset().map(|x| finite_or(x, 0.0));
+                let [sx, sy] = t.scale().map(|x| finite_or(x, 1.0));
+                UvKey {
+                    set: t.tex_coord().unwrap_or(info.tex_coord()),
+                    transform: [ox, oy, finite_or(t.rotation(), 0.0), sx, sy],
+                }
+            }
+            None => UvKey { set: info.tex_coord(), ..UvKey::PLAIN },
+        }
     }
 }
 

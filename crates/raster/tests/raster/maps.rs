@@ -136,7 +136,8 @@ fn a_metallic_roughness_texture_maps_each_texel_through_the_gltf_mapping() {
         let h = (l + v).normalize();
         let lobe = h.z.max(0.0).powf(p) * (p + 8.0) / 8.0;
         let m_s = Rgb::splat(0.04 * (1.0 - m)) + base * m;
-        let want = base * 0.1 + base * (1.0 - m) * l.z + m_s * lobe * l.z.signum();
+        // The normalised lobe is weighted by n·l = l.z, as the diffuse term is.
+        let want = base * 0.1 + base * (1.0 - m) * l.z + m_s * lobe * l.z;
         let got = img.get(x, y);
         assert!(diff(got, want) < 2e-3, "({x}, {y}) at {q:?}: {got:?} vs {want:?}");
     });
@@ -375,8 +376,21 @@ fn a_gltf_material_s_maps_are_read_and_its_normal_map_gets_mikktspace_tangents()
 }}"#,
         len = bin.len()
     );
-    std::fs::write(dir.join("quad.gltf"), gltf).unwrap();
-    let mut scene = load::scene_of(load::load_file(&dir.join("quad.gltf")).unwrap());
+    std::fs::write(dir.join("quad.gltf"), &gltf).unwrap();
+    let imported = load::load_file(&dir.join("quad.gltf")).unwrap();
+    assert!(imported.warnings.is_empty(), "{:?}", imported.warnings);
+    // An occlusion texture on another set is sampled at the base colour's coordinates, and
+    // the one texture warning says so.
+    let other_set = gltf.replace(r#""strength": 0.5 }"#, r#""strength": 0.5, "texCoord": 1 }"#);
+    std::fs::write(dir.join("other-set.gltf"), other_set).unwrap();
+    let warned = load::load_file(&dir.join("other-set.gltf")).unwrap().warnings;
+    assert_eq!(warned.len(), 1, "{warned:?}");
+    assert!(
+        warned[0].to_string().contains("occlusion texture's own coordinates (TEXCOORD_1"),
+        "{}",
+        warned[0]
+    );
+    let mut scene = load::scene_of(imported);
     let o = &scene.objects[0];
     assert!(o.maps.metallic_roughness.is_some(), "metallicRoughnessTexture");
     assert_eq!(o.maps.normal.as_ref().map(|n| n.scale), Some(1.0));
@@ -389,12 +403,12 @@ fn a_gltf_material_s_maps_are_read_and_its_normal_map_gets_mikktspace_tangents()
         assert!((t.truncate() - Vec3::X).length() < 1e-4 && t.w == 1.0, "{t:?}");
     }
     // The pixels: the map's normal (x, y, z) = 2·rgb − 1 in the frame (x, y, z), C = 1,
-    // m = 0, r = 1 (p = 0: the highlight is 0.04 wherever n·l > 0), S = 1 along −z,
+    // m = 0, r = 1 (p = 0: the normalised highlight is 0.04·n·l), S = 1 along −z,
     // S_ambient = 0.1 with the occlusion 1 + 0.5·(R − 1), plus the emission.
     let f = |b: u8| 2.0 * (b as f32 / 255.0) - 1.0;
     let n = Vec3::new(f(normal[0]), f(normal[1]), f(normal[2])).normalize();
     let ao = 1.0 + 0.5 * (occlusion[0] as f32 / 255.0 - 1.0);
-    let want = Rgb::splat(0.1 * ao + n.z + 0.04) + Rgb::new(0.4, 0.2, 0.0);
+    let want = Rgb::splat(0.1 * ao + n.z + 0.04 * n.z) + Rgb::new(0.4, 0.2, 0.0);
     scene.camera = Some(camera());
     let img = draw(&scene, SIZE, SIZE);
     let hits = each_hit(0.0, 0.95, |x, y, _| {
