@@ -677,24 +677,12 @@ fn tangents_of(v: &[[f32; 4]]) -> Option<Vec<Vec4>> {
 /// transform's, if it gives one); without a texture, TEXCOORD_0 as it is.
 fn base_uv(prim: &::gltf::Primitive) -> (u32, impl Fn([f32; 2]) -> [f32; 2]) {
     let info = prim.material().pbr_metallic_roughness().base_color_texture();
-    let transform = info.as_ref().and_then(|i| i.texture_transform());
-    let set = match (&info, &transform) {
-        (Some(i), Some(t)) => t.tex_coord().unwrap_or(i.tex_coord()),
-        (Some(i), None) => i.tex_coord(),
-        _ => 0,
-    };
-    let (offset, rotation, scale) = match &transform {
-        Some(t) => (
-            t.offset().map(|x| finite_or(x, 0.0)),
-            finite_or(t.rotation(), 0.0),
-            t.scale().map(|x| finite_or(x, 1.0)),
-        ),
-        None => ([0.0; 2], 0.0, [1.0; 2]),
-    };
+    let key = info.as_ref().map_or(UvKey::PLAIN, UvKey::of);
+    let [ox, oy, rotation, sx, sy] = key.transform;
     let (sin, cos) = rotation.sin_cos();
-    (set, move |[u, v]: [f32; 2]| {
-        let (su, sv) = (u * scale[0], v * scale[1]);
-        [cos * su + sin * sv + offset[0], -sin * su + cos * sv + offset[1]]
+    (key.set, move |[u, v]: [f32; 2]| {
+        let (su, sv) = (u * sx, v * sy);
+        [cos * su + sin * sv + ox, -sin * su + cos * sv + oy]
     })
 }
 
@@ -896,8 +884,9 @@ fn maps(m: &::gltf::Material, textures: &mut Textures) -> Maps {
     }
 }
 
-/// A texture's coordinates: its `texCoord` set and `KHR_texture_transform` (offset,
-/// rotation, scale), as [`base_uv`] reads them.
+/// A texture's coordinates: its `texCoord` set (the transform's, if it gives one) and
+/// `KHR_texture_transform` as `[offset x, offset y, rotation, scale x, scale y]`
+/// (non-finite values replaced by the defaults).
 #[derive(Clone, Copy, Debug, PartialEq)]
 struct UvKey {
     set: u32,
