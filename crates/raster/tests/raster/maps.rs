@@ -313,32 +313,7 @@ fn a_gltf_material_s_maps_are_read_and_its_normal_map_gets_mikktspace_tangents()
     one("normal.png", normal);
     one("mr.png", [0, 255, 0]);
     one("ao.png", occlusion);
-    let mut bin = Vec::new();
-    // glTF texture coordinates: v down, (0, 0) at the top-left corner (−1, 1).
-    let corners = [
-        ([-1.0f32, -1.0], [0.0f32, 1.0]),
-        ([1.0, -1.0], [1.0, 1.0]),
-        ([1.0, 1.0], [1.0, 0.0]),
-        ([-1.0, 1.0], [0.0, 0.0]),
-    ];
-    for (p, _) in corners {
-        for c in [p[0], p[1], 0.0] {
-            bin.extend_from_slice(&c.to_le_bytes());
-        }
-    }
-    for _ in corners {
-        for c in [0.0f32, 0.0, 1.0] {
-            bin.extend_from_slice(&c.to_le_bytes());
-        }
-    }
-    for (_, uv) in corners {
-        for c in uv {
-            bin.extend_from_slice(&c.to_le_bytes());
-        }
-    }
-    for i in [0u16, 1, 2, 0, 2, 3] {
-        bin.extend_from_slice(&i.to_le_bytes());
-    }
+    let bin = crate::textures::quad_bin();
     std::fs::write(dir.join("quad.bin"), &bin).unwrap();
     let pi = std::f32::consts::PI;
     let gltf = format!(

@@ -41,18 +41,10 @@ fn texel(x: u32, y: u32, corner: bool) -> [u8; 3] {
     }
 }
 
-/// Writes `quad.gltf`, `quad.bin` and `checker.png` into `dir`: a 2×2 quad in z = 0 facing
-/// +z, glTF texture coordinates (0, 0) at its top-left corner (−1, 1) and (1, 1) at its
-/// bottom-right, white base colour, metallic 0, roughness 1, the `n × n` checker with
-/// `sampler` (JSON), and a directional light of π lux along −z (S = 1).
-fn write_quad(dir: &Path, n: u32, corner: bool, sampler: &str) {
-    write_quad_with(dir, n, corner, sampler, r#"{ "index": 0 }"#);
-}
-
-/// [`write_quad`] with the base colour's texture info `info` (JSON).
-fn write_quad_with(dir: &Path, n: u32, corner: bool, sampler: &str, info: &str) {
-    let img = image::RgbImage::from_fn(n, n, |x, y| image::Rgb(texel(x, y, corner)));
-    img.save(dir.join("checker.png")).unwrap();
+/// The buffer of the test quads: a 2×2 quad in z = 0 facing +z, positions (48 bytes),
+/// normals (48), glTF texture coordinates (32: v down, (0, 0) at the top-left corner
+/// (−1, 1)) and 16-bit indices (12).
+pub fn quad_bin() -> Vec<u8> {
     let mut bin = Vec::new();
     let corners = [
         ([-1.0f32, -1.0], [0.0f32, 1.0]),
@@ -78,6 +70,22 @@ fn write_quad_with(dir: &Path, n: u32, corner: bool, sampler: &str, info: &str) 
     for i in [0u16, 1, 2, 0, 2, 3] {
         bin.extend_from_slice(&i.to_le_bytes());
     }
+    bin
+}
+
+/// Writes `quad.gltf`, `quad.bin` and `checker.png` into `dir`: a 2×2 quad in z = 0 facing
+/// +z, glTF texture coordinates (0, 0) at its top-left corner (−1, 1) and (1, 1) at its
+/// bottom-right, white base colour, metallic 0, roughness 1, the `n × n` checker with
+/// `sampler` (JSON), and a directional light of π lux along −z (S = 1).
+fn write_quad(dir: &Path, n: u32, corner: bool, sampler: &str) {
+    write_quad_with(dir, n, corner, sampler, r#"{ "index": 0 }"#);
+}
+
+/// [`write_quad`] with the base colour's texture info `info` (JSON).
+fn write_quad_with(dir: &Path, n: u32, corner: bool, sampler: &str, info: &str) {
+    let img = image::RgbImage::from_fn(n, n, |x, y| image::Rgb(texel(x, y, corner)));
+    img.save(dir.join("checker.png")).unwrap();
+    let bin = quad_bin();
     std::fs::write(dir.join("quad.bin"), &bin).unwrap();
     let pi = std::f32::consts::PI;
     let gltf = format!(
