@@ -13,7 +13,7 @@
 
 use super::mirror::{Lookup, Reflected};
 use crate::environment::prefilter::{lod_for_glossiness, Prefiltered};
-use crate::{Material, Rgb};
+use crate::Rgb;
 use glam::Vec3;
 
 /// Glossy reflection: the pre-filtered environment around the reflected direction, plus the
@@ -23,8 +23,8 @@ pub type Glossy<'a> = Reflected<&'a Prefiltered>;
 /// The level for the material's glossiness, blended between the two nearest.
 impl Lookup for &Prefiltered {
     #[inline]
-    fn lookup(&self, d: Vec3, material: &Material) -> Rgb {
-        self.sample(d, lod_for_glossiness(material.glossiness))
+    fn lookup(&self, d: Vec3, glossiness: f32) -> Rgb {
+        self.sample(d, lod_for_glossiness(glossiness))
     }
 }
 
@@ -33,7 +33,7 @@ mod tests {
     use super::*;
     use crate::environment::{CubeMap, Environment};
     use crate::reflection::{reflect, Mirror, PhongIllumination, ReflectionModel, Terms};
-    use crate::Surface;
+    use crate::{Material, Surface};
     use glam::Vec3;
 
     #[test]

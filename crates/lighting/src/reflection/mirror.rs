@@ -39,15 +39,17 @@ pub struct Reflected<E> {
 /// The mirror: the environment in the reflected direction, plus the Phong illumination model.
 pub type Mirror<'a> = Reflected<&'a CubeMap>;
 
-/// An environment that answers a direction, for a material: `L(R)`.
+/// An environment that answers a direction, for a surface's glossiness: `L(R)`.
 pub trait Lookup: Send + Sync {
-    /// The environment seen in direction `d` from a surface of `material`.
-    fn lookup(&self, d: Vec3, material: &Material) -> Rgb;
+    /// The environment seen in direction `d` from a surface of glossiness `glossiness`
+    /// ([`Material::glossiness`]; the mirror ignores it). One number, not the material: the
+    /// lane loop extracts only what the lookup reads.
+    fn lookup(&self, d: Vec3, glossiness: f32) -> Rgb;
 }
 
 impl Lookup for &CubeMap {
     #[inline]
-    fn lookup(&self, d: Vec3, _material: &Material) -> Rgb {
+    fn lookup(&self, d: Vec3, _glossiness: f32) -> Rgb {
         self.sample(d)
     }
 }
@@ -62,7 +64,7 @@ impl<E: Lookup> WithEnvironment for Reflected<E> {
     #[inline(always)]
     fn environment_term<L: Lane>(&self, material: &Material<L>, surface: &Surface<L>) -> Rgb<L> {
         let r = reflect(-surface.to_eye, surface.normal);
-        material.specular * Rgb::from_fn(|k| self.env.lookup(r.lane(k), &material.lane(k)))
+        material.specular * Rgb::from_fn(|k| self.env.lookup(r.lane(k), material.glossiness.lane(k)))
     }
 }
 

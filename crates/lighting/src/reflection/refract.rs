@@ -100,23 +100,24 @@ impl Refraction<'_> {
         }
     }
 
-    /// The environment term at one point.
+    /// The environment term at one point, for the material's specular colour M_s and index
+    /// of refraction (only those: the lane loop extracts nothing else).
     #[inline]
-    fn environment_at(&self, material: &Material, surface: &Surface) -> Rgb {
+    fn environment_at(&self, specular: Rgb, ior: f32, surface: &Surface) -> Rgb {
         let v = -surface.to_eye;
         let n = surface.normal;
         let mut reflected = None;
         let d = self.options.dispersion;
         let e = if d == 0.0 {
-            self.through(v, n, 1.0 / material.ior, &mut reflected)
+            self.through(v, n, 1.0 / ior, &mut reflected)
         } else {
-            let eta = |k: f32| 1.0 / (material.ior + d * k).max(1e-3);
+            let eta = |k: f32| 1.0 / (ior + d * k).max(1e-3);
             let r = self.through(v, n, eta(-1.0), &mut reflected).r;
             let g = self.through(v, n, eta(0.0), &mut reflected).g;
             let b = self.through(v, n, eta(1.0), &mut reflected).b;
             Rgb::new(r, g, b)
         };
-        material.specular * e
+        specular * e
     }
 }
 
@@ -129,7 +130,7 @@ impl WithEnvironment for Refraction<'_> {
     /// Point by point: refraction is all lookups (one to four per point) and branches.
     #[inline(always)]
     fn environment_term<L: Lane>(&self, material: &Material<L>, surface: &Surface<L>) -> Rgb<L> {
-        Rgb::from_fn(|k| self.environment_at(&material.lane(k), &surface.lane(k)))
+        Rgb::from_fn(|k| self.environment_at(material.specular.lane(k), material.ior, &surface.lane(k)))
     }
 }
 
