@@ -30,7 +30,8 @@
 //! block starting in the tile can read: a point whose depth is below the smallest is lit
 //! (V = 1) and one beyond the largest is shadowed (V = 0) without reading its block; the
 //! sums are arranged so that a block read in full gives exactly 1 and 0 there too, so the
-//! shortcut changes no value.
+//! shortcut changes no value. Only the lanes it leaves open read their blocks, each on its
+//! own, row by row (for softness 1, a row is one 4-wide load and compare).
 //!
 //! Each map is drawn `⌈softness⌉ + 1` texels (1 for a hard shadow) beyond its edges (the
 //! frustum widened to match), so a kernel near an edge reads drawn depth; for a cube map
@@ -52,6 +53,7 @@ use illume_lane::LANES;
 use illume_lighting::environment::cubemap::Face;
 use illume_lighting::{Incident, Lane, Light, Rgb, Shadow, Surface, Vector, Visibility};
 use illume_scene::{Aabb, InputError, Scene};
+use wide::f32x4;
 
 /// The widest spot cone drawn into one perspective map; wider ones get a cube map.
 pub const MAX_PERSPECTIVE_ANGLE_DEG: f32 = 80.0;
@@ -475,6 +477,13 @@ fn tile_bounds(depth: &[f32], side: usize, faces: usize, reach: usize) -> (usize
     (tiles, out)
 }
 
+/// The major-axis distance of direction `q` as [`cube_coordinates`] picks it, per lane.
+#[inline(always)]
+fn cube_major<L: Lane>(q: L::Vec3) -> L {
+    let (ax, ay, az) = (abs(q.x()), abs(q.y()), abs(q.z()));
+    L::select(L::and(ax.ge(ay), ax.ge(az)), ax, L::select(ay.ge(az), ay, az))
+}
+
 /// The face, `(s, t)` in `[0, 1]²` and major-axis distance of direction `q`, per lane: the
 /// environment cube maps' [`face_coordinates`](illume_lighting::environment::cubemap::face_coordinates), as selects (the face as 0 to 5, in
 /// [`Face::ALL`] order).
@@ -663,6 +672,21 @@ impl ShadowMap {
         }
     }
 
+    /// The depth of [`ShadowMap::locate`] alone, and whether the point is in front of the
+    /// light: the same values, without the texel coordinates (or a cube map's face).
+    #[inline(always)]
+    fn depth<L: Lane>(&self, p: L::Vec3) -> (L, L::Mask) {
+        let along = |basis: &Basis| L::Vec3::uniform(basis.forward).dot(p - L::Vec3::uniform(basis.origin));
+        match self.projection {
+            Projection::Orthographic { basis, .. } => (along(&basis), L::all_set()),
+            Projection::Perspective { basis, .. } => {
+                let z = along(&basis);
+                (z, z.gt(L::splat(0.0)))
+            }
+            Projection::Cube { origin } => (cube_major::<L>(p - L::Vec3::uniform(origin)), L::all_set()),
+        }
+    }
+
     /// The world-space size of one texel at depth `depth`.
     #[inline(always)]
     fn texel_size<L: Lane>(&self, depth: L) -> L {
@@ -685,7 +709,7 @@ impl ShadowMap {
     /// point.
     #[inline(always)]
     pub fn visibility<L: Lane>(&self, p: L::Vec3, n: L::Vec3, l: L::Vec3) -> L {
-        let (_, _, _, d0, reached0) = self.locate::<L>(p);
+        let (d0, reached0) = self.depth::<L>(p);
         let c = n.dot(l);
         let front = c.ge(L::splat(0.0));
         let n_l = L::Vec3::select(front, n, -n);
@@ -727,38 +751,43 @@ impl ShadowMap {
         let (fx, fy) = ((u - i0).clamp(0.0, 1.0), (v - j0).clamp(0.0, 1.0));
         // Surely lit or surely shadowed where the bounds of the tile say so.
         let half = L::splat(1.0 / TILE as f32);
-        let tile = indices(face, (i0 * half).floor(), (j0 * half).floor(), self.tiles);
-        let low = L::from_fn(|k| self.bounds[tile[k]][0]);
-        let high = L::from_fn(|k| self.bounds[tile[k]][1]);
+        let (ti, tj) = ((i0 * half).floor(), (j0 * half).floor());
+        let (low, high) = if self.bounds.len() <= 1 << f32::MANTISSA_DIGITS {
+            // Every tile index is exact in f32: computed in lanes, one conversion per lane.
+            let t = L::splat(self.tiles as f32);
+            let tile = (face * t + tj) * t + ti;
+            let bound = |k: usize| self.bounds[tile.lane(k) as usize];
+            (L::from_fn(|k| bound(k)[0]), L::from_fn(|k| bound(k)[1]))
+        } else {
+            let tile = indices(face, ti, tj, self.tiles);
+            (L::from_fn(|k| self.bounds[tile[k]][0]), L::from_fn(|k| self.bounds[tile[k]][1]))
+        };
         let known = L::select(low.ge(depth), one, L::select(depth.gt(high), zero, L::splat(-1.0)));
         let open = zero.gt(known);
         if !L::any(open) {
             return known;
         }
-        let base = indices(face, i0, j0, side);
         let full = match &self.kernel {
             Kernel::Unit { taps } => {
-                // Σ_j w_j Σ_i w_i lit(i, j) with w = [1 − f, 1, …, 1, f], summed as
-                // lit_1 + … + lit_last + (lit_0 − lit_last)·(1 − f): exactly the number of
-                // taps (squared) where all are lit, 0 where none is.
+                // Only the lanes the bounds left open read their block, one lane at a
+                // time, row by row (each row contiguous in the map).
                 let (gx, gy) = (one - fx, one - fy);
-                let row = |r: usize| {
-                    let o = r * side;
-                    let first = lit(gather(&self.depth, &base, o));
-                    let end = lit(gather(&self.depth, &base, o + w - 1));
-                    let mut sum = lit(gather(&self.depth, &base, o + 1));
-                    for di in 2..w - 1 {
-                        sum = sum + lit(gather(&self.depth, &base, o + di));
-                    }
-                    sum + end + (first - end) * gx
+                let n = L::splat((taps * taps) as f32);
+                let at = |k: usize| {
+                    (face.lane(k) as usize * side + j0.lane(k) as usize) * side + i0.lane(k) as usize
                 };
-                let first = row(0);
-                let end = row(w - 1);
-                let mut sum = row(1);
-                for r in 2..w - 1 {
-                    sum = sum + row(r);
-                }
-                (sum + end + (first - end) * gy) / L::splat((taps * taps) as f32)
+                L::from_fn(|k| {
+                    if k >= L::N || known.lane(k) >= 0.0 {
+                        return 0.0;
+                    }
+                    let (base, gx, gy, d) = (at(k), gx.lane(k), gy.lane(k), depth.lane(k));
+                    // The default softness (1) with the block's width a constant.
+                    let sum = match w {
+                        4 => self.unit_block_4(base, gx, gy, d),
+                        _ => self.unit_block(base, w, gx, gy, d),
+                    };
+                    sum / n.lane(k)
+                })
             }
             Kernel::Spread { offsets } => {
                 // Each tap a bilinear comparison of its own (taps more than a texel apart,
@@ -787,6 +816,65 @@ impl ShadowMap {
             Kernel::Hard => unreachable!("a hard shadow returned above"),
         };
         L::select(open, full.clamp(0.0, 1.0), known)
+    }
+}
+
+impl ShadowMap {
+    /// A unit kernel's sum over the block of `w × w` texels from stored index `base`:
+    /// `Σ_j w_j Σ_i w_i lit(i, j)` with `w = [1 − f, 1, …, 1, f]` (`g = 1 − f` per axis),
+    /// summed as `lit_1 + … + lit_last + (lit_0 − lit_last)·g`, so exactly the number of taps
+    /// (squared) where all are lit and 0 where none is. The same operations, in the same
+    /// order, as one lane of a lane-wide sum would do.
+    #[inline(always)]
+    fn unit_block(&self, base: usize, w: usize, gx: f32, gy: f32, depth: f32) -> f32 {
+        let side = self.side;
+        let block = &self.depth[base..base + (w - 1) * side + w];
+        let lit = |t: f32| if t >= depth { 1.0f32 } else { 0.0 };
+        let row = |r: usize| {
+            let texels = &block[r * side..r * side + w];
+            let (first, end) = (lit(texels[0]), lit(texels[w - 1]));
+            let mut sum = lit(texels[1]);
+            for &t in &texels[2..w - 1] {
+                sum += lit(t);
+            }
+            sum + end + (first - end) * gx
+        };
+        let (first, end) = (row(0), row(w - 1));
+        let mut sum = row(1);
+        for r in 2..w - 1 {
+            sum += row(r);
+        }
+        sum + end + (first - end) * gy
+    }
+
+    /// [`ShadowMap::unit_block`] for the default softness (a block of 4 × 4 texels): each
+    /// row read as one 4-wide load and compared at once; a row with lit texels `b₀…b₃` sums
+    /// to `(b₁ + b₂ + b₃) + (b₀ − b₃)·g`, the same operations on the same values (the
+    /// integers exact), so the same bits.
+    #[inline(always)]
+    fn unit_block_4(&self, base: usize, gx: f32, gy: f32, depth: f32) -> f32 {
+        let side = self.side;
+        let block = &self.depth[base..base + 3 * side + 4];
+        let d = f32x4::splat(depth);
+        let lit = |r: usize| {
+            let t = &block[r * side..r * side + 4];
+            f32x4::new([t[0], t[1], t[2], t[3]]).simd_ge(d).to_bitmask()
+        };
+        let rows = [lit(0), lit(1), lit(2), lit(3)];
+        // All lit sums to exactly 9, none to 0.
+        if rows == [0b1111; 4] {
+            return 9.0;
+        }
+        if rows == [0; 4] {
+            return 0.0;
+        }
+        let row = |m: u32| {
+            let bit = |k: u32| ((m >> k) & 1) as f32;
+            (bit(1) + bit(2) + bit(3)) + (bit(0) - bit(3)) * gx
+        };
+        let (first, end) = (row(rows[0]), row(rows[3]));
+        let sum = row(rows[1]) + row(rows[2]);
+        sum + end + (first - end) * gy
     }
 }
 
@@ -897,6 +985,91 @@ mod tests {
                     let (a, b) = (map.visibility_at(p, n, l), spread.visibility_at(p, n, l));
                     assert!((a - b).abs() < 1e-5, "softness {softness} at {p}: {a} vs {b}");
                     between += (a > 0.0 && a < 1.0) as usize;
+                }
+                assert!(between > 10, "softness {softness}, light {i}: {between} points in a penumbra");
+            }
+        }
+    }
+
+    /// V of a unit kernel with every lane's block read in full, texel by texel across the
+    /// lanes, and no tile bounds: the lookup as it was before the first projection was cut
+    /// to the depth, lanes the bounds decide were skipped and open lanes read their blocks
+    /// row by row.
+    fn gathered<L: Lane>(map: &ShadowMap, p: L::Vec3, n: L::Vec3, l: L::Vec3) -> L {
+        let Kernel::Unit { taps } = map.kernel else { panic!("a unit kernel") };
+        // The offsets and projections: both points located in full.
+        let (_, _, _, d0, reached0) = map.locate::<L>(p);
+        let c = n.dot(l);
+        let front = c.ge(L::splat(0.0));
+        let n_l = L::Vec3::select(front, n, -n);
+        let c = L::select(front, c, -c);
+        let step = L::splat(map.shadow.footprint()) * map.texel_size(d0);
+        let moved = p + n_l * (L::splat(map.shadow.normal_offset) * step);
+        let (face, x, y, d, reached) = map.locate::<L>(moved);
+        let tan = ((L::splat(1.0) - c * c).max(L::splat(0.0)).sqrt() / c).min(L::splat(MAX_SLOPE));
+        let slope = L::select(c.gt(L::splat(0.0)), tan, L::splat(MAX_SLOPE));
+        let depth = d - L::splat(map.shadow.depth_bias) * step * slope;
+        let (one, zero) = (L::splat(1.0), L::splat(0.0));
+        let side = map.side;
+        let soft = map.shadow.softness;
+        let w = reach(soft);
+        let start = L::splat(map.border as f32 - 0.5 - soft);
+        let last = (side - w) as f32;
+        let (u, v) = (x + start, y + start);
+        let (i0, j0) = (u.floor().clamp(0.0, last), v.floor().clamp(0.0, last));
+        let (fx, fy) = ((u - i0).clamp(0.0, 1.0), (v - j0).clamp(0.0, 1.0));
+        let base = indices(face, i0, j0, side);
+        let lit = |o: usize| {
+            let t: L = gather(&map.depth, &base, o);
+            L::select(t.ge(depth), one, zero)
+        };
+        let (gx, gy) = (one - fx, one - fy);
+        let row = |r: usize| {
+            let o = r * side;
+            let (first, end) = (lit(o), lit(o + w - 1));
+            let mut sum = lit(o + 1);
+            for di in 2..w - 1 {
+                sum = sum + lit(o + di);
+            }
+            sum + end + (first - end) * gx
+        };
+        let (first, end) = (row(0), row(w - 1));
+        let mut sum = row(1);
+        for r in 2..w - 1 {
+            sum = sum + row(r);
+        }
+        let v = ((sum + end + (first - end) * gy) / L::splat((taps * taps) as f32)).clamp(0.0, 1.0);
+        L::select(L::and(reached0, reached), v, L::splat(1.0))
+    }
+
+    #[test]
+    fn open_lanes_read_alone_give_the_gathered_bits() {
+        // Lanes the bounds decide skip their block, the others read theirs row by row: the
+        // same bits as every lane's block gathered across the lanes.
+        for softness in [0.5, 1.0, 2.0] {
+            let (s, maps) = setup(softness);
+            for (i, light) in s.lights.iter().enumerate() {
+                let map = maps.map(i).unwrap();
+                let mut between = 0;
+                for chunk in points(&s).chunks_exact(8) {
+                    let ls: Vec<Vec3> = chunk.iter().map(|(p, _)| to_light(light, *p)).collect();
+                    let (p, n, l) = (
+                        Vector::from_fn(|k| chunk[k].0),
+                        Vector::from_fn(|k| chunk[k].1),
+                        Vector::from_fn(|k| ls[k]),
+                    );
+                    let v = map.visibility::<F32x8>(p, n, l);
+                    let reference = gathered::<F32x8>(map, p, n, l);
+                    for k in 0..8 {
+                        assert_eq!(
+                            v.lane(k).to_bits(),
+                            reference.lane(k).to_bits(),
+                            "softness {softness}, lane {k}"
+                        );
+                        let one = gathered::<f32>(map, chunk[k].0, chunk[k].1, ls[k]);
+                        assert_eq!(map.visibility_at(chunk[k].0, chunk[k].1, ls[k]).to_bits(), one.to_bits());
+                        between += (v.lane(k) > 0.0 && v.lane(k) < 1.0) as usize;
+                    }
                 }
                 assert!(between > 10, "softness {softness}, light {i}: {between} points in a penumbra");
             }
