@@ -213,6 +213,7 @@ pub fn relief(side: usize) -> Mesh {
         positions,
         normals: None,
         uvs: None,
+        uvs1: None,
         colors: None,
         tangents: None,
         indices,

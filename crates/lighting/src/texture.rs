@@ -22,6 +22,19 @@
 //! point; [`Texture::sample_lanes`] runs it lane by lane, so eight points give the bits of
 //! eight single ones. Every function is total: NaN or infinite coordinates sample a texel
 //! of the image, never outside it.
+//!
+//! Each texture of [`Maps`] reads one of the mesh's two coordinate sets through its own
+//! affine transform ([`TexCoord`]: glTF's `texCoord` and `KHR_texture_transform`), applied
+//! per point when it is sampled:
+//!
+//! ```text
+//! uv' = A·uv + o                          (the set the texture reads)
+//! ρ'² = σ_max(A)²·ρ²                      (σ_max: A's largest singular value)
+//! ```
+//!
+//! The footprint follows the transform by A's largest stretch: exact where A is a
+//! rotation times a uniform scale (what files use), an upper bound otherwise (a
+//! non-uniform scale picks the level of its larger axis: blurrier, never aliased).
 
 use crate::{Material, Rgb};
 use illume_lane::{Lane, Vector};
@@ -29,8 +42,8 @@ use std::sync::Arc;
 
 /// A material's textures: what of the lecture's M varies over the surface, and how.
 ///
-/// Every texture is sampled where the shading model evaluates the reflection model, at the
-/// same coordinates; a tint t_v (the vertex colour, interpolated) multiplies the base
+/// Every texture is sampled where the shading model evaluates the reflection model, each at
+/// its own coordinates ([`Maps::coords`]: a set of the mesh and a transform); a tint t_v (the vertex colour, interpolated) multiplies the base
 /// colour as a texture does. With C' = t·t_v (t the base-colour texture, 1 without):
 ///
 /// | texture | channels | changes |
@@ -63,6 +76,169 @@ pub struct Maps {
     pub occlusion: Option<Occlusion>,
     /// glTF's `alphaMode: MASK`: points whose alpha is below the cutoff are not drawn.
     pub mask: Option<Mask>,
+    /// The coordinates each texture reads (by default every one the mesh's first set,
+    /// untransformed).
+    pub coords: Coords,
+}
+
+/// The coordinates each texture slot of [`Maps`] reads: its set and transform.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Coords {
+    /// For [`Maps::base_color`] (and the alpha a [`Mask`] tests).
+    pub base_color: TexCoord,
+    /// For [`Maps::metallic_roughness`].
+    pub metallic_roughness: TexCoord,
+    /// For [`Maps::specular`].
+    pub specular: TexCoord,
+    /// For [`Maps::normal`].
+    pub normal: TexCoord,
+    /// For [`Maps::emissive`].
+    pub emissive: TexCoord,
+    /// For [`Maps::occlusion`].
+    pub occlusion: TexCoord,
+}
+
+impl Coords {
+    /// Whether a slot reads the mesh's second set ([`TexCoord::set`] 1).
+    pub fn uses_second_set(&self) -> bool {
+        self.all().iter().any(|c| c.set() == 1)
+    }
+
+    fn all(&self) -> [TexCoord; 6] {
+        [self.base_color, self.metallic_roughness, self.specular, self.normal, self.emissive, self.occlusion]
+    }
+}
+
+/// Which of the mesh's two texture coordinate sets a texture reads (0: `Mesh::uvs`, 1:
+/// `Mesh::uvs1`) and the affine transform applied to them when it is sampled,
+/// `uv' = A·uv + o` in illume's convention (v up, as the mesh stores them); the footprint
+/// ρ² is scaled by `σ_max(A)²` (module docs). [`TexCoord::from_gltf`] builds it from glTF's
+/// `KHR_texture_transform`, with the sine and cosine of the rotation taken once, there.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct TexCoord {
+    second: bool,
+    /// A's rows: `[a₀₀, a₀₁, a₁₀, a₁₁]`.
+    matrix: [f32; 4],
+    offset: [f32; 2],
+    /// σ_max(A)².
+    stretch: f32,
+    identity: bool,
+}
+
+impl Default for TexCoord {
+    fn default() -> TexCoord {
+        TexCoord::IDENTITY
+    }
+}
+
+impl TexCoord {
+    /// The first set, untransformed.
+    pub const IDENTITY: TexCoord = TexCoord {
+        second: false,
+        matrix: [1.0, 0.0, 0.0, 1.0],
+        offset: [0.0; 2],
+        stretch: 1.0,
+        identity: true,
+    };
+
+    /// Set `set` (0 or 1; anything else reads 1) through `uv' = A·uv + o` with A's rows
+    /// `matrix` and `offset` o, in illume's convention (v up).
+    pub fn new(set: usize, matrix: [[f32; 2]; 2], offset: [f32; 2]) -> TexCoord {
+        let [[a, b], [c, d]] = matrix;
+        // σ_max² = (T + √(T² − 4D²))/2 with T = ‖A‖²_F and D = det A: the larger eigenvalue
+        // of AᵀA.
+        let t = a * a + b * b + c * c + d * d;
+        let det = a * d - b * c;
+        let stretch = 0.5 * (t + (t * t - 4.0 * det * det).max(0.0).sqrt());
+        TexCoord {
+            second: set != 0,
+            matrix: [a, b, c, d],
+            offset,
+            stretch,
+            identity: matrix == [[1.0, 0.0], [0.0, 1.0]] && offset == [0.0, 0.0],
+        }
+    }
+
+    /// glTF's `KHR_texture_transform` on set `set`: in glTF's texture space (v down)
+    /// `uv' = T·R·S·uv` with `R = [[cos r, sin r], [−sin r, cos r]]`, that is `u' = sx·cos r·u +
+    /// sy·sin r·v + ox`, `v' = −sx·sin r·u + sy·cos r·v + oy`; converted here to illume's
+    /// v-up coordinates (`v = 1 − v_glTF` on both sides): with glTF's matrix
+    /// `[[a, b], [c, d]]` and offset `(ox, oy)`, `A = [[a, −b], [−c, d]]` and
+    /// `o = (ox + b, 1 − oy − d)`.
+    pub fn from_gltf(set: usize, offset: [f32; 2], rotation: f32, scale: [f32; 2]) -> TexCoord {
+        let (sin, cos) = rotation.sin_cos();
+        let [sx, sy] = scale;
+        let (a, b, c, d) = (cos * sx, sin * sy, -sin * sx, cos * sy);
+        TexCoord::new(set, [[a, -b], [-c, d]], [offset[0] + b, 1.0 - offset[1] - d])
+    }
+
+    /// The set read: 0 (`Mesh::uvs`) or 1 (`Mesh::uvs1`).
+    pub fn set(&self) -> usize {
+        usize::from(self.second)
+    }
+
+    /// A's rows.
+    pub fn matrix(&self) -> [[f32; 2]; 2] {
+        let [a, b, c, d] = self.matrix;
+        [[a, b], [c, d]]
+    }
+
+    /// The offset o.
+    pub fn offset(&self) -> [f32; 2] {
+        self.offset
+    }
+
+    /// σ_max(A)², by which the footprint ρ² is scaled.
+    pub fn stretch(&self) -> f32 {
+        self.stretch
+    }
+
+    /// Whether the transform is the identity (the coordinates are read as they are).
+    pub fn is_identity(&self) -> bool {
+        self.identity
+    }
+
+    /// `A·uv + o`.
+    #[inline]
+    pub fn apply(&self, uv: [f32; 2]) -> [f32; 2] {
+        self.lanes::<f32>(uv)
+    }
+
+    /// `A·uv + o` per lane.
+    #[inline(always)]
+    fn lanes<L: Lane>(&self, [u, v]: [L; 2]) -> [L; 2] {
+        let [a, b, c, d] = self.matrix.map(L::splat);
+        [a * u + b * v + L::splat(self.offset[0]), c * u + d * v + L::splat(self.offset[1])]
+    }
+}
+
+/// Where a point samples its textures, per lane: its coordinates in the mesh's two sets
+/// and their squared footprints ρ² (texels of [`Maps::texels`]; 0: the base level).
+#[derive(Clone, Copy, Debug)]
+pub struct TexCoords<L> {
+    /// `uv[s]`: the coordinates (u, v) in set s.
+    pub uv: [[L; 2]; 2],
+    /// `rho2[s]`: the squared footprint of set s.
+    pub rho2: [L; 2],
+}
+
+impl<L: Lane> TexCoords<L> {
+    /// Coordinates `uv` with footprint `rho2` in both sets: a mesh with one set.
+    #[inline(always)]
+    pub fn one(uv: [L; 2], rho2: L) -> TexCoords<L> {
+        TexCoords { uv: [uv, uv], rho2: [rho2, rho2] }
+    }
+
+    /// The coordinates and footprint that `c` reads.
+    #[inline(always)]
+    fn through(&self, c: &TexCoord) -> ([L; 2], L) {
+        let (uv, rho2) = if c.second { (self.uv[1], self.rho2[1]) } else { (self.uv[0], self.rho2[0]) };
+        if c.identity {
+            (uv, rho2)
+        } else {
+            (c.lanes(uv), rho2 * L::splat(c.stretch))
+        }
+    }
 }
 
 /// glTF's metallic-roughness texture (B metallic, G roughness, linear) and the factors it
@@ -143,18 +319,27 @@ impl Maps {
         rho2 * L::splat((w * h) as f32 / (rw * rh) as f32)
     }
 
-    /// The material at texture coordinates `uv` with squared footprint `rho2` (texels of
-    /// [`Maps::texels`], see [`Texture::sample`]) and the vertex colour `tint` (RGB), per
-    /// lane: `material` as the textures change it (the table above).
+    /// `t`'s colour where `at` reads it through `c` (its set and transform).
     #[inline(always)]
-    pub fn apply<L: Lane>(&self, material: &mut Material<L>, uv: [L; 2], rho2: L, tint: Option<Rgb<L>>) {
-        let base = self.base_color.as_ref().map(|t| t.sample_lanes(uv[0], uv[1], self.footprint(t, rho2)));
+    fn sample<L: Lane>(&self, t: &Texture, c: &TexCoord, at: &TexCoords<L>) -> Rgb<L> {
+        let (uv, rho2) = at.through(c);
+        t.sample_lanes(uv[0], uv[1], self.footprint(t, rho2))
+    }
+
+    /// The material at texture coordinates `at` (each texture reads its own set through its
+    /// transform, [`Maps::coords`]; footprints in texels of [`Maps::texels`], see
+    /// [`Texture::sample`]) and the vertex colour `tint` (RGB), per lane: `material` as the
+    /// textures change it (the table above).
+    #[inline(always)]
+    pub fn apply<L: Lane>(&self, material: &mut Material<L>, at: &TexCoords<L>, tint: Option<Rgb<L>>) {
+        let coords = &self.coords;
+        let base = self.base_color.as_ref().map(|t| self.sample(t, &coords.base_color, at));
         let c = match (base, tint) {
             (Some(t), Some(v)) => Some(t * v),
             (t, v) => t.or(v),
         };
         if let Some(mr) = &self.metallic_roughness {
-            let s = mr.texture.sample_lanes(uv[0], uv[1], self.footprint(&mr.texture, rho2));
+            let s = self.sample(&mr.texture, &coords.metallic_roughness, at);
             let m = (L::splat(mr.metallic) * s.b).clamp(0.0, 1.0);
             let r = (L::splat(mr.roughness) * s.g).clamp(0.0, 1.0);
             let base = match c {
@@ -173,30 +358,30 @@ impl Maps {
             material.specular += Rgb::uniform(self.metal) * (t - Rgb::uniform(Rgb::WHITE));
         }
         if let Some(t) = &self.specular {
-            material.specular *= t.sample_lanes(uv[0], uv[1], self.footprint(t, rho2));
+            material.specular *= self.sample(t, &coords.specular, at);
         }
         if let Some(t) = &self.emissive {
-            material.emission *= t.sample_lanes(uv[0], uv[1], self.footprint(t, rho2));
+            material.emission *= self.sample(t, &coords.emissive, at);
         }
         if let Some(o) = &self.occlusion {
-            let ao = o.texture.sample_lanes(uv[0], uv[1], self.footprint(&o.texture, rho2)).r;
+            let ao = self.sample(&o.texture, &coords.occlusion, at).r;
             material.ambient *= L::splat(1.0) + L::splat(o.strength) * (ao - L::splat(1.0));
         }
     }
 
-    /// The shading normal at `uv` from the interpolated normal `n` (any length), tangent `t`
+    /// The shading normal at `at` from the interpolated normal `n` (any length), tangent `t`
     /// (any length) and bitangent sign `sign` (glTF's `w`), per lane: with the unit normal
     /// n̂, the tangent made perpendicular to it `t̂ = normalize(t − n̂(n̂·t))` and the
     /// bitangent `b = sign·(n̂ × t̂)`, the map's `(x, y, z) = 2·rgb − 1` (x, y times the
     /// scale) gives `normalize(x·t̂ + y·b + z·n̂)`. Without a normal map, or where the tangent
     /// is zero or parallel to the normal, `n` itself.
     #[inline(always)]
-    pub fn normal<L: Lane>(&self, n: L::Vec3, t: L::Vec3, sign: L, uv: [L; 2], rho2: L) -> L::Vec3 {
+    pub fn normal<L: Lane>(&self, n: L::Vec3, t: L::Vec3, sign: L, at: &TexCoords<L>) -> L::Vec3 {
         let Some(map) = &self.normal else { return n };
         let (n_hat, n_ok) = n.normalized();
         let (t_hat, t_ok) = (t - n_hat * n_hat.dot(t)).normalized();
         let b = cross::<L>(n_hat, t_hat) * sign;
-        let c = map.texture.sample_lanes(uv[0], uv[1], self.footprint(&map.texture, rho2));
+        let c = self.sample(&map.texture, &self.coords.normal, at);
         let one = L::splat(1.0);
         let two = L::splat(2.0);
         let scale = L::splat(map.scale);
@@ -207,23 +392,26 @@ impl Maps {
         L::Vec3::select(L::and(L::and(n_ok, t_ok), ok), mapped, n)
     }
 
-    /// Whether each lane at `uv` with the vertex alpha `vertex` is kept by the [`Mask`] (`alpha ≥ cutoff`); every lane is kept without a mask.
+    /// Whether each lane at `at` with the vertex alpha `vertex` is kept by the [`Mask`] (`alpha ≥ cutoff`); every lane is kept without a mask.
     #[inline(always)]
-    pub fn kept<L: Lane>(&self, uv: [L; 2], rho2: L, vertex: L) -> L::Mask {
+    pub fn kept<L: Lane>(&self, at: &TexCoords<L>, vertex: L) -> L::Mask {
         match self.mask {
-            Some(mask) => self.alpha(uv, rho2, vertex).ge(L::splat(mask.cutoff)),
+            Some(mask) => self.alpha(at, vertex).ge(L::splat(mask.cutoff)),
             None => L::all_set(),
         }
     }
 
-    /// The alpha `a_f·A_t·A_v` at `uv` with vertex alpha `vertex` (`a_f` = 1 without a
-    /// mask, `A_t` = 1 without a base-colour texture).
+    /// The alpha `a_f·A_t·A_v` at `at` (the base colour's coordinates) with vertex alpha
+    /// `vertex` (`a_f` = 1 without a mask, `A_t` = 1 without a base-colour texture).
     #[inline(always)]
-    pub fn alpha<L: Lane>(&self, uv: [L; 2], rho2: L, vertex: L) -> L {
+    pub fn alpha<L: Lane>(&self, at: &TexCoords<L>, vertex: L) -> L {
         let factor = self.mask.map_or(1.0, |m| m.alpha);
         let alpha = L::splat(factor) * vertex;
         match &self.base_color {
-            Some(t) => alpha * t.sample_alpha_lanes(uv[0], uv[1], self.footprint(t, rho2)),
+            Some(t) => {
+                let (uv, rho2) = at.through(&self.coords.base_color);
+                alpha * t.sample_alpha_lanes(uv[0], uv[1], self.footprint(t, rho2))
+            }
             None => alpha,
         }
     }
@@ -596,7 +784,7 @@ mod tests {
         let maps = Maps { base_color: Some(Arc::new(t)), metal: Rgb::new(0.4, 0.2, 0.0), ..Maps::default() };
         let m = Material { specular: Rgb::new(0.5, 0.3, 0.04), ..Material::default() };
         let mut got = m;
-        maps.apply::<f32>(&mut got, [0.3, 0.3], 0.0, None);
+        maps.apply::<f32>(&mut got, &TexCoords::one([0.3, 0.3], 0.0), None);
         let tex = Rgb::new(0.5, 0.25, 1.0);
         assert_eq!(got.diffuse, m.diffuse * tex);
         assert_eq!(got.ambient, m.ambient * tex);
@@ -604,8 +792,75 @@ mod tests {
         let want = Rgb::new(0.1 + 0.4 * 0.5, 0.1 + 0.2 * 0.25, 0.04);
         assert!((got.specular - want).to_array().iter().all(|d| d.abs() < 1e-6), "{:?}", got.specular);
         let mut none = m;
-        Maps::default().apply::<f32>(&mut none, [0.3, 0.3], 0.0, None);
+        Maps::default().apply::<f32>(&mut none, &TexCoords::one([0.3, 0.3], 0.0), None);
         assert_eq!(none, m);
+    }
+
+    #[test]
+    fn a_gltf_transform_is_the_extension_s_formula_in_v_up_coordinates() {
+        let (offset, rotation, scale) = ([0.25, -0.5], 0.6f32, [2.0, 0.5]);
+        let c = TexCoord::from_gltf(1, offset, rotation, scale);
+        assert_eq!(c.set(), 1);
+        assert!(!c.is_identity());
+        let (sin, cos) = rotation.sin_cos();
+        for [u, v] in [[0.0, 0.0], [0.3, 0.9], [-1.5, 2.25]] {
+            // The extension's formula on glTF's coordinates (v down), then back to v up.
+            let g = 1.0 - v;
+            let gu = scale[0] * cos * u + scale[1] * sin * g + offset[0];
+            let gv = -scale[0] * sin * u + scale[1] * cos * g + offset[1];
+            let got = c.apply([u, v]);
+            assert!((got[0] - gu).abs() < 1e-5 && (got[1] - (1.0 - gv)).abs() < 1e-5, "{got:?}");
+        }
+        // A rotation keeps lengths: σ_max² is the larger scale's square.
+        assert!((c.stretch() - 4.0).abs() < 1e-5, "{}", c.stretch());
+        let uniform = TexCoord::from_gltf(0, [0.0; 2], 1.0, [3.0, 3.0]);
+        assert!((uniform.stretch() - 9.0).abs() < 1e-4, "{}", uniform.stretch());
+        let plain = TexCoord::from_gltf(0, [0.0; 2], 0.0, [1.0; 2]);
+        assert!(plain.is_identity() && plain == TexCoord::IDENTITY, "{plain:?}");
+        // A shear's largest singular value: [[1, 1], [0, 1]] has σ² = (3 + √5)/2.
+        let shear = TexCoord::new(0, [[1.0, 1.0], [0.0, 1.0]], [0.0; 2]);
+        assert!((shear.stretch() - (3.0 + 5f32.sqrt()) / 2.0).abs() < 1e-5);
+    }
+
+    #[test]
+    fn each_slot_reads_its_own_set_through_its_own_transform() {
+        // A 2×1 emission texture (left black, right white), nearest: on set 1, shifted by
+        // half its width; the base colour (1×1) on set 0.
+        let emissive = Texture::new(2, 1, vec![[0.0, 0.0, 0.0, 1.0], [1.0; 4]], nearest()).unwrap();
+        let shift = TexCoord::new(1, [[1.0, 0.0], [0.0, 1.0]], [0.5, 0.0]);
+        let maps = Maps {
+            emissive: Some(Arc::new(emissive)),
+            coords: Coords { emissive: shift, ..Coords::default() },
+            ..Maps::default()
+        };
+        assert!(maps.coords.uses_second_set());
+        let m = Material { emission: Rgb::WHITE, ..Material::default() };
+        // Set 0 at u = 0.25 (left), set 1 at u = 0.25 → 0.75 (right): white.
+        let at = TexCoords { uv: [[0.25, 0.5], [0.25, 0.5]], rho2: [0.0, 0.0] };
+        let mut got = m;
+        maps.apply::<f32>(&mut got, &at, None);
+        assert_eq!(got.emission, Rgb::WHITE);
+        // Set 1 at u = 0.6 → 1.1, wrapping to 0.1 (left): black, whatever set 0 holds.
+        let at = TexCoords { uv: [[0.75, 0.5], [0.6, 0.5]], rho2: [0.0, 0.0] };
+        let mut got = m;
+        maps.apply::<f32>(&mut got, &at, None);
+        assert_eq!(got.emission, Rgb::BLACK);
+        // The footprint follows the transform: a scale of 4 on an 8×8 checker minifies a
+        // one-texel footprint to λ = 2 (the grey mean), where the identity reads level 0.
+        let checker = Arc::new(Texture::new(8, 8, checker(8), Sampler::default()).unwrap());
+        let scaled = Maps {
+            emissive: Some(checker.clone()),
+            coords: Coords {
+                emissive: TexCoord::from_gltf(0, [0.0; 2], 0.0, [4.0, 4.0]),
+                ..Coords::default()
+            },
+            ..Maps::default()
+        };
+        let at = TexCoords::one([0.3, 0.3], 1.0);
+        let mut got = m;
+        scaled.apply::<f32>(&mut got, &at, None);
+        assert_eq!(got.emission, checker.sample(0.3 * 4.0, 1.0 - 4.0 * 0.7, 16.0));
+        assert!((got.emission.r - 0.5).abs() < 1e-6, "{:?}", got.emission);
     }
 
     #[test]

@@ -13,7 +13,7 @@
 
 use crate::pipeline::{self, DrawParams, Progress};
 use crate::post::outline::OutlineScratch;
-use crate::shading::{Flat, Gouraud, PhongMapped, PhongShading, PhongTextured, ShadeContext};
+use crate::shading::{Flat, Gouraud, PhongMapped, PhongShading, PhongTextured, PhongTwoSets, ShadeContext};
 use crate::shadow::{ShadowCache, ShadowMaps};
 use crate::{Framebuffer, RenderSettings};
 use glam::{Mat4, Vec3};
@@ -207,6 +207,7 @@ impl<'a> Frame<'a> {
                 positions: mesh.positions.clone(),
                 normals: mesh.normals.clone(),
                 uvs: mesh.uvs.clone(),
+                uvs1: mesh.uvs1.clone(),
                 colors: mesh.colors.clone(),
                 tangents: mesh.tangents.clone(),
                 indices: tris.into_iter().map(|(_, t)| t).collect(),
@@ -270,12 +271,22 @@ impl<'a> Frame<'a> {
         };
         // A textured (or vertex-coloured) object under Phong shading samples its textures
         // per pixel, at the level of the pixel's footprint; with vertex colours or a normal
-        // map its colour and tangent are interpolated too.
+        // map its colour and tangent are interpolated too, and where its textures read the
+        // mesh's second set, that set as well.
         if let (ShadingModel::Phong, Some(maps)) = (object.shading, ctx.maps) {
             let (tw, th) = maps.texels().unwrap_or((1, 1));
             let texels = glam::Vec2::new(tw as f32, th as f32);
             let mapped = ctx.vertex_colors || ctx.tangents;
+            let two_sets = maps.coords.uses_second_set() && params.mesh.uvs1.is_some();
             let shader = PhongTextured::new(ctx, self.clip_from_world, fb.width, fb.height, texels);
+            if two_sets {
+                let shader = PhongTwoSets { mapped: PhongMapped { textured: shader } };
+                match R::BATCHED {
+                    true => pipeline::draw_lanes(fb, &shader, params, progress),
+                    false => pipeline::draw(fb, &shader, params, progress),
+                }
+                return;
+            }
             match (mapped, R::BATCHED) {
                 (false, true) => pipeline::draw_lanes(fb, &shader, params, progress),
                 (false, false) => pipeline::draw(fb, &shader, params, progress),

@@ -84,7 +84,7 @@ use ::gltf::Semantic;
 use base64::Engine as _;
 use glam::{Mat4, Vec2, Vec3, Vec4};
 use illume_lighting::texture::{
-    Filter, Maps, Mask, MetallicRoughness, NormalMap, Occlusion, Sampler, Texture, Wrap,
+    Coords, Filter, Maps, Mask, MetallicRoughness, NormalMap, Occlusion, Sampler, TexCoord, Texture, Wrap,
 };
 use illume_lighting::{
     Attenuation, Directional, Light, Material, PhongIllumination, Point, Reflection, Rgb, Specular, Spot,
@@ -196,7 +196,13 @@ pub fn parse_gltf(bytes: &[u8], path: &Path) -> Result<Imported, InputError> {
             let name = if count == 1 { base } else { format!("{base}.{}", prim.index()) };
             let mut object = Object::new(name, m, Transform::IDENTITY);
             object.material = material(&prim.material());
-            object.maps = maps(&prim.material(), &mut textures);
+            let plan = uv_plan(&prim);
+            for note in plan.notes {
+                if !textures.problems.contains(&note) {
+                    textures.problems.push(note);
+                }
+            }
+            object.maps = maps(&prim.material(), plan.slots, &mut textures);
             // The exponent from roughness is Blinn-Phong's (module docs).
             object.reflection = Reflection::Phong(PhongIllumination {
                 specular: Specular::BlinnPhong,
@@ -488,18 +494,22 @@ fn primitive(
         }
         None => None,
     };
-    // The set the base-colour texture reads (TEXCOORD_0 without one), through its
-    // KHR_texture_transform; then flipped to OBJ's convention.
-    let (set, transform) = base_uv(prim);
-    let name = format!("TEXCOORD_{set}");
-    let uvs = match prim.get(&Semantic::TexCoords(set)) {
-        Some(acc) => {
-            let v = read_floats::<2>(&acc, buffers, Kind::Quantized).map_err(|m| (attr(&name), m))?;
-            if v.len() != n {
-                return Err((attr(&name), format!("has {} entries for {n} positions", v.len())));
-            }
-            Some(v.into_iter().map(&transform).map(|[u, v]| Vec2::new(u, 1.0 - v)).collect())
+    // The sets the material's textures read (TEXCOORD_0 without textures), flipped to OBJ's
+    // convention; the first through the transform every texture shares, if they do.
+    let plan = uv_plan(prim);
+    let read_set = |set: u32, through: TexCoord| -> Result<Option<Vec<Vec2>>, PrimError> {
+        let name = format!("TEXCOORD_{set}");
+        let Some(acc) = prim.get(&Semantic::TexCoords(set)) else { return Ok(None) };
+        let v = read_floats::<2>(&acc, buffers, Kind::Quantized).map_err(|m| (attr(&name), m))?;
+        if v.len() != n {
+            return Err((attr(&name), format!("has {} entries for {n} positions", v.len())));
         }
+        let flipped = v.into_iter().map(|[u, v]| [u, 1.0 - v]);
+        Ok(Some(flipped.map(|uv| Vec2::from_array(through.apply(uv))).collect()))
+    };
+    let uvs = read_set(plan.first, plan.baked)?;
+    let uvs1 = match plan.second {
+        Some(set) => read_set(set, TexCoord::IDENTITY)?,
         None => None,
     };
     let colors = match prim.get(&Semantic::Colors(0)) {
@@ -585,7 +595,7 @@ fn primitive(
             .collect(),
         _ => (1..order.len().saturating_sub(1)).map(|i| [order[0], order[i], order[i + 1]]).collect(),
     };
-    let mesh = Mesh { positions, normals, uvs, colors, tangents, indices };
+    let mesh = Mesh { positions, normals, uvs, uvs1, colors, tangents, indices };
     mesh.validate().map_err(|e| (String::new(), e.to_string()))?;
     Ok(Some(mesh))
 }
@@ -670,20 +680,78 @@ fn tangents_of(v: &[[f32; 4]]) -> Option<Vec<Vec4>> {
         .collect()
 }
 
-/// The texture coordinate set of a primitive's base-colour texture and its
-/// `KHR_texture_transform`, `uv' = T·R·S·uv` in glTF's texture space with
-/// `R = [[cos r, sin r], [−sin r, cos r]]` (the extension's matrices): `u' = sx·cos r·u +
-/// sy·sin r·v + ox`, `v' = −sx·sin r·u + sy·cos r·v + oy`. The set is `texCoord` (the
-/// transform's, if it gives one); without a texture, TEXCOORD_0 as it is.
-fn base_uv(prim: &::gltf::Primitive) -> (u32, impl Fn([f32; 2]) -> [f32; 2]) {
-    let info = prim.material().pbr_metallic_roughness().base_color_texture();
-    let key = info.as_ref().map_or(UvKey::PLAIN, UvKey::of);
-    let [ox, oy, rotation, sx, sy] = key.transform;
-    let (sin, cos) = rotation.sin_cos();
-    (key.set, move |[u, v]: [f32; 2]| {
-        let (su, sv) = (u * sx, v * sy);
-        [cos * su + sin * sv + ox, -sin * su + cos * sv + oy]
-    })
+/// The texture slots of a glTF material in the order [`uv_plan`] reads them.
+const SLOTS: [&str; 5] = ["base colour", "metallic-roughness", "normal", "emissive", "occlusion"];
+
+/// How a primitive's textures read their coordinates: the glTF sets the mesh keeps
+/// (`Mesh::uvs`, `Mesh::uvs1`), the transform baked into the first, and each slot's
+/// [`TexCoord`] (in [`SLOTS`] order).
+struct UvPlan {
+    first: u32,
+    second: Option<u32>,
+    baked: TexCoord,
+    slots: [TexCoord; 5],
+    /// What is read otherwise than the file says, for the file's one texture warning.
+    notes: Vec<String>,
+}
+
+/// The [`UvPlan`] of `prim`: where every texture of its material reads the same set through
+/// the same transform (the usual file), that set is kept with the transform applied at load
+/// and every slot reads it as it is, as if the file had one set; otherwise the mesh keeps
+/// the first two sets its textures read (the base colour's first), untransformed, and each
+/// slot reads its own through its own transform when it is sampled. A set the primitive
+/// does not have, or a third, reads the first set instead, named in `notes`. Without
+/// textures, TEXCOORD_0 as it is.
+fn uv_plan(prim: &::gltf::Primitive) -> UvPlan {
+    let m = prim.material();
+    let which = m.index().map_or("default".to_string(), |i| i.to_string());
+    let pbr = m.pbr_metallic_roughness();
+    let mut keys: [Option<UvKey>; 5] = [
+        pbr.base_color_texture().map(|i| UvKey::of(&i)),
+        pbr.metallic_roughness_texture().map(|i| UvKey::of(&i)),
+        m.normal_texture().map(|n| UvKey::of_json(n.tex_coord(), n.extension_value("KHR_texture_transform"))),
+        m.emissive_texture().map(|i| UvKey::of(&i)),
+        m.occlusion_texture()
+            .map(|o| UvKey::of_json(o.tex_coord(), o.extension_value("KHR_texture_transform"))),
+    ];
+    let mut notes = Vec::new();
+    for (slot, key) in keys.iter_mut().enumerate() {
+        if let Some(k) =
+            key.as_mut().filter(|k| k.set != 0 && prim.get(&Semantic::TexCoords(k.set)).is_none())
+        {
+            notes.push(format!(
+                "material {which}'s {} texture's TEXCOORD_{} (its primitive has none; it reads TEXCOORD_0)",
+                SLOTS[slot], k.set
+            ));
+            k.set = 0;
+        }
+    }
+    let used: Vec<UvKey> = keys.iter().flatten().copied().collect();
+    let plain = UvPlan {
+        first: 0,
+        second: None,
+        baked: TexCoord::IDENTITY,
+        slots: [TexCoord::IDENTITY; 5],
+        notes: Vec::new(),
+    };
+    let Some(&first) = used.first() else { return UvPlan { notes, ..plain } };
+    if used.iter().all(|k| *k == first) {
+        return UvPlan { first: first.set, baked: first.coord(0), notes, ..plain };
+    }
+    let second = used.iter().map(|k| k.set).find(|&s| s != first.set);
+    let slots = std::array::from_fn(|slot| match keys[slot] {
+        None => TexCoord::IDENTITY,
+        Some(k) if k.set == first.set => k.coord(0),
+        Some(k) if Some(k.set) == second => k.coord(1),
+        Some(k) => {
+            notes.push(format!(
+                "material {which}'s {} texture's TEXCOORD_{} (a third set; it reads TEXCOORD_{})",
+                SLOTS[slot], k.set, first.set
+            ));
+            k.coord(0)
+        }
+    });
+    UvPlan { first: first.set, second, baked: TexCoord::IDENTITY, slots, notes }
 }
 
 /// The material for a glTF material (module docs).
@@ -824,39 +892,10 @@ fn read_texture(
 /// The textures of a glTF material (module docs): base colour (`metal = C·m` is the part of
 /// M_s it multiplies), metallic-roughness (with the factors it multiplies), normal (with its
 /// scale), emissive (multiplying the material's emission), occlusion (with its strength),
-/// and `alphaMode: MASK` with its cutoff. Every texture samples the base colour's
-/// coordinates (its `texCoord` set and transform).
-fn maps(m: &::gltf::Material, textures: &mut Textures) -> Maps {
+/// and `alphaMode: MASK` with its cutoff; each reads the coordinates `slots` gives it
+/// ([`uv_plan`], in [`SLOTS`] order).
+fn maps(m: &::gltf::Material, slots: [TexCoord; 5], textures: &mut Textures) -> Maps {
     let pbr = m.pbr_metallic_roughness();
-    // Textures whose own coordinates (set or transform) differ from the base colour's are
-    // sampled at the base colour's: said once, in the file's one texture warning.
-    let base_uv = pbr.base_color_texture().map_or(UvKey::PLAIN, |i| UvKey::of(&i));
-    let mut own = |which: &str, key: UvKey| {
-        if key != base_uv {
-            let problem = format!(
-                "material {}'s {which} texture's own coordinates (TEXCOORD_{}{}; it is sampled at the \
-                 base colour's)",
-                m.index().map_or("default".to_string(), |i| i.to_string()),
-                key.set,
-                if key.transform == UvKey::PLAIN.transform { "" } else { " and a texture transform" },
-            );
-            if !textures.problems.contains(&problem) {
-                textures.problems.push(problem);
-            }
-        }
-    };
-    if let Some(i) = pbr.metallic_roughness_texture() {
-        own("metallic-roughness", UvKey::of(&i));
-    }
-    if let Some(i) = m.emissive_texture() {
-        own("emissive", UvKey::of(&i));
-    }
-    if let Some(n) = m.normal_texture() {
-        own("normal", UvKey { set: n.tex_coord(), ..UvKey::PLAIN });
-    }
-    if let Some(o) = m.occlusion_texture() {
-        own("occlusion", UvKey { set: o.tex_coord(), ..UvKey::PLAIN });
-    }
     let [r, g, b, a] = pbr.base_color_factor().map(|x| if x.is_finite() { x.clamp(0.0, 1.0) } else { 1.0 });
     let metallic = finite_or(pbr.metallic_factor(), 1.0).clamp(0.0, 1.0);
     let roughness = finite_or(pbr.roughness_factor(), 1.0).clamp(0.0, 1.0);
@@ -881,6 +920,14 @@ fn maps(m: &::gltf::Material, textures: &mut Textures) -> Maps {
             Some(Occlusion { texture, strength: finite_or(o.strength(), 1.0).clamp(0.0, 1.0) })
         }),
         mask,
+        coords: Coords {
+            base_color: slots[0],
+            metallic_roughness: slots[1],
+            specular: TexCoord::IDENTITY,
+            normal: slots[2],
+            emissive: slots[3],
+            occlusion: slots[4],
+        },
     }
 }
 
@@ -894,9 +941,10 @@ struct UvKey {
 }
 
 impl UvKey {
-    /// TEXCOORD_0 untransformed: the coordinates without a base-colour texture.
+    /// TEXCOORD_0 untransformed.
     const PLAIN: UvKey = UvKey { set: 0, transform: [0.0, 0.0, 0.0, 1.0, 1.0] };
 
+    /// A texture info's set and transform (read by the `gltf` crate).
     fn of(info: &::gltf::texture::Info) -> UvKey {
         match info.texture_transform() {
             Some(t) => {
@@ -909,6 +957,30 @@ impl UvKey {
             }
             None => UvKey { set: info.tex_coord(), ..UvKey::PLAIN },
         }
+    }
+
+    /// The set `tex_coord` and the `KHR_texture_transform` object `ext` (JSON) of a normal or
+    /// occlusion texture, which the `gltf` crate leaves unread: a member that is missing or
+    /// not of its type keeps its default.
+    fn of_json(tex_coord: u32, ext: Option<&::gltf::json::Value>) -> UvKey {
+        let Some(ext) = ext else { return UvKey { set: tex_coord, ..UvKey::PLAIN } };
+        let number = |v: Option<&::gltf::json::Value>, default: f32| {
+            v.and_then(|v| v.as_f64()).map_or(default, |x| finite_or(x as f32, default))
+        };
+        let pair = |key: &str, default: f32| {
+            let a = ext.get(key).and_then(|v| v.as_array()).filter(|a| a.len() == 2);
+            [0, 1].map(|i| number(a.and_then(|a| a.get(i)), default))
+        };
+        let [ox, oy] = pair("offset", 0.0);
+        let [sx, sy] = pair("scale", 1.0);
+        let set = ext.get("texCoord").and_then(|v| v.as_u64()).and_then(|s| u32::try_from(s).ok());
+        UvKey { set: set.unwrap_or(tex_coord), transform: [ox, oy, number(ext.get("rotation"), 0.0), sx, sy] }
+    }
+
+    /// The transform as the renderer applies it, on the mesh's set `set` (0 or 1).
+    fn coord(&self, set: usize) -> TexCoord {
+        let [ox, oy, rotation, sx, sy] = self.transform;
+        TexCoord::from_gltf(set, [ox, oy], rotation, [sx, sy])
     }
 }
 

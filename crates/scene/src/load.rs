@@ -171,7 +171,8 @@ pub fn load_file(path: &Path) -> Result<Imported, InputError> {
     }?;
     for o in &mut imported.objects {
         if o.maps.normal.is_some() && o.mesh.tangents.is_none() {
-            crate::tangents::generate(std::sync::Arc::make_mut(&mut o.mesh));
+            let set = o.maps.coords.normal.set();
+            crate::tangents::generate_for_set(std::sync::Arc::make_mut(&mut o.mesh), set);
         }
     }
     Ok(imported)

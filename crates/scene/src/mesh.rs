@@ -18,6 +18,10 @@ pub struct Mesh {
     pub normals: Option<Vec<Vec3>>,
     /// Per-vertex texture coordinates (same length as `positions`), if the source had them.
     pub uvs: Option<Vec<Vec2>>,
+    /// A second set of per-vertex texture coordinates (same length as `positions`), where a
+    /// material's textures read two sets (glTF `TEXCOORD_1`, or another `TEXCOORD_n`); a
+    /// texture says which it reads ([`illume_lighting::texture::TexCoord::set`]).
+    pub uvs1: Option<Vec<Vec2>>,
     /// Per-vertex colours (same length as `positions`), linear RGBA, if the source had them
     /// (glTF `COLOR_0`, OBJ's `v x y z r g b`). RGB multiplies the material's diffuse (and
     /// ambient) colour, A its opacity, as glTF specifies for `COLOR_0`.
@@ -84,7 +88,8 @@ pub enum MeshError {
     NonFinite {
         /// Index of the vertex.
         vertex: usize,
-        /// `"position"`, `"normal"`, `"texture coordinate"`, `"colour"` or `"tangent"`.
+        /// `"position"`, `"normal"`, `"texture coordinate"`, `"second texture coordinate"`,
+        /// `"colour"` or `"tangent"`.
         what: &'static str,
         /// The offending value, for the message (its first three components).
         value: [f32; 3],
@@ -102,7 +107,8 @@ pub enum MeshError {
     /// A per-vertex array does not have one entry per position.
     #[error("the mesh has {positions} positions but {count} {what}")]
     LengthMismatch {
-        /// `"normals"`, `"texture coordinates"`, `"colours"` or `"tangents"`.
+        /// `"normals"`, `"texture coordinates"`, `"second texture coordinates"`, `"colours"`
+        /// or `"tangents"`.
         what: &'static str,
         /// Length of that array.
         count: usize,
@@ -147,6 +153,9 @@ impl Mesh {
         if let (Some(out), Some(src)) = (&mut self.uvs, &from.uvs) {
             out.push(src[v]);
         }
+        if let (Some(out), Some(src)) = (&mut self.uvs1, &from.uvs1) {
+            out.push(src[v]);
+        }
         if let (Some(out), Some(src)) = (&mut self.colors, &from.colors) {
             out.push(src[v]);
         }
@@ -182,21 +191,21 @@ impl Mesh {
                 }
             }
         }
-        if let Some(uvs) = &self.uvs {
+        for (what, each, uvs) in [
+            ("texture coordinate", "texture coordinates", &self.uvs),
+            ("second texture coordinate", "second texture coordinates", &self.uvs1),
+        ] {
+            let Some(uvs) = uvs else { continue };
             if uvs.len() != self.positions.len() {
                 return Err(MeshError::LengthMismatch {
-                    what: "texture coordinates",
+                    what: each,
                     count: uvs.len(),
                     positions: self.positions.len(),
                 });
             }
             for (i, uv) in uvs.iter().enumerate() {
                 if !uv.is_finite() {
-                    return Err(MeshError::NonFinite {
-                        vertex: i,
-                        what: "texture coordinate",
-                        value: [uv.x, uv.y, 0.0],
-                    });
+                    return Err(MeshError::NonFinite { vertex: i, what, value: [uv.x, uv.y, 0.0] });
                 }
             }
         }
@@ -238,6 +247,7 @@ mod tests {
             positions: vec![Vec3::ZERO, Vec3::X, Vec3::Y],
             normals: None,
             uvs: None,
+            uvs1: None,
             colors: None,
             tangents: None,
             indices: vec![[0, 1, 2]],
@@ -263,6 +273,18 @@ mod tests {
         let mut m = tri();
         m.normals = Some(vec![Vec3::Z]);
         assert!(matches!(m.validate(), Err(MeshError::LengthMismatch { .. })));
+        let mut m = tri();
+        m.uvs1 = Some(vec![Vec2::ZERO; 2]);
+        assert!(matches!(
+            m.validate(),
+            Err(MeshError::LengthMismatch { what: "second texture coordinates", .. })
+        ));
+        let mut m = tri();
+        m.uvs1 = Some(vec![Vec2::ZERO, Vec2::new(f32::NAN, 0.0), Vec2::ZERO]);
+        assert!(matches!(
+            m.validate(),
+            Err(MeshError::NonFinite { vertex: 1, what: "second texture coordinate", .. })
+        ));
         let mut m = tri();
         m.colors = Some(vec![Vec4::ONE; 2]);
         assert!(matches!(m.validate(), Err(MeshError::LengthMismatch { what: "colours", .. })));

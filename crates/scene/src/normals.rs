@@ -201,6 +201,7 @@ fn with_crease(mesh: &Mesh, smooth: &Smooth, angle_deg: f32) -> Mesh {
         positions: mesh.positions.clone(),
         normals: None,
         uvs: mesh.uvs.clone(),
+        uvs1: mesh.uvs1.clone(),
         colors: mesh.colors.clone(),
         tangents: mesh.tangents.clone(),
         indices: Vec::with_capacity(mesh.indices.len()),
@@ -291,7 +292,7 @@ mod tests {
                 indices.extend([[q[0], q[1], q[3]], [q[1], q[2], q[3]]]);
             }
         }
-        Mesh { positions, normals: None, uvs: None, colors: None, tangents: None, indices }
+        Mesh { positions, normals: None, uvs: None, uvs1: None, colors: None, tangents: None, indices }
     }
 
     fn normals_of(m: &Mesh) -> &[Vec3] {
@@ -392,6 +393,7 @@ mod tests {
             positions: vec![Vec3::ZERO, Vec3::X, Vec3::X * 2.0, Vec3::Y, Vec3::new(5.0, 5.0, 5.0)],
             normals: None,
             uvs: None,
+            uvs1: None,
             colors: None,
             tangents: None,
             // A line (0, 1, 2), a proper triangle (0, 1, 3), a repeated index (4, 4, 4).
@@ -419,6 +421,7 @@ mod tests {
             positions: vec![Vec3::ZERO, Vec3::X, Vec3::Y],
             normals: None,
             uvs: None,
+            uvs1: None,
             colors: None,
             tangents: None,
             indices: vec![[0, 1, 2], [0, 2, 1]],
@@ -463,6 +466,7 @@ mod tests {
             positions: vec![Vec3::ZERO, Vec3::X, Vec3::Y, Vec3::new(-0.0, 0.0, -0.0), Vec3::Z],
             normals: None,
             uvs: None,
+            uvs1: None,
             colors: None,
             tangents: None,
             indices: vec![[0, 1, 2], [3, 4, 1]],

@@ -523,6 +523,7 @@ fn merge<'a>(meshes: impl Iterator<Item = &'a tobj::Mesh>, path: &Path) -> Resul
         positions: Vec::with_capacity(vertices),
         normals: with_normals.then(|| Vec::with_capacity(vertices)),
         uvs: with_uvs.then(|| Vec::with_capacity(vertices)),
+        uvs1: None,
         colors: with_colors.then(|| Vec::with_capacity(vertices)),
         tangents: None,
         indices: Vec::with_capacity(triangles),

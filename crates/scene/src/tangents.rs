@@ -52,7 +52,16 @@ impl bevy_mikktspace::Geometry for Corners<'_> {
 /// has tangents, or the algorithm fails. Corners the algorithm leaves out (degenerate
 /// triangles) get a zero tangent: their normal map is not applied.
 pub fn generate(mesh: &mut Mesh) -> bool {
-    let (Some(normals), Some(uvs)) = (mesh.normals.clone(), mesh.uvs.clone()) else { return false };
+    generate_for_set(mesh, 0)
+}
+
+/// [`generate`] from the mesh's coordinate set `set` (0: `Mesh::uvs`, 1: `Mesh::uvs1`,
+/// the first where there is no second): the one the normal map reads. The frame is that
+/// of the set as the mesh holds it; a texture transform the map is sampled through does
+/// not turn it (glTF's `TANGENT` is given for the set, not the transform).
+pub fn generate_for_set(mesh: &mut Mesh, set: usize) -> bool {
+    let uvs = if set == 1 { mesh.uvs1.clone().or_else(|| mesh.uvs.clone()) } else { mesh.uvs.clone() };
+    let (Some(normals), Some(uvs)) = (mesh.normals.clone(), uvs) else { return false };
     if mesh.tangents.is_some() {
         return false;
     }

@@ -59,6 +59,8 @@ pub(super) fn vertex_stage<S: Shader>(
     // Output vertex i is mesh vertex at(i): all of them in order, or those in `only`.
     let at = |i: usize| only.map_or(i, |ids| ids[i] as usize);
     let uvs = mesh.uvs.as_deref();
+    // The second set, where the mesh has one; else the first again.
+    let uvs1 = mesh.uvs1.as_deref().or(uvs);
     let world = |i: usize| {
         let i = at(i);
         let normal = normals.map_or(glam::Vec3::ZERO, |n| t.normal(n[i]).normalize_or_zero());
@@ -72,6 +74,7 @@ pub(super) fn vertex_stage<S: Shader>(
         let i = at(i);
         VertexInput {
             uv: uvs.map_or(glam::Vec2::ZERO, |u| u[i]),
+            uv1: uvs1.map_or(glam::Vec2::ZERO, |u| u[i]),
             color: colors.map_or(Vec4::ONE, |c| c[i]),
             tangent: tangents.map_or(Vec4::ZERO, |tg| {
                 t.vector(tg[i].truncate()).normalize_or_zero().extend(tg[i].w * handedness)

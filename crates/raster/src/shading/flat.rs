@@ -6,7 +6,7 @@
 //! Where the model is [batched](ReflectionModel::BATCHED), triangle setup evaluates it for
 //! eight triangles at once ([`Shader::faces`]), with the same code as one. A textured
 //! material is sampled once per triangle too, at the centroid's texture coordinates
-//! `(uv0 + uv1 + uv2)/3`, from the texture's base level (the triangle's one colour has no
+//! `(uv0 + uv1 + uv2)/3` (of each set; each texture reads its own through its transform), from the texture's base level (the triangle's one colour has no
 //! screen-space footprint to pick a level by), with the corners' mean vertex colour and
 //! tangent (the normal map tilts the face normal), and an alpha mask keeps or discards the
 //! whole triangle by the alpha there.
@@ -14,6 +14,7 @@
 use super::{face_normal, At, ShadeContext, Shader, VertexInput};
 use crate::simd::{F32x8, Lane, Vec3x8, Vector, LANES};
 use glam::{Vec3, Vec4};
+use illume_lighting::texture::TexCoords;
 use illume_lighting::{ReflectionModel, Rgb};
 
 /// The flat shading model.
@@ -47,11 +48,12 @@ impl<R> Flat<'_, R> {
         let out_of_front = face_normal(p, self.ctx.mirroring);
         let mean4 = |f: fn(&VertexInput) -> Vec4| (f(&c[0].1) + f(&c[1].1) + f(&c[2].1)) / 3.0;
         let uv = (c[0].1.uv + c[1].1.uv + c[2].1.uv) / 3.0;
+        let uv1 = (c[0].1.uv1 + c[1].1.uv1 + c[2].1.uv1) / 3.0;
         let mut tangent = mean4(|v| v.tangent);
         if !front {
             tangent = -tangent;
         }
-        let input = VertexInput { uv, color: mean4(|v| v.color), tangent };
+        let input = VertexInput { uv, uv1, color: mean4(|v| v.color), tangent };
         Centroid { position, normal: if front { out_of_front } else { -out_of_front }, input }
     }
 
@@ -59,6 +61,7 @@ impl<R> Flat<'_, R> {
     #[inline(always)]
     fn at<L: Lane>(&self, input: impl Fn(usize) -> VertexInput) -> (At<L>, L) {
         let uv = [L::from_fn(|k| input(k).uv.x), L::from_fn(|k| input(k).uv.y)];
+        let uv1 = [L::from_fn(|k| input(k).uv1.x), L::from_fn(|k| input(k).uv1.y)];
         let color = self.ctx.vertex_colors.then(|| Rgb {
             r: L::from_fn(|k| input(k).color.x),
             g: L::from_fn(|k| input(k).color.y),
@@ -68,7 +71,8 @@ impl<R> Flat<'_, R> {
             .ctx
             .tangents
             .then(|| (L::Vec3::from_fn(|k| input(k).tangent.truncate()), L::from_fn(|k| input(k).tangent.w)));
-        (At { uv, rho2: L::splat(0.0), color, tangent }, L::from_fn(|k| input(k).color.w))
+        let coords = TexCoords { uv: [uv, uv1], rho2: [L::splat(0.0); 2] };
+        (At { coords, color, tangent }, L::from_fn(|k| input(k).color.w))
     }
 }
 

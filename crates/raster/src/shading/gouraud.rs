@@ -8,7 +8,7 @@
 //! the camera sees. Where the model is [batched](ReflectionModel::BATCHED), the vertex
 //! stage evaluates it for eight vertices at once ([`Shader::vertices`]), with the same code
 //! as one. A textured material is sampled per vertex too, at the vertex's texture
-//! coordinates, from the texture's base level (a vertex has no screen-space footprint to
+//! coordinates (each texture at its own set's, through its transform), from the texture's base level (a vertex has no screen-space footprint to
 //! pick a level by); the colours, texture included, are then interpolated. Vertex colours
 //! and a normal map (with the vertex's tangent) apply at the vertex too; an alpha mask's
 //! alpha is taken at the vertices and interpolated, and tested per pixel.
@@ -16,6 +16,7 @@
 use super::{At, ShadeContext, Shader, VertexInput};
 use crate::simd::{F32x8, Lane, Vec3x8, Vector, LANES};
 use glam::Vec3;
+use illume_lighting::texture::TexCoords;
 use illume_lighting::{ReflectionModel, Rgb};
 
 /// The Gouraud shading model.
@@ -53,6 +54,7 @@ impl<R: ReflectionModel> Gouraud<'_, R> {
         input: impl Fn(usize) -> VertexInput,
     ) -> (Rgb<L>, Rgb<L>, L) {
         let uv = [L::from_fn(|k| input(k).uv.x), L::from_fn(|k| input(k).uv.y)];
+        let uv1 = [L::from_fn(|k| input(k).uv1.x), L::from_fn(|k| input(k).uv1.y)];
         let color = self.ctx.vertex_colors.then(|| Rgb {
             r: L::from_fn(|k| input(k).color.x),
             g: L::from_fn(|k| input(k).color.y),
@@ -61,7 +63,8 @@ impl<R: ReflectionModel> Gouraud<'_, R> {
         let t = L::Vec3::from_fn(|k| input(k).tangent.truncate());
         let sign = L::from_fn(|k| input(k).tangent.w);
         let base = L::splat(0.0);
-        let mut at = At { uv, rho2: base, color, tangent: self.ctx.tangents.then_some((t, sign)) };
+        let coords = TexCoords { uv: [uv, uv1], rho2: [base, base] };
+        let mut at = At { coords, color, tangent: self.ctx.tangents.then_some((t, sign)) };
         let front = self.ctx.shade_at::<L>(p, n, &at);
         let back = if self.two_sided {
             // The back side's frame is the front's turned over: −t, −n and −sign.
@@ -71,7 +74,7 @@ impl<R: ReflectionModel> Gouraud<'_, R> {
             front
         };
         let alpha = match self.ctx.maps {
-            Some(m) if m.mask.is_some() => m.alpha(uv, base, L::from_fn(|k| input(k).color.w)),
+            Some(m) if m.mask.is_some() => m.alpha(&coords, L::from_fn(|k| input(k).color.w)),
             _ => L::splat(1.0),
         };
         (front, back, alpha)

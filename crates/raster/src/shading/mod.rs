@@ -36,13 +36,14 @@ pub use flat::FlatFace;
 pub use gouraud::GouraudColor;
 pub use gouraud::{Gouraud, VertexColors};
 pub use phong::{
-    MappedVertex, PhongMapped, PhongShading, PhongTextured, PositionNormal, TexturedVertex, UvGradient,
+    MappedVertex, PhongMapped, PhongShading, PhongTextured, PhongTwoSets, PositionNormal, TexturedVertex,
+    TwoSetVertex, UvGradient,
 };
 
 use crate::shadow::ShadowMaps;
 use crate::simd::{F32x8, Lane, LANES};
 use glam::{Vec2, Vec3, Vec4};
-use illume_lighting::texture::Maps;
+use illume_lighting::texture::{Maps, TexCoords};
 use illume_lighting::{Light, Material, ReflectionModel, Rgb, Surface};
 
 /// What a shader needs of the object and the scene: one per draw.
@@ -72,14 +73,15 @@ pub struct ShadeContext<'a, R> {
     pub tangents: bool,
 }
 
-/// Where a textured material is sampled, per lane: texture coordinates, footprint, and the
-/// interpolated vertex colour and tangent where the object has them.
+/// Where a textured material is sampled, per lane: texture coordinates and footprints (of
+/// the mesh's two sets), and the interpolated vertex colour and tangent where the object
+/// has them.
 #[derive(Clone, Copy)]
 pub struct At<L: Lane> {
-    /// Texture coordinates (u, v).
-    pub uv: [L; 2],
-    /// Squared footprint in texels of [`Maps::texels`] (0: the base level).
-    pub rho2: L,
+    /// Texture coordinates (u, v) of each set and their squared footprints in texels of
+    /// [`Maps::texels`] (0: the base level); each texture reads its own set through its
+    /// transform ([`Maps::coords`]).
+    pub coords: TexCoords<L>,
     /// The vertex colour (linear RGB), multiplying the base colour.
     pub color: Option<Rgb<L>>,
     /// World tangent (any length) and bitangent sign, for the normal map.
@@ -87,21 +89,25 @@ pub struct At<L: Lane> {
 }
 
 impl<L: Lane> At<L> {
-    /// Coordinates `uv` with footprint `rho2`, no vertex colour, no tangent.
+    /// Coordinates `uv` with footprint `rho2` (in both sets: a mesh with one), no vertex
+    /// colour, no tangent.
     #[inline(always)]
     pub fn uv(uv: [L; 2], rho2: L) -> At<L> {
-        At { uv, rho2, color: None, tangent: None }
+        At { coords: TexCoords::one(uv, rho2), color: None, tangent: None }
     }
 }
 
 /// What the vertex stage gives a shader beside position and normal: the vertex's texture
-/// coordinates (zero where the mesh has none), colour (linear RGBA; white where none) and
+/// coordinates of both sets (zero where the mesh has none; the second set is the first
+/// where the mesh has one set), colour (linear RGBA; white where none) and
 /// world tangent (xyz, not normalized; w the bitangent sign, already flipped for a
 /// mirroring transform; zero where none).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct VertexInput {
-    /// Texture coordinates.
+    /// Texture coordinates (`Mesh::uvs`).
     pub uv: Vec2,
+    /// Texture coordinates of the second set (`Mesh::uvs1`, else `uv`).
+    pub uv1: Vec2,
     /// Linear RGBA.
     pub color: Vec4,
     /// World tangent and bitangent sign.
@@ -110,14 +116,14 @@ pub struct VertexInput {
 
 impl Default for VertexInput {
     fn default() -> VertexInput {
-        VertexInput { uv: Vec2::ZERO, color: Vec4::ONE, tangent: Vec4::ZERO }
+        VertexInput { uv: Vec2::ZERO, uv1: Vec2::ZERO, color: Vec4::ONE, tangent: Vec4::ZERO }
     }
 }
 
 impl VertexInput {
-    /// Texture coordinates `uv`, white, no tangent.
+    /// Texture coordinates `uv` (both sets), white, no tangent.
     pub fn from_uv(uv: Vec2) -> VertexInput {
-        VertexInput { uv, ..VertexInput::default() }
+        VertexInput { uv, uv1: uv, ..VertexInput::default() }
     }
 }
 
@@ -144,12 +150,12 @@ impl<R: ReflectionModel> ShadeContext<'_, R> {
     pub fn shade_at<L: Lane>(&self, position: L::Vec3, normal: L::Vec3, at: &At<L>) -> Rgb<L> {
         let Some(maps) = self.maps else { return self.shade(position, normal) };
         let normal = match at.tangent {
-            Some((t, sign)) => maps.normal(normal, t, sign, at.uv, at.rho2),
+            Some((t, sign)) => maps.normal(normal, t, sign, &at.coords),
             None => normal,
         };
         let surface = Surface::seen_from(position, normal, self.eye);
         let mut material = Material::uniform(self.material);
-        maps.apply(&mut material, at.uv, at.rho2, at.color);
+        maps.apply(&mut material, &at.coords, at.color);
         let c = self.lit(&material, &surface);
         if R::EMITS {
             c + material.emission
@@ -168,7 +174,7 @@ impl<R: ReflectionModel> ShadeContext<'_, R> {
     #[inline(always)]
     pub fn kept<L: Lane>(&self, at: &At<L>, alpha: L) -> L::Mask {
         match self.maps {
-            Some(maps) => maps.kept(at.uv, at.rho2, alpha),
+            Some(maps) => maps.kept(&at.coords, alpha),
             None => L::all_set(),
         }
     }
@@ -178,7 +184,7 @@ impl<R: ReflectionModel> ShadeContext<'_, R> {
     #[inline(always)]
     pub fn shading_normal<L: Lane>(&self, normal: L::Vec3, at: &At<L>) -> L::Vec3 {
         match (self.maps, at.tangent) {
-            (Some(maps), Some((t, sign))) => maps.normal(normal, t, sign, at.uv, at.rho2),
+            (Some(maps), Some((t, sign))) => maps.normal(normal, t, sign, &at.coords),
             _ => normal,
         }
     }
@@ -317,6 +323,10 @@ pub const TEXTURED_ATTRIBUTES: usize = 9;
 /// Floats per pixel that [`PhongMapped`] interpolates (those of [`PhongTextured`], the
 /// vertex colour RGBA and the tangent with its sign).
 pub const MAPPED_ATTRIBUTES: usize = 17;
+
+/// Floats per pixel that [`PhongTwoSets`] interpolates (those of [`PhongMapped`], the
+/// second set's texture coordinates and footprint).
+pub const TWO_SET_ATTRIBUTES: usize = 20;
 
 /// A [`LaneShader`]'s attributes for eight pixels, `[F32x8; N]` for N floats per pixel: how
 /// the rasterizer stores them per lane while it packs pixels into full lanes.

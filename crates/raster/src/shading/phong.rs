@@ -28,13 +28,20 @@
 //! The sums are per triangle ([`UvGradient`], the face stage), so a pixel pays a few
 //! multiplications; the level `λ = ½·log₂ ρ²` is taken by the sampler. The derivatives are
 //! per sample of the framebuffer (with supersampling, finer than a pixel).
+//!
+//! Each texture reads its own set of coordinates through its own transform
+//! ([`illume_lighting::texture::TexCoord`], applied when it is sampled, ρ² scaled by the
+//! transform's stretch). Where the material's textures read the mesh's second set too
+//! ([`PhongTwoSets`]), that set is interpolated as well, with its own footprint from its own
+//! [`UvGradient`]; every other object interpolates one set, as it did.
 
 use super::{
     blend3, At, LaneShader, ShadeContext, Shader, VertexInput, ATTRIBUTES, MAPPED_ATTRIBUTES,
-    TEXTURED_ATTRIBUTES,
+    TEXTURED_ATTRIBUTES, TWO_SET_ATTRIBUTES,
 };
 use crate::simd::{F32x8, Lane, Vec3x8, Vector};
 use glam::{Mat3, Mat4, Vec2, Vec3, Vec4};
+use illume_lighting::texture::TexCoords;
 use illume_lighting::{ReflectionModel, Rgb};
 
 /// The Phong shading model.
@@ -357,8 +364,7 @@ impl<R> PhongMapped<'_, R> {
         let rgb = Rgb { r: color[0], g: color[1], b: color[2] };
         let tangent = (L::Vec3::new(tangent[0], tangent[1], tangent[2]), tangent[3]);
         let at = At {
-            uv: [u, v],
-            rho2,
+            coords: TexCoords::one([u, v], rho2),
             color: t.ctx.vertex_colors.then_some(rgb),
             tangent: t.ctx.tangents.then_some(tangent),
         };
@@ -370,8 +376,7 @@ impl<R> PhongMapped<'_, R> {
     fn at_attributes(&self, a: &[F32x8; MAPPED_ATTRIBUTES]) -> At<F32x8> {
         let ctx = &self.textured.ctx;
         At {
-            uv: [a[6], a[7]],
-            rho2: a[8],
+            coords: TexCoords::one([a[6], a[7]], a[8]),
             color: ctx.vertex_colors.then_some(Rgb { r: a[9], g: a[10], b: a[11] }),
             tangent: ctx.tangents.then_some((Vec3x8 { x: a[13], y: a[14], z: a[15] }, a[16])),
         }
@@ -475,6 +480,140 @@ impl<R: ReflectionModel> LaneShader for PhongMapped<'_, R> {
         let p = Vec3x8 { x: a[0], y: a[1], z: a[2] };
         let n = Vec3x8 { x: a[3], y: a[4], z: a[5] };
         let c = self.textured.ctx.shade_at::<F32x8>(p, n, &self.at_attributes(&a));
+        [c.r, c.g, c.b]
+    }
+}
+
+/// Phong shading of an object whose textures read both of the mesh's coordinate sets
+/// (glTF's `texCoord` 0 and 1): [`PhongMapped`] plus the second set's coordinates,
+/// interpolated per pixel, and its footprint from its own [`UvGradient`] (module docs).
+pub struct PhongTwoSets<'a, R> {
+    /// What [`PhongMapped`] holds.
+    pub mapped: PhongMapped<'a, R>,
+}
+
+/// A vertex for [`PhongTwoSets`]: [`MappedVertex`]'s and the second set's coordinates.
+#[derive(Clone, Copy, Debug)]
+pub struct TwoSetVertex {
+    /// Position, normal, first set, clip w, colour and tangent.
+    pub mapped: MappedVertex,
+    /// Texture coordinates of the second set.
+    pub uv1: Vec2,
+}
+
+impl<R> PhongTwoSets<'_, R> {
+    /// Where the pixels at barycentrics `b` sample (both sets), and their vertex alpha.
+    #[inline(always)]
+    fn at<L: Lane>(&self, face: &[UvGradient; 2], c: &[TwoSetVertex; 3], b: [L; 3]) -> (At<L>, L) {
+        let (mut at, alpha) = self.mapped.at(&face[0], &c.map(|v| v.mapped), b);
+        let [u1, v1, rho2] = self.second(&face[1], c, b);
+        at.coords.uv[1] = [u1, v1];
+        at.coords.rho2[1] = rho2;
+        (at, alpha)
+    }
+
+    /// The second set's (u, v) and footprint at barycentrics `b`.
+    #[inline(always)]
+    fn second<L: Lane>(&self, g: &UvGradient, c: &[TwoSetVertex; 3], b: [L; 3]) -> [L; 3] {
+        let texels = self.mapped.textured.texels;
+        let u = interpolate1(c.map(|v| v.uv1.x), b);
+        let v = interpolate1(c.map(|v| v.uv1.y), b);
+        let w = interpolate1(c.map(|v| v.mapped.base.w), b);
+        [u, v, g.footprint(u * L::splat(texels.x), v * L::splat(texels.y), w)]
+    }
+}
+
+impl<R: ReflectionModel> Shader for PhongTwoSets<'_, R> {
+    type Vertex = TwoSetVertex;
+    type Face = [UvGradient; 2];
+    type Varying = TwoSetVertex;
+
+    #[inline]
+    fn vertex(&self, position: Vec3, normal: Vec3) -> TwoSetVertex {
+        self.vertex_uv(position, normal, &VertexInput::default())
+    }
+
+    #[inline]
+    fn vertex_uv(&self, position: Vec3, normal: Vec3, input: &VertexInput) -> TwoSetVertex {
+        TwoSetVertex { mapped: self.mapped.vertex_uv(position, normal, input), uv1: input.uv1 }
+    }
+
+    #[inline]
+    fn face(&self, c: [&TwoSetVertex; 3], front: bool) -> [UvGradient; 2] {
+        let t = &self.mapped.textured;
+        let first = self.mapped.face(c.map(|v| &v.mapped), front);
+        let corners = c.map(|v| t.pixel_from_world * v.mapped.base.position.extend(1.0));
+        [first, UvGradient::new(corners, c.map(|v| v.uv1 * t.texels))]
+    }
+
+    #[inline]
+    fn varying(&self, v: &TwoSetVertex, front: bool) -> TwoSetVertex {
+        TwoSetVertex { mapped: self.mapped.varying(&v.mapped, front), uv1: v.uv1 }
+    }
+
+    #[inline]
+    fn blend(v: &[TwoSetVertex; 3], w: [f32; 3]) -> TwoSetVertex {
+        TwoSetVertex {
+            mapped: PhongMapped::<R>::blend(&v.map(|v| v.mapped), w),
+            uv1: v[0].uv1 * w[0] + v[1].uv1 * w[1] + v[2].uv1 * w[2],
+        }
+    }
+
+    #[inline]
+    fn fragment(&self, face: &[UvGradient; 2], c: &[TwoSetVertex; 3], b: [f32; 3]) -> Rgb {
+        let p = interpolate::<f32>(c.map(|v| v.mapped.base.position), b);
+        let n = interpolate::<f32>(c.map(|v| v.mapped.base.normal), b);
+        let (at, _) = self.at(face, c, b);
+        self.mapped.textured.ctx.shade_at::<f32>(p, n, &at)
+    }
+
+    #[inline(always)]
+    fn masks(&self) -> bool {
+        self.mapped.textured.ctx.masks()
+    }
+
+    #[inline(always)]
+    fn kept(&self, face: &[UvGradient; 2], c: &[TwoSetVertex; 3], b: [f32; 3]) -> bool {
+        let (at, alpha) = self.at(face, c, b);
+        self.mapped.textured.ctx.kept::<f32>(&at, alpha)
+    }
+
+    #[inline(always)]
+    fn kept_lanes(&self, face: &[UvGradient; 2], c: &[TwoSetVertex; 3], b: [F32x8; 3]) -> u32 {
+        let (at, alpha) = self.at(face, c, b);
+        self.mapped.textured.ctx.kept::<F32x8>(&at, alpha).to_bitmask()
+    }
+}
+
+impl<R: ReflectionModel> LaneShader for PhongTwoSets<'_, R> {
+    type Attributes = [F32x8; TWO_SET_ATTRIBUTES];
+
+    #[inline(always)]
+    fn attributes(
+        &self,
+        face: &[UvGradient; 2],
+        c: &[TwoSetVertex; 3],
+        b: [F32x8; 3],
+    ) -> [F32x8; TWO_SET_ATTRIBUTES] {
+        let first = self.mapped.attributes(&face[0], &c.map(|v| v.mapped), b);
+        let [u1, v1, rho2] = self.second(&face[1], c, b);
+        std::array::from_fn(|i| match i {
+            i if i < MAPPED_ATTRIBUTES => first[i],
+            17 => u1,
+            18 => v1,
+            _ => rho2,
+        })
+    }
+
+    #[inline(always)]
+    fn shade_lanes(&self, a: [F32x8; TWO_SET_ATTRIBUTES]) -> [F32x8; 3] {
+        let p = Vec3x8 { x: a[0], y: a[1], z: a[2] };
+        let n = Vec3x8 { x: a[3], y: a[4], z: a[5] };
+        let first: [F32x8; MAPPED_ATTRIBUTES] = std::array::from_fn(|i| a[i]);
+        let mut at = self.mapped.at_attributes(&first);
+        at.coords.uv[1] = [a[17], a[18]];
+        at.coords.rho2[1] = a[19];
+        let c = self.mapped.textured.ctx.shade_at::<F32x8>(p, n, &at);
         [c.r, c.g, c.b]
     }
 }

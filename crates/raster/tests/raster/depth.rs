@@ -40,6 +40,7 @@ fn triangle(corners: [Vec3; 3], normal: Vec3) -> Mesh {
         positions: corners.to_vec(),
         normals: Some(vec![normal; 3]),
         uvs: None,
+        uvs1: None,
         colors: None,
         tangents: None,
         indices: vec![[0, 1, 2]],

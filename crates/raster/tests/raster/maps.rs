@@ -23,6 +23,7 @@ fn quad(z: f32, half: f32, tangents: bool) -> Mesh {
         positions: p.iter().map(|&(x, y)| Vec3::new(x * half, y * half, z)).collect(),
         normals: Some(vec![Vec3::Z; 4]),
         uvs: Some(p.iter().map(|&(x, y)| Vec2::new((x + 1.0) / 2.0, (y + 1.0) / 2.0)).collect()),
+        uvs1: None,
         colors: None,
         tangents: tangents.then(|| vec![Vec4::new(1.0, 0.0, 0.0, 1.0); 4]),
         indices: vec![[0, 1, 2], [0, 2, 3]],
@@ -354,14 +355,16 @@ fn a_gltf_material_s_maps_are_read_and_its_normal_map_gets_mikktspace_tangents()
     std::fs::write(dir.join("quad.gltf"), &gltf).unwrap();
     let imported = load::load_file(&dir.join("quad.gltf")).unwrap();
     assert!(imported.warnings.is_empty(), "{:?}", imported.warnings);
-    // An occlusion texture on another set is sampled at the base colour's coordinates, and
-    // the one texture warning says so.
+    // An occlusion texture on a set the primitive does not have reads TEXCOORD_0, and the
+    // one texture warning says so.
     let other_set = gltf.replace(r#""strength": 0.5 }"#, r#""strength": 0.5, "texCoord": 1 }"#);
     std::fs::write(dir.join("other-set.gltf"), other_set).unwrap();
     let warned = load::load_file(&dir.join("other-set.gltf")).unwrap().warnings;
     assert_eq!(warned.len(), 1, "{warned:?}");
     assert!(
-        warned[0].to_string().contains("occlusion texture's own coordinates (TEXCOORD_1"),
+        warned[0]
+            .to_string()
+            .contains("occlusion texture's TEXCOORD_1 (its primitive has none; it reads TEXCOORD_0)"),
         "{}",
         warned[0]
     );

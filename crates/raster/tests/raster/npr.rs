@@ -318,6 +318,7 @@ fn where_front_and_back_faces_meet_is_a_silhouette() {
         positions: positions.clone(),
         normals: None,
         uvs: None,
+        uvs1: None,
         colors: None,
         tangents: None,
         indices,

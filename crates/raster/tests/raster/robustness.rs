@@ -15,6 +15,7 @@ fn degenerate_triangles_and_zero_normals_give_finite_pixels() {
         ],
         normals: Some(vec![Vec3::ZERO, Vec3::ZERO, Vec3::Z, Vec3::ZERO, Vec3::X]),
         uvs: None,
+        uvs1: None,
         colors: None,
         tangents: None,
         // A normal triangle with zero normals at two corners, a zero-area triangle and a

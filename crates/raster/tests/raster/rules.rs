@@ -25,7 +25,7 @@ fn fan(centre: Vec3, ring: &[Vec3]) -> Mesh {
     positions.extend_from_slice(ring);
     let n = ring.len() as u32;
     let indices = (0..n).map(|i| [0, 1 + i, 1 + (i + 1) % n]).collect();
-    Mesh { positions, normals: None, uvs: None, colors: None, tangents: None, indices }
+    Mesh { positions, normals: None, uvs: None, uvs1: None, colors: None, tangents: None, indices }
 }
 
 #[test]
@@ -94,6 +94,7 @@ fn a_triangle_crossing_the_near_plane_still_draws_its_visible_part() {
         ],
         normals: Some(vec![Vec3::Y; 3]),
         uvs: None,
+        uvs1: None,
         colors: None,
         tangents: None,
         indices: vec![[0, 2, 1]],

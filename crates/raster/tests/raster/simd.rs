@@ -8,7 +8,9 @@
 use super::*;
 use glam::Vec2;
 use illume_lighting::environment::Environment;
-use illume_lighting::texture::{Maps, Mask, MetallicRoughness, NormalMap, Occlusion, Sampler, Texture};
+use illume_lighting::texture::{
+    Coords, Maps, Mask, MetallicRoughness, NormalMap, Occlusion, Sampler, TexCoord, Texture,
+};
 use illume_lighting::Shadow;
 use illume_lighting::{
     Attenuation, Directional, Glossy, Gooch, Incident, Lane, Mirror, Point, ReflectionModel, RefractOptions,
@@ -16,8 +18,8 @@ use illume_lighting::{
 };
 use illume_raster::pipeline::{self, DrawParams, Progress};
 use illume_raster::shading::{
-    Flat, Gouraud, LaneShader, PhongMapped, PhongShading, PhongTextured, PositionNormal, ShadeContext,
-    Shader, TexturedVertex, VertexInput,
+    Flat, Gouraud, LaneShader, PhongMapped, PhongShading, PhongTextured, PhongTwoSets, PositionNormal,
+    ShadeContext, Shader, TexturedVertex, VertexInput,
 };
 use illume_raster::shadow::ShadowMaps;
 use illume_raster::simd::{F32x8, LANES};
@@ -292,6 +294,27 @@ fn check_model<R: ReflectionModel>(name: &str, model: &R, rng: &mut Random) {
             ),
         };
         phong_image(name, &shader, &coloured(&sphere), &cam);
+        // Every map on two sets of coordinates, each texture through its own transform.
+        let maps = every_map_on_two_sets();
+        let two = || ShadeContext { maps: Some(&maps), vertex_colors: true, tangents: true, ..ctx() };
+        let name = &format!("{name}, two sets");
+        flat_faces(name, two(), rng);
+        gouraud_vertices(name, two(), rng);
+        let shader = PhongTwoSets {
+            mapped: PhongMapped {
+                textured: PhongTextured::new(
+                    two(),
+                    cam.clip_from_world(w as f32 / h as f32),
+                    w,
+                    h,
+                    Vec2::new(8.0, 8.0),
+                ),
+            },
+        };
+        let mut sphere2 = coloured(&sphere);
+        let mesh = Arc::make_mut(&mut sphere2.mesh);
+        mesh.uvs1 = mesh.uvs.as_ref().map(|uv| uv.iter().map(|t| Vec2::new(t.y * 2.0, 1.0 - t.x)).collect());
+        phong_image(name, &shader, &sphere2, &cam);
     }
 }
 
@@ -300,6 +323,7 @@ fn random_input(rng: &mut Random) -> VertexInput {
     let c = rng.vec3(1.0);
     VertexInput {
         uv: rng.vec3(2.0).truncate(),
+        uv1: rng.vec3(2.0).truncate(),
         color: (c * 0.5 + Vec3::splat(0.5)).extend(rng.unit()),
         tangent: rng.normal().extend(if rng.unit() < 0.5 { -1.0 } else { 1.0 }),
     }
@@ -337,6 +361,24 @@ fn every_map() -> Maps {
             strength: 0.7,
         }),
         mask: Some(Mask { cutoff: 0.3, alpha: 0.9 }),
+        coords: Coords::default(),
+    }
+}
+
+/// [`every_map`] with the emission and occlusion on the second set and every texture but
+/// the base colour through its own transform.
+fn every_map_on_two_sets() -> Maps {
+    let t = |set: usize, r: f32, s: [f32; 2]| TexCoord::from_gltf(set, [0.1, -0.3], r, s);
+    Maps {
+        coords: Coords {
+            base_color: TexCoord::IDENTITY,
+            metallic_roughness: t(0, 0.3, [2.0, 2.0]),
+            specular: TexCoord::IDENTITY,
+            normal: t(0, -1.0, [0.5, 1.5]),
+            emissive: t(1, 2.0, [3.0, 3.0]),
+            occlusion: t(1, 0.0, [1.0, 1.0]),
+        },
+        ..every_map()
     }
 }
 

@@ -324,3 +324,240 @@ fn a_texture_transform_moves_the_texture_as_the_extension_says() {
     }
     assert!(checked > 1000, "{checked}");
 }
+
+/// glTF `TEXCOORD_1` of the test quads, appended to [`quad_bin`] at byte 140 (32 bytes):
+/// TEXCOORD_0 mirrored in u, `(1 − s, t)`, so that the two sets differ everywhere off the
+/// quad's vertical midline, at the vertices and at the triangles' centroids.
+fn second_set(s: f32, t: f32) -> (f32, f32) {
+    (1.0 - s, t)
+}
+
+/// Writes `two.gltf` (with `quad.bin` extended by TEXCOORD_1, and `checker.png`, the `n × n`
+/// one-texel checker with its green corner, nearest filtering) into `dir`: the quad of
+/// [`write_quad`] whose base colour reads the checker as `base` says (a texture info,
+/// JSON; `None`: no base-colour texture), and
+/// whose emissive texture (factor 1) reads the checker on TEXCOORD_1 through
+/// `emissive_transform` (a `KHR_texture_transform` object, JSON); `extra` is added to the
+/// material (JSON members, with a leading comma) and `attributes` to the primitive's.
+fn write_two_sets(
+    dir: &Path,
+    n: u32,
+    base: Option<&str>,
+    emissive_transform: &str,
+    extra: &str,
+    attributes: &str,
+) {
+    let img = image::RgbImage::from_fn(n, n, |x, y| image::Rgb(texel(x, y, true)));
+    img.save(dir.join("checker.png")).unwrap();
+    let mut bin = quad_bin();
+    for (s, t) in [(0.0f32, 1.0f32), (1.0, 1.0), (1.0, 0.0), (0.0, 0.0)] {
+        let (s1, t1) = second_set(s, t);
+        bin.extend_from_slice(&s1.to_le_bytes());
+        bin.extend_from_slice(&t1.to_le_bytes());
+    }
+    std::fs::write(dir.join("quad.bin"), &bin).unwrap();
+    let pi = std::f32::consts::PI;
+    let base = base.map_or(String::new(), |info| format!(r#""baseColorTexture": {info},"#));
+    let gltf = format!(
+        r#"{{
+  "asset": {{ "version": "2.0" }},
+  "extensionsUsed": ["KHR_lights_punctual", "KHR_texture_transform"],
+  "extensions": {{ "KHR_lights_punctual": {{ "lights": [ {{ "type": "directional", "intensity": {pi} }} ] }} }},
+  "scene": 0,
+  "scenes": [ {{ "nodes": [0, 1] }} ],
+  "nodes": [ {{ "mesh": 0 }}, {{ "extensions": {{ "KHR_lights_punctual": {{ "light": 0 }} }} }} ],
+  "meshes": [ {{ "primitives": [ {{ "attributes": {{ "POSITION": 0, "NORMAL": 1, "TEXCOORD_0": 2, "TEXCOORD_1": 4 {attributes} }}, "indices": 3, "material": 0 }} ] }} ],
+  "materials": [ {{
+    "pbrMetallicRoughness": {{ {base} "metallicFactor": 0, "roughnessFactor": 1 }},
+    "emissiveFactor": [1, 1, 1],
+    "emissiveTexture": {{ "index": 0, "texCoord": 1, "extensions": {{ "KHR_texture_transform": {emissive_transform} }} }}
+    {extra}
+  }} ],
+  "textures": [ {{ "source": 0, "sampler": 0 }} ],
+  "samplers": [ {{ "magFilter": 9728, "minFilter": 9728 }} ],
+  "images": [ {{ "uri": "checker.png" }} ],
+  "buffers": [ {{ "byteLength": {len}, "uri": "quad.bin" }} ],
+  "bufferViews": [
+    {{ "buffer": 0, "byteOffset": 0, "byteLength": 48 }},
+    {{ "buffer": 0, "byteOffset": 48, "byteLength": 48 }},
+    {{ "buffer": 0, "byteOffset": 96, "byteLength": 32 }},
+    {{ "buffer": 0, "byteOffset": 128, "byteLength": 12 }},
+    {{ "buffer": 0, "byteOffset": 140, "byteLength": 32 }}
+  ],
+  "accessors": [
+    {{ "bufferView": 0, "componentType": 5126, "count": 4, "type": "VEC3", "min": [-1, -1, 0], "max": [1, 1, 0] }},
+    {{ "bufferView": 1, "componentType": 5126, "count": 4, "type": "VEC3" }},
+    {{ "bufferView": 2, "componentType": 5126, "count": 4, "type": "VEC2" }},
+    {{ "bufferView": 3, "componentType": 5123, "count": 6, "type": "SCALAR" }},
+    {{ "bufferView": 4, "componentType": 5126, "count": 4, "type": "VEC2" }}
+  ]
+}}"#,
+        len = bin.len()
+    );
+    std::fs::write(dir.join("two.gltf"), gltf).unwrap();
+}
+
+/// The texel of the `n × n` checker (with its corner) that glTF coordinates `(s, t)` (v
+/// down) read with nearest filtering and repeat, or `None` within 0.05 texel of an edge.
+fn texel_at(s: f32, t: f32, n: u32) -> Option<[u8; 3]> {
+    let (x, y) = (s * n as f32, t * n as f32);
+    let near_edge = |c: f32| (c - c.round()).abs() < 0.05;
+    if near_edge(x) || near_edge(y) {
+        return None;
+    }
+    let wrap = |c: f32| (c.floor() as i64).rem_euclid(n as i64) as u32;
+    Some(texel(wrap(x), wrap(y), true))
+}
+
+#[test]
+fn the_emissive_texture_reads_its_own_set_through_its_own_transform_per_pixel() {
+    // Base colour on TEXCOORD_0 as it is; emission on TEXCOORD_1 through offset (0.2, −0.1),
+    // rotation 0.4 and scale (1.5, 0.75): u' = 1.5·cos r·s + 0.75·sin r·t + 0.2,
+    // v' = −1.5·sin r·s + 0.75·cos r·t − 0.1 (the extension's T·R·S, glTF coordinates).
+    let dir = tempdir("two-sets");
+    let n = 4;
+    let (offset, rotation, scale) = ([0.2f32, -0.1], 0.4f32, [1.5f32, 0.75]);
+    let transform = format!(
+        r#"{{ "offset": [{}, {}], "rotation": {rotation}, "scale": [{}, {}] }}"#,
+        offset[0], offset[1], scale[0], scale[1]
+    );
+    write_two_sets(&dir, n, Some(r#"{ "index": 0 }"#), &transform, "", "");
+    let imported = load::load_file(&dir.join("two.gltf")).unwrap();
+    assert!(imported.warnings.is_empty(), "{:?}", imported.warnings);
+    let mut scene = load::scene_of(imported);
+    let o = &scene.objects[0];
+    assert!(o.mesh.uvs1.is_some(), "the mesh keeps TEXCOORD_1");
+    assert_eq!(o.maps.coords.emissive.set(), 1);
+    assert!(o.maps.coords.base_color.is_identity() && o.maps.coords.base_color.set() == 0);
+    let cam = Camera { eye: Vec3::new(0.0, 0.0, 3.0), fov_y_deg: 40.0, ..Camera::default() };
+    scene.camera = Some(cam);
+    let (w, h) = (64, 64);
+    let img = draw(&scene, w, h);
+    let (sin, cos) = rotation.sin_cos();
+    let mut checked = 0;
+    let mut differ = 0;
+    for y in 0..h {
+        for x in 0..w {
+            let (o, d) = pixel_ray(&cam, w, h, x, y);
+            let q = o + d * (-o.z / d.z);
+            // TEXCOORD_0 of the hit (glTF, v down), and TEXCOORD_1 through the transform.
+            let (s, t) = ((q.x + 1.0) / 2.0, (1.0 - q.y) / 2.0);
+            if !(0.0..1.0).contains(&s) || !(0.0..1.0).contains(&t) {
+                continue;
+            }
+            let (s1, t1) = second_set(s, t);
+            let u = scale[0] * cos * s1 + scale[1] * sin * t1 + offset[0];
+            let v = -scale[0] * sin * s1 + scale[1] * cos * t1 + offset[1];
+            let (Some(base), Some(emitted)) = (texel_at(s, t, n), texel_at(u, v, n)) else { continue };
+            // M_a = M_d = t, M_s = 0.04, n·l = 1, S_ambient = 0.1, plus the emission.
+            let want = expected(rgb(base)) + rgb(emitted);
+            let got = img.get(x, y);
+            assert!(diff(got, want) < 1e-4, "({x}, {y}) at ({s}, {t}) / ({u}, {v}): {got:?} vs {want:?}");
+            checked += 1;
+            // Where TEXCOORD_0 untransformed would read another texel: the test can tell.
+            if texel_at(s, t, n) != Some(emitted) {
+                differ += 1;
+            }
+        }
+    }
+    assert!(checked > 1000 && differ > 500, "{checked} checked, {differ} telling");
+}
+
+#[test]
+fn gouraud_and_flat_read_the_second_set_at_the_vertices_and_the_centroid() {
+    // A 2×2 checker emitted on TEXCOORD_1 through offset (0.25, 0.25) and scale 0.5: each
+    // corner's (s, t) in {0, 1} lands at a texel's centre, (0.5·s + 0.25)·2. No base
+    // texture: white, m = 0, r = 1, so every vertex is lit 0.1 + 1 + 0.04 (p = 0).
+    let dir = tempdir("two-sets-vertex");
+    let n = 2;
+    write_two_sets(&dir, n, None, r#"{ "offset": [0.25, 0.25], "scale": [0.5, 0.5] }"#, "", "");
+    let through = |s: f32, t: f32| {
+        let (s1, t1) = second_set(s, t);
+        rgb(texel_at(0.5 * s1 + 0.25, 0.5 * t1 + 0.25, n).expect("a texel centre"))
+    };
+    // The quad's corners (x, y) with their TEXCOORD_0 (glTF), in the buffer's order, and
+    // its triangles.
+    let corners = [
+        (-1.0f32, -1.0f32, 0.0f32, 1.0f32),
+        (1.0, -1.0, 1.0, 1.0),
+        (1.0, 1.0, 1.0, 0.0),
+        (-1.0, 1.0, 0.0, 0.0),
+    ];
+    let triangles = [[0usize, 1, 2], [0, 2, 3]];
+    let lit = Rgb::splat(0.1 + 1.0 + 0.04);
+    for shading in [ShadingModel::Gouraud, ShadingModel::Flat] {
+        let mut scene = load::scene_of(load::load_file(&dir.join("two.gltf")).unwrap());
+        scene.objects[0].shading = shading;
+        let cam = Camera { eye: Vec3::new(0.0, 0.0, 3.0), fov_y_deg: 40.0, ..Camera::default() };
+        scene.camera = Some(cam);
+        let (w, h) = (64, 64);
+        let img = draw(&scene, w, h);
+        let mut checked = 0;
+        for y in 0..h {
+            for x in 0..w {
+                let (o, d) = pixel_ray(&cam, w, h, x, y);
+                let q = o + d * (-o.z / d.z);
+                if q.x.abs() > 0.97 || q.y.abs() > 0.97 || (q.x - q.y).abs() < 0.05 {
+                    continue;
+                }
+                // Triangle 0 lies below the diagonal y = x.
+                let tri = triangles[usize::from(q.y > q.x)].map(|i| corners[i]);
+                let want = match shading {
+                    // Barycentric blend of the corners' colours (head on: affine).
+                    ShadingModel::Gouraud => {
+                        let [a, b, c] = tri.map(|(x, y, _, _)| glam::Vec2::new(x, y));
+                        let p = glam::Vec2::new(q.x, q.y);
+                        let area = (b - a).perp_dot(c - a);
+                        let wb = (p - a).perp_dot(c - a) / area;
+                        let wc = (b - a).perp_dot(p - a) / area;
+                        let wa = 1.0 - wb - wc;
+                        let e = tri.map(|(_, _, s, t)| through(s, t));
+                        lit + e[0] * wa + e[1] * wb + e[2] * wc
+                    }
+                    // The centroid's mean TEXCOORD_1, through the transform.
+                    _ => {
+                        let s = tri.iter().map(|c| c.2).sum::<f32>() / 3.0;
+                        let t = tri.iter().map(|c| c.3).sum::<f32>() / 3.0;
+                        lit + through(s, t)
+                    }
+                };
+                let got = img.get(x, y);
+                assert!(diff(got, want) < 2e-3, "{shading:?} ({x}, {y}) at {q:?}: {got:?} vs {want:?}");
+                checked += 1;
+            }
+        }
+        assert!(checked > 1000, "{shading:?}: {checked}");
+    }
+}
+
+#[test]
+fn textures_that_share_a_set_and_transform_are_baked_and_a_third_set_is_named() {
+    let dir = tempdir("two-sets-baked");
+    // Base colour and emission both on TEXCOORD_1 with the same transform: baked into the
+    // mesh's one set, every slot untransformed.
+    let transform = r#"{ "offset": [0.5, 0], "scale": [0.5, 1] }"#;
+    let base = format!(
+        r#"{{ "index": 0, "texCoord": 1, "extensions": {{ "KHR_texture_transform": {transform} }} }}"#
+    );
+    write_two_sets(&dir, 4, Some(&base), transform, "", "");
+    let imported = load::load_file(&dir.join("two.gltf")).unwrap();
+    assert!(imported.warnings.is_empty(), "{:?}", imported.warnings);
+    let o = &imported.objects[0];
+    assert!(o.mesh.uvs1.is_none(), "one set kept");
+    assert_eq!(o.maps.coords, illume_lighting::texture::Coords::default());
+    // Corner (1, −1): TEXCOORD_1 (0, 1) through u' = 0.5·u + 0.5, v' = v: (0.5, 1), and
+    // in illume's v up (0.5, 0).
+    let uvs = o.mesh.uvs.as_ref().unwrap();
+    assert_eq!(uvs[1], glam::Vec2::new(0.5, 0.0));
+    // An occlusion texture on a third set reads the first, and the one warning says so.
+    let extra = r#", "occlusionTexture": { "index": 0, "texCoord": 2 }"#;
+    write_two_sets(&dir, 4, Some(r#"{ "index": 0 }"#), transform, extra, r#", "TEXCOORD_2": 2"#);
+    let imported = load::load_file(&dir.join("two.gltf")).unwrap();
+    assert_eq!(imported.warnings.len(), 1, "{:?}", imported.warnings);
+    let warning = imported.warnings[0].to_string();
+    assert!(
+        warning.contains("occlusion texture's TEXCOORD_2 (a third set; it reads TEXCOORD_0)"),
+        "{warning}"
+    );
+    assert_eq!(imported.objects[0].maps.coords.occlusion.set(), 0);
+}

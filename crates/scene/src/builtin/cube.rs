@@ -26,6 +26,7 @@ pub fn cube() -> Mesh {
         positions: Vec::with_capacity(24),
         normals: Some(Vec::with_capacity(24)),
         uvs: Some(Vec::with_capacity(24)),
+        uvs1: None,
         colors: None,
         tangents: None,
         indices: Vec::with_capacity(12),

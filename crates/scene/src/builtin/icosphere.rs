@@ -67,7 +67,15 @@ pub fn icosphere(subdivisions: u32) -> Mesh {
         indices = next;
     }
 
-    Mesh { normals: Some(positions.clone()), positions, uvs: None, colors: None, tangents: None, indices }
+    Mesh {
+        normals: Some(positions.clone()),
+        positions,
+        uvs: None,
+        uvs1: None,
+        colors: None,
+        tangents: None,
+        indices,
+    }
 }
 
 #[cfg(test)]

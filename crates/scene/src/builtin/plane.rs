@@ -41,6 +41,7 @@ pub fn plane(subdivisions: u32) -> Mesh {
         normals: Some(vec![Vec3::Y; positions.len()]),
         positions,
         uvs: Some(uvs),
+        uvs1: None,
         colors: None,
         tangents: None,
         indices,

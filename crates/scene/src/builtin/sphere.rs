@@ -76,6 +76,7 @@ pub fn uv_sphere(segments: u32, rings: u32) -> Mesh {
         normals: Some(positions.clone()),
         positions,
         uvs: Some(uvs),
+        uvs1: None,
         colors: None,
         tangents: None,
         indices,

@@ -181,7 +181,7 @@ pub fn teapot(steps: u32) -> Mesh {
 
     let normals =
         normal_sums.iter().map(|s| s.try_normalize().map_or(Vec3::Y, |n| n.as_vec3().normalize())).collect();
-    Mesh { positions, normals: Some(normals), uvs: None, colors: None, tangents: None, indices }
+    Mesh { positions, normals: Some(normals), uvs: None, uvs1: None, colors: None, tangents: None, indices }
 }
 
 #[cfg(test)]

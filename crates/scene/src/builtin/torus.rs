@@ -65,7 +65,15 @@ pub fn torus(major_segments: u32, minor_segments: u32) -> Mesh {
             indices.extend([[a, b, c], [a, c, d]]);
         }
     }
-    Mesh { positions, normals: Some(normals), uvs: Some(uvs), colors: None, tangents: None, indices }
+    Mesh {
+        positions,
+        normals: Some(normals),
+        uvs: Some(uvs),
+        uvs1: None,
+        colors: None,
+        tangents: None,
+        indices,
+    }
 }
 
 #[cfg(test)]
