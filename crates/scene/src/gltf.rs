@@ -7,8 +7,9 @@
 //! its translation · rotation · scale):
 //!
 //! - **Meshes**: every primitive with mode triangles, triangle strip or triangle fan (points
-//!   and lines are skipped, and named in the warning): `POSITION`, `NORMAL` (normalized; dropped and recomputed if any
-//!   is zero), `TEXCOORD_0` or the base-colour texture's set (flipped to OBJ's convention, `v = 1 − v_glTF`),
+//!   and lines are skipped, and named in the warning): `POSITION`, `NORMAL` (normalized;
+//!   dropped and recomputed if any is zero), the `TEXCOORD_n` sets the material's textures
+//!   read (one or two, `uv_plan`; flipped to OBJ's convention, `v = 1 − v_glTF`),
 //!   `COLOR_0` (linear RGBA, clamped to [0, 1]), `TANGENT` (xyz normalized, w ±1), indices
 //!   (`u8`/`u16`/`u32`, or none), quantized (`KHR_mesh_quantization`) or sparse (the
 //!   `accessor` module), with the default morph weights applied (the node's `weights`, else
@@ -32,17 +33,20 @@
 //!   `KHR_materials_ior` gives the index of refraction (default 1.5, glTF's too). A primitive without a material gets
 //!   glTF's default (white, m = 1, r = 1).
 //! - **Textures**: `baseColorTexture` (its image from a bufferView, a `data:` URI or a file
-//!   in the folder; PNG; sRGB decoded) with its sampler's wrap modes and filters, on its
-//!   `texCoord` set through its `KHR_texture_transform` (offset, rotation, scale; applied to
-//!   the mesh's texture coordinates at load); it multiplies the base colour `C` wherever the mapping uses it
-//!   ([`Maps`]: `M_a·t`, `M_d·t`, `M_s + C·m·(t − 1)`). Also `metallicRoughnessTexture`
+//!   in the folder; PNG; sRGB decoded) with its sampler's wrap modes and filters; it
+//!   multiplies the base colour `C` wherever the mapping uses it ([`Maps`]: `M_a·t`, `M_d·t`, `M_s + C·m·(t − 1)`). Also `metallicRoughnessTexture`
 //!   (B·m, G·r mapped at every point), `normalTexture` (tangent space, its `scale`; tangents
 //!   from `TANGENT` or MikkTSpace at load), `emissiveTexture` times `emissiveFactor` and
 //!   `KHR_materials_emissive_strength`, `occlusionTexture` (R, its `strength`: the ambient
-//!   term only) and `alphaMode: MASK` with `alphaCutoff`; all sample the base colour's
-//!   coordinates; data textures are read linear, colour ones sRGB decoded. A texture that cannot be used (another
-//!   format, a broken image) is left out and named in one warning
-//!   line on stderr for the file; the object is drawn with the factors alone.
+//!   term only) and `alphaMode: MASK` with `alphaCutoff`; data textures are read linear,
+//!   colour ones sRGB decoded. Each texture reads its own `texCoord` set through its own
+//!   `KHR_texture_transform` (offset, rotation, scale, and the extension's `texCoord`),
+//!   applied when it is sampled ([`TexCoord`]); where every texture of a material reads the
+//!   same set through the same transform, the transform is applied to the mesh's
+//!   coordinates at load instead and the mesh keeps that one set (`uv_plan`). A texture
+//!   that cannot be used (another format, a broken image) is left out and named in one
+//!   warning line on stderr for the file, as a third set or a set the primitive lacks (read
+//!   as TEXCOORD_0); the object is drawn with the factors alone.
 //! - **Lights** (`KHR_lights_punctual`), at the node's world position, pointing along its
 //!   world −z, in the file's photometric units converted to the lecture's `S` as the
 //!   Khronos glTF sample viewer does: `S = color · intensity / π`. glTF's intensity is lux

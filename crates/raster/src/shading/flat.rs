@@ -6,7 +6,8 @@
 //! Where the model is [batched](ReflectionModel::BATCHED), triangle setup evaluates it for
 //! eight triangles at once ([`Shader::faces`]), with the same code as one. A textured
 //! material is sampled once per triangle too, at the centroid's texture coordinates
-//! `(uv0 + uv1 + uv2)/3` (of each set; each texture reads its own through its transform), from the texture's base level (the triangle's one colour has no
+//! `(uv0 + uv1 + uv2)/3` (in each of the mesh's sets; each texture reads its own through
+//! its transform), from the texture's base level (the triangle's one colour has no
 //! screen-space footprint to pick a level by), with the corners' mean vertex colour and
 //! tangent (the normal map tilts the face normal), and an alpha mask keeps or discards the
 //! whole triangle by the alpha there.
