@@ -44,9 +44,10 @@
 //!   applied when it is sampled ([`TexCoord`]); where every texture of a material reads the
 //!   same set through the same transform, the transform is applied to the mesh's
 //!   coordinates at load instead and the mesh keeps that one set (`uv_plan`). A texture
-//!   that cannot be used (another format, a broken image) is left out and named in one
-//!   warning line on stderr for the file, as a third set or a set the primitive lacks (read
-//!   as TEXCOORD_0); the object is drawn with the factors alone.
+//!   that cannot be used (another format, a broken image) is left out (the object is drawn
+//!   with the factors alone) and named in one warning line on stderr for the file, as is a
+//!   texture on a third set (it reads the first set kept) or on a set the primitive lacks
+//!   (it reads TEXCOORD_0).
 //! - **Lights** (`KHR_lights_punctual`), at the node's world position, pointing along its
 //!   world −z, in the file's photometric units converted to the lecture's `S` as the
 //!   Khronos glTF sample viewer does: `S = color · intensity / π`. glTF's intensity is lux
