@@ -561,3 +561,30 @@ fn textures_that_share_a_set_and_transform_are_baked_and_a_third_set_is_named() 
     );
     assert_eq!(imported.objects[0].maps.coords.occlusion.set(), 0);
 }
+
+#[test]
+fn normal_and_occlusion_textures_read_their_own_transform_and_set_and_tangents_follow_it() {
+    // The normal map reads TEXCOORD_1 by its transform's own `texCoord` (overriding the
+    // texture's 0), rotated by 0.5; the occlusion TEXCOORD_1 with offset and scale; the
+    // emission TEXCOORD_1 untransformed. One glTF set, three transforms: the mesh keeps
+    // TEXCOORD_1 as its set 0, and each slot its own transform.
+    let dir = tempdir("two-sets-json");
+    let extra = r#", "normalTexture": { "index": 0, "extensions": { "KHR_texture_transform": { "texCoord": 1, "rotation": 0.5 } } },
+        "occlusionTexture": { "index": 0, "texCoord": 1, "extensions": { "KHR_texture_transform": { "offset": [0.1, 0.2], "scale": [2, 3] } } }"#;
+    write_two_sets(&dir, 4, None, "{}", extra, "");
+    let imported = load::load_file(&dir.join("two.gltf")).unwrap();
+    assert!(imported.warnings.is_empty(), "{:?}", imported.warnings);
+    let o = &imported.objects[0];
+    use illume_lighting::texture::TexCoord;
+    assert_eq!(o.maps.coords.normal, TexCoord::from_gltf(0, [0.0, 0.0], 0.5, [1.0, 1.0]));
+    assert_eq!(o.maps.coords.occlusion, TexCoord::from_gltf(0, [0.1, 0.2], 0.0, [2.0, 3.0]));
+    assert!(o.maps.coords.emissive.is_identity());
+    assert!(o.mesh.uvs1.is_none(), "one glTF set");
+    // The mesh's set is TEXCOORD_1, (1 − s, t): corner (1, −1) has (0, 1), v up (0, 0).
+    assert_eq!(o.mesh.uvs.as_ref().unwrap()[1], glam::Vec2::new(0.0, 0.0));
+    // MikkTSpace on that set: +u runs towards −x, so the tangents do too.
+    let tangents = o.mesh.tangents.as_ref().expect("tangents generated");
+    for t in tangents {
+        assert!((t.truncate() + Vec3::X).length() < 1e-4, "{t:?}");
+    }
+}
