@@ -35,8 +35,9 @@
 //! - **Textures**: `baseColorTexture` (its image from a bufferView, a `data:` URI or a file
 //!   in the folder; PNG; sRGB decoded) with its sampler's wrap modes and filters; it
 //!   multiplies the base colour `C` wherever the mapping uses it ([`Maps`]: `M_a·t`,
-//!   `M_d·t`, `M_s + C·m·(t − 1)`). Also `metallicRoughnessTexture` (B·m, G·r mapped at every point), `normalTexture` (tangent space, its `scale`; tangents
-//!   from `TANGENT` or MikkTSpace at load), `emissiveTexture` times `emissiveFactor` and
+//!   `M_d·t`, `M_s + C·m·(t − 1)`). Also `metallicRoughnessTexture` (B·m, G·r mapped at
+//!   every point), `normalTexture` (tangent space, its `scale`; tangents from `TANGENT` or
+//!   MikkTSpace at load, on the set the normal texture reads), `emissiveTexture` times `emissiveFactor` and
 //!   `KHR_materials_emissive_strength`, `occlusionTexture` (R, its `strength`: the ambient
 //!   term only) and `alphaMode: MASK` with `alphaCutoff`; data textures are read linear,
 //!   colour ones sRGB decoded. Each texture reads its own `texCoord` set through its own
