@@ -41,6 +41,12 @@ use std::sync::Arc;
 /// | `normal` (linear) | RGB | the shading normal ([`Maps::normal`]) |
 /// | `emissive` (sRGB) | RGB | the material's emission times t |
 /// | `occlusion` (linear) | R | `M_a·(1 + s·(R − 1))`: the ambient term only |
+/// | `dissolve` (linear) | A | alpha for [`Maps::blend`] (MTL `map_d`) |
+///
+/// The alpha at a point ([`Maps::alpha`]) is `a_f·A_t·A_v·A_d`: the mask's factor (1
+/// without a mask; for a blended object the renderer multiplies its opacity in instead),
+/// the base-colour texture's, the vertex's and the dissolve texture's A. A [`Mask`] keeps
+/// the points where it reaches the cutoff; [`Maps::blend`] blends each point with it.
 ///
 /// The footprint ρ² the renderer gives is in texels of the largest texture
 /// ([`Maps::texels`]); each texture scales it by its own area, exact for textures of the same
@@ -63,6 +69,12 @@ pub struct Maps {
     pub occlusion: Option<Occlusion>,
     /// glTF's `alphaMode: MASK`: points whose alpha is below the cutoff are not drawn.
     pub mask: Option<Mask>,
+    /// Per-point blending (glTF's `alphaMode: BLEND`, MTL's `map_d`): each point is blended
+    /// over what lies behind with the object's opacity times [`Maps::alpha`] there, the
+    /// object drawn with the transparent ones (sorted, no depth write).
+    pub blend: bool,
+    /// A dissolve texture (MTL `map_d`, linear): its A channel multiplies the alpha.
+    pub dissolve: Option<Arc<Texture>>,
 }
 
 /// glTF's metallic-roughness texture (B metallic, G roughness, linear) and the factors it
@@ -110,9 +122,9 @@ pub struct Mask {
 }
 
 impl Maps {
-    /// Whether there is nothing to sample (and nothing to discard).
+    /// Whether there is nothing to sample (and nothing to discard or blend).
     pub fn is_empty(&self) -> bool {
-        self.textures().next().is_none() && self.mask.is_none()
+        self.textures().next().is_none() && self.mask.is_none() && !self.blend
     }
 
     /// Every texture the maps hold.
@@ -124,6 +136,7 @@ impl Maps {
             self.normal.as_ref().map(|m| &*m.texture),
             self.emissive.as_deref(),
             self.occlusion.as_ref().map(|m| &*m.texture),
+            self.dissolve.as_deref(),
         ]
         .into_iter()
         .flatten()
@@ -216,13 +229,17 @@ impl Maps {
         }
     }
 
-    /// The alpha `a_f·A_t·A_v` at `uv` with vertex alpha `vertex` (`a_f` = 1 without a
-    /// mask, `A_t` = 1 without a base-colour texture).
+    /// The alpha `a_f·A_t·A_v·A_d` at `uv` with vertex alpha `vertex` (`a_f` = 1 without a
+    /// mask, `A_t` = 1 without a base-colour texture, `A_d` = 1 without a dissolve texture).
     #[inline(always)]
     pub fn alpha<L: Lane>(&self, uv: [L; 2], rho2: L, vertex: L) -> L {
         let factor = self.mask.map_or(1.0, |m| m.alpha);
         let alpha = L::splat(factor) * vertex;
-        match &self.base_color {
+        let alpha = match &self.base_color {
+            Some(t) => alpha * t.sample_alpha_lanes(uv[0], uv[1], self.footprint(t, rho2)),
+            None => alpha,
+        };
+        match &self.dissolve {
             Some(t) => alpha * t.sample_alpha_lanes(uv[0], uv[1], self.footprint(t, rho2)),
             None => alpha,
         }

@@ -13,13 +13,13 @@
 
 use crate::pipeline::{self, DrawParams, Progress};
 use crate::post::outline::OutlineScratch;
-use crate::shading::{Flat, Gouraud, PhongMapped, PhongShading, PhongTextured, ShadeContext};
+use crate::shading::{with_object_shader, LaneShader, ShadeContext, Shader, UseShader};
 use crate::shadow::{ShadowCache, ShadowMaps};
 use crate::{Framebuffer, RenderSettings};
 use glam::{Mat4, Vec3};
 use illume_lighting::environment::Environment;
 use illume_lighting::{Glossy, Mirror, Reflection, ReflectionModel, Refraction, Rgb};
-use illume_scene::{Background, Camera, InputError, Mesh, Object, Scene, ShadingModel};
+use illume_scene::{Background, Camera, InputError, Mesh, Object, Scene};
 use std::sync::Arc;
 
 /// What a frame leaves for the next: the framebuffer (its samples before the resolve) and
@@ -176,7 +176,7 @@ impl<'a> Frame<'a> {
     }
 
     /// The objects in the order they are drawn: the opaque ones in scene order, then the
-    /// transparent ones (opacity < 1) back to front by the view depth of their bounding
+    /// transparent ones ([`Object::is_transparent`]) back to front by the view depth of their bounding
     /// box's centre, each with its triangles sorted back to front by the view depth of their
     /// centroids (the blended draws of the pipeline need far before near). Ties keep the
     /// scene's (and the mesh's) order, so the order, and the image, are deterministic.
@@ -185,10 +185,10 @@ impl<'a> Frame<'a> {
         let depth = |p: Vec3| -view_from_world.transform_point3(p).z;
         let objects = &self.scene.objects;
         let mut order: Vec<(&Object, Option<Mesh>)> =
-            objects.iter().filter(|o| o.material.opacity >= 1.0).map(|o| (o, None)).collect();
+            objects.iter().filter(|o| !o.is_transparent()).map(|o| (o, None)).collect();
         let mut transparent: Vec<(f32, &Object)> = objects
             .iter()
-            .filter(|o| o.material.opacity < 1.0)
+            .filter(|o| o.is_transparent())
             .map(|o| (depth(o.world_bounds().center()), o))
             .collect();
         transparent.sort_by(|a, b| b.0.total_cmp(&a.0));
@@ -238,10 +238,11 @@ impl<'a> Frame<'a> {
         self.environment.clone()
     }
 
-    /// Draws `object` into `fb` with `model` under the object's shading model: the one
-    /// `match` per draw. Phong shading of a [batched](ReflectionModel::BATCHED) model draws
-    /// through the packed lanes ([`pipeline::draw_lanes`]); flat and Gouraud shading batch
-    /// their per-triangle and per-vertex stages by themselves.
+    /// Draws `object` into `fb` with `model` under the object's shading model
+    /// ([`with_object_shader`]: the one `match` per draw). Phong shading of a
+    /// [batched](ReflectionModel::BATCHED) model draws through the packed lanes
+    /// ([`pipeline::draw_lanes`]); flat and Gouraud shading batch their per-triangle and
+    /// per-vertex stages by themselves.
     pub fn draw<R: ReflectionModel>(
         &self,
         fb: &mut Framebuffer,
@@ -250,51 +251,43 @@ impl<'a> Frame<'a> {
         params: &DrawParams,
         progress: &Progress,
     ) {
-        let ctx = ShadeContext {
+        let shadows = self.shadows.as_deref().filter(|_| object.receive_shadows);
+        let ctx = ShadeContext::of_object(
             model,
-            material: &object.material,
-            lights: &self.scene.lights,
-            ambient: self.scene.ambient,
-            eye: self.eye,
-            mirroring: object.transform.is_mirroring(),
-            shadows: self.shadows.as_deref().filter(|_| object.receive_shadows),
-            maps: None,
-            vertex_colors: params.mesh.colors.is_some(),
-            tangents: object.maps.normal.is_some() && params.mesh.tangents.is_some(),
-        };
-        // Maps are sampled where the object has textures, a mask or vertex colours; the
-        // rest draws through the untextured shaders, unchanged.
-        let ctx = ShadeContext {
-            maps: (!object.maps.is_empty() || ctx.vertex_colors).then_some(&object.maps),
-            ..ctx
-        };
-        // A textured (or vertex-coloured) object under Phong shading samples its textures
-        // per pixel, at the level of the pixel's footprint; with vertex colours or a normal
-        // map its colour and tangent are interpolated too.
-        if let (ShadingModel::Phong, Some(maps)) = (object.shading, ctx.maps) {
-            let (tw, th) = maps.texels().unwrap_or((1, 1));
-            let texels = glam::Vec2::new(tw as f32, th as f32);
-            let mapped = ctx.vertex_colors || ctx.tangents;
-            let shader = PhongTextured::new(ctx, self.clip_from_world, fb.width, fb.height, texels);
-            match (mapped, R::BATCHED) {
-                (false, true) => pipeline::draw_lanes(fb, &shader, params, progress),
-                (false, false) => pipeline::draw(fb, &shader, params, progress),
-                (true, true) => pipeline::draw_lanes(fb, &PhongMapped { textured: shader }, params, progress),
-                (true, false) => pipeline::draw(fb, &PhongMapped { textured: shader }, params, progress),
-            }
-            return;
-        }
-        match object.shading {
-            ShadingModel::Flat => pipeline::draw(fb, &Flat { ctx }, params, progress),
-            ShadingModel::Gouraud => {
-                let two_sided = !params.cull_back_faces;
-                pipeline::draw(fb, &Gouraud { ctx, two_sided }, params, progress)
-            }
-            ShadingModel::Phong if R::BATCHED => {
-                pipeline::draw_lanes(fb, &PhongShading { ctx }, params, progress)
-            }
-            ShadingModel::Phong => pipeline::draw(fb, &PhongShading { ctx }, params, progress),
-        }
+            object,
+            params.mesh,
+            &self.scene.lights,
+            self.scene.ambient,
+            self.eye,
+            shadows,
+        );
+        let two_sided = !params.cull_back_faces;
+        let size = (fb.width, fb.height);
+        with_object_shader(
+            ctx,
+            object.shading,
+            two_sided,
+            self.clip_from_world,
+            size,
+            ColourDraw { fb, params, progress },
+        );
+    }
+}
+
+/// [`UseShader`] that draws the colour of one object.
+struct ColourDraw<'f> {
+    fb: &'f mut Framebuffer,
+    params: &'f DrawParams<'f>,
+    progress: &'f Progress<'f>,
+}
+
+impl UseShader for ColourDraw<'_> {
+    fn with<S: Shader>(self, shader: &S) {
+        pipeline::draw(self.fb, shader, self.params, self.progress)
+    }
+
+    fn with_lanes<S: LaneShader>(self, shader: &S) {
+        pipeline::draw_lanes(self.fb, shader, self.params, self.progress)
     }
 }
 

@@ -122,7 +122,7 @@ pub fn render_samples_into(
     let fb = &mut canvas.fb;
     frame.clear(fb);
     // The G-buffer pass draws the opaque objects once more.
-    let passes = |o: &Object| if outlines && o.material.opacity >= 1.0 { 2 } else { 1 };
+    let passes = |o: &Object| if outlines && !o.is_transparent() { 2 } else { 1 };
     let progress = Progress::new(frame.work_units(fb, passes), progress);
     // The outline scratch (G-buffer target, marks) is kept in the canvas from frame to frame.
     let mut scratch = outlines.then(|| {
@@ -136,10 +136,10 @@ pub fn render_samples_into(
     if let Some(s) = &mut scratch {
         // The G-buffer first, as a depth pre-pass. Transparent objects stay out of it: they
         // are not outlined and do not hide the outlines of what is seen through them.
-        for (object, sorted) in order.iter().filter(|(o, _)| o.material.opacity >= 1.0) {
+        for (object, sorted) in order.iter().filter(|(o, _)| !o.is_transparent()) {
             outlined.push(object.is_outlined());
             let params = frame.params(object, sorted.as_ref().unwrap_or(&object.mesh));
-            s.gbuffer.draw(outlined.len() as u32 - 1, &params, &progress);
+            s.gbuffer.draw_object(outlined.len() as u32 - 1, object, &params, &progress);
         }
         // Its depth is what the opaque draws below leave, the same geometry in the same order:
         // primed with it, the colour target's strict depth test lets through exactly the
@@ -174,7 +174,7 @@ fn validate_outlines(frame: &Frame) -> Result<(), InputError> {
     if frame.camera.orthographic.is_some() {
         return Err(InputError::at_key("camera.orthographic", "outlines need a perspective camera"));
     }
-    let opaque = scene.objects.iter().filter(|o| o.material.opacity >= 1.0).count();
+    let opaque = scene.objects.iter().filter(|o| !o.is_transparent()).count();
     if opaque as u64 >= post::gbuffer::MAX_ID as u64 {
         return Err(InputError::at_key(
             "object",

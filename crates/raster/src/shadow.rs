@@ -2,11 +2,14 @@
 //! rasterizer.
 //!
 //! For each light whose [`Shadow`] is set, the objects that cast shadows are drawn once per
-//! frame, seen from the light, by [`pipeline::draw`] with a depth-only shader: the same
+//! frame, seen from the light, by [`pipeline::draw`](crate::pipeline::draw) with a depth-only shader: the same
 //! clipping, fill rule and strict depth test as the image, so a map is the same byte for
 //! byte at any thread count. Each texel keeps the *linear* depth along the map's axis
 //! (interpolated perspective-correct, as the shader's varying, not the depth buffer's
-//! `z/w`), so every kind of map compares distances in world units.
+//! `z/w`), so every kind of map compares distances in world units. A masked object's
+//! discarded fragments are discarded here too (alpha-tested shadows, as three.js and
+//! Blender draw them: [`draw_masked`](crate::shading::draw_masked)); a blended object casts
+//! its shadow whole, as an opaque one (three.js's default).
 //!
 //! | light | map | depth per texel |
 //! |---|---|---|
@@ -45,7 +48,7 @@
 //! (tangents from `√(1 − c²)/c`) and no dynamic dispatch per pixel.
 
 use crate::framebuffer::Framebuffer;
-use crate::pipeline::{self, DrawParams, Progress};
+use crate::pipeline::{DrawParams, Progress};
 use crate::shading::Shader;
 use glam::{Mat4, Vec3, Vec4};
 use illume_lane::LANES;
@@ -302,6 +305,32 @@ impl ShadowMaps {
 struct CacheKey {
     lights: Vec<Light>,
     objects: Vec<(std::sync::Arc<illume_scene::Mesh>, [f32; 16], bool)>,
+    /// Per object, what its alpha mask depends on (`None` without one).
+    masks: Vec<Option<MaskKey>>,
+}
+
+/// What a masked object's shadow depends on beside its mesh: the mask, the shading model
+/// (where the mask is evaluated) and the alpha textures (by identity).
+type MaskKey = (
+    illume_lighting::texture::Mask,
+    illume_scene::ShadingModel,
+    [Option<std::sync::Arc<illume_lighting::texture::Texture>>; 2],
+);
+
+fn mask_key(o: &illume_scene::Object) -> Option<MaskKey> {
+    let m = &o.maps;
+    m.mask.map(|mask| (mask, o.shading, [m.base_color.clone(), m.dissolve.clone()]))
+}
+
+fn same_mask(a: &Option<MaskKey>, b: &Option<MaskKey>) -> bool {
+    let same = |x: &Option<std::sync::Arc<_>>, y: &Option<std::sync::Arc<_>>| match (x, y) {
+        (Some(x), Some(y)) => std::sync::Arc::ptr_eq(x, y),
+        (x, y) => x.is_none() && y.is_none(),
+    };
+    match (a, b) {
+        (Some(a), Some(b)) => a.0 == b.0 && a.1 == b.1 && same(&a.2[0], &b.2[0]) && same(&a.2[1], &b.2[1]),
+        (a, b) => a.is_none() && b.is_none(),
+    }
 }
 
 impl CacheKey {
@@ -313,6 +342,7 @@ impl CacheKey {
                 .iter()
                 .map(|o| (o.mesh.clone(), o.transform.world_from_object().to_cols_array(), o.cast_shadows))
                 .collect(),
+            masks: scene.objects.iter().map(mask_key).collect(),
         }
     }
 
@@ -324,6 +354,7 @@ impl CacheKey {
                     && *m == o.transform.world_from_object().to_cols_array()
                     && *cast == o.cast_shadows
             })
+            && self.masks.iter().zip(&scene.objects).all(|(k, o)| same_mask(k, &mask_key(o)))
     }
 }
 
@@ -569,7 +600,8 @@ impl ShadowMap {
                     cull_back_faces: false,
                     opacity: 1.0,
                 };
-                pipeline::draw(fb, &shader, &params, &progress);
+                // Alpha-tested: what the object's mask discards casts no shadow.
+                crate::shading::draw_masked(fb, &shader, o, &params, &progress);
             }
             let out = &mut depth[face * side * side..(face + 1) * side * side];
             for tile in fb.tiles() {

@@ -28,7 +28,8 @@
 //!   ([`Material::normalized`]: `N·M_s` with `N = (p + 8)/8`, weighted by `n·l`, so a rough
 //!   surface is dull and a smooth one has a small bright highlight) and the glossiness whose environment lobe
 //!   matches p ([`glossiness_from_shininess`]). docs/scene-format.md has the table.
-//!   The base colour's alpha is the opacity α in `BLEND` mode (1 otherwise);
+//!   In `BLEND` mode the base colour factor's alpha is the opacity and each point is
+//!   blended with `alpha = factor.a · texture.a · COLOR_0.a` there ([`Maps::blend`]);
 //!   `KHR_materials_ior` gives the index of refraction (default 1.5, glTF's too). A primitive without a material gets
 //!   glTF's default (white, m = 1, r = 1).
 //! - **Textures**: `baseColorTexture` (its image from a bufferView, a `data:` URI or a file
@@ -881,6 +882,10 @@ fn maps(m: &::gltf::Material, textures: &mut Textures) -> Maps {
             Some(Occlusion { texture, strength: finite_or(o.strength(), 1.0).clamp(0.0, 1.0) })
         }),
         mask,
+        // BLEND: the alpha (factor · texture · COLOR_0) blends each point, as the sample
+        // viewer does; the factor is the material's opacity.
+        blend: m.alpha_mode() == ::gltf::material::AlphaMode::Blend,
+        dissolve: None,
     }
 }
 

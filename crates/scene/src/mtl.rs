@@ -7,9 +7,10 @@
 //! | `Kd r [g b]` | diffuse reflectance | M_d (default 0.8 grey) |
 //! | `Ks r [g b]` | specular reflectance | M_s (default 0.5 grey) |
 //! | `Ns p` | specular exponent | p, ≥ 0 (default 32) |
-//! | `d x` / `Tr x` | dissolve / transparency (`d = 1 − Tr`) | opacity α in [0, 1] (default 1) |
+//! | `d x` / `Tr x` | dissolve / transparency (`d = 1 − Tr`) | opacity α in [0, 1] (default 1); below 1 the object is blended |
+//! | `map_d [-clamp on] FILE` | dissolve texture (a scalar: the image's alpha where it has an alpha channel, as Blender's OBJ importer links it, else its first channel; linear) | alpha per point `d·A_d` ([`Maps::dissolve`]): the object is blended per pixel ([`Maps::blend`]) |
 //! | `Ni n` | optical density | index of refraction, > 0 (default 1.5) |
-//! | `map_Kd [-clamp on] FILE` | diffuse texture t (PNG, sRGB) | multiplies M_d and M_a ([`Maps`]); `-clamp on` clamps to the edge, else it repeats |
+//! | `map_Kd [-clamp on] FILE` | diffuse texture t (PNG, sRGB) | multiplies M_d and M_a ([`Maps`]); `-clamp on` clamps to the edge, else it repeats; its alpha is not read (Blender links its colour only; `map_d` gives alpha) |
 //! | `map_Ks [-clamp on] FILE` | specular texture (sRGB) | multiplies M_s |
 //! | `Ke r [g b]` | emission | the material's emission, added after lighting (default black; white where only `map_Ke` is given) |
 //! | `map_Ke [-clamp on] FILE` | emission texture (sRGB) | multiplies the emission |
@@ -24,10 +25,10 @@
 //! past. What cannot be read (a word that is not
 //! a number, a colour with two numbers) stays an error. [`parse_mtl`] is the strict form:
 //! the first warning is its error.
-//! A `map_Kd` image is read relative to the MTL file's folder, confined to it
+//! A map's image is read relative to the MTL file's folder, confined to it
 //! ([`crate::confine`]); one that cannot be used (another format, missing, other options
 //! than `-clamp`) is left out, and one warning line on stderr names each such map of the
-//! file. Other statements (`illum`, `map_d`, `map_Ka`, ...) are read past. Parsed by
+//! file. Other statements (`illum`, `map_Ka`, ...) are read past. Parsed by
 //! hand rather than by `tobj`, so that every problem is reported with its line, and no input
 //! panics.
 
@@ -93,6 +94,7 @@ struct Partial {
     ke: Option<Rgb>,
     emissive_map: Option<Arc<Texture>>,
     normal_map: Option<(Arc<Texture>, f32)>,
+    dissolve_map: Option<Arc<Texture>>,
 }
 
 impl Partial {
@@ -120,6 +122,10 @@ impl Partial {
                 specular: self.specular_map,
                 emissive: self.emissive_map,
                 normal: self.normal_map.map(|(texture, scale)| NormalMap { texture, scale }),
+                // A dissolve texture blends per point, as Blender sets the material's blend
+                // mode for `map_d`.
+                blend: self.dissolve_map.is_some(),
+                dissolve: self.dissolve_map,
                 ..Maps::default()
             },
         }
@@ -162,7 +168,7 @@ pub fn parse_mtl_lenient(
             current = Some(Partial { name: name.to_string(), ..Partial::default() });
             continue;
         }
-        let map = matches!(keyword, "map_Kd" | "map_Ks" | "map_Ke" | "norm" | "map_Bump" | "bump");
+        let map = matches!(keyword, "map_Kd" | "map_Ks" | "map_Ke" | "map_d" | "norm" | "map_Bump" | "bump");
         let known = map || matches!(keyword, "Ka" | "Kd" | "Ks" | "Ke" | "Ns" | "d" | "Tr" | "Ni");
         if !known {
             continue;
@@ -175,12 +181,18 @@ pub fn parse_mtl_lenient(
         if map {
             let args = line.trim_start().strip_prefix(keyword).unwrap_or("").trim();
             let normal = matches!(keyword, "norm" | "map_Bump" | "bump");
-            let encoding = if normal { Encoding::Linear } else { Encoding::Srgb };
+            let encoding = match keyword {
+                _ if normal => Encoding::Linear,
+                "map_d" => Encoding::Scalar,
+                "map_Kd" => Encoding::SrgbOpaque,
+                _ => Encoding::Srgb,
+            };
             match texture_map(args, path, &mut maps, encoding, normal) {
                 Ok((t, scale)) => match keyword {
                     "map_Kd" => m.diffuse_map = t,
                     "map_Ks" => m.specular_map = t,
                     "map_Ke" => m.emissive_map = t,
+                    "map_d" => m.dissolve_map = t,
                     _ => m.normal_map = t.map(|t| (t, scale)),
                 },
                 Err(why) => problems.push(format!("line {}: {keyword} ({why})", i + 1)),
@@ -256,7 +268,7 @@ pub fn parse_mtl_lenient(
 }
 
 /// Map files read once: by name, clamping and encoding.
-type TextureCache = HashMap<(String, bool, bool), Option<Arc<Texture>>>;
+type TextureCache = HashMap<(String, bool, Encoding), Option<Arc<Texture>>>;
 
 /// The texture of a map statement's `ARGS` in the MTL file `path` (options, then the file
 /// name) decoded as `encoding`, from `cache` if read before, and its `-bm` scale (1 unless
@@ -286,7 +298,7 @@ fn texture_map(
     if name.is_empty() {
         return Err("it needs a file name".into());
     }
-    let key = (name.to_string(), clamp, encoding == Encoding::Linear);
+    let key = (name.to_string(), clamp, encoding);
     if let Some(done) = cache.get(&key) {
         return Ok((done.clone(), scale));
     }
@@ -388,6 +400,37 @@ mod tests {
         let m = parse_mtl_bytes(b"newmtl caf\xe9\nKd 1 0 0\n", Path::new("t.mtl"), &mut w).unwrap();
         assert_eq!(m[0].name, "caf\u{e9}");
         assert_eq!(w.len(), 1);
+    }
+
+    #[test]
+    fn map_d_is_the_dissolve_in_alpha_and_map_kd_gives_colour_only() {
+        let dir = std::env::temp_dir().join(format!("illume-mtl-map-d-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&dir);
+        std::fs::create_dir_all(dir.join("inner")).unwrap();
+        // One RGBA image as both the colour and the dissolve (as exporters write it).
+        image::RgbaImage::from_raw(1, 1, vec![255, 255, 255, 51])
+            .unwrap()
+            .save(dir.join("inner/leaf.png"))
+            .unwrap();
+        let path = dir.join("inner/t.mtl");
+        let text = "newmtl leaf\nd 0.5\nmap_Kd leaf.png\nmap_d leaf.png\nnewmtl out\nmap_d ../leaf.png\n";
+        let mut w = Vec::new();
+        let m = parse_mtl_lenient(text, &path, &mut w).unwrap();
+        let leaf = &m[0].maps;
+        assert!(leaf.blend, "map_d blends");
+        let d = leaf.dissolve.as_ref().expect("map_d is read");
+        assert!((d.levels()[0].texel(0, 0)[3] - 0.2).abs() < 1e-6, "the image's alpha");
+        assert_eq!(
+            leaf.base_color.as_ref().unwrap().levels()[0].texel(0, 0)[3],
+            1.0,
+            "map_Kd's alpha is not read"
+        );
+        assert_eq!(m[0].material.opacity, 0.5, "d stays the factor");
+        // A map_d outside the MTL file's folder is refused: drawn without, one warning.
+        assert!(m[1].maps.dissolve.is_none() && !m[1].maps.blend);
+        assert_eq!(w.len(), 1, "{w:?}");
+        assert!(w[0].to_string().contains("line 6: map_d"), "{}", w[0]);
+        let _ = std::fs::remove_dir_all(&dir);
     }
 
     #[test]

@@ -99,6 +99,13 @@ impl Object {
         }
     }
 
+    /// Whether it is drawn with the transparent objects (after the opaque ones, back to
+    /// front, blended, without writing depth): its opacity is below 1, or its alpha blends
+    /// per point ([`Maps::blend`](illume_lighting::texture::Maps::blend)).
+    pub fn is_transparent(&self) -> bool {
+        self.material.opacity < 1.0 || self.maps.blend
+    }
+
     /// Whether the renderer outlines this object: its `outline` flag, or the cel model.
     pub fn is_outlined(&self) -> bool {
         self.outline || matches!(self.reflection, Reflection::Cel(_))

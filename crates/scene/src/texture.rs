@@ -20,12 +20,19 @@ pub fn srgb_byte(b: u8) -> f32 {
 }
 
 /// How a texture's channels are encoded.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum Encoding {
     /// Colour (base colour, emissive): sRGB-encoded RGB, linear alpha.
     Srgb,
+    /// Colour whose alpha is not the material's (MTL `map_Kd`: Blender's OBJ importer links
+    /// its colour only, `map_d` gives the alpha): sRGB-encoded RGB, alpha read as 1.
+    SrgbOpaque,
     /// Data (metallic-roughness, normals, occlusion): the values as they are.
     Linear,
+    /// A scalar in A (MTL `map_d`, dissolve): the image's alpha where it has an alpha
+    /// channel (what Blender's OBJ importer links), else its first channel (a grey image's
+    /// grey), read linear; the value in every channel.
+    Scalar,
 }
 
 /// Decodes the image file `bytes` (its format guessed from its content) into a texture read
@@ -45,17 +52,23 @@ pub fn decode(bytes: &[u8], encoding: Encoding, sampler: Sampler) -> Result<Text
     let img = reader.decode().map_err(|e| format!("is not a readable image: {e}"))?;
     let (width, height) = (img.width() as usize, img.height() as usize);
     let texels: Vec<[f32; 4]> = match encoding {
-        Encoding::Srgb => {
+        Encoding::Srgb | Encoding::SrgbOpaque => {
             let table = srgb_to_linear_table();
+            let opaque = encoding == Encoding::SrgbOpaque;
             img.into_rgba8()
                 .pixels()
                 .map(|p| {
                     let [r, g, b, a] = p.0;
-                    [table[r as usize], table[g as usize], table[b as usize], a as f32 / 255.0]
+                    let a = if opaque { 1.0 } else { a as f32 / 255.0 };
+                    [table[r as usize], table[g as usize], table[b as usize], a]
                 })
                 .collect()
         }
         Encoding::Linear => img.into_rgba32f().pixels().map(|p| p.0).collect(),
+        Encoding::Scalar => {
+            let channel = if img.color().has_alpha() { 3 } else { 0 };
+            img.into_rgba32f().pixels().map(|p| [p.0[channel]; 4]).collect()
+        }
     };
     Texture::new(width, height, texels, sampler)
         .ok_or_else(|| "is empty or has values that are not finite".into())
@@ -83,6 +96,22 @@ mod tests {
         assert!((t[3] - 128.0 / 255.0).abs() < 1e-6, "alpha stays linear");
         let linear = decode(&bytes, Encoding::Linear, Sampler::default()).unwrap();
         assert!((linear.levels()[0].texel(0, 0)[0] - 128.0 / 255.0).abs() < 1e-6);
+    }
+
+    #[test]
+    fn a_scalar_map_is_the_alpha_where_there_is_one_else_the_first_channel() {
+        let rgba = decode(&png(1, 1, &[10, 20, 30, 51]), Encoding::Scalar, Sampler::default()).unwrap();
+        assert_eq!(rgba.levels()[0].texel(0, 0), [0.2; 4]);
+        let mut grey = Vec::new();
+        image::GrayImage::from_raw(1, 1, vec![102])
+            .unwrap()
+            .write_to(&mut std::io::Cursor::new(&mut grey), image::ImageFormat::Png)
+            .unwrap();
+        let grey = decode(&grey, Encoding::Scalar, Sampler::default()).unwrap();
+        assert_eq!(grey.levels()[0].texel(0, 0), [0.4; 4]);
+        // A colour map whose alpha is not the material's reads alpha 1.
+        let opaque = decode(&png(1, 1, &[255, 0, 0, 51]), Encoding::SrgbOpaque, Sampler::default()).unwrap();
+        assert_eq!(opaque.levels()[0].texel(0, 0), [1.0, 0.0, 0.0, 1.0]);
     }
 
     #[test]

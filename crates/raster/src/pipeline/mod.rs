@@ -7,7 +7,9 @@
 //!     binned into the tiles its bounding box touches
 //! tiles ──par──▶ for each chunk in order, for each of its triangles in order:
 //!     edge test (top-left rule) ─▶ depth test (less) ─▶ alpha mask (Shader::kept) ─▶ Shader::fragment
-//!     ─▶ write colour and depth, or (opacity α < 1) blend α·C + (1 − α)·C_dst, no depth write
+//!     ─▶ write colour and depth, or (opacity < 1, or Shader::blends) blend α·C + (1 − α)·C_dst
+//!        with α = opacity (· Shader::alpha per fragment where the shader blends), no depth
+//!        write, and a fragment of α = 0 leaves the sample as it was
 //! ```
 //!
 //! Determinism: chunk boundaries are fixed sizes (not thread counts), each tile is drawn by
@@ -68,7 +70,9 @@ pub struct DrawParams<'a> {
     pub cull_back_faces: bool,
     /// α in [0, 1]: 1 draws opaquely (depth test and write); below 1 each fragment that
     /// passes the depth test is blended over the sample, `α·C + (1 − α)·C_dst`, and depth is
-    /// not written, so the caller draws such objects last, back to front.
+    /// not written, so the caller draws such objects last, back to front. A shader that
+    /// blends per fragment ([`Shader::blends`]) is drawn so whatever the opacity, with
+    /// α = opacity · [`Shader::alpha`] per fragment.
     pub opacity: f32,
 }
 
@@ -247,7 +251,7 @@ impl<'a, S: Shader> Stages<'a, S> {
     fn raster_with(&self, fb: &mut Framebuffer, chunks: &[Chunk<S>], opacity: f32, progress: &Progress) {
         let shader = self.shader;
         self.for_tiles(fb, chunks, progress, |tile, index| {
-            raster_tile(shader, tile, index, chunks, opacity, &mut PerPixel { opacity })
+            raster_tile(shader, tile, index, chunks, opacity, &mut PerPixel)
         });
     }
 
@@ -286,7 +290,7 @@ impl<S: LaneShader> Stages<'_, S> {
     ) {
         let shader = self.shader;
         self.for_tiles(fb, chunks, progress, |tile, index| {
-            let mut sink = Packed::<S::Attributes>::new(opacity);
+            let mut sink = Packed::<S::Attributes>::new();
             raster_tile(shader, tile, index, chunks, opacity, &mut sink)
         });
     }

@@ -59,6 +59,8 @@ pub(super) fn raster_tile_scalar<S: Shader>(
     let (tx0, ty0, tw) = (tile.x0, tile.y0, tile.width);
     let Samples { depth, color } = tile.samples_mut();
     let masks = shader.masks();
+    let per_fragment = shader.blends();
+    let opaque = opacity >= 1.0 && !per_fragment;
     for chunk in chunks {
         for &i in chunk.bin(index) {
             let s = &chunk.setups[i as usize];
@@ -66,18 +68,40 @@ pub(super) fn raster_tile_scalar<S: Shader>(
                 let idx = ((y - ty0) * tw + (x - tx0)) as usize;
                 let (z, b) = depth_and_weights(s, l);
                 if z < depth[idx] && (!masks || shader.kept(&s.face, &s.vary, b)) {
-                    if opacity >= 1.0 {
+                    let alpha = fragment_alpha(shader, s, b, opacity, per_fragment);
+                    if opaque {
                         depth[idx] = z;
+                    } else if !(alpha > 0.0) {
+                        // α = 0 leaves the sample as it was.
+                        return;
                     }
-                    write(color, idx, shader.fragment(&s.face, &s.vary, b), opacity);
+                    write(color, idx, shader.fragment(&s.face, &s.vary, b), alpha);
                 }
             });
         }
     }
 }
 
-/// Writes a fragment's colour: opaque (`α = 1`) replaces, else `α·C + (1 − α)·C_dst`.
+/// A fragment's alpha: the draw's opacity, times the shader's alpha where it blends per
+/// fragment ([`Shader::blends`]). The fast loop computes the same per lane.
 #[inline(always)]
-pub(super) fn write(color: &mut [Rgb], idx: usize, c: Rgb, opacity: f32) {
-    color[idx] = if opacity >= 1.0 { c } else { c * opacity + color[idx] * (1.0 - opacity) };
+pub(super) fn fragment_alpha<S: Shader>(
+    shader: &S,
+    s: &Setup<S>,
+    b: [f32; 3],
+    opacity: f32,
+    per_fragment: bool,
+) -> f32 {
+    if per_fragment {
+        opacity * shader.alpha(&s.face, &s.vary, b)
+    } else {
+        opacity
+    }
+}
+
+/// Writes a fragment's colour with alpha α: opaque (`α ≥ 1`) replaces, else
+/// `α·C + (1 − α)·C_dst`.
+#[inline(always)]
+pub(super) fn write(color: &mut [Rgb], idx: usize, c: Rgb, alpha: f32) {
+    color[idx] = if alpha >= 1.0 { c } else { c * alpha + color[idx] * (1.0 - alpha) };
 }

@@ -1,10 +1,12 @@
 //! The fast pixel loop over one tile: SIMD edge functions, a SIMD depth test before any
-//! shading (and, for a masked material, [`Shader::kept_lanes`] before the depth write), and the pixels that pass shaded one by one ([`PerPixel`]) or packed into full
-//! lanes ([`Packed`]).
+//! shading (and, for a masked material, [`Shader::kept_lanes`] before the depth write; for a
+//! material that blends per fragment, [`Shader::alpha_lanes`]), and the pixels that pass
+//! shaded one by one ([`PerPixel`]) or packed into full lanes ([`Packed`]), each written
+//! with its alpha.
 
 use super::bin::Chunk;
 use super::edges::Edges;
-use super::reference::{depth_and_weights, for_each_covered, write};
+use super::reference::{depth_and_weights, for_each_covered, fragment_alpha, write};
 use super::setup::Setup;
 use crate::framebuffer::{Samples, Tile};
 use crate::shading::{Attributes, LaneShader, Shader};
@@ -14,34 +16,52 @@ use illume_lighting::Rgb;
 /// Where the fast pixel loop sends the pixels of a triangle that passed the depth test.
 pub(super) trait Sink<S: Shader> {
     /// The pixels `at + k` for the bits `k` of `bits`, of triangle `s`, with
-    /// perspective-correct barycentrics `b` per lane.
-    fn span(&mut self, shader: &S, s: &Setup<S>, at: usize, bits: u32, b: [F32x8; 3], color: &mut [Rgb]);
+    /// perspective-correct barycentrics `b` and alpha `alpha` (1: opaque) per lane.
+    #[allow(clippy::too_many_arguments)]
+    fn span(
+        &mut self,
+        shader: &S,
+        s: &Setup<S>,
+        at: usize,
+        bits: u32,
+        b: [F32x8; 3],
+        alpha: F32x8,
+        color: &mut [Rgb],
+    );
     /// One pixel `at` (the 64-bit fallback loop).
-    fn one(&mut self, shader: &S, s: &Setup<S>, at: usize, b: [f32; 3], color: &mut [Rgb]);
+    fn one(&mut self, shader: &S, s: &Setup<S>, at: usize, b: [f32; 3], alpha: f32, color: &mut [Rgb]);
     /// Shades and writes whatever is still waiting.
     fn flush(&mut self, shader: &S, color: &mut [Rgb]);
 }
 
 /// Shades each pixel as it comes, with [`Shader::fragment`].
-pub(super) struct PerPixel {
-    pub(super) opacity: f32,
-}
+pub(super) struct PerPixel;
 
 impl<S: Shader> Sink<S> for PerPixel {
     #[inline(always)]
-    fn span(&mut self, shader: &S, s: &Setup<S>, at: usize, bits: u32, b: [F32x8; 3], color: &mut [Rgb]) {
+    fn span(
+        &mut self,
+        shader: &S,
+        s: &Setup<S>,
+        at: usize,
+        bits: u32,
+        b: [F32x8; 3],
+        alpha: F32x8,
+        color: &mut [Rgb],
+    ) {
         let b = b.map(|v| v.to_array());
+        let alpha = alpha.to_array();
         let mut bits = bits;
         while bits != 0 {
             let k = bits.trailing_zeros() as usize;
             bits &= bits - 1;
-            self.one(shader, s, at + k, [b[0][k], b[1][k], b[2][k]], color);
+            self.one(shader, s, at + k, [b[0][k], b[1][k], b[2][k]], alpha[k], color);
         }
     }
 
     #[inline(always)]
-    fn one(&mut self, shader: &S, s: &Setup<S>, at: usize, b: [f32; 3], color: &mut [Rgb]) {
-        write(color, at, shader.fragment(&s.face, &s.vary, b), self.opacity);
+    fn one(&mut self, shader: &S, s: &Setup<S>, at: usize, b: [f32; 3], alpha: f32, color: &mut [Rgb]) {
+        write(color, at, shader.fragment(&s.face, &s.vary, b), alpha);
     }
 
     #[inline(always)]
@@ -50,20 +70,22 @@ impl<S: Shader> Sink<S> for PerPixel {
 
 /// For [`LaneShader`]s: the attributes are interpolated eight pixels at a time, the pixels
 /// that passed are packed (from any number of triangles) into full lanes, and shaded
-/// [`LANES`] at a time; colours are written in the order the pixels arrived.
+/// [`LANES`] at a time; colours are written (with each pixel's alpha) in the order the
+/// pixels arrived.
 pub(super) struct Packed<A: Attributes> {
     pub(super) attrs: A::Packed,
     pub(super) at: [usize; LANES],
+    pub(super) alpha: [f32; LANES],
     pub(super) len: usize,
-    pub(super) opacity: f32,
 }
 
 impl<A: Attributes> Packed<A> {
-    /// An empty sink for a draw with `opacity`.
-    pub(super) fn new(opacity: f32) -> Packed<A> {
-        Packed { attrs: A::empty(), at: [0; LANES], len: 0, opacity }
+    /// An empty sink.
+    pub(super) fn new() -> Packed<A> {
+        Packed { attrs: A::empty(), at: [0; LANES], alpha: [1.0; LANES], len: 0 }
     }
 
+    #[allow(clippy::too_many_arguments)]
     #[inline(always)]
     fn push_lane<S: LaneShader<Attributes = A>>(
         &mut self,
@@ -71,10 +93,12 @@ impl<A: Attributes> Packed<A> {
         a: &A::Packed,
         k: usize,
         at: usize,
+        alpha: f32,
         color: &mut [Rgb],
     ) {
         A::copy_lane(&mut self.attrs, self.len, a, k);
         self.at[self.len] = at;
+        self.alpha[self.len] = alpha;
         self.len += 1;
         if self.len == LANES {
             self.shade(shader, color);
@@ -88,7 +112,7 @@ impl<A: Attributes> Packed<A> {
         A::repeat_last(&mut self.attrs, n);
         let c = shader.shade_lanes(A::load(&self.attrs)).map(|v| v.to_array());
         for (k, &at) in self.at[..n].iter().enumerate() {
-            write(color, at, Rgb::new(c[0][k], c[1][k], c[2][k]), self.opacity);
+            write(color, at, Rgb::new(c[0][k], c[1][k], c[2][k]), self.alpha[k]);
         }
         self.len = 0;
     }
@@ -96,20 +120,30 @@ impl<A: Attributes> Packed<A> {
 
 impl<S: LaneShader> Sink<S> for Packed<S::Attributes> {
     #[inline(always)]
-    fn span(&mut self, shader: &S, s: &Setup<S>, at: usize, bits: u32, b: [F32x8; 3], color: &mut [Rgb]) {
+    fn span(
+        &mut self,
+        shader: &S,
+        s: &Setup<S>,
+        at: usize,
+        bits: u32,
+        b: [F32x8; 3],
+        alpha: F32x8,
+        color: &mut [Rgb],
+    ) {
         let a = shader.attributes(&s.face, &s.vary, b).store();
+        let alpha = alpha.to_array();
         let mut bits = bits;
         while bits != 0 {
             let k = bits.trailing_zeros() as usize;
             bits &= bits - 1;
-            self.push_lane(shader, &a, k, at + k, color);
+            self.push_lane(shader, &a, k, at + k, alpha[k], color);
         }
     }
 
     #[inline(always)]
-    fn one(&mut self, shader: &S, s: &Setup<S>, at: usize, b: [f32; 3], color: &mut [Rgb]) {
+    fn one(&mut self, shader: &S, s: &Setup<S>, at: usize, b: [f32; 3], alpha: f32, color: &mut [Rgb]) {
         let a = shader.attributes(&s.face, &s.vary, b.map(F32x8::splat)).store();
-        self.push_lane(shader, &a, 0, at, color);
+        self.push_lane(shader, &a, 0, at, alpha, color);
     }
 
     #[inline(always)]
@@ -135,8 +169,10 @@ pub(super) fn raster_tile<S: Shader, K: Sink<S>>(
     let (tx0, ty0, tw) = (tile.x0, tile.y0, tile.width);
     let Samples { depth, color } = tile.samples_mut();
     let lane_index = I32x8::new([0, 1, 2, 3, 4, 5, 6, 7]);
-    // Blended (transparent) draws test depth but do not write it.
-    let opaque = opacity >= 1.0;
+    // Blended (transparent) draws test depth but do not write it; those that blend per
+    // fragment take each fragment's alpha from the shader.
+    let per_fragment = shader.blends();
+    let opaque = opacity >= 1.0 && !per_fragment;
     let masks = shader.masks();
     for chunk in chunks {
         for &i in chunk.bin(index) {
@@ -156,10 +192,14 @@ pub(super) fn raster_tile<S: Shader, K: Sink<S>>(
                     let idx = ((y - ty0) * tw + (x - tx0)) as usize;
                     let (z, b) = depth_and_weights(s, l);
                     if z < depth[idx] && (!masks || shader.kept(&s.face, &s.vary, b)) {
+                        let alpha = fragment_alpha(shader, s, b, opacity, per_fragment);
                         if opaque {
                             depth[idx] = z;
+                        } else if !(alpha > 0.0) {
+                            // α = 0 leaves the sample as it was.
+                            return;
                         }
-                        sink.one(shader, s, idx, b, color);
+                        sink.one(shader, s, idx, b, alpha, color);
                     }
                 });
                 continue;
@@ -208,6 +248,17 @@ pub(super) fn raster_tile<S: Shader, K: Sink<S>>(
                     if pass == 0 {
                         continue;
                     }
+                    let alpha = if per_fragment {
+                        F32x8::splat(opacity) * shader.alpha_lanes(&s.face, &s.vary, b)
+                    } else {
+                        F32x8::splat(opacity)
+                    };
+                    // α = 0 leaves the sample as it was.
+                    let pass =
+                        if opaque { pass } else { pass & alpha.simd_gt(F32x8::splat(0.0)).to_bitmask() };
+                    if pass == 0 {
+                        continue;
+                    }
                     if opaque {
                         let z = z.to_array();
                         let mut bits = pass;
@@ -217,7 +268,7 @@ pub(super) fn raster_tile<S: Shader, K: Sink<S>>(
                             depth[at + k] = z[k];
                         }
                     }
-                    sink.span(shader, s, at, pass, b, color);
+                    sink.span(shader, s, at, pass, b, alpha, color);
                 }
                 row[0] += e.step_y[0];
                 row[1] += e.step_y[1];

@@ -29,13 +29,15 @@
 //! The target is kept between frames, and only its depth is reset ([`GBufferTarget::reset`]
 //! takes the colour target's freshly cleared one): background is told by `z = +∞`, whatever
 //! colour the sample holds from a previous frame. Drawn first, the G-buffer is also the
-//! colour draws' depth pre-pass ([`Framebuffer::prime_depth`]).
+//! colour draws' depth pre-pass ([`Framebuffer::prime_depth`]). A masked object discards
+//! here exactly the fragments its colour pass discards ([`GBufferTarget::draw_object`]).
 
 use crate::framebuffer::Framebuffer;
 use crate::pipeline::{self, DrawParams, Progress};
-use crate::shading::{face_normal, Shader};
+use crate::shading::{draw_masked, face_normal, Shader};
 use glam::{Mat3, Mat4, Vec2, Vec3};
 use illume_lighting::Rgb;
+use illume_scene::Object;
 
 /// The octahedral encoding of a unit (or zero) vector: see the module doc.
 #[inline]
@@ -178,15 +180,27 @@ impl GBufferTarget {
 
     /// Draws one object with id `id` (≥ 1) and its (mirroring) transform as `params` says.
     pub fn draw(&mut self, id: u32, params: &DrawParams, progress: &Progress) {
+        let (pass, opaque) = self.pass(id, params);
+        pipeline::draw(&mut self.target, &pass, &opaque, progress);
+    }
+
+    /// [`GBufferTarget::draw`] of `object`, whose alpha mask (if any) discards here the
+    /// fragments it discards in the colour pass ([`draw_masked`]): no outline along a hole,
+    /// and what lies behind it shows and is outlined.
+    pub fn draw_object(&mut self, id: u32, object: &Object, params: &DrawParams, progress: &Progress) {
+        let (pass, opaque) = self.pass(id, params);
+        draw_masked(&mut self.target, &pass, object, &opaque, progress);
+    }
+
+    fn pass<'p>(&self, id: u32, params: &DrawParams<'p>) -> (GBufferPass, DrawParams<'p>) {
         assert!((1..MAX_ID).contains(&id));
-        let opaque = DrawParams { opacity: 1.0, ..*params };
         let pass = GBufferPass {
             view_from_world: self.view_from_world,
             rotation: Mat3::from_mat4(self.view_from_world),
             mirroring: params.transform.is_mirroring(),
             id,
         };
-        pipeline::draw(&mut self.target, &pass, &opaque, progress);
+        (pass, DrawParams { opacity: 1.0, ..*params })
     }
 }
 

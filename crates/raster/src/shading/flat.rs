@@ -9,7 +9,7 @@
 //! `(uv0 + uv1 + uv2)/3`, from the texture's base level (the triangle's one colour has no
 //! screen-space footprint to pick a level by), with the corners' mean vertex colour and
 //! tangent (the normal map tilts the face normal), and an alpha mask keeps or discards the
-//! whole triangle by the alpha there.
+//! whole triangle by the alpha there (per-pixel blending blends it with that alpha).
 
 use super::{face_normal, At, ShadeContext, Shader, VertexInput};
 use crate::simd::{F32x8, Lane, Vec3x8, Vector, LANES};
@@ -22,13 +22,15 @@ pub struct Flat<'a, R> {
     pub ctx: ShadeContext<'a, R>,
 }
 
-/// A flat-shaded triangle: its one colour, and whether an alpha mask keeps it.
+/// A flat-shaded triangle: its one colour, whether an alpha mask keeps it, and its alpha.
 #[derive(Clone, Copy, Debug)]
 pub struct FlatFace {
     /// The colour of every pixel.
     pub color: Rgb,
     /// Whether it is drawn.
     pub kept: bool,
+    /// The alpha at the centroid where the object blends per pixel (else 1).
+    pub alpha: f32,
 }
 
 /// The centroid, the (unnormalized) normal of the side the camera sees, and the mean of
@@ -99,7 +101,8 @@ impl<R: ReflectionModel> Shader for Flat<'_, R> {
         let cn = self.centroid(c, front);
         let (at, alpha) = self.at::<f32>(|_| cn.input);
         let color = self.ctx.shade_at::<f32>(cn.position, cn.normal, &at);
-        FlatFace { color, kept: !self.ctx.masks() || self.ctx.kept(&at, alpha) }
+        let kept = !self.ctx.masks() || self.ctx.kept(&at, alpha);
+        FlatFace { color, kept, alpha: if self.ctx.blends() { self.ctx.alpha(&at, alpha) } else { 1.0 } }
     }
 
     #[inline]
@@ -112,7 +115,12 @@ impl<R: ReflectionModel> Shader for Flat<'_, R> {
             &at,
         );
         let kept = if self.ctx.masks() { self.ctx.kept(&at, alpha).to_bitmask() } else { u32::MAX };
-        std::array::from_fn(|k| FlatFace { color: colors.lane(k), kept: kept & (1 << k) != 0 })
+        let alpha = if self.ctx.blends() { self.ctx.alpha(&at, alpha) } else { F32x8::splat(1.0) };
+        std::array::from_fn(|k| FlatFace {
+            color: colors.lane(k),
+            kept: kept & (1 << k) != 0,
+            alpha: alpha.lane(k),
+        })
     }
 
     #[inline]
@@ -143,5 +151,20 @@ impl<R: ReflectionModel> Shader for Flat<'_, R> {
         } else {
             0
         }
+    }
+
+    #[inline(always)]
+    fn blends(&self) -> bool {
+        self.ctx.blends()
+    }
+
+    #[inline(always)]
+    fn alpha(&self, face: &FlatFace, _c: &[(); 3], _b: [f32; 3]) -> f32 {
+        face.alpha
+    }
+
+    #[inline(always)]
+    fn alpha_lanes(&self, face: &FlatFace, _c: &[(); 3], _b: [F32x8; 3]) -> F32x8 {
+        F32x8::splat(face.alpha)
     }
 }

@@ -10,8 +10,9 @@
 //! as one. A textured material is sampled per vertex too, at the vertex's texture
 //! coordinates, from the texture's base level (a vertex has no screen-space footprint to
 //! pick a level by); the colours, texture included, are then interpolated. Vertex colours
-//! and a normal map (with the vertex's tangent) apply at the vertex too; an alpha mask's
-//! alpha is taken at the vertices and interpolated, and tested per pixel.
+//! and a normal map (with the vertex's tangent) apply at the vertex too; the alpha of an
+//! alpha mask or of per-pixel blending is taken at the vertices and interpolated, and
+//! tested (or blended with) per pixel.
 
 use super::{At, ShadeContext, Shader, VertexInput};
 use crate::simd::{F32x8, Lane, Vec3x8, Vector, LANES};
@@ -26,7 +27,7 @@ pub struct Gouraud<'a, R> {
     pub two_sided: bool,
 }
 
-/// A vertex's colours for its front and back side, and its alpha for a mask.
+/// A vertex's colours for its front and back side, and its alpha for a mask or blending.
 #[derive(Clone, Copy, Debug)]
 pub struct VertexColors {
     pub(crate) front: Rgb,
@@ -34,12 +35,13 @@ pub struct VertexColors {
     pub(crate) alpha: f32,
 }
 
-/// What Gouraud shading interpolates: a colour, and the alpha an alpha mask tests per pixel.
+/// What Gouraud shading interpolates: a colour, and the alpha an alpha mask tests (or
+/// blending blends with) per pixel.
 #[derive(Clone, Copy, Debug)]
 pub struct GouraudColor {
     /// The lit colour.
     pub color: Rgb,
-    /// `a_f·A_t·A_v` at the vertex (1 without a mask).
+    /// `a_f·A_t·A_v·A_d` at the vertex (1 without a mask or blending).
     pub alpha: f32,
 }
 
@@ -71,7 +73,7 @@ impl<R: ReflectionModel> Gouraud<'_, R> {
             front
         };
         let alpha = match self.ctx.maps {
-            Some(m) if m.mask.is_some() => m.alpha(uv, base, L::from_fn(|k| input(k).color.w)),
+            Some(m) if m.mask.is_some() || m.blend => m.alpha(uv, base, L::from_fn(|k| input(k).color.w)),
             _ => L::splat(1.0),
         };
         (front, back, alpha)
@@ -142,6 +144,16 @@ impl<R: ReflectionModel> Shader for Gouraud<'_, R> {
     fn kept(&self, _face: &(), c: &[GouraudColor; 3], b: [f32; 3]) -> bool {
         let alpha = c[0].alpha * b[0] + c[1].alpha * b[1] + c[2].alpha * b[2];
         self.ctx.maps.and_then(|m| m.mask).is_none_or(|m| alpha >= m.cutoff)
+    }
+
+    #[inline(always)]
+    fn blends(&self) -> bool {
+        self.ctx.blends()
+    }
+
+    #[inline(always)]
+    fn alpha(&self, _face: &(), c: &[GouraudColor; 3], b: [f32; 3]) -> f32 {
+        c[0].alpha * b[0] + c[1].alpha * b[1] + c[2].alpha * b[2]
     }
 }
 

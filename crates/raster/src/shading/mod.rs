@@ -29,21 +29,24 @@
 
 mod flat;
 mod gouraud;
+mod masked;
 mod phong;
 
 pub use flat::Flat;
 pub use flat::FlatFace;
 pub use gouraud::GouraudColor;
 pub use gouraud::{Gouraud, VertexColors};
+pub use masked::{draw_masked, Masked};
 pub use phong::{
     MappedVertex, PhongMapped, PhongShading, PhongTextured, PositionNormal, TexturedVertex, UvGradient,
 };
 
 use crate::shadow::ShadowMaps;
 use crate::simd::{F32x8, Lane, LANES};
-use glam::{Vec2, Vec3, Vec4};
+use glam::{Mat4, Vec2, Vec3, Vec4};
 use illume_lighting::texture::Maps;
 use illume_lighting::{Light, Material, ReflectionModel, Rgb, Surface};
+use illume_scene::{Mesh, Object, ShadingModel};
 
 /// What a shader needs of the object and the scene: one per draw.
 #[derive(Clone, Copy)]
@@ -121,6 +124,86 @@ impl VertexInput {
     }
 }
 
+impl<'a, R> ShadeContext<'a, R> {
+    /// The context of `object` drawn with `mesh` (its own, or its triangles sorted) under
+    /// `model`, `lights` and `ambient`, seen from `eye`: its maps where it has textures, a
+    /// mask, blending or vertex colours (else the untextured shaders draw it, unchanged),
+    /// and its tangents where it has a normal map.
+    pub fn of_object(
+        model: &'a R,
+        object: &'a Object,
+        mesh: &Mesh,
+        lights: &'a [Light],
+        ambient: Rgb,
+        eye: Vec3,
+        shadows: Option<&'a ShadowMaps>,
+    ) -> ShadeContext<'a, R> {
+        let vertex_colors = mesh.colors.is_some();
+        ShadeContext {
+            model,
+            material: &object.material,
+            lights,
+            ambient,
+            eye,
+            mirroring: object.transform.is_mirroring(),
+            shadows,
+            maps: (!object.maps.is_empty() || vertex_colors).then_some(&object.maps),
+            vertex_colors,
+            tangents: object.maps.normal.is_some() && mesh.tangents.is_some(),
+        }
+    }
+}
+
+/// What draws with the shader [`with_object_shader`] picks for an object.
+pub trait UseShader: Sized {
+    /// Draws with `shader`.
+    fn with<S: Shader>(self, shader: &S);
+
+    /// Draws with `shader`, which may be drawn through packed lanes
+    /// ([`pipeline::draw_lanes`](crate::pipeline::draw_lanes)); by default as
+    /// [`UseShader::with`].
+    fn with_lanes<S: LaneShader>(self, shader: &S) {
+        self.with(shader)
+    }
+}
+
+/// Calls `use_shader` with the shader that draws an object of shading model `shading` with
+/// `ctx`, into a target of `width × height` samples seen through `clip_from_world`: the one
+/// place it is chosen, so the colour pass and the passes that need its alpha mask (shadow
+/// maps, the G-buffer: [`draw_masked`]) agree. Phong shading of an object with maps samples
+/// them per pixel at the level of the pixel's footprint ([`PhongTextured`]; [`PhongMapped`]
+/// where vertex colours or a normal map's tangents are interpolated too); `with_lanes` is
+/// called where the model is [batched](ReflectionModel::BATCHED) under Phong shading.
+/// `two_sided`: Gouraud lights the back side too (no back-face culling).
+pub fn with_object_shader<R: ReflectionModel>(
+    ctx: ShadeContext<R>,
+    shading: ShadingModel,
+    two_sided: bool,
+    clip_from_world: Mat4,
+    (width, height): (i32, i32),
+    use_shader: impl UseShader,
+) {
+    if let (ShadingModel::Phong, Some(maps)) = (shading, ctx.maps) {
+        let (tw, th) = maps.texels().unwrap_or((1, 1));
+        let texels = Vec2::new(tw as f32, th as f32);
+        let mapped = ctx.vertex_colors || ctx.tangents;
+        let shader = PhongTextured::new(ctx, clip_from_world, width, height, texels);
+        match (mapped, R::BATCHED) {
+            (false, true) => use_shader.with_lanes(&shader),
+            (false, false) => use_shader.with(&shader),
+            (true, true) => use_shader.with_lanes(&PhongMapped { textured: shader }),
+            (true, false) => use_shader.with(&PhongMapped { textured: shader }),
+        }
+        return;
+    }
+    match shading {
+        ShadingModel::Flat => use_shader.with(&Flat { ctx }),
+        ShadingModel::Gouraud => use_shader.with(&Gouraud { ctx, two_sided }),
+        ShadingModel::Phong if R::BATCHED => use_shader.with_lanes(&PhongShading { ctx }),
+        ShadingModel::Phong => use_shader.with(&PhongShading { ctx }),
+    }
+}
+
 impl<R: ReflectionModel> ShadeContext<'_, R> {
     /// The reflection model at world-space points with normals `normal` (any length), one
     /// per lane.
@@ -162,6 +245,21 @@ impl<R: ReflectionModel> ShadeContext<'_, R> {
     #[inline(always)]
     pub fn masks(&self) -> bool {
         self.maps.is_some_and(|m| m.mask.is_some())
+    }
+
+    /// Whether the object's alpha blends per point (glTF `alphaMode: BLEND`, MTL `map_d`).
+    #[inline(always)]
+    pub fn blends(&self) -> bool {
+        self.maps.is_some_and(|m| m.blend)
+    }
+
+    /// The alpha at `at` with vertex alpha `alpha` ([`Maps::alpha`]; 1 without maps).
+    #[inline(always)]
+    pub fn alpha<L: Lane>(&self, at: &At<L>, alpha: L) -> L {
+        match self.maps {
+            Some(maps) => maps.alpha(at.uv, at.rho2, alpha),
+            None => L::splat(1.0),
+        }
     }
 
     /// Which lanes are kept by the mask at `at` with vertex alpha `alpha` (all without one).
@@ -304,6 +402,29 @@ pub trait Shader: Sync {
         (0..LANES)
             .filter(|&k| self.kept(face, corners, [b[0][k], b[1][k], b[2][k]]))
             .fold(0, |m, k| m | 1 << k)
+    }
+
+    /// Whether this draw blends each fragment with its own alpha ([`Shader::alpha`]; glTF's
+    /// `alphaMode: BLEND`, MTL's `map_d`): checked once per draw, so a draw that does not
+    /// (every opaque one) computes no alpha.
+    #[inline(always)]
+    fn blends(&self) -> bool {
+        false
+    }
+
+    /// The fragment's alpha at `b` (where [`Shader::blends`]), asked after the depth test:
+    /// the draw's opacity times it blends the fragment, `α·C + (1 − α)·C_dst`.
+    #[inline(always)]
+    fn alpha(&self, _face: &Self::Face, _corners: &[Self::Varying; 3], _b: [f32; 3]) -> f32 {
+        1.0
+    }
+
+    /// [`Shader::alpha`] for eight pixels; must give what `alpha` gives for each lane. The
+    /// default calls it.
+    #[inline(always)]
+    fn alpha_lanes(&self, face: &Self::Face, corners: &[Self::Varying; 3], b: [F32x8; 3]) -> F32x8 {
+        let b = b.map(|v| v.to_array());
+        F32x8::new(std::array::from_fn(|k| self.alpha(face, corners, [b[0][k], b[1][k], b[2][k]])))
     }
 }
 

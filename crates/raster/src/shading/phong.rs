@@ -14,7 +14,7 @@
 //!
 //! A textured object is drawn by [`PhongTextured`]: texture coordinates are interpolated
 //! too, and each pixel samples the material's textures at its own coordinates, at the mip
-//! level of its footprint. The footprint comes from the screen-space derivatives of the
+//! level of its footprint (and so does its alpha, for a mask or per-pixel blending). The footprint comes from the screen-space derivatives of the
 //! texture coordinates, exact for the perspective-correct interpolation: with the
 //! triangle's corners in homogeneous pixel coordinates `(X_i, Y_i, W_i)` as the columns of a
 //! matrix M, the rows `r_i` of `M⁻¹` give the barycentrics `b_i = w·r_i·(x, y, 1)`, with
@@ -299,6 +299,23 @@ impl<R: ReflectionModel> Shader for PhongTextured<'_, R> {
         let [u, v, rho2] = self.texturing(face, c, b);
         self.ctx.kept::<F32x8>(&At::uv([u, v], rho2), F32x8::splat(1.0)).to_bitmask()
     }
+
+    #[inline(always)]
+    fn blends(&self) -> bool {
+        self.ctx.blends()
+    }
+
+    #[inline(always)]
+    fn alpha(&self, face: &UvGradient, c: &[TexturedVertex; 3], b: [f32; 3]) -> f32 {
+        let [u, v, rho2] = self.texturing(face, c, b);
+        self.ctx.alpha::<f32>(&At::uv([u, v], rho2), 1.0)
+    }
+
+    #[inline(always)]
+    fn alpha_lanes(&self, face: &UvGradient, c: &[TexturedVertex; 3], b: [F32x8; 3]) -> F32x8 {
+        let [u, v, rho2] = self.texturing(face, c, b);
+        self.ctx.alpha::<F32x8>(&At::uv([u, v], rho2), F32x8::splat(1.0))
+    }
 }
 
 impl<R: ReflectionModel> LaneShader for PhongTextured<'_, R> {
@@ -449,6 +466,23 @@ impl<R: ReflectionModel> Shader for PhongMapped<'_, R> {
     fn kept_lanes(&self, face: &UvGradient, c: &[MappedVertex; 3], b: [F32x8; 3]) -> u32 {
         let (at, alpha) = self.at(face, c, b);
         self.textured.ctx.kept::<F32x8>(&at, alpha).to_bitmask()
+    }
+
+    #[inline(always)]
+    fn blends(&self) -> bool {
+        self.textured.ctx.blends()
+    }
+
+    #[inline(always)]
+    fn alpha(&self, face: &UvGradient, c: &[MappedVertex; 3], b: [f32; 3]) -> f32 {
+        let (at, alpha) = self.at(face, c, b);
+        self.textured.ctx.alpha::<f32>(&at, alpha)
+    }
+
+    #[inline(always)]
+    fn alpha_lanes(&self, face: &UvGradient, c: &[MappedVertex; 3], b: [F32x8; 3]) -> F32x8 {
+        let (at, alpha) = self.at(face, c, b);
+        self.textured.ctx.alpha::<F32x8>(&at, alpha)
     }
 }
 

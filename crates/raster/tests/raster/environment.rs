@@ -126,3 +126,77 @@ fn the_skybox_shows_the_environment_along_each_viewing_ray() {
     sc.background = Some(Background::Color(Rgb::new(0.1, 0.2, 0.3)));
     assert_eq!(draw(&sc, 4, 4).get(1, 2), Rgb::new(0.1, 0.2, 0.3));
 }
+
+#[test]
+fn a_metallic_roughness_texture_picks_the_glossy_level_per_pixel() {
+    // A glossy metal quad (base 1, metallic 1: M_s = 1; the Phong terms off) facing the camera,
+    // its roughness from a 4 × 1 texture (G = 0.1, 0.4, 0.7, 1; nearest), in the smooth
+    // environment. Each pixel is M_s·L_n(R) with R the view ray reflected about +z and the
+    // pre-filtered level lod_for_glossiness(g), g = glossiness_from_shininess(p),
+    // p = shininess_from_roughness(r) of its column's r: the library's levels, per pixel.
+    use glam::Vec2;
+    use illume_lighting::environment::prefilter::lod_for_glossiness;
+    use illume_lighting::material::{glossiness_from_shininess, shininess_from_roughness};
+    use illume_lighting::texture::{Filter, Maps, MetallicRoughness, Sampler, Texture};
+    let roughness = [0.1f32, 0.4, 0.7, 1.0];
+    let texels = roughness.iter().map(|&r| [0.0, r, 1.0, 1.0]).collect();
+    let sampler = Sampler { mag: Filter::Nearest, min: Filter::Nearest, mip: None, ..Sampler::default() };
+    let texture = Arc::new(Texture::new(4, 1, texels, sampler).unwrap());
+    let p = [(-1.0f32, -1.0f32), (1.0, -1.0), (1.0, 1.0), (-1.0, 1.0)];
+    let mesh = Mesh {
+        positions: p.iter().map(|&(x, y)| Vec3::new(x, y, 0.0)).collect(),
+        normals: Some(vec![Vec3::Z; 4]),
+        uvs: Some(p.iter().map(|&(x, y)| Vec2::new((x + 1.0) / 2.0, (y + 1.0) / 2.0)).collect()),
+        colors: None,
+        tangents: None,
+        indices: vec![[0, 1, 2], [0, 2, 3]],
+    };
+    let mut o = Object::new("quad", mesh, Transform::IDENTITY);
+    o.material = Material { specular: Rgb::WHITE, ..Material::default() };
+    o.reflection = Reflection::Glossy(no_terms());
+    o.maps = Maps {
+        metallic_roughness: Some(MetallicRoughness {
+            texture,
+            base: Rgb::WHITE,
+            metallic: 1.0,
+            roughness: 1.0,
+        }),
+        metal: Rgb::WHITE,
+        ..Maps::default()
+    };
+    let env = smooth();
+    let eye = Vec3::new(0.0, 0.0, 3.0);
+    let sc = env_scene(vec![o], env.clone(), eye);
+    let cam = sc.camera.unwrap();
+    let (w, h) = (64, 64);
+    let img = draw(&sc, w, h);
+    let lods = roughness.map(|r| lod_for_glossiness(glossiness_from_shininess(shininess_from_roughness(r))));
+    let mut seen = [0; 4];
+    for y in 0..h {
+        for x in 0..w {
+            let (o, d) = pixel_ray(&cam, w, h, x, y);
+            let q = o + d * (-o.z / d.z);
+            let column = (q.x + 1.0) / 2.0 * 4.0;
+            if q.x.abs() > 0.98 || q.y.abs() > 0.98 || (column - column.round()).abs() < 0.05 {
+                continue;
+            }
+            let i = column as usize;
+            let r = reflect(-(eye - q).normalize(), Vec3::Z);
+            let want = env.prefiltered().sample(r, lods[i]);
+            let got = img.get(x, y);
+            assert!(
+                diff(got, want) < 1e-3,
+                "({x}, {y}) r = {}: {got:?} vs {want:?} (lod {})",
+                roughness[i],
+                lods[i]
+            );
+            seen[i] += 1;
+        }
+    }
+    assert!(seen.iter().all(|&n| n > 100), "{seen:?}");
+    // The levels differ: the test sees the per-pixel choice, not one level for the object.
+    let centre: Vec<Rgb> = lods.iter().map(|&l| env.prefiltered().sample(Vec3::Z, l)).collect();
+    for i in 1..4 {
+        assert!(diff(centre[i], centre[i - 1]) > 1e-3, "levels {} and {}: {centre:?}", i - 1, i);
+    }
+}

@@ -1,6 +1,7 @@
 //! Image tests of the rasterizer: expectations from the lecture's formulas and from the
 //! rasterization rules, not from the renderer's own output.
 
+mod alpha;
 mod analytic;
 mod aov;
 mod assets;

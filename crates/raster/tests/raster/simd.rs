@@ -292,6 +292,23 @@ fn check_model<R: ReflectionModel>(name: &str, model: &R, rng: &mut Random) {
             ),
         };
         phong_image(name, &shader, &coloured(&sphere), &cam);
+        // Per-pixel blending: every map's alpha (base colour, vertex, and a dissolve texture)
+        // blends each fragment, in the packed lanes as in the reference loop.
+        let dissolve = (0..64).map(|i| [0.0, 0.0, 0.0, wave(i, 3)]).collect();
+        let dissolve = Texture::new(8, 8, dissolve, Sampler::default()).map(Arc::new);
+        let blended = Maps { mask: None, blend: true, dissolve, ..maps.clone() };
+        let blending = || ShadeContext { maps: Some(&blended), vertex_colors: true, tangents: true, ..ctx() };
+        let name = &format!("{name}, blended");
+        let shader = PhongMapped {
+            textured: PhongTextured::new(
+                blending(),
+                cam.clip_from_world(w as f32 / h as f32),
+                w,
+                h,
+                Vec2::new(8.0, 8.0),
+            ),
+        };
+        phong_image(name, &shader, &coloured(&sphere), &cam);
     }
 }
 
@@ -337,6 +354,8 @@ fn every_map() -> Maps {
             strength: 0.7,
         }),
         mask: Some(Mask { cutoff: 0.3, alpha: 0.9 }),
+        blend: false,
+        dissolve: None,
     }
 }
 
