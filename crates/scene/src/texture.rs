@@ -101,14 +101,15 @@ mod tests {
     #[test]
     fn a_scalar_map_is_the_alpha_where_there_is_one_else_the_first_channel() {
         let rgba = decode(&png(1, 1, &[10, 20, 30, 51]), Encoding::Scalar, Sampler::default()).unwrap();
-        assert_eq!(rgba.levels()[0].texel(0, 0), [0.2; 4]);
+        let near = |t: [f32; 4], v: f32| t.iter().all(|c| (c - v).abs() < 1e-6);
+        assert!(near(rgba.levels()[0].texel(0, 0), 0.2), "{:?}", rgba.levels()[0].texel(0, 0));
         let mut grey = Vec::new();
         image::GrayImage::from_raw(1, 1, vec![102])
             .unwrap()
             .write_to(&mut std::io::Cursor::new(&mut grey), image::ImageFormat::Png)
             .unwrap();
         let grey = decode(&grey, Encoding::Scalar, Sampler::default()).unwrap();
-        assert_eq!(grey.levels()[0].texel(0, 0), [0.4; 4]);
+        assert!(near(grey.levels()[0].texel(0, 0), 0.4), "{:?}", grey.levels()[0].texel(0, 0));
         // A colour map whose alpha is not the material's reads alpha 1.
         let opaque = decode(&png(1, 1, &[255, 0, 0, 51]), Encoding::SrgbOpaque, Sampler::default()).unwrap();
         assert_eq!(opaque.levels()[0].texel(0, 0), [1.0, 0.0, 0.0, 1.0]);
