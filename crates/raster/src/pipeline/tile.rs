@@ -195,7 +195,7 @@ pub(super) fn raster_tile<S: Shader, K: Sink<S>>(
                         let alpha = fragment_alpha(shader, s, b, opacity, per_fragment);
                         if opaque {
                             depth[idx] = z;
-                        } else if !(alpha > 0.0) {
+                        } else if alpha.is_nan() || alpha <= 0.0 {
                             // α = 0 leaves the sample as it was.
                             return;
                         }

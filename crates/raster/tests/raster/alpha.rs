@@ -327,7 +327,7 @@ fn a_masked_square_with_a_hole_casts_a_shadow_with_a_lit_hole() {
             Specular::Phong,
             Terms::ALL,
         );
-        let sc = scene(vec![masked_square(2.5, shading), floor], vec![sun.clone()], Rgb::BLACK, camera);
+        let sc = scene(vec![masked_square(2.5, shading), floor], vec![sun], Rgb::BLACK, camera);
         let img = draw(&sc, size, size);
         let lit_value = std::f32::consts::FRAC_1_SQRT_2;
         let inside = |q: Vec3, x0: f32, x1: f32, z: f32, margin: f32| {
