@@ -54,6 +54,12 @@ use std::sync::Arc;
 /// | `normal` (linear) | RGB | the shading normal ([`Maps::normal`]) |
 /// | `emissive` (sRGB) | RGB | the material's emission times t |
 /// | `occlusion` (linear) | R | `M_a·(1 + s·(R − 1))`: the ambient term only |
+/// | `dissolve` (linear) | A | alpha for [`Maps::blend`] (MTL `map_d`) |
+///
+/// The alpha at a point ([`Maps::alpha`]) is `a_f·A_t·A_v·A_d`: the mask's factor (1
+/// without a mask; for a blended object the renderer multiplies its opacity in instead),
+/// the base-colour texture's, the vertex's and the dissolve texture's A. A [`Mask`] keeps
+/// the points where it reaches the cutoff; [`Maps::blend`] blends each point with it.
 ///
 /// The footprint ρ² the renderer gives is in texels of the largest texture
 /// ([`Maps::texels`]); each texture scales it by its own area, exact for textures of the same
@@ -76,6 +82,12 @@ pub struct Maps {
     pub occlusion: Option<Occlusion>,
     /// glTF's `alphaMode: MASK`: points whose alpha is below the cutoff are not drawn.
     pub mask: Option<Mask>,
+    /// Per-point blending (glTF's `alphaMode: BLEND`, MTL's `map_d`): each point is blended
+    /// over what lies behind with the object's opacity times [`Maps::alpha`] there, the
+    /// object drawn with the transparent ones (sorted, no depth write).
+    pub blend: bool,
+    /// A dissolve texture (MTL `map_d`, linear): its A channel multiplies the alpha.
+    pub dissolve: Option<Arc<Texture>>,
     /// The coordinates each texture reads (by default every one the mesh's first set,
     /// untransformed).
     pub coords: Coords,
@@ -286,9 +298,9 @@ pub struct Mask {
 }
 
 impl Maps {
-    /// Whether there is nothing to sample (and nothing to discard).
+    /// Whether there is nothing to sample (and nothing to discard or blend).
     pub fn is_empty(&self) -> bool {
-        self.textures().next().is_none() && self.mask.is_none()
+        self.textures().next().is_none() && self.mask.is_none() && !self.blend
     }
 
     /// Every texture the maps hold.
@@ -300,6 +312,7 @@ impl Maps {
             self.normal.as_ref().map(|m| &*m.texture),
             self.emissive.as_deref(),
             self.occlusion.as_ref().map(|m| &*m.texture),
+            self.dissolve.as_deref(),
         ]
         .into_iter()
         .flatten()
@@ -401,13 +414,21 @@ impl Maps {
         }
     }
 
-    /// The alpha `a_f·A_t·A_v` at `at` (the base colour's coordinates) with vertex alpha
-    /// `vertex` (`a_f` = 1 without a mask, `A_t` = 1 without a base-colour texture).
+    /// The alpha `a_f·A_t·A_v·A_d` at `at` (the base colour's coordinates) with vertex alpha
+    /// `vertex` (`a_f` = 1 without a mask, `A_t` = 1 without a base-colour texture, `A_d` = 1
+    /// without a dissolve texture, which MTL gives: it reads the base colour's coordinates).
     #[inline(always)]
     pub fn alpha<L: Lane>(&self, at: &TexCoords<L>, vertex: L) -> L {
         let factor = self.mask.map_or(1.0, |m| m.alpha);
         let alpha = L::splat(factor) * vertex;
-        match &self.base_color {
+        let alpha = match &self.base_color {
+            Some(t) => {
+                let (uv, rho2) = at.through(&self.coords.base_color);
+                alpha * t.sample_alpha_lanes(uv[0], uv[1], self.footprint(t, rho2))
+            }
+            None => alpha,
+        };
+        match &self.dissolve {
             Some(t) => {
                 let (uv, rho2) = at.through(&self.coords.base_color);
                 alpha * t.sample_alpha_lanes(uv[0], uv[1], self.footprint(t, rho2))

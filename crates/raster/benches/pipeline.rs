@@ -101,6 +101,7 @@ impl Fixture {
             maps: None,
             vertex_colors: false,
             tangents: false,
+            second_set: false,
         }
     }
 

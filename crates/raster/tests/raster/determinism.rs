@@ -125,6 +125,7 @@ fn the_vertex_stage_per_batch_gives_the_image_of_the_vertex_stage_of_the_whole_m
         maps: None,
         vertex_colors: false,
         tangents: false,
+        second_set: false,
     };
     let progress = Progress::new(0, None);
     let batched = |f: &dyn Fn(&mut Framebuffer)| {

@@ -247,6 +247,7 @@ fn check_model<R: ReflectionModel>(name: &str, model: &R, rng: &mut Random) {
             maps: None,
             vertex_colors: false,
             tangents: false,
+            second_set: false,
         };
         let name = &format!("{name}{}", if shadows.is_some() { ", shadowed" } else { "" });
         flat_faces(name, ctx(), rng);
@@ -296,7 +297,13 @@ fn check_model<R: ReflectionModel>(name: &str, model: &R, rng: &mut Random) {
         phong_image(name, &shader, &coloured(&sphere), &cam);
         // Every map on two sets of coordinates, each texture through its own transform.
         let maps = every_map_on_two_sets();
-        let two = || ShadeContext { maps: Some(&maps), vertex_colors: true, tangents: true, ..ctx() };
+        let two = || ShadeContext {
+            maps: Some(&maps),
+            vertex_colors: true,
+            tangents: true,
+            second_set: true,
+            ..ctx()
+        };
         let name = &format!("{name}, two sets");
         flat_faces(name, two(), rng);
         gouraud_vertices(name, two(), rng);
@@ -315,6 +322,23 @@ fn check_model<R: ReflectionModel>(name: &str, model: &R, rng: &mut Random) {
         let mesh = Arc::make_mut(&mut sphere2.mesh);
         mesh.uvs1 = mesh.uvs.as_ref().map(|uv| uv.iter().map(|t| Vec2::new(t.y * 2.0, 1.0 - t.x)).collect());
         phong_image(name, &shader, &sphere2, &cam);
+        // Per-pixel blending: every map's alpha (base colour, vertex, and a dissolve texture)
+        // blends each fragment, in the packed lanes as in the reference loop.
+        let dissolve = (0..64).map(|i| [0.0, 0.0, 0.0, wave(i, 3)]).collect();
+        let dissolve = Texture::new(8, 8, dissolve, Sampler::default()).map(Arc::new);
+        let blended = Maps { mask: None, blend: true, dissolve, ..maps.clone() };
+        let blending = || ShadeContext { maps: Some(&blended), vertex_colors: true, tangents: true, ..ctx() };
+        let name = &format!("{name}, blended");
+        let shader = PhongMapped {
+            textured: PhongTextured::new(
+                blending(),
+                cam.clip_from_world(w as f32 / h as f32),
+                w,
+                h,
+                Vec2::new(8.0, 8.0),
+            ),
+        };
+        phong_image(name, &shader, &coloured(&sphere), &cam);
     }
 }
 
@@ -361,6 +385,8 @@ fn every_map() -> Maps {
             strength: 0.7,
         }),
         mask: Some(Mask { cutoff: 0.3, alpha: 0.9 }),
+        blend: false,
+        dissolve: None,
         coords: Coords::default(),
     }
 }
