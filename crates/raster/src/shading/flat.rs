@@ -15,7 +15,6 @@
 use super::{face_normal, At, ShadeContext, Shader, VertexInput};
 use crate::simd::{F32x8, Lane, Vec3x8, Vector, LANES};
 use glam::{Vec3, Vec4};
-use illume_lighting::texture::TexCoords;
 use illume_lighting::{ReflectionModel, Rgb};
 
 /// The flat shading model.
@@ -60,22 +59,10 @@ impl<R> Flat<'_, R> {
         Centroid { position, normal: if front { out_of_front } else { -out_of_front }, input }
     }
 
-    /// The sampling point of `L::N` centroids.
+    /// The sampling point of `L::N` centroids ([`At::of_inputs`]).
     #[inline(always)]
     fn at<L: Lane>(&self, input: impl Fn(usize) -> VertexInput) -> (At<L>, L) {
-        let uv = [L::from_fn(|k| input(k).uv.x), L::from_fn(|k| input(k).uv.y)];
-        let uv1 = [L::from_fn(|k| input(k).uv1.x), L::from_fn(|k| input(k).uv1.y)];
-        let color = self.ctx.vertex_colors.then(|| Rgb {
-            r: L::from_fn(|k| input(k).color.x),
-            g: L::from_fn(|k| input(k).color.y),
-            b: L::from_fn(|k| input(k).color.z),
-        });
-        let tangent = self
-            .ctx
-            .tangents
-            .then(|| (L::Vec3::from_fn(|k| input(k).tangent.truncate()), L::from_fn(|k| input(k).tangent.w)));
-        let coords = TexCoords { uv: [uv, uv1], rho2: [L::splat(0.0); 2] };
-        (At { coords, color, tangent }, L::from_fn(|k| input(k).color.w))
+        At::of_inputs(self.ctx.vertex_colors, self.ctx.tangents, input)
     }
 }
 

@@ -17,7 +17,6 @@
 use super::{At, ShadeContext, Shader, VertexInput};
 use crate::simd::{F32x8, Lane, Vec3x8, Vector, LANES};
 use glam::Vec3;
-use illume_lighting::texture::TexCoords;
 use illume_lighting::{ReflectionModel, Rgb};
 
 /// The Gouraud shading model.
@@ -55,28 +54,17 @@ impl<R: ReflectionModel> Gouraud<'_, R> {
         n: L::Vec3,
         input: impl Fn(usize) -> VertexInput,
     ) -> (Rgb<L>, Rgb<L>, L) {
-        let uv = [L::from_fn(|k| input(k).uv.x), L::from_fn(|k| input(k).uv.y)];
-        let uv1 = [L::from_fn(|k| input(k).uv1.x), L::from_fn(|k| input(k).uv1.y)];
-        let color = self.ctx.vertex_colors.then(|| Rgb {
-            r: L::from_fn(|k| input(k).color.x),
-            g: L::from_fn(|k| input(k).color.y),
-            b: L::from_fn(|k| input(k).color.z),
-        });
-        let t = L::Vec3::from_fn(|k| input(k).tangent.truncate());
-        let sign = L::from_fn(|k| input(k).tangent.w);
-        let base = L::splat(0.0);
-        let coords = TexCoords { uv: [uv, uv1], rho2: [base, base] };
-        let mut at = At { coords, color, tangent: self.ctx.tangents.then_some((t, sign)) };
+        let (mut at, vertex_alpha) = At::of_inputs(self.ctx.vertex_colors, self.ctx.tangents, input);
         let front = self.ctx.shade_at::<L>(p, n, &at);
         let back = if self.two_sided {
             // The back side's frame is the front's turned over: −t, −n and −sign.
-            at.tangent = self.ctx.tangents.then_some((-t, -sign));
+            at.tangent = at.tangent.map(|(t, sign)| (-t, -sign));
             self.ctx.shade_at::<L>(p, -n, &at)
         } else {
             front
         };
         let alpha = match self.ctx.maps {
-            Some(m) if m.mask.is_some() || m.blend => m.alpha(&coords, L::from_fn(|k| input(k).color.w)),
+            Some(m) if m.mask.is_some() || m.blend => m.alpha(&at.coords, vertex_alpha),
             _ => L::splat(1.0),
         };
         (front, back, alpha)

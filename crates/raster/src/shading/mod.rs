@@ -43,7 +43,7 @@ pub use phong::{
 };
 
 use crate::shadow::ShadowMaps;
-use crate::simd::{F32x8, Lane, LANES};
+use crate::simd::{F32x8, Lane, Vector, LANES};
 use glam::{Mat4, Vec2, Vec3, Vec4};
 use illume_lighting::texture::{Maps, TexCoords};
 use illume_lighting::{Light, Material, ReflectionModel, Rgb, Surface};
@@ -100,6 +100,28 @@ impl<L: Lane> At<L> {
     #[inline(always)]
     pub fn uv(uv: [L; 2], rho2: L) -> At<L> {
         At { coords: TexCoords::one(uv, rho2), color: None, tangent: None }
+    }
+
+    /// The sampling point of `L::N` vertices (or centroids) `input(k)`, at the base level
+    /// (ρ² = 0), with their colour where `vertex_colors` and their tangent where
+    /// `tangents`; and their vertex alpha. What flat and Gouraud shading sample at.
+    #[inline(always)]
+    pub fn of_inputs(
+        vertex_colors: bool,
+        tangents: bool,
+        input: impl Fn(usize) -> VertexInput,
+    ) -> (At<L>, L) {
+        let uv = [L::from_fn(|k| input(k).uv.x), L::from_fn(|k| input(k).uv.y)];
+        let uv1 = [L::from_fn(|k| input(k).uv1.x), L::from_fn(|k| input(k).uv1.y)];
+        let color = vertex_colors.then(|| Rgb {
+            r: L::from_fn(|k| input(k).color.x),
+            g: L::from_fn(|k| input(k).color.y),
+            b: L::from_fn(|k| input(k).color.z),
+        });
+        let tangent = tangents
+            .then(|| (L::Vec3::from_fn(|k| input(k).tangent.truncate()), L::from_fn(|k| input(k).tangent.w)));
+        let coords = TexCoords { uv: [uv, uv1], rho2: [L::splat(0.0); 2] };
+        (At { coords, color, tangent }, L::from_fn(|k| input(k).color.w))
     }
 }
 

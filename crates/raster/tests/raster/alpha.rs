@@ -99,21 +99,9 @@ fn write_blend_quad(dir: &Path, factor: f32) {
   "textures": [ {{ "source": 0, "sampler": 0 }} ],
   "samplers": [ {{ "magFilter": 9728, "minFilter": 9728 }} ],
   "images": [ {{ "uri": "checker.png" }} ],
-  "buffers": [ {{ "byteLength": {len}, "uri": "quad.bin" }} ],
-  "bufferViews": [
-    {{ "buffer": 0, "byteOffset": 0, "byteLength": 48 }},
-    {{ "buffer": 0, "byteOffset": 48, "byteLength": 48 }},
-    {{ "buffer": 0, "byteOffset": 96, "byteLength": 32 }},
-    {{ "buffer": 0, "byteOffset": 128, "byteLength": 12 }}
-  ],
-  "accessors": [
-    {{ "bufferView": 0, "componentType": 5126, "count": 4, "type": "VEC3", "min": [-1, -1, 0], "max": [1, 1, 0] }},
-    {{ "bufferView": 1, "componentType": 5126, "count": 4, "type": "VEC3" }},
-    {{ "bufferView": 2, "componentType": 5126, "count": 4, "type": "VEC2" }},
-    {{ "bufferView": 3, "componentType": 5123, "count": 6, "type": "SCALAR" }}
-  ]
+{layout}
 }}"#,
-        len = bin.len()
+        layout = super::textures::quad_layout(bin.len(), false)
     );
     std::fs::write(dir.join("quad.gltf"), gltf).unwrap();
 }

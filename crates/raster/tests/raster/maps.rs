@@ -336,21 +336,9 @@ fn a_gltf_material_s_maps_are_read_and_its_normal_map_gets_mikktspace_tangents()
   }} ],
   "textures": [ {{ "source": 0 }}, {{ "source": 1 }}, {{ "source": 2 }} ],
   "images": [ {{ "uri": "normal.png" }}, {{ "uri": "mr.png" }}, {{ "uri": "ao.png" }} ],
-  "buffers": [ {{ "byteLength": {len}, "uri": "quad.bin" }} ],
-  "bufferViews": [
-    {{ "buffer": 0, "byteOffset": 0, "byteLength": 48 }},
-    {{ "buffer": 0, "byteOffset": 48, "byteLength": 48 }},
-    {{ "buffer": 0, "byteOffset": 96, "byteLength": 32 }},
-    {{ "buffer": 0, "byteOffset": 128, "byteLength": 12 }}
-  ],
-  "accessors": [
-    {{ "bufferView": 0, "componentType": 5126, "count": 4, "type": "VEC3", "min": [-1, -1, 0], "max": [1, 1, 0] }},
-    {{ "bufferView": 1, "componentType": 5126, "count": 4, "type": "VEC3" }},
-    {{ "bufferView": 2, "componentType": 5126, "count": 4, "type": "VEC2" }},
-    {{ "bufferView": 3, "componentType": 5123, "count": 6, "type": "SCALAR" }}
-  ]
+{layout}
 }}"#,
-        len = bin.len()
+        layout = crate::textures::quad_layout(bin.len(), false)
     );
     std::fs::write(dir.join("quad.gltf"), &gltf).unwrap();
     let imported = load::load_file(&dir.join("quad.gltf")).unwrap();

@@ -41,6 +41,35 @@ fn texel(x: u32, y: u32, corner: bool) -> [u8; 3] {
     }
 }
 
+/// The `buffers`, `bufferViews` and `accessors` (glTF JSON, no trailing comma) of a glTF over
+/// [`quad_bin`] of `len` bytes in `quad.bin`: accessors 0 positions, 1 normals, 2
+/// `TEXCOORD_0`, 3 indices, and with `second_set` 4, the `TEXCOORD_1` appended at byte 140.
+pub fn quad_layout(len: usize, second_set: bool) -> String {
+    let (view, accessor) = if second_set {
+        (
+            ",\n    { \"buffer\": 0, \"byteOffset\": 140, \"byteLength\": 32 }",
+            ",\n    { \"bufferView\": 4, \"componentType\": 5126, \"count\": 4, \"type\": \"VEC2\" }",
+        )
+    } else {
+        ("", "")
+    };
+    format!(
+        r#"  "buffers": [ {{ "byteLength": {len}, "uri": "quad.bin" }} ],
+  "bufferViews": [
+    {{ "buffer": 0, "byteOffset": 0, "byteLength": 48 }},
+    {{ "buffer": 0, "byteOffset": 48, "byteLength": 48 }},
+    {{ "buffer": 0, "byteOffset": 96, "byteLength": 32 }},
+    {{ "buffer": 0, "byteOffset": 128, "byteLength": 12 }}{view}
+  ],
+  "accessors": [
+    {{ "bufferView": 0, "componentType": 5126, "count": 4, "type": "VEC3", "min": [-1, -1, 0], "max": [1, 1, 0] }},
+    {{ "bufferView": 1, "componentType": 5126, "count": 4, "type": "VEC3" }},
+    {{ "bufferView": 2, "componentType": 5126, "count": 4, "type": "VEC2" }},
+    {{ "bufferView": 3, "componentType": 5123, "count": 6, "type": "SCALAR" }}{accessor}
+  ]"#
+    )
+}
+
 /// The buffer of the test quads: a 2×2 quad in z = 0 facing +z, positions (48 bytes),
 /// normals (48), glTF texture coordinates (32: v down, (0, 0) at the top-left corner
 /// (−1, 1)) and 16-bit indices (12).
@@ -101,21 +130,9 @@ fn write_quad_with(dir: &Path, n: u32, corner: bool, sampler: &str, info: &str) 
   "textures": [ {{ "source": 0, "sampler": 0 }} ],
   "samplers": [ {sampler} ],
   "images": [ {{ "uri": "checker.png" }} ],
-  "buffers": [ {{ "byteLength": {len}, "uri": "quad.bin" }} ],
-  "bufferViews": [
-    {{ "buffer": 0, "byteOffset": 0, "byteLength": 48 }},
-    {{ "buffer": 0, "byteOffset": 48, "byteLength": 48 }},
-    {{ "buffer": 0, "byteOffset": 96, "byteLength": 32 }},
-    {{ "buffer": 0, "byteOffset": 128, "byteLength": 12 }}
-  ],
-  "accessors": [
-    {{ "bufferView": 0, "componentType": 5126, "count": 4, "type": "VEC3", "min": [-1, -1, 0], "max": [1, 1, 0] }},
-    {{ "bufferView": 1, "componentType": 5126, "count": 4, "type": "VEC3" }},
-    {{ "bufferView": 2, "componentType": 5126, "count": 4, "type": "VEC2" }},
-    {{ "bufferView": 3, "componentType": 5123, "count": 6, "type": "SCALAR" }}
-  ]
+{layout}
 }}"#,
-        len = bin.len()
+        layout = quad_layout(bin.len(), false)
     );
     std::fs::write(dir.join("quad.gltf"), gltf).unwrap();
 }
@@ -376,23 +393,9 @@ fn write_two_sets(
   "textures": [ {{ "source": 0, "sampler": 0 }} ],
   "samplers": [ {{ "magFilter": 9728, "minFilter": 9728 }} ],
   "images": [ {{ "uri": "checker.png" }} ],
-  "buffers": [ {{ "byteLength": {len}, "uri": "quad.bin" }} ],
-  "bufferViews": [
-    {{ "buffer": 0, "byteOffset": 0, "byteLength": 48 }},
-    {{ "buffer": 0, "byteOffset": 48, "byteLength": 48 }},
-    {{ "buffer": 0, "byteOffset": 96, "byteLength": 32 }},
-    {{ "buffer": 0, "byteOffset": 128, "byteLength": 12 }},
-    {{ "buffer": 0, "byteOffset": 140, "byteLength": 32 }}
-  ],
-  "accessors": [
-    {{ "bufferView": 0, "componentType": 5126, "count": 4, "type": "VEC3", "min": [-1, -1, 0], "max": [1, 1, 0] }},
-    {{ "bufferView": 1, "componentType": 5126, "count": 4, "type": "VEC3" }},
-    {{ "bufferView": 2, "componentType": 5126, "count": 4, "type": "VEC2" }},
-    {{ "bufferView": 3, "componentType": 5123, "count": 6, "type": "SCALAR" }},
-    {{ "bufferView": 4, "componentType": 5126, "count": 4, "type": "VEC2" }}
-  ]
+{layout}
 }}"#,
-        len = bin.len()
+        layout = quad_layout(bin.len(), true)
     );
     std::fs::write(dir.join("two.gltf"), gltf).unwrap();
 }
