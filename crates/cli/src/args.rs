@@ -127,7 +127,8 @@ Examples:
   illume bench --suite scaling                    0.1M/1M/10M triangles × 720p/1080p/2160p
   illume bench --suite threads                    1 thread against 2
   illume bench --mesh bunny.obj --shading phong   your own mesh, framed to cover 20%
-  illume bench --json > bench.json                machine-readable results";
+  illume bench --json > bench.json                machine-readable results
+  illume bench --case shadowed                    only the cases named so (here the shadow cases)";
 
 const VIEW_AFTER_HELP: &str = "\
 Keys: 0-3 shading (scene/flat/Gouraud/Phong), R reflection model, B Phong/Blinn-Phong,
@@ -449,6 +450,10 @@ pub struct BenchArgs {
     /// Which standard cases to run when no --mesh is given.
     #[arg(long, value_enum, default_value_t = BenchSuite::Standard)]
     pub suite: BenchSuite,
+    /// Only the cases whose name contains this text (`--case shadowed` times the shadow
+    /// cases alone); an error names the cases when none matches.
+    #[arg(long, value_name = "TEXT")]
+    pub case: Option<String>,
     /// Timed frames per case (the median and minimum are reported).
     #[arg(long, default_value_t = 20, value_name = "N")]
     pub frames: u32,

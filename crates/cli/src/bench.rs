@@ -114,18 +114,33 @@ pub fn run(a: &BenchArgs) -> Result<(), Failure> {
 
     let mut results = vec![];
     // The table goes to stdout row by row (`illume bench > file`), as each case is timed.
-    if !a.json {
-        outln!("{}", header())?;
-    }
+    let mut names = vec![];
     for make in cases {
         for mut case in make()? {
+            if let Some(only) = &a.case {
+                if !case.name.contains(only.as_str()) {
+                    names.push(case.name);
+                    continue;
+                }
+            }
             frame(&mut case.scene, &case.settings, case.threads)?;
             let t = time_case(&case, a.warmup, a.frames)?;
             if !a.json {
+                if results.is_empty() {
+                    outln!("{}", header())?;
+                }
                 outln!("{}", row(&t))?;
             }
             results.push(t);
         }
+    }
+    if results.is_empty() {
+        let only = a.case.as_deref().unwrap_or_default();
+        return Err(InputError::at_key(
+            "--case",
+            format!("no case's name contains {only:?}; the cases: {}", names.join("; ")),
+        )
+        .into());
     }
     if a.json {
         crate::print_stdout(&format!("{}\n", json(&results, a.frames)))?;

@@ -95,3 +95,28 @@ fn bench_prints_a_table_and_refuses_bad_flags() {
     assert_eq!(o.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&o.stderr).contains("'--eye'"));
 }
+
+#[test]
+fn bench_case_times_only_the_cases_it_names() {
+    // `--case` keeps the cases whose name contains the text: here flat and gouraud's
+    // "gouraud" only.
+    let o = illume(&[
+        "bench", "--mesh", "cube", "--case", "gour", "--width", "64", "--height", "48", "--frames", "1",
+        "--warmup", "0", "--json",
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let json = String::from_utf8_lossy(&o.stdout);
+    assert!(
+        json.contains("\"gouraud\"") && !json.contains("\"flat\"") && !json.contains("\"phong\""),
+        "{json}"
+    );
+    // None matching: exit 2, the flag and the cases there are named.
+    let o = illume(&["bench", "--mesh", "cube", "--case", "nonesuch", "--width", "64", "--height", "48"]);
+    assert_eq!(o.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        err.contains("--case") && err.contains("nonesuch") && err.contains("flat; gouraud; phong"),
+        "{err}"
+    );
+    assert!(o.stdout.is_empty(), "no table header without a row");
+}

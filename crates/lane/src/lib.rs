@@ -46,6 +46,13 @@ pub trait Lane:
     fn from_fn(f: impl FnMut(usize) -> f32) -> Self;
     /// Lane `i`.
     fn lane(self, i: usize) -> f32;
+    /// The lanes, then zeros up to [`LANES`]: every lane read at once (one store for
+    /// eight), where a loop reads several of them.
+    fn array(self) -> [f32; LANES];
+    /// Each lane truncated toward zero to an integer, then zeros up to [`LANES`]: for indices
+    /// held as integral values in `[0, 2³¹)` (one conversion for eight lanes, without the
+    /// range checks of Rust's `as usize` per lane).
+    fn ints(self) -> [i32; LANES];
     /// √x per lane.
     fn sqrt(self) -> Self;
     /// The larger of each pair of lanes (`self > o ? self : o`; which one where either is
@@ -55,6 +62,9 @@ pub trait Lane:
     fn min(self, o: Self) -> Self;
     /// Largest integer ≤ x, for |x| < 2³¹.
     fn floor(self) -> Self;
+    /// x rounded toward zero, for |x| < 2³¹: [`Lane::floor`] where `x ≥ 0`, in fewer
+    /// operations.
+    fn trunc(self) -> Self;
     /// `self > o`.
     fn gt(self, o: Self) -> Self::Mask;
     /// `self ≥ o`.
@@ -159,6 +169,14 @@ impl Lane for f32 {
         self
     }
     #[inline(always)]
+    fn array(self) -> [f32; LANES] {
+        std::array::from_fn(|k| if k == 0 { self } else { 0.0 })
+    }
+    #[inline(always)]
+    fn ints(self) -> [i32; LANES] {
+        std::array::from_fn(|k| if k == 0 { self as i32 } else { 0 })
+    }
+    #[inline(always)]
     fn sqrt(self) -> f32 {
         f32::sqrt(self)
     }
@@ -187,6 +205,10 @@ impl Lane for f32 {
         } else {
             t
         }
+    }
+    #[inline(always)]
+    fn trunc(self) -> f32 {
+        self as i32 as f32
     }
     #[inline(always)]
     fn gt(self, o: f32) -> bool {
@@ -276,6 +298,14 @@ impl Lane for F32x8 {
         self.as_array()[i]
     }
     #[inline(always)]
+    fn array(self) -> [f32; LANES] {
+        self.to_array()
+    }
+    #[inline(always)]
+    fn ints(self) -> [i32; LANES] {
+        self.trunc_int().to_array()
+    }
+    #[inline(always)]
     fn sqrt(self) -> F32x8 {
         F32x8::sqrt(self)
     }
@@ -293,6 +323,10 @@ impl Lane for F32x8 {
         // Without SSE4.1 `f32x8::floor` calls libm per lane; truncation is one instruction.
         let t = self.trunc_int().round_float();
         t.simd_gt(self).select(t - F32x8::splat(1.0), t)
+    }
+    #[inline(always)]
+    fn trunc(self) -> F32x8 {
+        self.trunc_int().round_float()
     }
     #[inline(always)]
     fn gt(self, o: F32x8) -> F32x8 {
@@ -530,12 +564,21 @@ mod tests {
             assert_eq!((a / b).lane(i), x / y);
             assert_eq!(Lane::sqrt(a).lane(i).to_bits(), Lane::sqrt(x).to_bits());
             assert_eq!(Lane::floor(a).lane(i), Lane::floor(x));
+            assert_eq!(Lane::trunc(a).lane(i), Lane::trunc(x));
+            assert_eq!(a.ints()[i], x.ints()[0]);
+            assert_eq!(a.array()[i].to_bits(), x.to_bits());
+            if x >= 0.0 && x.is_finite() {
+                assert_eq!(Lane::trunc(x), Lane::floor(x));
+            }
             assert_eq!(Lane::clamp(a, 0.0, 1.0).lane(i), Lane::clamp(x, 0.0, 1.0));
             let pick = |m: F32x8| F32x8::select(m, F32x8::splat(1.0), F32x8::splat(0.0)).lane(i) == 1.0;
             assert_eq!(pick(a.gt(b)), x.gt(y));
             assert_eq!(pick(a.ge(b)), x.ge(y));
             assert_eq!(pick(a.finite()), x.finite());
         }
+        assert_eq!((Lane::trunc(-2.5f32), Lane::floor(-2.5f32)), (-2.0, -3.0));
+        assert_eq!(Lane::array(2.5f32), [2.5, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0]);
+        assert_eq!(Lane::ints(-2.5f32), [-2, 0, 0, 0, 0, 0, 0, 0]);
         assert!(F32x8::select(F32x8::all_set(), F32x8::splat(1.0), F32x8::splat(0.0)) == F32x8::splat(1.0));
         assert!(F32x8::all(F32x8::all_set()) && F32x8::any(F32x8::all_set()));
         let some = a.gt(b);

@@ -33,9 +33,17 @@ pub trait Visibility: Sync {
     const NONE: bool = false;
 
     /// `V` of light number `light` (its index in the light list) at each lane's surface
-    /// point, for the light's `incident` there. Must be total: any finite input gives a
-    /// value in [0, 1] (lanes the light does not reach are discarded by the caller).
-    fn visibility<L: Lane>(&self, light: usize, surface: &Surface<L>, incident: &Incident<L>) -> L;
+    /// point, for the light's `incident` there, in the lanes of `wanted` (where the light
+    /// reaches and its direct term may be non-zero). Must be total: any finite input gives a
+    /// value in [0, 1]; the other lanes' values are any in [0, 1] (the caller discards
+    /// them), so a lookup may skip its work there.
+    fn visibility<L: Lane>(
+        &self,
+        light: usize,
+        surface: &Surface<L>,
+        incident: &Incident<L>,
+        wanted: L::Mask,
+    ) -> L;
 }
 
 /// No shadows: every light reaches every point.
@@ -46,7 +54,13 @@ impl Visibility for Unshadowed {
     const NONE: bool = true;
 
     #[inline(always)]
-    fn visibility<L: Lane>(&self, _light: usize, _surface: &Surface<L>, _incident: &Incident<L>) -> L {
+    fn visibility<L: Lane>(
+        &self,
+        _light: usize,
+        _surface: &Surface<L>,
+        _incident: &Incident<L>,
+        _wanted: L::Mask,
+    ) -> L {
         L::splat(1.0)
     }
 }
@@ -151,7 +165,7 @@ mod tests {
     /// Light 0 fully visible, light 1 at half, light 2 in shadow.
     struct Fixed;
     impl Visibility for Fixed {
-        fn visibility<L: Lane>(&self, light: usize, _s: &Surface<L>, _i: &Incident<L>) -> L {
+        fn visibility<L: Lane>(&self, light: usize, _s: &Surface<L>, _i: &Incident<L>, _w: L::Mask) -> L {
             L::splat([1.0, 0.5, 0.0][light])
         }
     }

@@ -10,16 +10,19 @@
 //! | `raster` | the tile raster of every set-up triangle into a cleared frame, per shading model | all |
 //! | `fragment` | the per-pixel shading of 4096 fragments: Phong shading of Blinn-Phong from packed attribute lanes (what the renderer does) and one at a time; Gouraud's colour interpolation | one |
 //! | `frame` | a whole frame, as `illume bench` times it (clear, draw, resolve) | all |
+//! | `shadow` | the shadow-map lookup (`V`, default settings: 2048 texels, softness 1) at every vertex of the teapot, eight at a time where n·l > 0 (as the Phong illumination model asks for it), under the directional key and under the point fill (a cube map) | one |
 //!
 //! Run with `cargo bench -p illume-raster`; throughputs are per triangle or per fragment.
 
 use criterion::{criterion_group, criterion_main, BatchSize, Criterion, Throughput};
+use illume_lighting::Shadow;
 use illume_lighting::{Directional, Light, PhongIllumination, Point, Reflection, Rgb, Specular, Terms};
 use illume_raster::pipeline::{Chunk, DrawParams, Stages, CHUNK};
 use illume_raster::shading::{
     Flat, Gouraud, GouraudColor, LaneShader, PhongShading, PositionNormal, ShadeContext, Shader, ATTRIBUTES,
 };
-use illume_raster::simd::F32x8;
+use illume_raster::shadow::ShadowMaps;
+use illume_raster::simd::{F32x8, Lane, Vec3x8, Vector};
 use illume_raster::{render_into, render_samples, Canvas, Framebuffer, Image, RenderSettings};
 use illume_scene::builtin::{self, Detail};
 use illume_scene::{Camera, Scene, ShadingModel};
@@ -278,6 +281,61 @@ fn fragments(c: &mut Criterion) {
     g.finish();
 }
 
+/// Eight lanes of `(position, normal, direction to the light)` at every vertex of the
+/// teapot (the last group padded with the first vertex).
+fn lookup_points(scene: &Scene, light: &Light) -> Vec<(Vec3x8, Vec3x8, Vec3x8)> {
+    let o = &scene.objects[0];
+    let mesh = illume_scene::normals::ensure_normals((*o.mesh).clone());
+    let normals = mesh.normals.expect("ensured");
+    let n = o.mesh.positions.len();
+    let lane = |g: usize, k: usize| (g * 8 + k) % n;
+    (0..n.div_ceil(8))
+        .map(|g| {
+            let at = |f: &dyn Fn(usize) -> glam::Vec3| {
+                Vec3x8::new(
+                    F32x8::from_fn(|k| f(k).x),
+                    F32x8::from_fn(|k| f(k).y),
+                    F32x8::from_fn(|k| f(k).z),
+                )
+            };
+            let p = |k: usize| o.transform.point(o.mesh.positions[lane(g, k)]);
+            let nn = |k: usize| o.transform.normal(normals[lane(g, k)]).normalize();
+            let l = |k: usize| light.incident(p(k)).map_or(glam::Vec3::Z, |i| i.to_light);
+            (at(&p), at(&nn), at(&l))
+        })
+        .collect()
+}
+
+fn shadows(c: &mut Criterion) {
+    let mut scene = Fixture::new().scene;
+    for l in &mut scene.lights {
+        l.set_shadow(Some(Shadow::default()));
+    }
+    let maps = ShadowMaps::build(&scene);
+    let mut g = c.benchmark_group("shadow");
+    for (index, name) in [(0, "directional"), (1, "point")] {
+        let light = scene.lights[index];
+        let points = lookup_points(&scene, &light);
+        let map = maps.map(index).expect("every light casts");
+        g.throughput(Throughput::Elements(points.len() as u64 * 8));
+        g.bench_function(name, |b| {
+            b.iter(|| {
+                let mut sum = F32x8::splat(0.0);
+                for (p, n, l) in &points {
+                    // As the Phong illumination model asks: where n·l > 0, and no lookup
+                    // where no lane faces the light.
+                    let wanted = n.dot(*l).gt(F32x8::splat(0.0));
+                    if F32x8::any(wanted) {
+                        sum += map.visibility::<F32x8>(*p, *n, *l, wanted);
+                    }
+                }
+                black_box(sum)
+            })
+        });
+    }
+    g.finish();
+}
+
 fn frames(c: &mut Criterion) {
     let f = Fixture::new();
     let settings = RenderSettings { width: WIDTH, height: HEIGHT, samples: 1, ..RenderSettings::default() };
@@ -295,5 +353,5 @@ fn frames(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, stages, fragments, frames);
+criterion_group!(benches, stages, fragments, shadows, frames);
 criterion_main!(benches);

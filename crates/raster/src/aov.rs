@@ -364,6 +364,11 @@ impl<R: ReflectionModel> ReflectionModel for NoEmission<R> {
     }
 
     #[inline(always)]
+    fn direct_lanes<L: Lane>(&self, surface: &Surface<L>, incident: &Incident<L>) -> L::Mask {
+        self.0.direct_lanes(surface, incident)
+    }
+
+    #[inline(always)]
     fn environment<L: Lane>(&self, material: &Material<L>, surface: &Surface<L>) -> Rgb<L> {
         self.0.environment(material, surface)
     }

@@ -34,7 +34,11 @@
 //! (V = 1) and one beyond the largest is shadowed (V = 0) without reading its block; the
 //! sums are arranged so that a block read in full gives exactly 1 and 0 there too, so the
 //! shortcut changes no value. Only the lanes it leaves open read their blocks, each on its
-//! own, row by row (for softness 1, a row is one 4-wide load and compare).
+//! own, row by row (for softness 1, a row is one 4-wide load and compare), and of those only
+//! the lanes the caller wants: the reflection model's
+//! [`direct_lanes`](illume_lighting::ReflectionModel::direct_lanes), `n·l > 0` for the Phong
+//! illumination model, since V scales nothing elsewhere; a group of lanes none of which is
+//! wanted is not looked up at all.
 //!
 //! Each map is drawn `⌈softness⌉ + 1` texels (1 for a hard shadow) beyond its edges (the
 //! frustum widened to match), so a kernel near an edge reads drawn depth; for a cube map
@@ -463,16 +467,13 @@ fn gather<L: Lane>(data: &[f32], base: &[usize; LANES], offset: usize) -> L {
     L::from_fn(|k| data[base[k] + offset])
 }
 
-/// Each lane's index of stored texel `(i, j)` of face `face` (integral values in range).
+/// Each lane's index of stored texel `(i, j)` of face `face` (integral values in range;
+/// converted to integers in lanes, then combined per lane, since an index may exceed the
+/// integers that f32 holds exactly).
 #[inline(always)]
 fn indices<L: Lane>(face: L, i: L, j: L, side: usize) -> [usize; LANES] {
-    std::array::from_fn(|k| {
-        if k < L::N {
-            (face.lane(k) as usize * side + j.lane(k) as usize) * side + i.lane(k) as usize
-        } else {
-            0
-        }
-    })
+    let (f, i, j) = (face.ints(), i.ints(), j.ints());
+    std::array::from_fn(|k| (f[k] as usize * side + j[k] as usize) * side + i[k] as usize)
 }
 
 /// The smallest and largest depth over the texels that a block of `reach` texels per
@@ -511,8 +512,8 @@ fn tile_bounds(depth: &[f32], side: usize, faces: usize, reach: usize) -> (usize
 /// The major-axis distance of direction `q` as [`cube_coordinates`] picks it, per lane.
 #[inline(always)]
 fn cube_major<L: Lane>(q: L::Vec3) -> L {
-    let (ax, ay, az) = (abs(q.x()), abs(q.y()), abs(q.z()));
-    L::select(L::and(ax.ge(ay), ax.ge(az)), ax, L::select(ay.ge(az), ay, az))
+    // The axis picked is the largest one (ties pick equal values).
+    abs(q.x()).max(abs(q.y())).max(abs(q.z()))
 }
 
 /// The face, `(s, t)` in `[0, 1]²` and major-axis distance of direction `q`, per lane: the
@@ -530,7 +531,8 @@ fn cube_coordinates<L: Lane>(q: L::Vec3) -> (L, L, L, L) {
     let face = L::select(on_x, pick(px, 0.0, 1.0), L::select(on_y, pick(py, 2.0, 3.0), pick(pz, 4.0, 5.0)));
     let sc = L::select(on_x, L::select(px, -z, z), L::select(on_y, x, L::select(pz, x, -x)));
     let tc = L::select(on_x, -y, L::select(on_y, L::select(py, z, -z), -y));
-    let major = L::select(on_x, ax, L::select(on_y, ay, az));
+    // The largest of the three, as the axis picked (ties pick equal values).
+    let major = ax.max(ay).max(az);
     let inv = L::splat(0.5) / major;
     let half = L::splat(0.5);
     ((face), (sc * inv + half).clamp(0.0, 1.0), (tc * inv + half).clamp(0.0, 1.0), major)
@@ -733,32 +735,44 @@ impl ShadowMap {
     /// V at one world point `p` with unit normal `n`, for the unit direction to the light `l`:
     /// [`ShadowMap::visibility`] for one point, the same bits as each lane of eight.
     pub fn visibility_at(&self, p: Vec3, n: Vec3, l: Vec3) -> f32 {
-        self.visibility::<f32>(p, n, l)
+        self.visibility::<f32>(p, n, l, true)
     }
 
     /// V per lane at world points `p` with unit normals `n`, for unit directions to the light
     /// `l`: the offsets, projections and weights computed in lanes, only the texel reads per
-    /// point.
+    /// point. Only the lanes of `wanted` read texels; the others are 0 or 1 (what the
+    /// tile's bounds say, 1 where they leave it open).
     #[inline(always)]
-    pub fn visibility<L: Lane>(&self, p: L::Vec3, n: L::Vec3, l: L::Vec3) -> L {
-        let (d0, reached0) = self.depth::<L>(p);
+    pub fn visibility<L: Lane>(&self, p: L::Vec3, n: L::Vec3, l: L::Vec3, wanted: L::Mask) -> L {
+        let footprint = self.shadow.footprint();
+        // The offsets' unit: f·t, t the texel size at `p` (a constant for an orthographic
+        // map, whose depth at `p` is then not needed).
+        let (step, reached0) = match self.projection {
+            Projection::Orthographic { half, .. } => {
+                (L::splat(footprint) * L::splat(2.0 * half / self.size as f32), L::all_set())
+            }
+            Projection::Perspective { .. } | Projection::Cube { .. } => {
+                let (d0, reached0) = self.depth::<L>(p);
+                (L::splat(footprint) * self.texel_size(d0), reached0)
+            }
+        };
+        // The normal turned toward the light and c = |n·l|: a multiplication by ±1 is the
+        // select of `n` or `−n` (the same bits), in fewer operations.
         let c = n.dot(l);
-        let front = c.ge(L::splat(0.0));
-        let n_l = L::Vec3::select(front, n, -n);
-        let c = L::select(front, c, -c);
-        let step = L::splat(self.shadow.footprint()) * self.texel_size(d0);
+        let sign = L::select(c.ge(L::splat(0.0)), L::splat(1.0), L::splat(-1.0));
+        let (n_l, c) = (n * sign, c * sign);
         let moved = p + n_l * (L::splat(self.shadow.normal_offset) * step);
         let (face, x, y, d, reached) = self.locate::<L>(moved);
         let tan = ((L::splat(1.0) - c * c).max(L::splat(0.0)).sqrt() / c).min(L::splat(MAX_SLOPE));
         let slope = L::select(c.gt(L::splat(0.0)), tan, L::splat(MAX_SLOPE));
         let depth = d - L::splat(self.shadow.depth_bias) * step * slope;
-        let v = self.filter(face, x, y, depth);
+        let v = self.filter(face, x, y, depth, wanted);
         L::select(L::and(reached0, reached), v, L::splat(1.0))
     }
 
     /// The kernel's V at `(x, y)` (texels of the map proper) on face `face` for `depth`.
     #[inline(always)]
-    fn filter<L: Lane>(&self, face: L, x: L, y: L, depth: L) -> L {
+    fn filter<L: Lane>(&self, face: L, x: L, y: L, depth: L, wanted: L::Mask) -> L {
         let (one, zero) = (L::splat(1.0), L::splat(0.0));
         let side = self.side;
         let lit = |t: L| L::select(t.ge(depth), one, zero);
@@ -767,7 +781,8 @@ impl ShadowMap {
                 // The nearest texel; beyond the border, the edge's.
                 let b = L::splat(self.border as f32);
                 let last = (side - 1) as f32;
-                let (i, j) = ((x + b).clamp(0.0, last).floor(), (y + b).clamp(0.0, last).floor());
+                // (`trunc` is `floor` on the clamped, non-negative values.)
+                let (i, j) = ((x + b).clamp(0.0, last).trunc(), (y + b).clamp(0.0, last).trunc());
                 return lit(gather(&self.depth, &indices(face, i, j, side), 0));
             }
             Kernel::Unit { .. } | Kernel::Spread { .. } => self.shadow.softness,
@@ -778,23 +793,26 @@ impl ShadowMap {
         let start = L::splat(self.border as f32 - 0.5 - soft);
         let last = (side - w) as f32;
         let (u, v) = (x + start, y + start);
-        let (i0, j0) = (u.floor().clamp(0.0, last), v.floor().clamp(0.0, last));
+        // `trunc` and `floor` differ only below 0, which both clamp to 0.
+        let (i0, j0) = (u.trunc().clamp(0.0, last), v.trunc().clamp(0.0, last));
         // The fractions within the first texel (0 or 1 for a block moved inside).
         let (fx, fy) = ((u - i0).clamp(0.0, 1.0), (v - j0).clamp(0.0, 1.0));
         // Surely lit or surely shadowed where the bounds of the tile say so.
         let half = L::splat(1.0 / TILE as f32);
-        let (ti, tj) = ((i0 * half).floor(), (j0 * half).floor());
+        let (ti, tj) = ((i0 * half).trunc(), (j0 * half).trunc());
         let (low, high) = if self.bounds.len() <= 1 << f32::MANTISSA_DIGITS {
-            // Every tile index is exact in f32: computed in lanes, one conversion per lane.
+            // Every tile index is exact in f32: computed in lanes, converted all at once.
             let t = L::splat(self.tiles as f32);
-            let tile = (face * t + tj) * t + ti;
-            let bound = |k: usize| self.bounds[tile.lane(k) as usize];
+            let tile = ((face * t + tj) * t + ti).ints();
+            let bound = |k: usize| self.bounds[tile[k] as usize];
             (L::from_fn(|k| bound(k)[0]), L::from_fn(|k| bound(k)[1]))
         } else {
             let tile = indices(face, ti, tj, self.tiles);
             (L::from_fn(|k| self.bounds[tile[k]][0]), L::from_fn(|k| self.bounds[tile[k]][1]))
         };
         let known = L::select(low.ge(depth), one, L::select(depth.gt(high), zero, L::splat(-1.0)));
+        // A lane that is not wanted reads nothing.
+        let known = L::select(wanted, known, L::select(zero.gt(known), one, known));
         let open = zero.gt(known);
         if !L::any(open) {
             return known;
@@ -803,23 +821,19 @@ impl ShadowMap {
             Kernel::Unit { taps } => {
                 // Only the lanes the bounds left open read their block, one lane at a
                 // time, row by row (each row contiguous in the map).
-                let (gx, gy) = (one - fx, one - fy);
-                let n = L::splat((taps * taps) as f32);
-                let at = |k: usize| {
-                    (face.lane(k) as usize * side + j0.lane(k) as usize) * side + i0.lane(k) as usize
-                };
-                L::from_fn(|k| {
-                    if k >= L::N || known.lane(k) >= 0.0 {
-                        return 0.0;
-                    }
-                    let (base, gx, gy, d) = (at(k), gx.lane(k), gy.lane(k), depth.lane(k));
+                let (gx, gy) = ((one - fx).array(), (one - fy).array());
+                let n = (taps * taps) as f32;
+                let (at, known, d) = (indices(face, i0, j0, side), known.array(), depth.array());
+                let mut sums = [0.0f32; LANES];
+                for k in (0..L::N).filter(|&k| known[k] < 0.0) {
                     // The default softness (1) with the block's width a constant.
                     let sum = match w {
-                        4 => self.unit_block_4(base, gx, gy, d),
-                        _ => self.unit_block(base, w, gx, gy, d),
+                        4 => self.unit_block_4(at[k], gx[k], gy[k], d[k]),
+                        _ => self.unit_block(at[k], w, gx[k], gy[k], d[k]),
                     };
-                    sum / n.lane(k)
-                })
+                    sums[k] = sum / n;
+                }
+                L::from_fn(|k| sums[k])
             }
             Kernel::Spread { offsets } => {
                 // Each tap a bilinear comparison of its own (taps more than a texel apart,
@@ -829,11 +843,11 @@ impl ShadowMap {
                 let mut sum = zero;
                 for &oy in offsets {
                     let ty = v + L::splat(oy);
-                    let j = ty.floor().min(top - one);
+                    let j = ty.trunc().min(top - one);
                     let gy = one - (ty - j);
                     for &ox in offsets {
                         let tx = u + L::splat(ox);
-                        let i = tx.floor().min(top - one);
+                        let i = tx.trunc().min(top - one);
                         let gx = one - (tx - i);
                         let at = indices(face, i, j, side);
                         let t = |o| lit(gather(&self.depth, &at, o));
@@ -912,10 +926,16 @@ impl ShadowMap {
 
 impl Visibility for ShadowMaps {
     #[inline(always)]
-    fn visibility<L: Lane>(&self, light: usize, surface: &Surface<L>, incident: &Incident<L>) -> L {
+    fn visibility<L: Lane>(
+        &self,
+        light: usize,
+        surface: &Surface<L>,
+        incident: &Incident<L>,
+        wanted: L::Mask,
+    ) -> L {
         match self.map(light) {
             None => L::splat(1.0),
-            Some(map) => map.visibility::<L>(surface.position, surface.normal, incident.to_light),
+            Some(map) => map.visibility::<L>(surface.position, surface.normal, incident.to_light, wanted),
         }
     }
 }
@@ -1090,7 +1110,7 @@ mod tests {
                         Vector::from_fn(|k| chunk[k].1),
                         Vector::from_fn(|k| ls[k]),
                     );
-                    let v = map.visibility::<F32x8>(p, n, l);
+                    let v = map.visibility::<F32x8>(p, n, l, F32x8::all_set());
                     let reference = gathered::<F32x8>(map, p, n, l);
                     for k in 0..8 {
                         assert_eq!(
@@ -1109,6 +1129,40 @@ mod tests {
     }
 
     #[test]
+    fn unwanted_lanes_leave_the_wanted_lanes_bits() {
+        // Every other lane wanted: those keep the bits of a lookup of all eight, the others
+        // are 0 or 1 whatever their block holds.
+        let wanted = F32x8::from_fn(|k| if k % 2 == 0 { 1.0 } else { -1.0 }).gt(F32x8::splat(0.0));
+        for softness in [0.0, 1.0, 1.3] {
+            let (s, maps) = setup(softness);
+            for (i, light) in s.lights.iter().enumerate() {
+                let map = maps.map(i).unwrap();
+                for chunk in points(&s).chunks_exact(8) {
+                    let ls: Vec<Vec3> = chunk.iter().map(|(p, _)| to_light(light, *p)).collect();
+                    let (p, n, l) = (
+                        Vector::from_fn(|k| chunk[k].0),
+                        Vector::from_fn(|k| chunk[k].1),
+                        Vector::from_fn(|k| ls[k]),
+                    );
+                    let all = map.visibility::<F32x8>(p, n, l, F32x8::all_set());
+                    let some = map.visibility::<F32x8>(p, n, l, wanted);
+                    for k in 0..8 {
+                        if k % 2 == 0 {
+                            assert_eq!(
+                                some.lane(k).to_bits(),
+                                all.lane(k).to_bits(),
+                                "softness {softness}, lane {k}"
+                            );
+                        } else {
+                            assert!((0.0..=1.0).contains(&some.lane(k)), "softness {softness}, lane {k}");
+                        }
+                    }
+                }
+            }
+        }
+    }
+
+    #[test]
     fn eight_lanes_give_each_points_bits() {
         for softness in [0.0, 1.0, 1.3] {
             let (s, maps) = setup(softness);
@@ -1120,6 +1174,7 @@ mod tests {
                         Vector::from_fn(|k| chunk[k].0),
                         Vector::from_fn(|k| chunk[k].1),
                         Vector::from_fn(|k| ls[k]),
+                        F32x8::all_set(),
                     );
                     for k in 0..8 {
                         let one = map.visibility_at(chunk[k].0, chunk[k].1, ls[k]);

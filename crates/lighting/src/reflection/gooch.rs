@@ -145,7 +145,7 @@ impl ReflectionModel for Gooch {
         let mut w = L::select(reaches, blend_weight(surface.normal.dot(incident.to_light)), zero);
         let mut highlights = Rgb::select(reaches, self.highlight(material, surface, &incident), Rgb::black());
         if !V::NONE && L::any(reaches) {
-            let v = visibility.visibility(0, surface, &incident);
+            let v = visibility.visibility(0, surface, &incident, reaches);
             w = w * v;
             highlights *= v;
         }
@@ -155,7 +155,7 @@ impl ReflectionModel for Gooch {
             highlights += if V::NONE {
                 highlight
             } else {
-                highlight * visibility.visibility(index + 1, surface, incident)
+                highlight * visibility.visibility(index + 1, surface, incident, reaches)
             };
         });
         self.tone(material.diffuse, w) + highlights

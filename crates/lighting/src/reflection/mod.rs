@@ -59,6 +59,15 @@ pub trait ReflectionModel: Send + Sync {
     /// caller discards the other lanes).
     fn direct<L: Lane>(&self, material: &Material<L>, surface: &Surface<L>, light: &Incident<L>) -> Rgb<L>;
 
+    /// The lanes where [`ReflectionModel::direct`] may be non-zero for the light's
+    /// `incident` (every lane by default): elsewhere it must be black, so that
+    /// [`ReflectionModel::shade_visible`] skips the light's visibility there (and the
+    /// light altogether where no lane is left).
+    #[inline(always)]
+    fn direct_lanes<L: Lane>(&self, _surface: &Surface<L>, _incident: &Incident<L>) -> L::Mask {
+        L::all_set()
+    }
+
     /// What the environment contributes at the surface points (the environment-mapped
     /// models); none by default.
     #[inline(always)]
@@ -101,7 +110,12 @@ pub trait ReflectionModel: Send + Sync {
                 color += if L::all(reaches) { direct } else { Rgb::select(reaches, direct, Rgb::black()) };
                 return;
             }
-            let v = visibility.visibility(index, surface, incident);
+            // Where the direct term is black V changes nothing: no lookup there.
+            let wanted = L::and(reaches, self.direct_lanes(surface, incident));
+            if !L::any(wanted) {
+                return;
+            }
+            let v = visibility.visibility(index, surface, incident, wanted);
             let reaches = L::and(reaches, v.gt(L::splat(0.0)));
             if !L::any(reaches) {
                 return;
@@ -133,6 +147,11 @@ impl<T: WithEnvironment> ReflectionModel for T {
     #[inline(always)]
     fn direct<L: Lane>(&self, material: &Material<L>, surface: &Surface<L>, light: &Incident<L>) -> Rgb<L> {
         self.phong().direct(material, surface, light)
+    }
+
+    #[inline(always)]
+    fn direct_lanes<L: Lane>(&self, surface: &Surface<L>, incident: &Incident<L>) -> L::Mask {
+        self.phong().direct_lanes(surface, incident)
     }
 
     #[inline(always)]

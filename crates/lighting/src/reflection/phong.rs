@@ -133,6 +133,12 @@ impl ReflectionModel for PhongIllumination {
         }
     }
 
+    /// Where `n·l > 0`: [`ReflectionModel::direct`] is black elsewhere.
+    #[inline(always)]
+    fn direct_lanes<L: Lane>(&self, surface: &Surface<L>, incident: &Incident<L>) -> L::Mask {
+        surface.normal.dot(incident.to_light).gt(L::splat(0.0))
+    }
+
     #[inline(always)]
     fn direct<L: Lane>(&self, material: &Material<L>, surface: &Surface<L>, light: &Incident<L>) -> Rgb<L> {
         let n_dot_l = surface.normal.dot(light.to_light);
