@@ -740,8 +740,8 @@ impl ShadowMap {
 
     /// V per lane at world points `p` with unit normals `n`, for unit directions to the light
     /// `l`: the offsets, projections and weights computed in lanes, only the texel reads per
-    /// point. Only the lanes of `wanted` read texels; the others are 0 or 1 (what the
-    /// tile's bounds say, 1 where they leave it open).
+    /// point. Only the lanes of `wanted` read a unit kernel's block, the others are 1 there
+    /// (the hard kernel's one texel and a spread kernel's taps are read in every lane).
     #[inline(always)]
     pub fn visibility<L: Lane>(&self, p: L::Vec3, n: L::Vec3, l: L::Vec3, wanted: L::Mask) -> L {
         let footprint = self.shadow.footprint();
@@ -811,8 +811,8 @@ impl ShadowMap {
             (L::from_fn(|k| self.bounds[tile[k]][0]), L::from_fn(|k| self.bounds[tile[k]][1]))
         };
         let known = L::select(low.ge(depth), one, L::select(depth.gt(high), zero, L::splat(-1.0)));
-        // A lane that is not wanted reads nothing.
-        let known = L::select(wanted, known, L::select(zero.gt(known), one, known));
+        // A lane that is not wanted reads nothing (and is 1).
+        let known = L::select(wanted, known, one);
         let open = zero.gt(known);
         if !L::any(open) {
             return known;
@@ -988,6 +988,22 @@ mod tests {
         out
     }
 
+    /// The points in groups of eight, each with its lanes `(p, n, l)` for `light` and the
+    /// same values per point.
+    type Group =
+        ([(Vec3, Vec3, Vec3); 8], <F32x8 as Lane>::Vec3, <F32x8 as Lane>::Vec3, <F32x8 as Lane>::Vec3);
+    fn groups(scene: &Scene, light: &Light) -> Vec<Group> {
+        points(scene)
+            .chunks_exact(8)
+            .map(|chunk| {
+                let one: [(Vec3, Vec3, Vec3); 8] =
+                    std::array::from_fn(|k| (chunk[k].0, chunk[k].1, to_light(light, chunk[k].0)));
+                let lanes = |f: fn(&(Vec3, Vec3, Vec3)) -> Vec3| Vector::from_fn(|k| f(&one[k]));
+                (one, lanes(|o| o.0), lanes(|o| o.1), lanes(|o| o.2))
+            })
+            .collect()
+    }
+
     fn to_light(light: &Light, p: Vec3) -> Vec3 {
         match light {
             Light::Directional(d) => -d.direction(),
@@ -1103,23 +1119,17 @@ mod tests {
             for (i, light) in s.lights.iter().enumerate() {
                 let map = maps.map(i).unwrap();
                 let mut between = 0;
-                for chunk in points(&s).chunks_exact(8) {
-                    let ls: Vec<Vec3> = chunk.iter().map(|(p, _)| to_light(light, *p)).collect();
-                    let (p, n, l) = (
-                        Vector::from_fn(|k| chunk[k].0),
-                        Vector::from_fn(|k| chunk[k].1),
-                        Vector::from_fn(|k| ls[k]),
-                    );
+                for (one, p, n, l) in groups(&s, light) {
                     let v = map.visibility::<F32x8>(p, n, l, F32x8::all_set());
                     let reference = gathered::<F32x8>(map, p, n, l);
-                    for k in 0..8 {
+                    for (k, &(pk, nk, lk)) in one.iter().enumerate() {
                         assert_eq!(
                             v.lane(k).to_bits(),
                             reference.lane(k).to_bits(),
                             "softness {softness}, lane {k}"
                         );
-                        let one = gathered::<f32>(map, chunk[k].0, chunk[k].1, ls[k]);
-                        assert_eq!(map.visibility_at(chunk[k].0, chunk[k].1, ls[k]).to_bits(), one.to_bits());
+                        let reference = gathered::<f32>(map, pk, nk, lk);
+                        assert_eq!(map.visibility_at(pk, nk, lk).to_bits(), reference.to_bits());
                         between += (v.lane(k) > 0.0 && v.lane(k) < 1.0) as usize;
                     }
                 }
@@ -1131,19 +1141,13 @@ mod tests {
     #[test]
     fn unwanted_lanes_leave_the_wanted_lanes_bits() {
         // Every other lane wanted: those keep the bits of a lookup of all eight, the others
-        // are 0 or 1 whatever their block holds.
+        // are in [0, 1] whatever their block holds (what `Visibility` allows them).
         let wanted = F32x8::from_fn(|k| if k % 2 == 0 { 1.0 } else { -1.0 }).gt(F32x8::splat(0.0));
         for softness in [0.0, 1.0, 1.3] {
             let (s, maps) = setup(softness);
             for (i, light) in s.lights.iter().enumerate() {
                 let map = maps.map(i).unwrap();
-                for chunk in points(&s).chunks_exact(8) {
-                    let ls: Vec<Vec3> = chunk.iter().map(|(p, _)| to_light(light, *p)).collect();
-                    let (p, n, l) = (
-                        Vector::from_fn(|k| chunk[k].0),
-                        Vector::from_fn(|k| chunk[k].1),
-                        Vector::from_fn(|k| ls[k]),
-                    );
+                for (_, p, n, l) in groups(&s, light) {
                     let all = map.visibility::<F32x8>(p, n, l, F32x8::all_set());
                     let some = map.visibility::<F32x8>(p, n, l, wanted);
                     for k in 0..8 {
@@ -1168,16 +1172,10 @@ mod tests {
             let (s, maps) = setup(softness);
             for (i, light) in s.lights.iter().enumerate() {
                 let map = maps.map(i).unwrap();
-                for chunk in points(&s).chunks_exact(8) {
-                    let ls: Vec<Vec3> = chunk.iter().map(|(p, _)| to_light(light, *p)).collect();
-                    let v = map.visibility::<F32x8>(
-                        Vector::from_fn(|k| chunk[k].0),
-                        Vector::from_fn(|k| chunk[k].1),
-                        Vector::from_fn(|k| ls[k]),
-                        F32x8::all_set(),
-                    );
-                    for k in 0..8 {
-                        let one = map.visibility_at(chunk[k].0, chunk[k].1, ls[k]);
+                for (one, p, n, l) in groups(&s, light) {
+                    let v = map.visibility::<F32x8>(p, n, l, F32x8::all_set());
+                    for (k, &(pk, nk, lk)) in one.iter().enumerate() {
+                        let one = map.visibility_at(pk, nk, lk);
                         assert_eq!(v.lane(k).to_bits(), one.to_bits(), "softness {softness}, lane {k}");
                     }
                 }
