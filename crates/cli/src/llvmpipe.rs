@@ -16,10 +16,11 @@
 //! the 8-bit linear values, which is what glref writes); then `--rounds` rounds time every
 //! case through both renderers in alternating order (glref first in even rounds), each run
 //! `--warmup` (glref: 3) untimed frames and `--frames` timed ones, with the same number of
-//! threads (`--threads`, default 2; `LP_NUM_THREADS` for llvmpipe). illume's frame is clear,
-//! draw and resolve into an image; glref's is clear, draw and `glFinish` (no readback). The
-//! table gives, per case, the median over the rounds of each renderer's per-run median, and
-//! their ratio; the range is that of the per-round ratios.
+//! threads (`--threads`, default 2; `LP_NUM_THREADS` for llvmpipe). glref times clear, draw
+//! and `glFinish`, without the readback; illume's time is likewise the clear and the draw,
+//! and the resolve into an image (the readback's counterpart) is timed beside it and given
+//! in its own columns. The table gives, per case, the median over the rounds of each
+//! renderer's per-run median, and their ratio; the range is that of the per-round ratios.
 
 use crate::args::BenchArgs;
 use crate::bench::{bench_scene, frame, median, teapot};
@@ -28,7 +29,7 @@ use crate::scene_args::flag_names;
 use crate::Failure;
 use illume_lighting::{Light, Rgb};
 use illume_raster::compare::compare;
-use illume_raster::{render_into, Canvas, Image, RenderSettings};
+use illume_raster::{render_into, render_samples_into, Canvas, Image, RenderSettings};
 use illume_scene::{InputError, Mesh, Scene, ShadingModel};
 use std::fmt::Write as _;
 use std::io::Write as _;
@@ -144,37 +145,41 @@ fn compare_and_time(
                 }
             }
             say!(
-                "round {}/{}: {} {}: illume {:.2} ms, llvmpipe {:.2} ms",
+                "round {}/{}: {} {}: illume {:.2} ms ({:.2} ms with the resolve), llvmpipe {:.2} ms",
                 round + 1,
                 a.rounds,
                 c.mesh,
                 c.shading.name(),
-                ours[i].last().expect("timed"),
+                ours[i].last().expect("timed").draw,
+                ours[i].last().expect("timed").frame,
                 theirs[i].last().expect("timed")
             );
         }
     }
     outln!()?;
     outln!(
-        "| mesh | shading | illume ms | llvmpipe ms | illume / llvmpipe | per-round range | llvmpipe / illume |"
+        "| mesh | shading | illume ms | llvmpipe ms | illume / llvmpipe | per-round range | llvmpipe / illume | illume ms with resolve | ratio with resolve |"
     )?;
-    outln!("|---|---|---:|---:|---:|---:|---:|")?;
+    outln!("|---|---|---:|---:|---:|---:|---:|---:|---:|")?;
     for (i, c) in cases.iter().enumerate() {
-        let (o, t) = (median(ours[i].clone()), median(theirs[i].clone()));
-        let ratios: Vec<f64> = ours[i].iter().zip(&theirs[i]).map(|(o, t)| o / t).collect();
+        let o = median(ours[i].iter().map(|t: &Timing| t.draw).collect());
+        let of = median(ours[i].iter().map(|t: &Timing| t.frame).collect());
+        let t = median(theirs[i].clone());
+        let ratios: Vec<f64> = ours[i].iter().zip(&theirs[i]).map(|(o, t)| o.draw / t).collect();
         let lo = ratios.iter().copied().fold(f64::INFINITY, f64::min);
         let hi = ratios.iter().copied().fold(0.0, f64::max);
         outln!(
-            "| {} | {} | {o:.2} | {t:.2} | {:.2} | {lo:.2}–{hi:.2} | {:.1}× |",
+            "| {} | {} | {o:.2} | {t:.2} | {:.2} | {lo:.2}–{hi:.2} | {:.1}× | {of:.2} | {:.2} |",
             c.mesh,
             c.shading.name(),
             o / t,
-            t / o
+            t / o,
+            of / t
         )?;
     }
     outln!()?;
     outln!(
-        "{} rounds; each run {} untimed + {} timed frames (glref: 3 + {}); medians of the per-run medians",
+        "{} rounds; each run {} untimed + {} timed frames (glref: 3 + {}); medians of the per-run medians; illume ms and the ratio and range: clear and draw, the work glref times (clear, draw, glFinish; no readback); with resolve: also the copy of the samples into the image",
         a.rounds,
         a.warmup,
         a.frames,
@@ -350,30 +355,46 @@ fn render_once(scene: &Scene, settings: &RenderSettings, threads: usize) -> Resu
     .map_err(|e| flag_names(e).into())
 }
 
-/// One illume timing run: the median frame (clear, draw, resolve) after `warmup` frames.
+/// One illume timing run, after `warmup` frames: the median over the timed frames of the
+/// clear and draw (what glref times: clear, draw, `glFinish`), and of the whole frame with
+/// the resolve into an image (the counterpart of a readback, which glref does not time).
 fn illume_median(
     scene: &Scene,
     settings: &RenderSettings,
     threads: usize,
     warmup: u32,
     frames: u32,
-) -> Result<f64, Failure> {
+) -> Result<Timing, Failure> {
     with_threads(Some(threads), || {
         let mut fb = Canvas::new();
         let mut image = Image { width: 0, height: 0, pixels: Vec::new() };
         for _ in 0..warmup {
             render_into(scene, settings, &mut fb, &mut image)?;
         }
-        let mut times = Vec::with_capacity(frames as usize);
+        let mut draws = Vec::with_capacity(frames as usize);
+        let mut wholes = Vec::with_capacity(frames as usize);
         for _ in 0..frames {
             let t0 = Instant::now();
-            render_into(scene, settings, &mut fb, &mut image)?;
+            render_samples_into(scene, settings, &mut fb, None)?;
+            let t1 = Instant::now();
+            fb.framebuffer().resolve_into(settings.grid(), &mut image);
             std::hint::black_box(&image);
-            times.push(t0.elapsed().as_secs_f64() * 1e3);
+            let t2 = Instant::now();
+            draws.push((t1 - t0).as_secs_f64() * 1e3);
+            wholes.push((t2 - t0).as_secs_f64() * 1e3);
         }
-        Ok::<_, InputError>(median(times))
+        Ok::<_, InputError>(Timing { draw: median(draws), frame: median(wholes) })
     })?
     .map_err(|e| flag_names(e).into())
+}
+
+/// One illume timing run's medians, ms.
+#[derive(Clone, Copy)]
+struct Timing {
+    /// Clear and draw: the work glref's timing covers.
+    draw: f64,
+    /// Clear, draw and the resolve into an image.
+    frame: f64,
 }
 
 /// The image as glref stores it: `round(255·clamp(x, 0, 1))` per linear channel, / 255.

@@ -5,6 +5,7 @@
 //! supersampling (`samples = s²`) the tiles hold `s×s` samples per output pixel on an
 //! ordered grid, and [`Framebuffer::resolve`] averages them in linear space.
 
+use crate::pipeline::buffers::Buffers;
 use illume_lighting::Rgb;
 use rayon::prelude::*;
 
@@ -108,6 +109,8 @@ pub struct Framebuffer {
     /// Row-major tiles; written only inside this crate, so that which tiles are blank is
     /// known (see [`Framebuffer::tiles`]).
     pub(crate) tiles: Vec<Tile>,
+    /// The draws' buffers, kept from one draw into this target to the next.
+    pub(crate) buffers: Buffers,
 }
 
 impl Framebuffer {
@@ -133,7 +136,7 @@ impl Framebuffer {
                 });
             }
         }
-        Framebuffer { width, height, tiles_x, tiles_y, tiles }
+        Framebuffer { width, height, tiles_x, tiles_y, tiles, buffers: Buffers::default() }
     }
 
     /// The tiles, row-major (`ty · tiles_x + tx`), each with its samples row-major.

@@ -1,6 +1,6 @@
 //! Binning: each chunk's set-up triangles sorted into per-tile lists, in submission order.
 
-use super::setup::{setup_triangles, Setup, SetupContext, Unbinned};
+use super::setup::{setup_triangles, setup_triangles_into, Setup, SetupContext, Unbinned};
 use crate::shading::Shader;
 
 /// One chunk's set-up triangles and, per tile, which of them touch it: tile `t`'s bin is
@@ -46,4 +46,14 @@ pub(super) fn setup_chunk<S: Shader>(
     tris: &[[u32; 3]],
 ) -> Chunk<S> {
     bin(ctx.target.tile_count, setup_triangles(shader, ctx, tris))
+}
+
+/// [`setup_chunk`] with the set-up triangles in `setups` (its capacity reused).
+pub(super) fn setup_chunk_into<S: Shader>(
+    shader: &S,
+    ctx: &SetupContext<S::Vertex>,
+    tris: &[[u32; 3]],
+    setups: Vec<Setup<S>>,
+) -> Chunk<S> {
+    bin(ctx.target.tile_count, setup_triangles_into(shader, ctx, tris, setups))
 }

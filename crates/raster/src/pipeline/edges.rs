@@ -58,8 +58,9 @@ pub fn to_fixed(v: f32) -> i64 {
 impl Edges {
     /// Sets up the triangle with fixed-point screen corners `p` (x right, y down) in a
     /// viewport of `width × height` pixels. `None` if it has zero area or covers no pixel
-    /// centre.
-    #[inline]
+    /// centre. Always inlined: returned through memory, the 112-byte `Option` stalled the
+    /// setup loop on reading it back (a store-forwarding miss) more than its computation cost.
+    #[inline(always)]
     pub fn new(p: [[i64; 2]; 3], width: i32, height: i32) -> Option<Edges> {
         let area2 = (p[1][0] - p[0][0]) * (p[2][1] - p[0][1]) - (p[2][0] - p[0][0]) * (p[1][1] - p[0][1]);
         if area2 == 0 {

@@ -23,6 +23,7 @@
 //! scalar loop it must match bit for bit).
 
 pub mod bin;
+pub mod buffers;
 pub mod edges;
 pub mod reference;
 pub mod setup;
@@ -35,7 +36,8 @@ pub use setup::{Setup, Unbinned};
 use crate::clip::ClipPlanes;
 use crate::framebuffer::{Framebuffer, Tile};
 use crate::shading::{LaneShader, Shader};
-use bin::setup_chunk;
+use bin::{setup_chunk, setup_chunk_into};
+use buffers::Buffers;
 use glam::Mat4;
 use illume_lighting::Rgb;
 use illume_scene::{Mesh, Transform};
@@ -136,24 +138,32 @@ fn draw_with<S: Shader>(
     progress: &Progress,
     raster: impl Fn(&Stages<S>, &mut Framebuffer, &[Chunk<S>]),
 ) {
+    // The buffers of the last draw into `fb`, and back when done (see `buffers`).
+    let mut buffers = std::mem::take(&mut fb.buffers);
     if !Stages::<S>::per_batch(p.mesh) {
         // Every vertex, as numbered, once.
-        let stages = Stages::vertex(fb, shader, p);
+        let stages = Stages::of(fb, shader, p, None, &mut buffers);
         for batch in p.mesh.indices.chunks(BATCH) {
-            let chunks = stages.setup_batch(batch);
+            let chunks = stages.setup_batch_in(batch, &mut buffers);
             raster(&stages, fb, &chunks);
+            stages.keep_chunks(chunks, &mut buffers);
         }
+        buffers.keep(stages.verts);
     } else {
         // The vertex stage batch by batch, for the vertices each batch uses: its output is
         // freed with its batch (a 10M-triangle mesh would otherwise hold 64 B per vertex for
         // the whole draw). Vertices shared between batches are shaded again, with the same
         // bits, so the image is the same.
         for batch in p.mesh.indices.chunks(BATCH) {
-            let (stages, tris) = Stages::batch(fb, shader, p, batch);
-            let chunks = stages.setup_batch(&tris);
+            let (ids, tris) = batch_vertices(batch);
+            let stages = Stages::of(fb, shader, p, Some(&ids), &mut buffers);
+            let chunks = stages.setup_batch_in(&tris, &mut buffers);
             raster(&stages, fb, &chunks);
+            stages.keep_chunks(chunks, &mut buffers);
+            buffers.keep(stages.verts);
         }
     }
+    fb.buffers = buffers;
     if p.mesh.indices.is_empty() {
         for _ in 0..fb.tiles.len() {
             progress.tick();
@@ -178,7 +188,7 @@ impl<'a, S: Shader> Stages<'a, S> {
     /// The vertex stage of `p.mesh` for a draw into `fb` (its size and tiling): every vertex
     /// transformed, classified against the clip planes, projected and shaded once.
     pub fn vertex(fb: &Framebuffer, shader: &'a S, p: &DrawParams) -> Stages<'a, S> {
-        Stages::of(fb, shader, p, None)
+        Stages::of(fb, shader, p, None, &mut Buffers::default())
     }
 
     /// Whether [`draw`] runs the vertex stage of `mesh` per batch ([`Stages::batch`]) rather
@@ -199,10 +209,16 @@ impl<'a, S: Shader> Stages<'a, S> {
         tris: &[[u32; 3]],
     ) -> (Stages<'a, S>, Vec<[u32; 3]>) {
         let (ids, local) = batch_vertices(tris);
-        (Stages::of(fb, shader, p, Some(&ids)), local)
+        (Stages::of(fb, shader, p, Some(&ids), &mut Buffers::default()), local)
     }
 
-    fn of(fb: &Framebuffer, shader: &'a S, p: &DrawParams, only: Option<&[u32]>) -> Stages<'a, S> {
+    fn of(
+        fb: &Framebuffer,
+        shader: &'a S,
+        p: &DrawParams,
+        only: Option<&[u32]>,
+        buffers: &mut Buffers,
+    ) -> Stages<'a, S> {
         let (w, h) = (fb.width, fb.height);
         let planes = ClipPlanes::new(2.0 * GUARD_PIXELS / w as f32, 2.0 * GUARD_PIXELS / h as f32);
         let target = Target {
@@ -214,7 +230,7 @@ impl<'a, S: Shader> Stages<'a, S> {
             cull: p.cull_back_faces,
             mirroring: p.transform.is_mirroring(),
         };
-        let verts = vertex_stage(shader, p.mesh, p.transform, p.clip_from_world, &target, only);
+        let verts = vertex_stage(shader, p.mesh, p.transform, p.clip_from_world, &target, only, buffers);
         Stages { shader, verts, target }
     }
 
@@ -237,8 +253,21 @@ impl<'a, S: Shader> Stages<'a, S> {
     /// Setup and binning of one batch (at most [`BATCH`] triangles), chunk by chunk in
     /// parallel.
     pub fn setup_batch(&self, tris: &[[u32; 3]]) -> Vec<Chunk<S>> {
+        self.setup_batch_in(tris, &mut Buffers::default())
+    }
+
+    /// [`Stages::setup_batch`] with the set-up triangles in vectors from `buffers`.
+    fn setup_batch_in(&self, tris: &[[u32; 3]], buffers: &mut Buffers) -> Vec<Chunk<S>> {
         let ctx = self.context();
-        tris.par_chunks(CHUNK).map(|t| setup_chunk(self.shader, &ctx, t)).collect()
+        let vecs: Vec<Vec<Setup<S>>> = (0..tris.len().div_ceil(CHUNK)).map(|_| buffers.take()).collect();
+        tris.par_chunks(CHUNK).zip(vecs).map(|(t, v)| setup_chunk_into(self.shader, &ctx, t, v)).collect()
+    }
+
+    /// Keeps the set-up triangles' vectors of `chunks` in `buffers`.
+    fn keep_chunks(&self, chunks: Vec<Chunk<S>>, buffers: &mut Buffers) {
+        for c in chunks {
+            buffers.keep(c.setups);
+        }
     }
 
     /// The tile raster of set-up chunks into `fb` (which must be the framebuffer, or one of
@@ -331,7 +360,8 @@ pub fn coverage_counts(
         cull: false,
         mirroring: transform.is_mirroring(),
     };
-    let verts = vertex_stage(&Count, mesh, transform, clip_from_world, &target, None);
+    let verts =
+        vertex_stage(&Count, mesh, transform, clip_from_world, &target, None, &mut Buffers::default());
     let ctx = SetupContext { verts: &verts, target };
     let mut counts = vec![0u32; (width * height) as usize];
     for tris in mesh.indices.chunks(CHUNK) {

@@ -3,7 +3,7 @@
 
 use super::bin::Chunk;
 use super::edges::Edges;
-use super::setup::Setup;
+use super::setup::{Setup, Triangle};
 use crate::framebuffer::{Samples, Tile};
 use crate::shading::Shader;
 use illume_lighting::Rgb;
@@ -39,7 +39,7 @@ pub(crate) fn for_each_covered(e: &Edges, rect: [i32; 4], mut f: impl FnMut(i32,
 /// Depth `z` and perspective-correct barycentrics from screen-space barycentrics `l`
 /// (weights ∝ l_i / w_i). The SIMD loop computes the same, in the same order, per lane.
 #[inline(always)]
-pub(super) fn depth_and_weights<S: Shader>(s: &Setup<S>, l: [f32; 3]) -> (f32, [f32; 3]) {
+pub(super) fn depth_and_weights<F, V>(s: &Triangle<F, V>, l: [f32; 3]) -> (f32, [f32; 3]) {
     let z = l[0] * s.z[0] + l[1] * s.z[1] + l[2] * s.z[2];
     let q = [l[0] * s.inv_w[0], l[1] * s.inv_w[1], l[2] * s.inv_w[2]];
     let inv_sum = 1.0 / (q[0] + q[1] + q[2]);

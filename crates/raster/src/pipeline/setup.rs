@@ -8,14 +8,18 @@ use crate::framebuffer::TILE;
 use crate::shading::Shader;
 use crate::simd::LANES;
 
-/// A set-up triangle.
-pub struct Setup<S: Shader> {
+/// A set-up triangle, with its face `F` and corner varyings `V` (those of a [`Shader`]:
+/// [`Setup`]).
+pub struct Triangle<F, V> {
     pub(super) edges: Edges,
     pub(super) z: [f32; 3],
     pub(super) inv_w: [f32; 3],
-    pub(super) face: S::Face,
-    pub(super) vary: [S::Varying; 3],
+    pub(super) face: F,
+    pub(super) vary: [V; 3],
 }
+
+/// A set-up triangle of shader `S`.
+pub type Setup<S> = Triangle<<S as Shader>::Face, <S as Shader>::Varying>;
 
 /// The render target and the draw's settings, as triangle setup needs them.
 #[derive(Clone, Copy)]
@@ -62,7 +66,19 @@ pub(super) fn setup_triangles<S: Shader>(
     ctx: &SetupContext<S::Vertex>,
     tris: &[[u32; 3]],
 ) -> Unbinned<S> {
-    let mut setups = Vec::with_capacity(tris.len());
+    setup_triangles_into(shader, ctx, tris, Vec::new())
+}
+
+/// [`setup_triangles`] into `setups` (emptied; its capacity reused, see
+/// [`Buffers`](super::buffers::Buffers)).
+pub(super) fn setup_triangles_into<S: Shader>(
+    shader: &S,
+    ctx: &SetupContext<S::Vertex>,
+    tris: &[[u32; 3]],
+    mut setups: Vec<Setup<S>>,
+) -> Unbinned<S> {
+    setups.clear();
+    setups.reserve(tris.len());
     // (tile, setup index) pairs, sorted by tile below.
     let mut pairs: Vec<(u32, u32)> = Vec::with_capacity(tris.len() * 2);
     // Trivial reject and culling first; a shader with batched faces then gets the faces of
@@ -164,7 +180,7 @@ pub(super) struct Emit<'a, S: Shader> {
 
 impl<S: Shader> Emit<'_, S> {
     #[allow(clippy::too_many_arguments)]
-    #[inline]
+    #[inline(always)]
     fn push(
         &mut self,
         shader: &S,
@@ -195,6 +211,6 @@ impl<S: Shader> Emit<'_, S> {
                 }
             }
         }
-        self.setups.push(Setup { edges, z, inv_w, face, vary });
+        self.setups.push(Triangle { edges, z, inv_w, face, vary });
     }
 }

@@ -49,13 +49,15 @@ impl<S: Shader> Sink<S> for PerPixel {
         alpha: F32x8,
         color: &mut [Rgb],
     ) {
-        let b = b.map(|v| v.to_array());
+        // The eight fragments at once (per lane what Shader::fragment gives), written one
+        // by one.
+        let c = shader.fragment_lanes(&s.face, &s.vary, b).map(|v| v.to_array());
         let alpha = alpha.to_array();
         let mut bits = bits;
         while bits != 0 {
             let k = bits.trailing_zeros() as usize;
             bits &= bits - 1;
-            self.one(shader, s, at + k, [b[0][k], b[1][k], b[2][k]], alpha[k], color);
+            write(color, at + k, Rgb::new(c[0][k], c[1][k], c[2][k]), alpha[k]);
         }
     }
 
@@ -168,7 +170,6 @@ pub(super) fn raster_tile<S: Shader, K: Sink<S>>(
     let rect = [tile.x0, tile.y0, tile.x0 + tile.width - 1, tile.y0 + tile.height - 1];
     let (tx0, ty0, tw) = (tile.x0, tile.y0, tile.width);
     let Samples { depth, color } = tile.samples_mut();
-    let lane_index = I32x8::new([0, 1, 2, 3, 4, 5, 6, 7]);
     // Blended (transparent) draws test depth but do not write it; those that blend per
     // fragment take each fragment's alpha from the shader.
     let per_fragment = shader.blends();
@@ -204,8 +205,7 @@ pub(super) fn raster_tile<S: Shader, K: Sink<S>>(
                 });
                 continue;
             }
-            let lane_step: [I32x8; 3] =
-                std::array::from_fn(|k| lane_index * I32x8::splat(e.step_x[k] as i32));
+            let lane_step: [I32x8; 3] = std::array::from_fn(|k| lane_multiples(e.step_x[k] as i32));
             let inv_area2 = F32x8::splat(e.inv_area2);
             let bias = e.bias.map(I32x8::splat);
             let sz = s.z.map(F32x8::splat);
@@ -232,11 +232,14 @@ pub(super) fn raster_tile<S: Shader, K: Sink<S>>(
                     // The fill-rule bias added back: weights that sum to one (Edges::weights).
                     let l: [F32x8; 3] = std::array::from_fn(|k| (ev[k] + bias[k]).round_float() * inv_area2);
                     let z = l[0] * sz[0] + l[1] * sz[1] + l[2] * sz[2];
+                    // Eight depths from `at`, or (at the tile's end) the n left and zeros.
+                    let whole = at + LANES <= depth.len();
                     let d = match depth.get(at..at + LANES) {
                         Some(d) => F32x8::new(d.try_into().expect("eight lanes")),
                         None => F32x8::new(std::array::from_fn(|k| if k < n { depth[at + k] } else { 0.0 })),
                     };
-                    let pass = inside & z.simd_lt(d).to_bitmask();
+                    let closer = z.simd_lt(d);
+                    let pass = inside & closer.to_bitmask();
                     if pass == 0 {
                         continue;
                     }
@@ -259,7 +262,14 @@ pub(super) fn raster_tile<S: Shader, K: Sink<S>>(
                     if pass == 0 {
                         continue;
                     }
-                    if opaque {
+                    if opaque && whole {
+                        // One store of eight: the passing lanes' z, the others' depth as it
+                        // was read (lanes past the row's end are the next row's samples,
+                        // written back unchanged; the tile is this thread's alone).
+                        let m = mask_of(pass);
+                        let new = m.select(z, d);
+                        depth[at..at + LANES].copy_from_slice(&new.to_array());
+                    } else if opaque {
                         let z = z.to_array();
                         let mut bits = pass;
                         while bits != 0 {
@@ -279,13 +289,61 @@ pub(super) fn raster_tile<S: Shader, K: Sink<S>>(
     sink.flush(shader, color);
 }
 
+/// `[0, s, 2s, …, 7s]`, wrapping as a 32-bit multiply would, from three masked splats
+/// (SSE2 has no 32-bit lane multiply; the emulated one costs several shuffles).
+#[inline(always)]
+fn lane_multiples(s: i32) -> I32x8 {
+    let bit0 = I32x8::new([0, -1, 0, -1, 0, -1, 0, -1]);
+    let bit1 = I32x8::new([0, 0, -1, -1, 0, 0, -1, -1]);
+    let bit2 = I32x8::new([0, 0, 0, 0, -1, -1, -1, -1]);
+    (I32x8::splat(s) & bit0)
+        + (I32x8::splat(s.wrapping_mul(2)) & bit1)
+        + (I32x8::splat(s.wrapping_mul(4)) & bit2)
+}
+
+/// The lanes whose bit is set in `bits` (bit k: lane k), as a float mask.
+#[inline(always)]
+fn mask_of(bits: u32) -> F32x8 {
+    let lane_bit = I32x8::new([1, 2, 4, 8, 16, 32, 64, 128]);
+    wide::bytemuck::cast((I32x8::splat(bits as i32) & lane_bit).simd_eq(lane_bit))
+}
+
 /// Whether the edge values over the rectangle `r` (inclusive) fit the 32-bit lanes: an
 /// edge function is linear, so its extremes are at the corners; 2^30 leaves room for the
 /// lane offsets `k·∂E/∂x`, differences of two such values.
-#[inline]
+#[inline(always)]
 pub(super) fn fits_i32(e: &Edges, r: [i32; 4]) -> bool {
     const LIMIT: i64 = 1 << 30;
-    [(r[0], r[1]), (r[2], r[1]), (r[0], r[3]), (r[2], r[3])]
-        .iter()
-        .all(|&(x, y)| e.at(x, y).iter().all(|v| v.abs() < LIMIT))
+    // The corners from the first, by the steps across the width and height.
+    let (w, h) = ((r[2] - r[0]) as i64, (r[3] - r[1]) as i64);
+    let first = e.at(r[0], r[1]);
+    (0..3).all(|i| {
+        let (a, dx, dy) = (first[i], e.step_x[i] * w, e.step_y[i] * h);
+        a.abs() < LIMIT && (a + dx).abs() < LIMIT && (a + dy).abs() < LIMIT && (a + dx + dy).abs() < LIMIT
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn lane_multiples_are_the_lane_index_times_the_step() {
+        for s in [0, 1, -1, 7, -256, 123_456, i32::MAX, i32::MIN, 1 << 29] {
+            let want: [i32; 8] = std::array::from_fn(|k| (k as i32).wrapping_mul(s));
+            assert_eq!(lane_multiples(s).to_array(), want, "step {s}");
+        }
+    }
+
+    #[test]
+    fn mask_of_sets_exactly_the_lanes_of_the_bits() {
+        for bits in 0..256u32 {
+            let m = mask_of(bits);
+            assert_eq!(m.to_bitmask(), bits);
+            let picked = m.select(F32x8::splat(1.0), F32x8::splat(2.0)).to_array();
+            for (k, v) in picked.iter().enumerate() {
+                assert_eq!(*v, if bits >> k & 1 == 1 { 1.0 } else { 2.0 });
+            }
+        }
+    }
 }

@@ -1,6 +1,7 @@
 //! The vertex stage: every vertex transformed, classified against the clip planes,
 //! projected and shaded once, however many triangles share it.
 
+use super::buffers::Buffers;
 use super::edges::to_fixed;
 use super::setup::Target;
 use crate::shading::{Shader, VertexInput};
@@ -53,6 +54,7 @@ pub(super) fn vertex_stage<S: Shader>(
     clip_from_world: Mat4,
     target: &Target,
     only: Option<&[u32]>,
+    buffers: &mut Buffers,
 ) -> Vec<Vert<S::Vertex>> {
     let (planes, width, height) = (&target.planes, target.width, target.height);
     let normals = mesh.normals.as_deref();
@@ -89,11 +91,11 @@ pub(super) fn vertex_stage<S: Shader>(
         Vert { clip, code, projected, out }
     };
     let n = only.map_or(mesh.positions.len(), |ids| ids.len());
-    let mut verts = Vec::with_capacity(n);
+    let mut verts = buffers.take();
     if S::VERTEX_BATCHED {
         // The shader's outputs in groups of LANES vertices (a short last group repeats its
         // last vertex), then the vertices; both collected in place, in order.
-        let mut groups = Vec::with_capacity(n.div_ceil(LANES));
+        let mut groups: Vec<[S::Vertex; LANES]> = buffers.take();
         (0..n.div_ceil(LANES))
             .into_par_iter()
             .map(|g| {
@@ -106,6 +108,7 @@ pub(super) fn vertex_stage<S: Shader>(
             .into_par_iter()
             .map(|i| vert(t.point(mesh.positions[at(i)]), groups[i / LANES][i % LANES]))
             .collect_into_vec(&mut verts);
+        buffers.keep(groups);
         return verts;
     }
     (0..n)

@@ -127,6 +127,11 @@ impl<R: ReflectionModel> Shader for Flat<'_, R> {
     }
 
     #[inline(always)]
+    fn fragment_lanes(&self, face: &FlatFace, _c: &[(); 3], _b: [F32x8; 3]) -> [F32x8; 3] {
+        [F32x8::splat(face.color.r), F32x8::splat(face.color.g), F32x8::splat(face.color.b)]
+    }
+
+    #[inline(always)]
     fn masks(&self) -> bool {
         self.ctx.masks()
     }

@@ -74,6 +74,11 @@ impl<P: Shader, M: Shader> Shader for Masked<'_, P, M> {
     }
 
     #[inline(always)]
+    fn fragment_lanes(&self, face: &Self::Face, c: &[Self::Varying; 3], b: [F32x8; 3]) -> [F32x8; 3] {
+        self.pass.fragment_lanes(&face.0, &c.map(|c| c.0), b)
+    }
+
+    #[inline(always)]
     fn masks(&self) -> bool {
         self.mask.masks()
     }

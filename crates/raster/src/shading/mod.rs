@@ -349,11 +349,11 @@ pub fn face_normal(p: [Vec3; 3], mirroring: bool) -> Vec3 {
 /// One shading model's stages.
 pub trait Shader: Sync {
     /// The vertex stage's output for one mesh vertex (beside its clip position).
-    type Vertex: Copy + Send + Sync;
+    type Vertex: Copy + Send + Sync + 'static;
     /// Constant over a triangle.
-    type Face: Copy + Send + Sync;
+    type Face: Copy + Send + Sync + 'static;
     /// Interpolated across a triangle.
-    type Varying: Copy + Send + Sync;
+    type Varying: Copy + Send + Sync + 'static;
 
     /// The vertex stage, from the world-space position and unit (or zero) world normal.
     fn vertex(&self, world_position: Vec3, world_normal: Vec3) -> Self::Vertex;
@@ -420,6 +420,22 @@ pub trait Shader: Sync {
 
     /// The colour at a pixel with perspective-correct barycentric coordinates `b`.
     fn fragment(&self, face: &Self::Face, corners: &[Self::Varying; 3], b: [f32; 3]) -> Rgb;
+
+    /// [`Shader::fragment`] for eight pixels of one triangle (red, green and blue lanes);
+    /// must give what `fragment` gives for each lane, bit for bit. The default calls it per
+    /// lane; a shader whose fragment is a few IEEE operations (Gouraud's blend of colours,
+    /// flat's constant) computes all eight at once.
+    #[inline(always)]
+    fn fragment_lanes(&self, face: &Self::Face, corners: &[Self::Varying; 3], b: [F32x8; 3]) -> [F32x8; 3] {
+        let b = b.map(|v| v.to_array());
+        let c: [Rgb; LANES] =
+            std::array::from_fn(|k| self.fragment(face, corners, [b[0][k], b[1][k], b[2][k]]));
+        [
+            F32x8::new(std::array::from_fn(|k| c[k].r)),
+            F32x8::new(std::array::from_fn(|k| c[k].g)),
+            F32x8::new(std::array::from_fn(|k| c[k].b)),
+        ]
+    }
 
     /// Whether this draw may discard fragments ([`Shader::kept`]; glTF's `alphaMode:
     /// MASK`): checked once per span, so a draw that never discards pays nothing more.
