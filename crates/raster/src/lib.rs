@@ -90,6 +90,9 @@ pub fn render_samples(
 ) -> Result<Framebuffer, InputError> {
     let mut canvas = Canvas::new();
     render_samples_into(scene, settings, &mut canvas, progress)?;
+    // One frame only: the draws' kept buffers are not needed again (and would be held
+    // through the resolve beside the image).
+    canvas.fb.buffers = Default::default();
     Ok(canvas.fb)
 }
 
