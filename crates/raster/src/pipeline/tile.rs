@@ -15,14 +15,16 @@ use illume_lighting::Rgb;
 
 /// Where the fast pixel loop sends the pixels of a triangle that passed the depth test.
 pub(super) trait Sink<S: Shader> {
-    /// The pixels `at + k` for the bits `k` of `bits`, of triangle `s`, with
-    /// perspective-correct barycentrics `b` and alpha `alpha` (1: opaque) per lane.
+    /// The pixels of the bits `k` of `bits`, of triangle `s` (lane k's sample: `at + k` for
+    /// k < 4, `at_hi + k − 4` for the others), with perspective-correct barycentrics `b` and
+    /// alpha `alpha` (1: opaque) per lane.
     #[allow(clippy::too_many_arguments)]
     fn span(
         &mut self,
         shader: &S,
         s: &Setup<S>,
         at: usize,
+        at_hi: usize,
         bits: u32,
         b: [F32x8; 3],
         alpha: F32x8,
@@ -44,6 +46,7 @@ impl<S: Shader> Sink<S> for PerPixel {
         shader: &S,
         s: &Setup<S>,
         at: usize,
+        at_hi: usize,
         bits: u32,
         b: [F32x8; 3],
         alpha: F32x8,
@@ -57,7 +60,7 @@ impl<S: Shader> Sink<S> for PerPixel {
         while bits != 0 {
             let k = bits.trailing_zeros() as usize;
             bits &= bits - 1;
-            write(color, at + k, Rgb::new(c[0][k], c[1][k], c[2][k]), alpha[k]);
+            write(color, lane_at(at, at_hi, k), Rgb::new(c[0][k], c[1][k], c[2][k]), alpha[k]);
         }
     }
 
@@ -127,6 +130,7 @@ impl<S: LaneShader> Sink<S> for Packed<S::Attributes> {
         shader: &S,
         s: &Setup<S>,
         at: usize,
+        at_hi: usize,
         bits: u32,
         b: [F32x8; 3],
         alpha: F32x8,
@@ -138,7 +142,7 @@ impl<S: LaneShader> Sink<S> for Packed<S::Attributes> {
         while bits != 0 {
             let k = bits.trailing_zeros() as usize;
             bits &= bits - 1;
-            self.push_lane(shader, &a, k, at + k, alpha[k], color);
+            self.push_lane(shader, &a, k, lane_at(at, at_hi, k), alpha[k], color);
         }
     }
 
@@ -205,12 +209,103 @@ pub(super) fn raster_tile<S: Shader, K: Sink<S>>(
                 });
                 continue;
             }
-            let lane_step: [I32x8; 3] = std::array::from_fn(|k| lane_multiples(e.step_x[k] as i32));
             let inv_area2 = F32x8::splat(e.inv_area2);
             let bias = e.bias.map(I32x8::splat);
             let sz = s.z.map(F32x8::splat);
             let siw = s.inv_w.map(F32x8::splat);
+            // One group of eight pixels: lanes 0–3 at `at + k`, lanes 4–7 at `at_hi + k − 4`
+            // (a row of eight: at_hi = at + 4; two rows of four: the next row's), with the
+            // biased edge values `ev` and the lanes inside the triangle, `inside` (≠ 0).
+            let mut group = |ev: [I32x8; 3], inside: u32, at: usize, at_hi: usize| {
+                // The fill-rule bias added back: weights that sum to one (Edges::weights).
+                let l: [F32x8; 3] = std::array::from_fn(|k| (ev[k] + bias[k]).round_float() * inv_area2);
+                let z = l[0] * sz[0] + l[1] * sz[1] + l[2] * sz[2];
+                // The eight depths, two loads of four; where one would pass the tile's end,
+                // the lanes inside one by one (and zeros).
+                let lo = depth.get(at..at + 4);
+                let hi = depth.get(at_hi..at_hi + 4);
+                let whole = lo.is_some() && hi.is_some();
+                let d = match (lo, hi) {
+                    (Some(lo), Some(hi)) => {
+                        F32x8::new([lo[0], lo[1], lo[2], lo[3], hi[0], hi[1], hi[2], hi[3]])
+                    }
+                    _ => F32x8::new(std::array::from_fn(|k| {
+                        if inside >> k & 1 == 1 {
+                            depth[lane_at(at, at_hi, k)]
+                        } else {
+                            0.0
+                        }
+                    })),
+                };
+                let pass = inside & z.simd_lt(d).to_bitmask();
+                if pass == 0 {
+                    return;
+                }
+                let q = [l[0] * siw[0], l[1] * siw[1], l[2] * siw[2]];
+                let inv_sum = F32x8::splat(1.0) / (q[0] + q[1] + q[2]);
+                let b = q.map(|q| q * inv_sum);
+                // Discarded fragments (alpha masks) leave depth as it was.
+                let pass = if masks { pass & shader.kept_lanes(&s.face, &s.vary, b) } else { pass };
+                if pass == 0 {
+                    return;
+                }
+                let alpha = if per_fragment {
+                    F32x8::splat(opacity) * shader.alpha_lanes(&s.face, &s.vary, b)
+                } else {
+                    F32x8::splat(opacity)
+                };
+                // α = 0 leaves the sample as it was.
+                let pass = if opaque { pass } else { pass & alpha.simd_gt(F32x8::splat(0.0)).to_bitmask() };
+                if pass == 0 {
+                    return;
+                }
+                if opaque && whole {
+                    // Two stores of four: the passing lanes' z, the others' depth as it was
+                    // read (lanes past the row's end are the next row's samples, written back
+                    // unchanged; the tile is this thread's alone).
+                    let new = mask_of(pass).select(z, d).to_array();
+                    depth[at..at + 4].copy_from_slice(&new[..4]);
+                    depth[at_hi..at_hi + 4].copy_from_slice(&new[4..]);
+                } else if opaque {
+                    let z = z.to_array();
+                    let mut bits = pass;
+                    while bits != 0 {
+                        let k = bits.trailing_zeros() as usize;
+                        bits &= bits - 1;
+                        depth[lane_at(at, at_hi, k)] = z[k];
+                    }
+                }
+                sink.span(shader, s, at, at_hi, pass, b, alpha, color);
+            };
+            let inside_of = |ev: &[I32x8; 3]| {
+                let all_ge0: F32x8 = wide::bytemuck::cast((ev[0] | ev[1] | ev[2]).simd_gt(I32x8::splat(-1)));
+                all_ge0.to_bitmask()
+            };
             let mut row = e.at(x0, y0);
+            if x1 - x0 < 4 && y1 > y0 && tw >= 4 {
+                // The small-triangle path: at most four columns, taken two rows at a time, so
+                // that a triangle a few pixels across fills the lanes (a 3×3 box is two groups
+                // where rows of eight take three).
+                let (sx, sy) = (e.step_x.map(|v| v as i32), e.step_y.map(|v| v as i32));
+                let quad: [I32x8; 3] = std::array::from_fn(|k| quad_offsets(sx[k], sy[k]));
+                let cols = (1u32 << (x1 - x0 + 1)) - 1;
+                let mut y = y0;
+                while y <= y1 {
+                    let lanes = if y < y1 { cols | cols << 4 } else { cols };
+                    let ev: [I32x8; 3] = std::array::from_fn(|k| I32x8::splat(row[k] as i32) + quad[k]);
+                    let inside = inside_of(&ev) & lanes;
+                    if inside != 0 {
+                        let at = ((y - ty0) * tw + (x0 - tx0)) as usize;
+                        group(ev, inside, at, at + tw as usize);
+                    }
+                    row[0] += 2 * e.step_y[0];
+                    row[1] += 2 * e.step_y[1];
+                    row[2] += 2 * e.step_y[2];
+                    y += 2;
+                }
+                continue;
+            }
+            let lane_step: [I32x8; 3] = std::array::from_fn(|k| lane_multiples(e.step_x[k] as i32));
             for y in y0..=y1 {
                 let row_at = (y - ty0) * tw - tx0;
                 let mut ex = row;
@@ -218,67 +313,15 @@ pub(super) fn raster_tile<S: Shader, K: Sink<S>>(
                 while x <= x1 {
                     let n = ((x1 - x + 1) as usize).min(LANES);
                     let ev: [I32x8; 3] = std::array::from_fn(|k| I32x8::splat(ex[k] as i32) + lane_step[k]);
-                    let all_ge0: F32x8 =
-                        wide::bytemuck::cast((ev[0] | ev[1] | ev[2]).simd_gt(I32x8::splat(-1)));
-                    let inside = all_ge0.to_bitmask() & ((1u32 << n) - 1);
+                    let inside = inside_of(&ev) & ((1u32 << n) - 1);
                     ex[0] += e.step_x[0] * LANES as i64;
                     ex[1] += e.step_x[1] * LANES as i64;
                     ex[2] += e.step_x[2] * LANES as i64;
                     let at = (row_at + x) as usize;
                     x += LANES as i32;
-                    if inside == 0 {
-                        continue;
+                    if inside != 0 {
+                        group(ev, inside, at, at + 4);
                     }
-                    // The fill-rule bias added back: weights that sum to one (Edges::weights).
-                    let l: [F32x8; 3] = std::array::from_fn(|k| (ev[k] + bias[k]).round_float() * inv_area2);
-                    let z = l[0] * sz[0] + l[1] * sz[1] + l[2] * sz[2];
-                    // Eight depths from `at`, or (at the tile's end) the n left and zeros.
-                    let whole = at + LANES <= depth.len();
-                    let d = match depth.get(at..at + LANES) {
-                        Some(d) => F32x8::new(d.try_into().expect("eight lanes")),
-                        None => F32x8::new(std::array::from_fn(|k| if k < n { depth[at + k] } else { 0.0 })),
-                    };
-                    let closer = z.simd_lt(d);
-                    let pass = inside & closer.to_bitmask();
-                    if pass == 0 {
-                        continue;
-                    }
-                    let q = [l[0] * siw[0], l[1] * siw[1], l[2] * siw[2]];
-                    let inv_sum = F32x8::splat(1.0) / (q[0] + q[1] + q[2]);
-                    let b = q.map(|q| q * inv_sum);
-                    // Discarded fragments (alpha masks) leave depth as it was.
-                    let pass = if masks { pass & shader.kept_lanes(&s.face, &s.vary, b) } else { pass };
-                    if pass == 0 {
-                        continue;
-                    }
-                    let alpha = if per_fragment {
-                        F32x8::splat(opacity) * shader.alpha_lanes(&s.face, &s.vary, b)
-                    } else {
-                        F32x8::splat(opacity)
-                    };
-                    // α = 0 leaves the sample as it was.
-                    let pass =
-                        if opaque { pass } else { pass & alpha.simd_gt(F32x8::splat(0.0)).to_bitmask() };
-                    if pass == 0 {
-                        continue;
-                    }
-                    if opaque && whole {
-                        // One store of eight: the passing lanes' z, the others' depth as it
-                        // was read (lanes past the row's end are the next row's samples,
-                        // written back unchanged; the tile is this thread's alone).
-                        let m = mask_of(pass);
-                        let new = m.select(z, d);
-                        depth[at..at + LANES].copy_from_slice(&new.to_array());
-                    } else if opaque {
-                        let z = z.to_array();
-                        let mut bits = pass;
-                        while bits != 0 {
-                            let k = bits.trailing_zeros() as usize;
-                            bits &= bits - 1;
-                            depth[at + k] = z[k];
-                        }
-                    }
-                    sink.span(shader, s, at, pass, b, alpha, color);
                 }
                 row[0] += e.step_y[0];
                 row[1] += e.step_y[1];
@@ -287,6 +330,24 @@ pub(super) fn raster_tile<S: Shader, K: Sink<S>>(
         }
     }
     sink.flush(shader, color);
+}
+
+/// The sample of lane `k` in a group whose lanes 0–3 start at `at` and 4–7 at `at_hi`.
+#[inline(always)]
+fn lane_at(at: usize, at_hi: usize, k: usize) -> usize {
+    if k < 4 {
+        at + k
+    } else {
+        at_hi + k - 4
+    }
+}
+
+/// The edge-value offsets of two rows of four: lane k at column `k mod 4`, row `k / 4`,
+/// `(k mod 4)·sx + (k / 4)·sy`, wrapping as i32 arithmetic does.
+#[inline(always)]
+fn quad_offsets(sx: i32, sy: i32) -> I32x8 {
+    let (s2, s3) = (sx.wrapping_mul(2), sx.wrapping_mul(3));
+    I32x8::new([0, sx, s2, s3, sy, sx.wrapping_add(sy), s2.wrapping_add(sy), s3.wrapping_add(sy)])
 }
 
 /// `[0, s, 2s, …, 7s]`, wrapping as a 32-bit multiply would, from three masked splats

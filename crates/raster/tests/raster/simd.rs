@@ -544,3 +544,107 @@ fn the_renderer_evaluates_a_custom_model_through_its_trait_code_in_lanes() {
         }
     }
 }
+
+/// Colour and depth bits of every sample of `fb`.
+fn sample_bits(fb: &Framebuffer) -> Vec<u32> {
+    let mut out = vec![];
+    for y in 0..fb.height {
+        for x in 0..fb.width {
+            out.extend(bits(fb.sample(x, y)));
+            out.push(fb.depth(x, y).to_bits());
+        }
+    }
+    out
+}
+
+/// Triangles of a few pixels take the small-triangle path (two rows of four lanes); larger
+/// ones rows of eight. Both give what the reference loop gives, bit for bit, through the
+/// per-pixel sink (flat, Gouraud) and the packed lanes (Phong), opaque and blended: a teapot
+/// and a sphere at sizes from under a pixel per triangle to tens of pixels, placed so that
+/// triangles straddle tile edges, in targets whose last tile row and column are narrow.
+#[test]
+fn small_triangles_give_the_reference_loops_bits() {
+    let lights = lights();
+    let material = Material { shininess: 30.0, ..Material::default() };
+    let model = PhongIllumination::default();
+    let ctx = || ShadeContext {
+        model: &model,
+        material: &material,
+        lights: &lights,
+        ambient: Rgb::splat(0.1),
+        eye: Vec3::new(0.0, 1.0, 3.0),
+        mirroring: false,
+        shadows: None,
+        maps: None,
+        vertex_colors: false,
+        tangents: false,
+        second_set: false,
+    };
+    let background = bits(Rgb::splat(0.25));
+    let meshes = [builtin::teapot(8), builtin::uv_sphere(48, 24)];
+    let mut small_boxes = 0;
+    for (m, mesh) in meshes.iter().enumerate() {
+        // Target sizes with a narrow last tile row and column (64-sample tiles).
+        for (w, h) in [(67, 66), (130, 97), (203, 131)] {
+            for (dx, eye_z) in [(0.0, 3.0), (0.37, 9.0), (-0.21, 30.0)] {
+                let cam = Camera {
+                    eye: Vec3::new(dx, 1.0, eye_z),
+                    target: Vec3::new(dx * 0.5, 0.4, 0.0),
+                    ..Camera::default()
+                };
+                let clip_from_world = cam.clip_from_world(w as f32 / h as f32);
+                let transform = Transform::IDENTITY;
+                let projected: Vec<Vec3> =
+                    mesh.positions.iter().map(|&p| clip_from_world.project_point3(p)).collect();
+                small_boxes += mesh
+                    .indices
+                    .iter()
+                    .filter(|t| {
+                        let xs = t.map(|i| (projected[i as usize].x + 1.0) * 0.5 * w as f32);
+                        xs.iter().fold(f32::MIN, |a, &b| a.max(b))
+                            - xs.iter().fold(f32::MAX, |a, &b| a.min(b))
+                            < 3.0
+                    })
+                    .count();
+                for opacity in [1.0, 0.4] {
+                    let params = DrawParams {
+                        mesh,
+                        transform: &transform,
+                        clip_from_world,
+                        cull_back_faces: false,
+                        opacity,
+                    };
+                    let progress = Progress::new(0, None);
+                    let case = format!("mesh {m}, {w}×{h}, eye ({dx}, 1, {eye_z}), opacity {opacity}");
+                    let run = |draw: &dyn Fn(&mut Framebuffer)| {
+                        let mut fb = Framebuffer::new(w, h, Rgb::splat(0.25));
+                        draw(&mut fb);
+                        sample_bits(&fb)
+                    };
+                    let flat = Flat { ctx: ctx() };
+                    let fast = run(&|fb| pipeline::draw(fb, &flat, &params, &progress));
+                    assert!(
+                        fast == run(&|fb| pipeline::draw_scalar(fb, &flat, &params, &progress)),
+                        "flat, {case}"
+                    );
+                    let gouraud = Gouraud { ctx: ctx(), two_sided: true };
+                    let fast = run(&|fb| pipeline::draw(fb, &gouraud, &params, &progress));
+                    assert!(
+                        fast == run(&|fb| pipeline::draw_scalar(fb, &gouraud, &params, &progress)),
+                        "Gouraud, {case}"
+                    );
+                    let phong = PhongShading { ctx: ctx() };
+                    let fast = run(&|fb| pipeline::draw_lanes(fb, &phong, &params, &progress));
+                    let drawn = fast.chunks(4).filter(|p| p[..3] != background).count();
+                    assert!(drawn >= 10, "{case}: {drawn} samples drawn");
+                    assert!(
+                        fast == run(&|fb| pipeline::draw_scalar(fb, &phong, &params, &progress)),
+                        "Phong, {case}"
+                    );
+                }
+            }
+        }
+    }
+    // Most of the draws are of triangles under three pixels wide: the small-triangle path.
+    assert!(small_boxes > 20_000, "{small_boxes} triangles under 3 pixels wide");
+}
