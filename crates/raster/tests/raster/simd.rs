@@ -202,14 +202,7 @@ fn phong_image<S: LaneShader>(name: &str, shader: &S, object: &Object, cam: &Cam
             } else {
                 pipeline::draw_scalar(&mut fb, shader, &params, &progress);
             }
-            let mut out = vec![];
-            for y in 0..h {
-                for x in 0..w {
-                    out.extend(bits(fb.sample(x, y)));
-                    out.push(fb.depth(x, y).to_bits());
-                }
-            }
-            out
+            sample_bits(&fb)
         };
         let packed = draw(true);
         // Blended draws leave the depth alone: count the coloured samples.
