@@ -144,15 +144,15 @@ fn compare_and_time(
                     ours[i].push(illume_median(&c.scene, settings, threads, a.warmup, a.frames)?);
                 }
             }
+            let (o, t) = (ours[i].last().expect("timed"), theirs[i].last().expect("timed"));
             say!(
-                "round {}/{}: {} {}: illume {:.2} ms ({:.2} ms with the resolve), llvmpipe {:.2} ms",
+                "round {}/{}: {} {}: illume {:.2} ms ({:.2} ms with the resolve), llvmpipe {t:.2} ms",
                 round + 1,
                 a.rounds,
                 c.mesh,
                 c.shading.name(),
-                ours[i].last().expect("timed").draw,
-                ours[i].last().expect("timed").frame,
-                theirs[i].last().expect("timed")
+                o.draw,
+                o.frame,
             );
         }
     }

@@ -146,20 +146,19 @@ fn draw_with<S: Shader>(
         for batch in p.mesh.indices.chunks(BATCH) {
             let chunks = stages.setup_batch_in(batch, &mut buffers);
             raster(&stages, fb, &chunks);
-            stages.keep_chunks(chunks, &mut buffers);
+            keep_chunks(chunks, &mut buffers);
         }
         buffers.keep(stages.verts);
     } else {
-        // The vertex stage batch by batch, for the vertices each batch uses: its output is
-        // freed with its batch (a 10M-triangle mesh would otherwise hold 64 B per vertex for
-        // the whole draw). Vertices shared between batches are shaded again, with the same
-        // bits, so the image is the same.
+        // The vertex stage batch by batch, for the vertices each batch uses: its output ends
+        // with its batch (its buffer emptied for the next; a 10M-triangle mesh would otherwise
+        // hold 64 B per vertex for the whole draw). Vertices shared between batches are
+        // shaded again, with the same bits, so the image is the same.
         for batch in p.mesh.indices.chunks(BATCH) {
-            let (ids, tris) = batch_vertices(batch);
-            let stages = Stages::of(fb, shader, p, Some(&ids), &mut buffers);
+            let (stages, tris) = Stages::batch_in(fb, shader, p, batch, &mut buffers);
             let chunks = stages.setup_batch_in(&tris, &mut buffers);
             raster(&stages, fb, &chunks);
-            stages.keep_chunks(chunks, &mut buffers);
+            keep_chunks(chunks, &mut buffers);
             buffers.keep(stages.verts);
         }
     }
@@ -208,8 +207,19 @@ impl<'a, S: Shader> Stages<'a, S> {
         p: &DrawParams,
         tris: &[[u32; 3]],
     ) -> (Stages<'a, S>, Vec<[u32; 3]>) {
+        Stages::batch_in(fb, shader, p, tris, &mut Buffers::default())
+    }
+
+    /// [`Stages::batch`] with its output in a vector from `buffers`.
+    fn batch_in(
+        fb: &Framebuffer,
+        shader: &'a S,
+        p: &DrawParams,
+        tris: &[[u32; 3]],
+        buffers: &mut Buffers,
+    ) -> (Stages<'a, S>, Vec<[u32; 3]>) {
         let (ids, local) = batch_vertices(tris);
-        (Stages::of(fb, shader, p, Some(&ids), &mut Buffers::default()), local)
+        (Stages::of(fb, shader, p, Some(&ids), buffers), local)
     }
 
     fn of(
@@ -261,13 +271,6 @@ impl<'a, S: Shader> Stages<'a, S> {
         let ctx = self.context();
         let vecs: Vec<Vec<Setup<S>>> = (0..tris.len().div_ceil(CHUNK)).map(|_| buffers.take()).collect();
         tris.par_chunks(CHUNK).zip(vecs).map(|(t, v)| setup_chunk_into(self.shader, &ctx, t, v)).collect()
-    }
-
-    /// Keeps the set-up triangles' vectors of `chunks` in `buffers`.
-    fn keep_chunks(&self, chunks: Vec<Chunk<S>>, buffers: &mut Buffers) {
-        for c in chunks {
-            buffers.keep(c.setups);
-        }
     }
 
     /// The tile raster of set-up chunks into `fb` (which must be the framebuffer, or one of
@@ -322,6 +325,13 @@ impl<S: LaneShader> Stages<'_, S> {
             let mut sink = Packed::<S::Attributes>::new();
             raster_tile(shader, tile, index, chunks, opacity, &mut sink)
         });
+    }
+}
+
+/// Keeps the set-up triangles' vectors of `chunks` in `buffers`, for the next batch or draw.
+fn keep_chunks<S: Shader>(chunks: Vec<Chunk<S>>, buffers: &mut Buffers) {
+    for c in chunks {
+        buffers.keep(c.setups);
     }
 }
 

@@ -128,13 +128,8 @@ impl<R: ReflectionModel> Shader for Gouraud<'_, R> {
 
     #[inline(always)]
     fn fragment_lanes(&self, _face: &(), c: &[GouraudColor; 3], b: [F32x8; 3]) -> [F32x8; 3] {
-        // blend_rgb's operations in the same order, eight pixels at a time.
-        let channel = |f: fn(&Rgb) -> f32| {
-            F32x8::splat(f(&c[0].color)) * b[0]
-                + F32x8::splat(f(&c[1].color)) * b[1]
-                + F32x8::splat(f(&c[2].color)) * b[2]
-        };
-        [channel(|c| c.r), channel(|c| c.g), channel(|c| c.b)]
+        let c = blend_rgb(c.map(|v| Rgb::<F32x8>::uniform(v.color)), b);
+        [c.r, c.g, c.b]
     }
 
     #[inline(always)]

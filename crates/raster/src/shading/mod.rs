@@ -575,8 +575,8 @@ pub(crate) fn blend3(v: [Vec3; 3], w: [f32; 3]) -> Vec3 {
     v[0] * w[0] + v[1] * w[1] + v[2] * w[2]
 }
 
-/// `Σ w_i c_i` for three colours.
-#[inline]
-pub(crate) fn blend_rgb(c: [Rgb; 3], w: [f32; 3]) -> Rgb {
+/// `Σ w_i c_i` for three colours, per lane (one pixel, or eight with the same bits each).
+#[inline(always)]
+pub(crate) fn blend_rgb<L: Lane>(c: [Rgb<L>; 3], w: [L; 3]) -> Rgb<L> {
     c[0] * w[0] + c[1] * w[1] + c[2] * w[2]
 }
