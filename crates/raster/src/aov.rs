@@ -372,6 +372,20 @@ impl<R: ReflectionModel> ReflectionModel for NoEmission<R> {
     fn environment<L: Lane>(&self, material: &Material<L>, surface: &Surface<L>) -> Rgb<L> {
         self.0.environment(material, surface)
     }
+
+    /// The wrapped model's own light loop (a model that combines its lights otherwise,
+    /// Gooch, keeps doing so without its emission).
+    #[inline(always)]
+    fn shade_visible<L: Lane, V: illume_lighting::Visibility>(
+        &self,
+        material: &Material<L>,
+        surface: &Surface<L>,
+        lights: &[Light],
+        s_ambient: Rgb,
+        visibility: &V,
+    ) -> Rgb<L> {
+        self.0.shade_visible(material, surface, lights, s_ambient, visibility)
+    }
 }
 
 /// A model's environment term alone: no ambient, no direct light.
@@ -563,6 +577,36 @@ impl<P: ProbeKind> Shader for Probe<P> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn without_emission_a_model_keeps_its_own_light_loop() {
+        // Gooch takes its tone from the key light alone and overrides the light loop; the
+        // default loop would add a tone per light. Two lights tell them apart.
+        let gooch = illume_lighting::Gooch::default();
+        let lights = [
+            Light::Directional(illume_lighting::Directional::new(Vec3::new(0.0, -1.0, -1.0), Rgb::WHITE)),
+            Light::Directional(illume_lighting::Directional::new(
+                Vec3::new(1.0, 0.0, -0.5),
+                Rgb::new(0.5, 0.5, 0.5),
+            )),
+        ];
+        let material = Material::new(Rgb::new(0.8, 0.3, 0.2));
+        let surface =
+            Surface::new(Vec3::ZERO, Vec3::new(0.3, 0.4, 1.0).normalize(), Vec3::new(0.0, 0.0, 5.0));
+        let ambient = Rgb::new(0.1, 0.1, 0.1);
+        let own = gooch.shade(&material, &surface, &lights, ambient);
+        let wrapped = NoEmission(gooch).shade(&material, &surface, &lights, ambient);
+        assert_eq!(wrapped, own);
+        // The test tells the loops apart: Gooch's direct terms summed are not its shade.
+        let summed = lights.iter().fold(gooch.ambient(&material, ambient), |c, l| {
+            c + gooch.direct(
+                &material,
+                &surface,
+                &l.incident(surface.position).expect("a directional light reaches"),
+            )
+        });
+        assert_ne!(summed, own);
+    }
 
     #[test]
     fn every_aov_is_listed_once() {
