@@ -49,10 +49,18 @@ pub struct Edges {
     pub swapped: bool,
 }
 
-/// Snaps a screen coordinate (pixels) to fixed point.
+/// Snaps a screen coordinate (pixels) to fixed point: `(v·ONE).round() as i64`, rounding
+/// half away from zero, without the call to `roundf` that `f32::round` is on baseline
+/// x86-64 (SSE2 has no rounding instruction; two calls per vertex showed in profiles).
 #[inline]
 pub fn to_fixed(v: f32) -> i64 {
-    (v * ONE as f32).round() as i64
+    let s = v * ONE as f32;
+    // Truncated towards zero (NaN gives 0, ±∞ saturate, as `round() as i64` does). Below
+    // 2^23 in magnitude `s − t` is exact; above it `s` is a whole number and the difference
+    // is 0 (or, past i64's range, pushes a saturated value no further).
+    let t = s as i64;
+    let d = s - t as f32;
+    t.saturating_add((d >= 0.5) as i64 - (d <= -0.5) as i64)
 }
 
 impl Edges {
@@ -183,5 +191,34 @@ mod tests {
         assert!(Edges::new(fixed([[0.0, 0.0], [1.0, 1.0], [2.0, 2.0]]), 8, 8).is_none());
         // Between pixel centres: no pixel.
         assert!(Edges::new(fixed([[0.6, 0.6], [0.9, 0.6], [0.6, 0.9]]), 8, 8).is_none());
+    }
+
+    #[test]
+    fn snapping_rounds_as_f32_round_does() {
+        let check = |v: f32| {
+            let want = (v * ONE as f32).round() as i64;
+            assert_eq!(to_fixed(v), want, "{v:e} ({:#x})", v.to_bits());
+        };
+        // Halves (ties go away from zero), their neighbours, and where f32 stops having
+        // fractions (2^23 in fixed point), the end of i64, NaN and the infinities.
+        for base in [0.0f32, 1.0, 2.0, 3.0, 1000.0, 32767.0, 8_388_607.0, 8_388_608.0] {
+            for sign in [1.0f32, -1.0] {
+                for frac in [0.0f32, 0.25, 0.5, 0.75] {
+                    let s = sign * (base + frac);
+                    for bits in [s.to_bits().wrapping_sub(1), s.to_bits(), s.to_bits() + 1] {
+                        check(f32::from_bits(bits) / ONE as f32);
+                    }
+                }
+            }
+        }
+        for v in [f32::NAN, f32::INFINITY, f32::NEG_INFINITY, f32::MAX, f32::MIN, 3.6e16, -3.6e16, 1e-30] {
+            check(v);
+        }
+        // And an even sweep of bit patterns over the guard band and beyond.
+        let mut bits = 0u32;
+        while bits < u32::MAX - 40_009 {
+            check(f32::from_bits(bits));
+            bits += 40_009;
+        }
     }
 }
