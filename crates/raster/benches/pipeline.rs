@@ -143,7 +143,7 @@ fn per_shader<S: Shader>(
     g.finish();
 
     let stages = Stages::vertex(&fb, shader, &params);
-    let batches: Vec<_> = params.mesh.indices.chunks(illume_raster::pipeline::BATCH).collect();
+    let batches: Vec<_> = illume_raster::pipeline::batches(&params.mesh.indices).collect();
     let chunks: Vec<Vec<_>> = batches.iter().map(|t| stages.setup_batch(t)).collect();
     let mut g = c.benchmark_group("raster");
     g.throughput(Throughput::Elements(triangles));

@@ -2,7 +2,7 @@
 //!
 //! ```text
 //! vertices ──par──▶ clip position + Shader::Vertex (Gouraud lights here)
-//! triangles, in batches of BATCH, cut into chunks of CHUNK ──par──▶
+//! triangles, in batches of BATCH (the last up to BATCH + TAIL), cut into chunks of CHUNK ──par──▶
 //!     outcodes ─▶ cull (homogeneous orientation) ─▶ clip (rare) ─▶ Edges ─▶ Setup,
 //!     binned into the tiles its bounding box touches
 //! tiles ──par──▶ for each chunk in order, for each of its triangles in order:
@@ -47,8 +47,34 @@ use setup::{setup_triangles, SetupContext, Target};
 use tile::{raster_tile, Packed, PerPixel};
 use vertex::{batch_vertices, vertex_stage, Vert};
 
-/// Triangles per batch: setup, binning and raster run batch after batch.
+/// Triangles per batch: setup, binning and raster run batch after batch ([`batches`]).
 pub const BATCH: usize = 1 << 16;
+
+/// A remainder of at most this many triangles after the last full batch joins that batch
+/// rather than making one of its own (see [`batches`]).
+pub const TAIL: usize = BATCH / 4;
+
+/// The batches [`draw`] cuts `tris` into, in order: [`BATCH`] triangles each, except that a
+/// remainder of at most [`TAIL`] joins the last full batch (so a batch holds at most
+/// `BATCH + TAIL`). Each batch is a pass of two parallel phases, setup and raster, which
+/// costs about as much as a few thousand small triangles (docs/performance.md): the
+/// benchmark's 69,432-triangle teapot draws in one pass instead of 65,536 triangles and
+/// then 3,896.
+pub fn batches(tris: &[[u32; 3]]) -> impl Iterator<Item = &[[u32; 3]]> {
+    let n = tris.len();
+    let count = batch_count(n);
+    (0..count).map(move |i| &tris[i * BATCH..if i + 1 == count { n } else { (i + 1) * BATCH }])
+}
+
+/// How many [`batches`] `n` triangles make.
+fn batch_count(n: usize) -> usize {
+    let rest = n % BATCH;
+    if n > BATCH && rest != 0 && rest <= TAIL {
+        n / BATCH
+    } else {
+        n.div_ceil(BATCH)
+    }
+}
 
 /// Up to this size (16 MiB: 256k vertices with Phong shading) the vertex stage runs once for
 /// the whole mesh; a larger mesh of several batches gets it per batch, for the vertices each
@@ -101,7 +127,7 @@ impl<'a> Progress<'a> {
 
 /// Work units (tile passes) that drawing `mesh` into `fb` takes.
 pub fn work_units(mesh: &Mesh, fb: &Framebuffer) -> u64 {
-    (mesh.indices.len().div_ceil(BATCH).max(1) * fb.tiles.len()) as u64
+    (batch_count(mesh.indices.len()).max(1) * fb.tiles.len()) as u64
 }
 
 /// Draws one object with `shader` into `fb`.
@@ -143,7 +169,7 @@ fn draw_with<S: Shader>(
     if !Stages::<S>::per_batch(p.mesh) {
         // Every vertex, as numbered, once.
         let stages = Stages::of(fb, shader, p, None, &mut buffers);
-        for batch in p.mesh.indices.chunks(BATCH) {
+        for batch in batches(&p.mesh.indices) {
             let chunks = stages.setup_batch_in(batch, &mut buffers);
             raster(&stages, fb, &chunks);
             keep_chunks(chunks, &mut buffers);
@@ -154,7 +180,7 @@ fn draw_with<S: Shader>(
         // with its batch (its buffer emptied for the next; a 10M-triangle mesh would otherwise
         // hold 64 B per vertex for the whole draw). Vertices shared between batches are
         // shaded again, with the same bits, so the image is the same.
-        for batch in p.mesh.indices.chunks(BATCH) {
+        for batch in batches(&p.mesh.indices) {
             let (stages, tris) = Stages::batch_in(fb, shader, p, batch, &mut buffers);
             let chunks = stages.setup_batch_in(&tris, &mut buffers);
             raster(&stages, fb, &chunks);
@@ -174,7 +200,7 @@ fn draw_with<S: Shader>(
 /// (`crates/raster/benches/pipeline.rs`) and profiling.
 ///
 /// ```text
-/// Stages::vertex ─▶ for each batch of BATCH triangles:
+/// Stages::vertex ─▶ for each of the batches (pipeline::batches):
 ///     Stages::setup_batch (= per CHUNK: Stages::setup ─▶ Stages::bin) ─▶ Stages::raster
 /// ```
 pub struct Stages<'a, S: Shader> {
@@ -196,7 +222,7 @@ impl<'a, S: Shader> Stages<'a, S> {
     /// a small output costs nothing beside the framebuffer and saves renumbering per batch.
     pub fn per_batch(mesh: &Mesh) -> bool {
         let whole_bytes = mesh.positions.len() * std::mem::size_of::<Vert<S::Vertex>>();
-        mesh.indices.len() > BATCH && whole_bytes > WHOLE_MESH_VERTEX_BYTES
+        batch_count(mesh.indices.len()) > 1 && whole_bytes > WHOLE_MESH_VERTEX_BYTES
     }
 
     /// The vertex stage of the vertices `tris` (a batch of `p.mesh`'s triangles) uses, and
@@ -260,7 +286,7 @@ impl<'a, S: Shader> Stages<'a, S> {
         bin::bin(self.target.tile_count, u)
     }
 
-    /// Setup and binning of one batch (at most [`BATCH`] triangles), chunk by chunk in
+    /// Setup and binning of one batch (at most [`BATCH`] + [`TAIL`] triangles), chunk by chunk in
     /// parallel.
     pub fn setup_batch(&self, tris: &[[u32; 3]]) -> Vec<Chunk<S>> {
         self.setup_batch_in(tris, &mut Buffers::default())
@@ -383,4 +409,37 @@ pub fn coverage_counts(
         }
     }
     counts
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn batches_cover_every_triangle_in_order_and_a_short_tail_joins_the_last() {
+        for (n, count) in [
+            (0, 0),
+            (1, 1),
+            (BATCH, 1),
+            (BATCH + 1, 1),
+            (BATCH + TAIL, 1),
+            (BATCH + TAIL + 1, 2),
+            (2 * BATCH, 2),
+            (2 * BATCH + 5, 2),
+            (3 * BATCH - 1, 3),
+        ] {
+            let tris: Vec<[u32; 3]> = (0..n as u32).map(|i| [i, i, i]).collect();
+            let got: Vec<&[[u32; 3]]> = batches(&tris).collect();
+            assert_eq!((got.len(), batch_count(n)), (count, count), "{n} triangles");
+            assert_eq!(got.concat(), tris, "{n} triangles, in order");
+            for (i, b) in got.iter().enumerate() {
+                let last = i + 1 == got.len();
+                assert!(
+                    b.len() == BATCH || (last && b.len() <= BATCH + TAIL),
+                    "{n}: batch {i} of {}",
+                    b.len()
+                );
+            }
+        }
+    }
 }

@@ -91,7 +91,7 @@ fn the_vertex_stage_per_batch_gives_the_image_of_the_vertex_stage_of_the_whole_m
     // vertices each batch uses (so nothing per vertex outlives its batch). The reference here
     // runs it once for the whole mesh, then sets up and rasterizes the same batches.
     use illume_lighting::{Light, Material, PhongIllumination, Rgb};
-    use illume_raster::pipeline::{self, DrawParams, Progress, Stages, BATCH};
+    use illume_raster::pipeline::{self, DrawParams, Progress, Stages};
     use illume_raster::shading::{Gouraud, PhongShading, ShadeContext};
     use illume_raster::Framebuffer;
     use illume_scene::{builtin, Camera, Transform};
@@ -142,14 +142,14 @@ fn the_vertex_stage_per_batch_gives_the_image_of_the_vertex_stage_of_the_whole_m
     );
     let whole_gouraud = batched(&|fb| {
         let stages = Stages::vertex(fb, &gouraud, &params);
-        for batch in mesh.indices.chunks(BATCH) {
+        for batch in pipeline::batches(&mesh.indices) {
             let chunks = stages.setup_batch(batch);
             stages.raster(fb, &chunks, 1.0);
         }
     });
     let whole_phong = batched(&|fb| {
         let stages = Stages::vertex(fb, &phong, &params);
-        for batch in mesh.indices.chunks(BATCH) {
+        for batch in pipeline::batches(&mesh.indices) {
             let chunks = stages.setup_batch(batch);
             stages.raster_packed(fb, &chunks, 1.0);
         }
