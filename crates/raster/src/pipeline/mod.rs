@@ -68,8 +68,8 @@ pub fn batches(tris: &[[u32; 3]]) -> impl Iterator<Item = &[[u32; 3]]> {
 
 /// How many [`batches`] `n` triangles make.
 fn batch_count(n: usize) -> usize {
-    let rest = n % BATCH;
-    if n > BATCH && rest != 0 && rest <= TAIL {
+    // A whole number of batches (rest 0) gives n / BATCH either way.
+    if n > BATCH && n % BATCH <= TAIL {
         n / BATCH
     } else {
         n.div_ceil(BATCH)
