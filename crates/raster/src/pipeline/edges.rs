@@ -47,7 +47,16 @@ pub struct Edges {
     pub bbox: [i32; 4],
     /// Whether v1 and v2 were swapped to make the signed area positive.
     pub swapped: bool,
+    /// Whether the corners span at most [`SMALL_SPAN`] each way. Then every edge value over
+    /// the bounding box, widened by the seven pixels a row of lanes reaches past it, is
+    /// below 2^30 in magnitude (|E_i| ≤ 2·w·h + 7·ONE·h for spans w, h in fixed point), so
+    /// the pixel loop's 32-bit lanes need no range check for the triangle
+    /// ([`fits_i32`](super::tile::fits_i32)).
+    pub small: bool,
 }
+
+/// The span, in fixed point, up to which a triangle is [`Edges::small`]: 64 pixels.
+pub const SMALL_SPAN: i64 = 64 * ONE;
 
 /// Snaps a screen coordinate (pixels) to fixed point: `(v·ONE).round() as i64`, rounding
 /// half away from zero, without the call to `roundf` that `f32::round` is on baseline
@@ -117,6 +126,7 @@ impl Edges {
             inv_area2: 1.0 / area2 as f32,
             bbox: [x0 as i32, y0 as i32, x1 as i32, y1 as i32],
             swapped,
+            small: max_x - min_x <= SMALL_SPAN && max_y - min_y <= SMALL_SPAN,
         })
     }
 

@@ -192,7 +192,7 @@ pub(super) fn raster_tile<S: Shader, K: Sink<S>>(
             }
             // The last lane the rows reach: x0 + 8k − 1 ≥ x1.
             let x_end = x0 + ((x1 - x0) / LANES as i32 + 1) * LANES as i32 - 1;
-            if !fits_i32(e, [x0, y0, x_end, y1]) {
+            if !e.small && !fits_i32(e, [x0, y0, x_end, y1]) {
                 for_each_covered(e, [x0, y0, x1, y1], |x, y, l| {
                     let idx = ((y - ty0) * tw + (x - tx0)) as usize;
                     let (z, b) = depth_and_weights(s, l);
@@ -343,11 +343,14 @@ fn lane_at(at: usize, at_hi: usize, k: usize) -> usize {
 }
 
 /// The edge-value offsets of two rows of four: lane k at column `k mod 4`, row `k / 4`,
-/// `(k mod 4)·sx + (k / 4)·sy`, wrapping as i32 arithmetic does.
+/// `(k mod 4)·sx + (k / 4)·sy`, wrapping as i32 arithmetic does; from three masked splats,
+/// as [`lane_multiples`].
 #[inline(always)]
 fn quad_offsets(sx: i32, sy: i32) -> I32x8 {
-    let (s2, s3) = (sx.wrapping_mul(2), sx.wrapping_mul(3));
-    I32x8::new([0, sx, s2, s3, sy, sx.wrapping_add(sy), s2.wrapping_add(sy), s3.wrapping_add(sy)])
+    let col_bit0 = I32x8::new([0, -1, 0, -1, 0, -1, 0, -1]);
+    let col_bit1 = I32x8::new([0, 0, -1, -1, 0, 0, -1, -1]);
+    let row = I32x8::new([0, 0, 0, 0, -1, -1, -1, -1]);
+    (I32x8::splat(sx) & col_bit0) + (I32x8::splat(sx.wrapping_mul(2)) & col_bit1) + (I32x8::splat(sy) & row)
 }
 
 /// `[0, s, 2s, …, 7s]`, wrapping as a 32-bit multiply would, from three masked splats
@@ -394,6 +397,57 @@ mod tests {
             let want: [i32; 8] = std::array::from_fn(|k| (k as i32).wrapping_mul(s));
             assert_eq!(lane_multiples(s).to_array(), want, "step {s}");
         }
+    }
+
+    #[test]
+    fn quad_offsets_are_column_times_step_x_plus_row_times_step_y() {
+        for (sx, sy) in
+            [(0, 0), (1, 256), (-7, 3), (123_456, -98_765), (i32::MAX, i32::MIN), (1 << 29, -(1 << 30))]
+        {
+            let want: [i32; 8] = std::array::from_fn(|k| {
+                ((k % 4) as i32).wrapping_mul(sx).wrapping_add(((k / 4) as i32).wrapping_mul(sy))
+            });
+            assert_eq!(quad_offsets(sx, sy).to_array(), want, "steps {sx}, {sy}");
+        }
+    }
+
+    /// A small triangle's edge values fit the lanes over its bounding box widened by a row
+    /// of lanes, wherever it is (up to the guard band) and however it is oriented, up to the
+    /// span bound: so the pixel loop may skip the check for it.
+    #[test]
+    fn small_triangles_fit_the_lanes_without_a_check() {
+        use super::super::edges::{ONE, SMALL_SPAN};
+        let mut seed = 0x2545_f491_4f6c_dd1du64;
+        let mut next = |n: i64| {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            (seed % n as u64) as i64
+        };
+        let size = 1 << 16;
+        let mut small = 0;
+        for i in 0..200_000 {
+            // Corners in a box of span up to SMALL_SPAN (the extremes every eighth time).
+            let span = if i % 8 == 0 { SMALL_SPAN } else { 1 + next(SMALL_SPAN) };
+            let (ox, oy) = (next((size as i64 - 65) * ONE), next((size as i64 - 65) * ONE));
+            let corner = |next: &mut dyn FnMut(i64) -> i64| {
+                if i % 8 == 0 {
+                    [ox + [0, span][next(2) as usize], oy + [0, span][next(2) as usize]]
+                } else {
+                    [ox + next(span + 1), oy + next(span + 1)]
+                }
+            };
+            let p = [corner(&mut next), corner(&mut next), corner(&mut next)];
+            let Some(e) = Edges::new(p, size, size) else { continue };
+            assert!(e.small, "{p:?}");
+            small += 1;
+            let [x0, y0, x1, y1] = e.bbox;
+            assert!(fits_i32(&e, [x0, y0, x1 + LANES as i32 - 1, y1]), "{p:?}");
+        }
+        assert!(small > 100_000, "{small} triangles tested");
+        // Past the span, not small.
+        let wide = Edges::new([[0, 0], [SMALL_SPAN + 1, 0], [0, ONE * 4]], size, size).unwrap();
+        assert!(!wide.small);
     }
 
     #[test]

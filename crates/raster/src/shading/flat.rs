@@ -43,11 +43,17 @@ struct Centroid {
 }
 
 impl<R> Flat<'_, R> {
+    /// The centroid and the (unnormalized) normal of the side the camera sees.
+    #[inline(always)]
+    fn position_and_normal(&self, c: [&(Vec3, VertexInput); 3], front: bool) -> (Vec3, Vec3) {
+        let p = c.map(|c| c.0);
+        let out_of_front = face_normal(p, self.ctx.mirroring);
+        ((p[0] + p[1] + p[2]) / 3.0, if front { out_of_front } else { -out_of_front })
+    }
+
     #[inline(always)]
     fn centroid(&self, c: [&(Vec3, VertexInput); 3], front: bool) -> Centroid {
-        let p = c.map(|c| c.0);
-        let position = (p[0] + p[1] + p[2]) / 3.0;
-        let out_of_front = face_normal(p, self.ctx.mirroring);
+        let (position, normal) = self.position_and_normal(c, front);
         let mean4 = |f: fn(&VertexInput) -> Vec4| (f(&c[0].1) + f(&c[1].1) + f(&c[2].1)) / 3.0;
         let uv = (c[0].1.uv + c[1].1.uv + c[2].1.uv) / 3.0;
         let uv1 = (c[0].1.uv1 + c[1].1.uv1 + c[2].1.uv1) / 3.0;
@@ -56,7 +62,7 @@ impl<R> Flat<'_, R> {
             tangent = -tangent;
         }
         let input = VertexInput { uv, uv1, color: mean4(|v| v.color), tangent };
-        Centroid { position, normal: if front { out_of_front } else { -out_of_front }, input }
+        Centroid { position, normal, input }
     }
 
     /// The sampling point of `L::N` centroids ([`At::of_inputs`]).
@@ -99,6 +105,14 @@ impl<R: ReflectionModel> Shader for Flat<'_, R> {
 
     #[inline]
     fn faces(&self, corners: [[&(Vec3, VertexInput); 3]; LANES], front: [bool; LANES]) -> [FlatFace; LANES] {
+        if self.ctx.maps.is_none() {
+            // Without maps nothing reads the corners' inputs (ShadeContext::shade_at shades
+            // position and normal alone, nothing masks, the alpha is 1): no means to take.
+            let pn: [(Vec3, Vec3); LANES] =
+                std::array::from_fn(|k| self.position_and_normal(corners[k], front[k]));
+            let colors = self.ctx.shade::<F32x8>(Vec3x8::from_fn(|k| pn[k].0), Vec3x8::from_fn(|k| pn[k].1));
+            return std::array::from_fn(|k| FlatFace { color: colors.lane(k), kept: true, alpha: 1.0 });
+        }
         let cn: [Centroid; LANES] = std::array::from_fn(|k| self.centroid(corners[k], front[k]));
         let (at, alpha) = self.at::<F32x8>(|k| cn[k].input);
         let colors = self.ctx.shade_at::<F32x8>(
