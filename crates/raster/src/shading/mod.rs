@@ -503,13 +503,13 @@ pub const TWO_SET_ATTRIBUTES: usize = 20;
 /// A [`LaneShader`]'s attributes for eight pixels, `[F32x8; N]` for N floats per pixel: how
 /// the rasterizer stores them per lane while it packs pixels into full lanes.
 pub trait Attributes: Copy + Send + Sync {
-    /// The attributes as plain arrays, one of [`LANES`](crate::simd::LANES) per float.
+    /// The attributes as the rasterizer keeps them while it packs pixels.
     type Packed: Copy;
     /// All zero.
     fn empty() -> Self::Packed;
-    /// The lanes as arrays.
+    /// The lanes as kept.
     fn store(self) -> Self::Packed;
-    /// The arrays as lanes.
+    /// The kept lanes.
     fn load(p: &Self::Packed) -> Self;
     /// Lane `k` of `src` into lane `slot` of `dst`.
     fn copy_lane(dst: &mut Self::Packed, slot: usize, src: &Self::Packed, k: usize);
@@ -517,38 +517,54 @@ pub trait Attributes: Copy + Send + Sync {
     fn repeat_last(p: &mut Self::Packed, n: usize);
 }
 
+/// Kept as the lanes themselves, each read and written lane by lane through its view as
+/// eight floats: storing them as arrays of floats instead made copies of the whole set (up
+/// to 640 bytes) per group of pixels, calls to `memmove` in a profile.
 impl<const N: usize> Attributes for [F32x8; N] {
-    type Packed = [[f32; LANES]; N];
+    type Packed = [F32x8; N];
 
     #[inline(always)]
     fn empty() -> Self::Packed {
-        [[0.0; LANES]; N]
+        [F32x8::splat(0.0); N]
     }
 
     #[inline(always)]
     fn store(self) -> Self::Packed {
-        self.map(|v| v.to_array())
+        self
     }
 
     #[inline(always)]
     fn load(p: &Self::Packed) -> Self {
-        p.map(F32x8::new)
+        *p
     }
 
     #[inline(always)]
     fn copy_lane(dst: &mut Self::Packed, slot: usize, src: &Self::Packed, k: usize) {
         for (d, s) in dst.iter_mut().zip(src) {
-            d[slot] = s[k];
+            lanes_mut(d)[slot] = lanes(s)[k];
         }
     }
 
     #[inline(always)]
     fn repeat_last(p: &mut Self::Packed, n: usize) {
         for a in p {
+            let a = lanes_mut(a);
             let last = a[n - 1];
             a[n..].fill(last);
         }
     }
+}
+
+/// The eight floats of `v`.
+#[inline(always)]
+fn lanes(v: &F32x8) -> &[f32; LANES] {
+    wide::bytemuck::cast_ref(v)
+}
+
+/// The eight floats of `v`, for writing.
+#[inline(always)]
+fn lanes_mut(v: &mut F32x8) -> &mut [f32; LANES] {
+    wide::bytemuck::cast_mut(v)
 }
 
 /// A shader whose fragment stage works on lanes of interpolated attributes, for
