@@ -150,9 +150,17 @@ impl<'a> Frame<'a> {
     /// `fb` made this frame's size and cleared to its background, keeping the allocation
     /// when the size is the same; the environment drawn behind when it is the background.
     pub fn clear(&self, fb: &mut Framebuffer) {
+        self.clear_lazily(fb);
+        fb.settle();
+    }
+
+    /// [`Frame::clear`] with the tiles' samples left to the draws that write them
+    /// ([`Framebuffer::clear_lazily`]): nothing may read `fb` before
+    /// [`Framebuffer::settle`].
+    pub(crate) fn clear_lazily(&self, fb: &mut Framebuffer) {
         let (w, h) = self.size();
         if fb.width == w && fb.height == h {
-            fb.clear(self.background);
+            fb.clear_lazily(self.background);
         } else {
             *fb = Framebuffer::new(w, h, self.background);
         }

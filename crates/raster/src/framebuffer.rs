@@ -32,6 +32,12 @@ pub struct Tile {
     /// are cleared again. Kept by the type: the samples are written only through
     /// [`Tile::samples_mut`], which clears it.
     blank: Option<Rgb>,
+    /// Whether the samples are still to be written with `blank`'s colour and infinite
+    /// depth: a tile cleared by [`Framebuffer::clear_lazily`] and not written since. The
+    /// thread that first writes the tile fills it ([`Tile::samples_mut`]), right before it
+    /// draws, so the samples are in that core's cache when the pixel loop reads them;
+    /// [`Framebuffer::settle`] fills the tiles that nothing wrote.
+    unfilled: bool,
 }
 
 /// A tile's samples, open for writing (see [`Tile::samples_mut`]).
@@ -46,12 +52,14 @@ impl Tile {
     /// Linear colour, row-major.
     #[inline]
     pub fn color(&self) -> &[Rgb] {
+        debug_assert!(!self.unfilled, "a lazily cleared tile read before Framebuffer::settle");
         &self.color
     }
 
     /// Depth, row-major: in [0, 1] (0 at the near plane), `+inf` where nothing was drawn.
     #[inline]
     pub fn depth(&self) -> &[f32] {
+        debug_assert!(!self.unfilled, "a lazily cleared tile read before Framebuffer::settle");
         &self.depth
     }
 
@@ -62,11 +70,24 @@ impl Tile {
         self.blank.is_some()
     }
 
-    /// The samples, for writing: the tile is no longer known to be blank.
+    /// The samples, for writing (filled first where they are still to be, see
+    /// [`Framebuffer::clear_lazily`]): the tile is no longer known to be blank.
     #[inline]
     pub(crate) fn samples_mut(&mut self) -> Samples<'_> {
+        self.fill();
         self.blank = None;
         Samples { depth: &mut self.depth, color: &mut self.color }
+    }
+
+    /// Writes the background and infinite depth where a lazy clear left that to do.
+    #[inline]
+    fn fill(&mut self) {
+        if self.unfilled {
+            let background = self.blank.expect("an unfilled tile is blank");
+            self.color.fill(background);
+            self.depth.fill(f32::INFINITY);
+            self.unfilled = false;
+        }
     }
 }
 
@@ -133,6 +154,7 @@ impl Framebuffer {
                     color: vec![background; n],
                     depth: vec![f32::INFINITY; n],
                     blank: Some(background),
+                    unfilled: false,
                 });
             }
         }
@@ -154,14 +176,14 @@ impl Framebuffer {
     #[inline]
     pub fn sample(&self, x: i32, y: i32) -> Rgb {
         let t = self.tile_at(x, y);
-        t.color[((y - t.y0) * t.width + (x - t.x0)) as usize]
+        t.color()[((y - t.y0) * t.width + (x - t.x0)) as usize]
     }
 
     /// One sample's depth.
     #[inline]
     pub fn depth(&self, x: i32, y: i32) -> f32 {
         let t = self.tile_at(x, y);
-        t.depth[((y - t.y0) * t.width + (x - t.x0)) as usize]
+        t.depth()[((y - t.y0) * t.width + (x - t.x0)) as usize]
     }
 
     /// Every sample's colour, row-major (`y · width + x`).
@@ -178,14 +200,29 @@ impl Framebuffer {
     /// Clears every sample to `background` and infinite depth, keeping the allocation (for
     /// rendering frame after frame). Tiles still blank in that colour are left as they are.
     pub fn clear(&mut self, background: Rgb) {
-        self.tiles.par_iter_mut().for_each(|t| {
-            if t.blank.is_some_and(|c| same_bits(c, background)) {
-                return;
+        self.clear_lazily(background);
+        self.settle();
+    }
+
+    /// [`Framebuffer::clear`], leaving the samples of each tile to be written by the thread
+    /// that next draws into it, right before it does (or by [`Framebuffer::settle`]): the
+    /// drawing thread then finds them in its cache, where a clear ahead of the draw had
+    /// them written back to memory and read again. Nothing may read the samples before
+    /// [`Framebuffer::settle`].
+    pub(crate) fn clear_lazily(&mut self, background: Rgb) {
+        for t in &mut self.tiles {
+            if !t.blank.is_some_and(|c| same_bits(c, background)) {
+                t.blank = Some(background);
+                t.unfilled = true;
             }
-            t.color.fill(background);
-            t.depth.fill(f32::INFINITY);
-            t.blank = Some(background);
-        });
+        }
+    }
+
+    /// Fills the tiles that a lazy clear left and nothing has written since.
+    pub(crate) fn settle(&mut self) {
+        if self.tiles.iter().any(|t| t.unfilled) {
+            self.tiles.par_iter_mut().for_each(Tile::fill);
+        }
     }
 
     /// Sets each sample's depth to the next f32 above `other`'s (same size): redrawing the
@@ -196,10 +233,10 @@ impl Framebuffer {
         assert!(self.width == other.width && self.height == other.height);
         self.tiles.par_iter_mut().zip(&other.tiles).for_each(|(t, o)| {
             // Nothing drawn into `o`'s tile: `t`'s depth is +∞ already where it is blank.
-            if o.depth.iter().all(|&z| z == f32::INFINITY) && t.is_blank() {
+            if o.depth().iter().all(|&z| z == f32::INFINITY) && t.is_blank() {
                 return;
             }
-            for (d, &z) in t.samples_mut().depth.iter_mut().zip(&o.depth) {
+            for (d, &z) in t.samples_mut().depth.iter_mut().zip(o.depth()) {
                 *d = z.next_up();
             }
         });
@@ -224,10 +261,11 @@ impl Framebuffer {
             image.pixels.par_chunks_mut((w * TILE) as usize).enumerate().for_each(|(ty, band)| {
                 for tile in &self.tiles[ty * self.tiles_x as usize..(ty + 1) * self.tiles_x as usize] {
                     let tw = tile.width as usize;
-                    for (row, src) in tile.color.chunks_exact(tw).enumerate() {
+                    let color = tile.color();
+                    for (row, src) in color.chunks_exact(tw).enumerate() {
                         let at = row * w as usize + tile.x0 as usize;
                         // A blank tile's rows are all its first row, which stays in cache.
-                        let src = if tile.is_blank() { &tile.color[..tw] } else { src };
+                        let src = if tile.is_blank() { &color[..tw] } else { src };
                         band[at..at + tw].copy_from_slice(src);
                     }
                 }
@@ -248,5 +286,46 @@ impl Framebuffer {
                 *out = sum * inv;
             }
         });
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Writes `c` at depth 0.5 into sample (x, y).
+    fn write(fb: &mut Framebuffer, x: i32, y: i32, c: Rgb) {
+        let t = &mut fb.tiles[((y / TILE) * fb.tiles_x + x / TILE) as usize];
+        let i = ((y - t.y0) * t.width + (x - t.x0)) as usize;
+        let s = t.samples_mut();
+        s.color[i] = c;
+        s.depth[i] = 0.5;
+    }
+
+    #[test]
+    fn a_lazy_clear_reads_as_a_clear_once_written_or_settled() {
+        let (red, blue, grey) = (Rgb::new(1.0, 0.0, 0.0), Rgb::new(0.0, 0.0, 1.0), Rgb::new(0.5, 0.5, 0.5));
+        let mut fb = Framebuffer::new(150, 70, grey);
+        // Something in three tiles.
+        for (x, y) in [(3, 4), (70, 10), (149, 69)] {
+            write(&mut fb, x, y, red);
+        }
+        fb.clear_lazily(blue);
+        // The tile drawn into after the lazy clear holds the new background around what
+        // was drawn; the others are filled by settle.
+        write(&mut fb, 71, 11, red);
+        fb.settle();
+        for y in 0..70 {
+            for x in 0..150 {
+                let (c, z) = if (x, y) == (71, 11) { (red, 0.5) } else { (blue, f32::INFINITY) };
+                assert_eq!((fb.sample(x, y), fb.depth(x, y)), (c, z), "sample ({x}, {y})");
+            }
+        }
+        let blank: Vec<bool> = fb.tiles().iter().map(Tile::is_blank).collect();
+        assert_eq!(blank.iter().filter(|b| !**b).count(), 1, "{blank:?}");
+        // A clear to the same colour leaves blank tiles be, and clears the written one.
+        fb.clear(blue);
+        assert!(fb.colors().iter().all(|&c| c == blue));
+        assert!(fb.tiles().iter().all(|t| t.is_blank() && t.depth().iter().all(|&z| z == f32::INFINITY)));
     }
 }

@@ -123,7 +123,9 @@ pub fn render_samples_into(
         validate_outlines(&frame)?;
     }
     let fb = &mut canvas.fb;
-    frame.clear(fb);
+    // Each tile's samples are cleared by the first draw into it, right before it draws
+    // (Framebuffer::clear_lazily); those nothing drew into, by the settle below.
+    frame.clear_lazily(fb);
     // The G-buffer pass draws the opaque objects once more.
     let passes = |o: &Object| if outlines && !o.is_transparent() { 2 } else { 1 };
     let progress = Progress::new(frame.work_units(fb, passes), progress);
@@ -155,6 +157,7 @@ pub fn render_samples_into(
         let draw = DrawWith { frame: &frame, fb: &mut *fb, object, params: &params, progress: &progress };
         frame.with_model(&object.reflection, draw);
     }
+    fb.settle();
     if let Some(s) = scratch {
         post::outline::draw_outlines(
             fb,
