@@ -36,7 +36,9 @@ pub struct Tile {
     /// depth: a tile cleared by [`Framebuffer::clear_lazily`] and not written since. The
     /// thread that first writes the tile fills it ([`Tile::samples_mut`]), right before it
     /// draws, so the samples are in that core's cache when the pixel loop reads them;
-    /// [`Framebuffer::settle`] fills the tiles that nothing wrote.
+    /// [`Framebuffer::settle`] fills the tiles that nothing wrote. Only a frame in progress
+    /// has such tiles ([`render_samples_into`](crate::render_samples_into) settles before it
+    /// returns), so no caller of this crate sees one.
     unfilled: bool,
 }
 
