@@ -51,7 +51,7 @@ pub struct Edges {
     /// the bounding box, widened by the seven pixels a row of lanes reaches past it, is
     /// below 2^30 in magnitude (|E_i| ≤ 2·w·h + 7·ONE·h for spans w, h in fixed point), so
     /// the pixel loop's 32-bit lanes need no range check for the triangle
-    /// ([`fits_i32`](super::tile::fits_i32)).
+    /// (`fits_i32` in the tile loop).
     pub small: bool,
 }
 
