@@ -343,8 +343,8 @@ fn lane_at(at: usize, at_hi: usize, k: usize) -> usize {
 }
 
 /// The edge-value offsets of two rows of four: lane k at column `k mod 4`, row `k / 4`,
-/// `(k mod 4)·sx + (k / 4)·sy`, wrapping as i32 arithmetic does; from three masked splats,
-/// as [`lane_multiples`].
+/// `(k mod 4)·sx + (k / 4)·sy`, wrapping as i32 arithmetic does; from three masked splats
+/// (SSE2 has no 32-bit lane multiply; the emulated one costs several shuffles).
 #[inline(always)]
 fn quad_offsets(sx: i32, sy: i32) -> I32x8 {
     let col_bit0 = I32x8::new([0, -1, 0, -1, 0, -1, 0, -1]);
@@ -353,16 +353,11 @@ fn quad_offsets(sx: i32, sy: i32) -> I32x8 {
     (I32x8::splat(sx) & col_bit0) + (I32x8::splat(sx.wrapping_mul(2)) & col_bit1) + (I32x8::splat(sy) & row)
 }
 
-/// `[0, s, 2s, …, 7s]`, wrapping as a 32-bit multiply would, from three masked splats
-/// (SSE2 has no 32-bit lane multiply; the emulated one costs several shuffles).
+/// `[0, s, 2s, …, 7s]`, wrapping as a 32-bit multiply would: a row of eight is two rows of
+/// four whose second starts 4s further.
 #[inline(always)]
 fn lane_multiples(s: i32) -> I32x8 {
-    let bit0 = I32x8::new([0, -1, 0, -1, 0, -1, 0, -1]);
-    let bit1 = I32x8::new([0, 0, -1, -1, 0, 0, -1, -1]);
-    let bit2 = I32x8::new([0, 0, 0, 0, -1, -1, -1, -1]);
-    (I32x8::splat(s) & bit0)
-        + (I32x8::splat(s.wrapping_mul(2)) & bit1)
-        + (I32x8::splat(s.wrapping_mul(4)) & bit2)
+    quad_offsets(s, s.wrapping_mul(4))
 }
 
 /// The lanes whose bit is set in `bits` (bit k: lane k), as a float mask.
