@@ -81,6 +81,21 @@ Examples:
 pub struct Cli {
     #[command(subcommand)]
     pub command: Command,
+    /// Instruction set of the pixel loops: auto (the fastest this CPU has), portable (SSE2
+    /// on x86-64, any CPU) or avx2. The image is the same on each, bit for bit.
+    #[arg(long, global = true, value_enum, default_value_t = SimdArg::Auto)]
+    pub simd: SimdArg,
+}
+
+/// `--simd`: which instruction set the pixel loops run on.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum SimdArg {
+    /// The fastest this CPU has.
+    Auto,
+    /// The portable lanes of the default build (SSE2 on x86-64).
+    Portable,
+    /// AVX2's 256-bit registers (an error where the CPU lacks AVX2).
+    Avx2,
 }
 
 /// The subcommands.

@@ -127,6 +127,7 @@ pub fn run(a: &BenchArgs) -> Result<(), Failure> {
             let t = time_case(&case, a.warmup, a.frames)?;
             if !a.json {
                 if results.is_empty() {
+                    say!("pixel loops: {} (--simd)", illume_raster::simd::Simd::current().name());
                     outln!("{}", header())?;
                 }
                 outln!("{}", row(&t))?;
@@ -541,7 +542,8 @@ fn row(t: &Timing) -> String {
 
 fn json(results: &[Timing], frames: u32) -> String {
     let mut s = String::from("{\"frames\": ");
-    let _ = write!(s, "{frames}, \"cases\": [");
+    let simd = illume_raster::simd::Simd::current().name();
+    let _ = write!(s, "{frames}, \"simd\": {simd:?}, \"cases\": [");
     for (i, t) in results.iter().enumerate() {
         let secs = t.median_ms / 1e3;
         if i > 0 {

@@ -106,7 +106,12 @@ fn compare_and_time(
         }
     }
 
-    outln!("illume vs llvmpipe (glref), {}×{}, {threads} threads each", settings.width, settings.height)?;
+    outln!(
+        "illume vs llvmpipe (glref), {}×{}, {threads} threads each, illume's pixel loops on {}",
+        settings.width,
+        settings.height,
+        illume_raster::simd::Simd::current().name()
+    )?;
     outln!()?;
     outln!("| mesh | triangles | shading | PSNR (dB) | differing pixels |")?;
     outln!("|---|---:|---|---:|---:|")?;

@@ -74,6 +74,23 @@ pub fn print_stdout(text: &str) -> Result<(), Failure> {
     }
 }
 
+/// Sets the pixel loops' instruction set for the run (`--simd`).
+fn choose_simd(arg: args::SimdArg) -> Result<(), Failure> {
+    use illume_raster::simd::Simd;
+    let simd = match arg {
+        args::SimdArg::Auto => return Ok(()),
+        args::SimdArg::Portable => Simd::Portable,
+        args::SimdArg::Avx2 => Simd::Avx2,
+    };
+    simd.set().map_err(|s| {
+        illume_scene::InputError::at_key(
+            "--simd",
+            format!("this CPU has no {}; use auto or portable", s.name()),
+        )
+        .into()
+    })
+}
+
 fn main() -> ExitCode {
     // Ctrl-C, SIGTERM or SIGHUP: remove the outputs' temporary files, then end as an
     // interrupted program does (exit code 130).
@@ -94,12 +111,15 @@ fn main() -> ExitCode {
     illume_scene::obj::set_average_missing_normals(
         scene.is_some_and(|s| s.normals == args::NormalsArg::Average),
     );
-    let result = match cli.command {
-        args::Command::Render(a) => render::run(&a),
-        args::Command::Diff(a) => diff::run(&a),
-        args::Command::Gallery(a) => gallery::run(&a),
-        args::Command::Bench(a) => bench::run(&a),
-        args::Command::View(a) => view::run(&a),
+    let result = match choose_simd(cli.simd) {
+        Err(e) => Err(e),
+        Ok(()) => match cli.command {
+            args::Command::Render(a) => render::run(&a),
+            args::Command::Diff(a) => diff::run(&a),
+            args::Command::Gallery(a) => gallery::run(&a),
+            args::Command::Bench(a) => bench::run(&a),
+            args::Command::View(a) => view::run(&a),
+        },
     };
     // The message goes to stderr if it can (a closed stderr must not turn the exit code
     // into a panic's 101).

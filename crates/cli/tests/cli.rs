@@ -243,3 +243,46 @@ fn help_documents_flags_and_exit_codes() {
     assert!(o.status.success());
     fs::remove_dir_all(&d).unwrap();
 }
+
+#[test]
+fn simd_picks_the_pixel_loops_and_not_the_image() {
+    let d = tempdir("simd");
+    let run = |simd: &str, out: &str| {
+        illume(
+            &[
+                "render",
+                "--quiet",
+                "--width",
+                "120",
+                "--height",
+                "90",
+                "--shading",
+                "phong",
+                "--simd",
+                simd,
+                "--out",
+                out,
+            ],
+            &d,
+        )
+    };
+    let o = run("portable", "portable.png");
+    assert!(o.status.success(), "{}", stderr(&o));
+    let o = run("auto", "auto.png");
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(fs::read(d.join("portable.png")).unwrap() == fs::read(d.join("auto.png")).unwrap());
+    let o = run("avx2", "avx2.png");
+    if o.status.success() {
+        assert!(fs::read(d.join("portable.png")).unwrap() == fs::read(d.join("avx2.png")).unwrap());
+    } else {
+        // A CPU without AVX2: a usage error that names the flag, and no image.
+        assert_eq!(o.status.code(), Some(2));
+        assert!(stderr(&o).contains("--simd"), "{}", stderr(&o));
+        assert!(!d.join("avx2.png").exists());
+    }
+    // A name that is no instruction set is refused by the parser (exit code 2).
+    let o = run("sse9", "bad.png");
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("--simd"), "{}", stderr(&o));
+    fs::remove_dir_all(&d).unwrap();
+}

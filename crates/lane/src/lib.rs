@@ -17,7 +17,7 @@
 #![forbid(unsafe_code)]
 
 use glam::Vec3;
-use std::ops::{Add, Div, Mul, Neg, Sub};
+use std::ops::{Add, BitAnd, BitOr, Div, Mul, Neg, Sub};
 pub use wide::{f32x8 as F32x8, i32x8 as I32x8};
 
 /// Pixels per SIMD batch.
@@ -374,77 +374,199 @@ impl Lane for F32x8 {
     }
 }
 
-/// Eight 3-vectors, one per lane of [`F32x8`].
+/// A 3-vector per lane of an eight-lane type `F` ([`Vec3x8`] for [`F32x8`]).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
-pub struct Vec3x8 {
+pub struct Vec3s<F> {
     /// The x components.
-    pub x: F32x8,
+    pub x: F,
     /// The y components.
-    pub y: F32x8,
+    pub y: F,
     /// The z components.
-    pub z: F32x8,
+    pub z: F,
 }
 
-impl Vector<F32x8> for Vec3x8 {
+/// Eight 3-vectors, one per lane of [`F32x8`].
+pub type Vec3x8 = Vec3s<F32x8>;
+
+impl<F: Simd8> Vector<F> for Vec3s<F> {
     #[inline(always)]
-    fn new(x: F32x8, y: F32x8, z: F32x8) -> Vec3x8 {
-        Vec3x8 { x, y, z }
+    fn new(x: F, y: F, z: F) -> Vec3s<F> {
+        Vec3s { x, y, z }
     }
     #[inline(always)]
-    fn uniform(v: Vec3) -> Vec3x8 {
-        Vec3x8 { x: F32x8::splat(v.x), y: F32x8::splat(v.y), z: F32x8::splat(v.z) }
+    fn uniform(v: Vec3) -> Vec3s<F> {
+        Vec3s { x: F::splat(v.x), y: F::splat(v.y), z: F::splat(v.z) }
     }
     #[inline(always)]
-    fn x(self) -> F32x8 {
+    fn x(self) -> F {
         self.x
     }
     #[inline(always)]
-    fn y(self) -> F32x8 {
+    fn y(self) -> F {
         self.y
     }
     #[inline(always)]
-    fn z(self) -> F32x8 {
+    fn z(self) -> F {
         self.z
     }
 }
 
-impl Add for Vec3x8 {
-    type Output = Vec3x8;
+impl<F: Add<Output = F>> Add for Vec3s<F> {
+    type Output = Vec3s<F>;
     #[inline(always)]
-    fn add(self, o: Vec3x8) -> Vec3x8 {
-        Vec3x8 { x: self.x + o.x, y: self.y + o.y, z: self.z + o.z }
+    fn add(self, o: Vec3s<F>) -> Vec3s<F> {
+        Vec3s { x: self.x + o.x, y: self.y + o.y, z: self.z + o.z }
     }
 }
 
-impl Sub for Vec3x8 {
-    type Output = Vec3x8;
+impl<F: Sub<Output = F>> Sub for Vec3s<F> {
+    type Output = Vec3s<F>;
     #[inline(always)]
-    fn sub(self, o: Vec3x8) -> Vec3x8 {
-        Vec3x8 { x: self.x - o.x, y: self.y - o.y, z: self.z - o.z }
+    fn sub(self, o: Vec3s<F>) -> Vec3s<F> {
+        Vec3s { x: self.x - o.x, y: self.y - o.y, z: self.z - o.z }
     }
 }
 
-impl Neg for Vec3x8 {
-    type Output = Vec3x8;
+impl<F: Neg<Output = F>> Neg for Vec3s<F> {
+    type Output = Vec3s<F>;
     #[inline(always)]
-    fn neg(self) -> Vec3x8 {
-        Vec3x8 { x: -self.x, y: -self.y, z: -self.z }
+    fn neg(self) -> Vec3s<F> {
+        Vec3s { x: -self.x, y: -self.y, z: -self.z }
     }
 }
 
-impl Mul<F32x8> for Vec3x8 {
-    type Output = Vec3x8;
+impl<F: Copy + Mul<Output = F>> Mul<F> for Vec3s<F> {
+    type Output = Vec3s<F>;
     #[inline(always)]
-    fn mul(self, s: F32x8) -> Vec3x8 {
-        Vec3x8 { x: self.x * s, y: self.y * s, z: self.z * s }
+    fn mul(self, s: F) -> Vec3s<F> {
+        Vec3s { x: self.x * s, y: self.y * s, z: self.z * s }
     }
 }
 
-impl Div<F32x8> for Vec3x8 {
-    type Output = Vec3x8;
+impl<F: Copy + Div<Output = F>> Div<F> for Vec3s<F> {
+    type Output = Vec3s<F>;
     #[inline(always)]
-    fn div(self, s: F32x8) -> Vec3x8 {
-        Vec3x8 { x: self.x / s, y: self.y / s, z: self.z / s }
+    fn div(self, s: F) -> Vec3s<F> {
+        Vec3s { x: self.x / s, y: self.y / s, z: self.z / s }
+    }
+}
+
+/// Eight `f32` lanes on one instruction set: the operations of the pixel loops beyond
+/// [`Lane`]'s. [`F32x8`] is the one every x86-64 runs (two SSE halves in the default
+/// build); the renderer adds one over AVX2's 256-bit registers for the CPUs that have them.
+/// Every instance computes the same bits per lane, so the instruction set changes no pixel.
+pub trait Simd8: Lane<Mask = Self, Vec3 = Vec3s<Self>> + Default + PartialEq + std::fmt::Debug {
+    /// Eight `i32` lanes on the same instruction set.
+    type Int: Int8<Float = Self>;
+    /// The lanes from an array.
+    fn new(v: [f32; LANES]) -> Self;
+    /// The lanes, viewed as an array.
+    fn as_array(&self) -> &[f32; LANES];
+    /// The lanes, viewed as an array for writing.
+    fn as_array_mut(&mut self) -> &mut [f32; LANES];
+    /// `self < o`.
+    fn lt(self, o: Self) -> Self;
+    /// Bit k set where lane k of the mask is set.
+    fn bitmask(self) -> u32;
+    /// The lanes' bits as integers.
+    fn to_bits(self) -> Self::Int;
+    /// `kernel.run()`, as a call kept out of line and compiled for this lane type's
+    /// instruction set: where a pixel loop inlines a large stage (the lighting) at several
+    /// places, one copy of it serves them all.
+    fn call<K: Kernel<Self>>(kernel: K) -> K::Output;
+}
+
+/// A stage of the pixel loops on lanes `W`, for [`Simd8::call`]. Its `run` is
+/// `#[inline(always)]` down to each lane operation, so that it is compiled for the
+/// instruction set of the function `call` makes for it.
+pub trait Kernel<W> {
+    /// What the stage gives.
+    type Output;
+    /// The stage.
+    fn run(self) -> Self::Output;
+}
+
+/// The portable lanes' [`Simd8::call`].
+#[inline(never)]
+fn call_portable<K: Kernel<F32x8>>(kernel: K) -> K::Output {
+    kernel.run()
+}
+
+/// Eight `i32` lanes of a [`Simd8`]'s instruction set (wrapping arithmetic).
+pub trait Int8: Copy + Add<Output = Self> + BitAnd<Output = Self> + BitOr<Output = Self> {
+    /// The float lanes of the same instruction set.
+    type Float;
+    /// Every lane `v`.
+    fn splat(v: i32) -> Self;
+    /// The lanes from an array.
+    fn new(v: [i32; LANES]) -> Self;
+    /// `self > o` per lane, as all ones or zero.
+    fn gt(self, o: Self) -> Self;
+    /// `self == o` per lane, as all ones or zero.
+    fn eq(self, o: Self) -> Self;
+    /// Each lane converted to the nearest float.
+    fn to_float(self) -> Self::Float;
+    /// The lanes' bits as floats (a mask stays a mask).
+    fn bits_to_float(self) -> Self::Float;
+}
+
+impl Simd8 for F32x8 {
+    type Int = I32x8;
+    #[inline(always)]
+    fn new(v: [f32; LANES]) -> F32x8 {
+        F32x8::new(v)
+    }
+    #[inline(always)]
+    fn as_array(&self) -> &[f32; LANES] {
+        wide::bytemuck::cast_ref(self)
+    }
+    #[inline(always)]
+    fn as_array_mut(&mut self) -> &mut [f32; LANES] {
+        wide::bytemuck::cast_mut(self)
+    }
+    #[inline(always)]
+    fn lt(self, o: F32x8) -> F32x8 {
+        self.simd_lt(o)
+    }
+    #[inline(always)]
+    fn bitmask(self) -> u32 {
+        self.to_bitmask()
+    }
+    #[inline(always)]
+    fn to_bits(self) -> I32x8 {
+        wide::bytemuck::cast(self)
+    }
+    #[inline(always)]
+    fn call<K: Kernel<F32x8>>(kernel: K) -> K::Output {
+        call_portable(kernel)
+    }
+}
+
+impl Int8 for I32x8 {
+    type Float = F32x8;
+    #[inline(always)]
+    fn splat(v: i32) -> I32x8 {
+        I32x8::splat(v)
+    }
+    #[inline(always)]
+    fn new(v: [i32; LANES]) -> I32x8 {
+        I32x8::new(v)
+    }
+    #[inline(always)]
+    fn gt(self, o: I32x8) -> I32x8 {
+        self.simd_gt(o)
+    }
+    #[inline(always)]
+    fn eq(self, o: I32x8) -> I32x8 {
+        self.simd_eq(o)
+    }
+    #[inline(always)]
+    fn to_float(self) -> F32x8 {
+        self.round_float()
+    }
+    #[inline(always)]
+    fn bits_to_float(self) -> F32x8 {
+        wide::bytemuck::cast(self)
     }
 }
 

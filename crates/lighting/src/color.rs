@@ -116,7 +116,7 @@ impl<L: Lane> Rgb<L> {
     }
 
     /// `self·(1 - t) + other·t`.
-    #[inline]
+    #[inline(always)]
     pub fn lerp(self, other: Rgb<L>, t: L) -> Rgb<L> {
         self + (other - self) * t
     }

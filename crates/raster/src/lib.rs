@@ -34,7 +34,7 @@
 //! assert_eq!(image.pixels.len(), 64 * 48);
 //! ```
 
-#![forbid(unsafe_code)]
+#![deny(unsafe_code)]
 
 pub mod aov;
 pub mod background;

@@ -83,6 +83,19 @@ struct Basis {
     forward: Vec3,
 }
 
+/// `p − origin` along `v`, per lane.
+#[inline(always)]
+fn along<L: Lane>(basis: &Basis, v: Vec3, p: L::Vec3) -> L {
+    L::Vec3::uniform(v).dot(p - L::Vec3::uniform(basis.origin))
+}
+
+/// `p` in the basis: along right, up and forward, per lane (functions, not closures, so that
+/// they inline into each instruction set's instance of the pixel loop).
+#[inline(always)]
+fn local<L: Lane>(basis: &Basis, p: L::Vec3) -> (L, L, L) {
+    (along::<L>(basis, basis.right, p), along::<L>(basis, basis.up, p), along::<L>(basis, basis.forward, p))
+}
+
 impl Basis {
     /// The camera matrix of the basis, looking along `forward` (`view_from_world`); `up` and
     /// `right` need not make a right-handed frame (a cube face's do not).
@@ -681,20 +694,15 @@ impl ShadowMap {
     fn locate<L: Lane>(&self, p: L::Vec3) -> (L, L, L, L, L::Mask) {
         let n = self.size as f32;
         let zero = L::splat(0.0);
-        let local = |basis: &Basis| {
-            let q = p - L::Vec3::uniform(basis.origin);
-            let along = |v: Vec3| L::Vec3::uniform(v).dot(q);
-            (along(basis.right), along(basis.up), along(basis.forward))
-        };
         match self.projection {
             Projection::Orthographic { basis, half } => {
-                let (x, y, z) = local(&basis);
+                let (x, y, z) = local::<L>(&basis, p);
                 let k = L::splat(0.5 * n / half);
                 let c = L::splat(0.5 * n);
                 (zero, x * k + c, c - y * k, z, L::all_set())
             }
             Projection::Perspective { basis, tan } => {
-                let (x, y, z) = local(&basis);
+                let (x, y, z) = local::<L>(&basis, p);
                 let k = L::splat(0.5 * n / tan) / z;
                 let c = L::splat(0.5 * n);
                 (zero, x * k + c, c - y * k, z, z.gt(zero))
@@ -710,11 +718,10 @@ impl ShadowMap {
     /// light: the same values, without the texel coordinates (or a cube map's face).
     #[inline(always)]
     fn depth<L: Lane>(&self, p: L::Vec3) -> (L, L::Mask) {
-        let along = |basis: &Basis| L::Vec3::uniform(basis.forward).dot(p - L::Vec3::uniform(basis.origin));
         match self.projection {
-            Projection::Orthographic { basis, .. } => (along(&basis), L::all_set()),
+            Projection::Orthographic { basis, .. } => (along::<L>(&basis, basis.forward, p), L::all_set()),
             Projection::Perspective { basis, .. } => {
-                let z = along(&basis);
+                let z = along::<L>(&basis, basis.forward, p);
                 (z, z.gt(L::splat(0.0)))
             }
             Projection::Cube { origin } => (cube_major::<L>(p - L::Vec3::uniform(origin)), L::all_set()),

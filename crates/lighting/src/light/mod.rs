@@ -80,23 +80,6 @@ impl Light {
         }
     }
 
-    /// Calls `f` with what each light delivers at `position`, for the lights that reach at
-    /// least one lane, with the lanes they reach: the one loop over lights of the
-    /// reflection models. `f` also gets the light's index in `lights` (for its visibility).
-    #[inline(always)]
-    pub fn each<L: Lane>(
-        lights: &[Light],
-        position: L::Vec3,
-        mut f: impl FnMut(usize, &Incident<L>, L::Mask),
-    ) {
-        for (index, light) in lights.iter().enumerate() {
-            let (incident, reaches) = light.reach::<L>(position);
-            if L::any(reaches) {
-                f(index, &incident, reaches);
-            }
-        }
-    }
-
     /// The light's colour before attenuation.
     pub fn color(&self) -> Rgb {
         match self {

@@ -70,13 +70,13 @@ impl Default for Gooch {
 
 impl Gooch {
     /// k_cool = (0, 0, b) + α·k_d.
-    #[inline]
+    #[inline(always)]
     pub fn k_cool<L: Lane>(&self, kd: Rgb<L>) -> Rgb<L> {
         Rgb::uniform(Rgb::new(0.0, 0.0, self.blue)) + kd * L::splat(self.alpha)
     }
 
     /// k_warm = (y, y, 0) + β·k_d.
-    #[inline]
+    #[inline(always)]
     pub fn k_warm<L: Lane>(&self, kd: Rgb<L>) -> Rgb<L> {
         Rgb::uniform(Rgb::new(self.yellow, self.yellow, 0.0)) + kd * L::splat(self.beta)
     }
@@ -114,7 +114,7 @@ pub fn blend_weight<L: Lane>(n_dot_l: L) -> L {
 
 impl ReflectionModel for Gooch {
     /// None: k_cool is the colour a point gets without light.
-    #[inline]
+    #[inline(always)]
     fn ambient<L: Lane>(&self, _material: &Material<L>, _s_ambient: Rgb) -> Rgb<L> {
         Rgb::black()
     }
@@ -150,14 +150,18 @@ impl ReflectionModel for Gooch {
             highlights *= v;
         }
         // The other lights are numbered from 1 in the scene's list.
-        Light::each::<L>(others, surface.position, |index, incident, reaches| {
-            let highlight = Rgb::select(reaches, self.highlight(material, surface, incident), Rgb::black());
+        for (index, light) in others.iter().enumerate() {
+            let (incident, reaches) = light.reach::<L>(surface.position);
+            if !L::any(reaches) {
+                continue;
+            }
+            let highlight = Rgb::select(reaches, self.highlight(material, surface, &incident), Rgb::black());
             highlights += if V::NONE {
                 highlight
             } else {
-                highlight * visibility.visibility(index + 1, surface, incident, reaches)
+                highlight * visibility.visibility(index + 1, surface, &incident, reaches)
             };
-        });
+        }
         self.tone(material.diffuse, w) + highlights
     }
 }

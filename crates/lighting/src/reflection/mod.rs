@@ -2,7 +2,7 @@
 //!
 //! A reflection model turns a [`Surface`], its [`Material`], the light set and the ambient
 //! light colour into one colour. The sum over lights lives here, once
-//! ([`ReflectionModel::shade`]'s default, through [`Light::each`]); a model only says what
+//! ([`ReflectionModel::shade`]'s default, one loop over the lights); a model only says what
 //! one light contributes ([`ReflectionModel::direct`]) and what the ambient term is
 //! ([`ReflectionModel::ambient`]). Each light's direct term is scaled by its visibility
 //! ([`ReflectionModel::shade_visible`], [`crate::shadow`]); ambient and environment terms
@@ -103,26 +103,33 @@ pub trait ReflectionModel: Send + Sync {
         visibility: &V,
     ) -> Rgb<L> {
         let mut color = self.ambient(material, s_ambient) + self.environment(material, surface);
-        Light::each::<L>(lights, surface.position, |index, incident, reaches| {
+        // A loop, not a closure: every call here must inline into the pixel loop's instance
+        // for each instruction set (see illume-raster's `simd`).
+        for (index, light) in lights.iter().enumerate() {
+            let (incident, reaches) = light.reach::<L>(surface.position);
+            if !L::any(reaches) {
+                continue;
+            }
+            let incident = &incident;
             if V::NONE {
                 let direct = self.direct(material, surface, incident);
                 // Where every lane is reached (always, for a directional light) the select is moot.
                 color += if L::all(reaches) { direct } else { Rgb::select(reaches, direct, Rgb::black()) };
-                return;
+                continue;
             }
             // Where the direct term is black V changes nothing: no lookup there.
             let wanted = L::and(reaches, self.direct_lanes(surface, incident));
             if !L::any(wanted) {
-                return;
+                continue;
             }
             let v = visibility.visibility(index, surface, incident, wanted);
             let reaches = L::and(reaches, v.gt(L::splat(0.0)));
             if !L::any(reaches) {
-                return;
+                continue;
             }
             let direct = self.direct(material, surface, incident) * v;
             color += if L::all(reaches) { direct } else { Rgb::select(reaches, direct, Rgb::black()) };
-        });
+        }
         color
     }
 }
@@ -139,7 +146,7 @@ pub trait WithEnvironment: Send + Sync {
 }
 
 impl<T: WithEnvironment> ReflectionModel for T {
-    #[inline]
+    #[inline(always)]
     fn ambient<L: Lane>(&self, material: &Material<L>, s_ambient: Rgb) -> Rgb<L> {
         self.phong().ambient(material, s_ambient)
     }

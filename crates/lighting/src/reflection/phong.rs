@@ -124,7 +124,7 @@ impl Specular {
 }
 
 impl ReflectionModel for PhongIllumination {
-    #[inline]
+    #[inline(always)]
     fn ambient<L: Lane>(&self, material: &Material<L>, s_ambient: Rgb) -> Rgb<L> {
         if self.terms.ambient {
             material.ambient * Rgb::uniform(s_ambient)

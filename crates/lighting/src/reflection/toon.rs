@@ -193,7 +193,7 @@ impl Toon {
 
 impl ReflectionModel for Toon {
     /// `M_a * S_ambient`, as in the Phong illumination model: the unlit band's colour.
-    #[inline]
+    #[inline(always)]
     fn ambient<L: Lane>(&self, material: &Material<L>, s_ambient: Rgb) -> Rgb<L> {
         material.ambient * Rgb::uniform(s_ambient)
     }

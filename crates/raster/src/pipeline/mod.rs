@@ -36,6 +36,7 @@ pub use setup::{Setup, Unbinned};
 use crate::clip::ClipPlanes;
 use crate::framebuffer::{Framebuffer, Tile};
 use crate::shading::{LaneShader, Shader};
+use crate::simd::{dispatch, Simd8, WithLanes};
 use bin::{setup_chunk, setup_chunk_into};
 use buffers::Buffers;
 use glam::Mat4;
@@ -309,7 +310,7 @@ impl<'a, S: Shader> Stages<'a, S> {
     fn raster_with(&self, fb: &mut Framebuffer, chunks: &[Chunk<S>], opacity: f32, progress: &Progress) {
         let shader = self.shader;
         self.for_tiles(fb, chunks, progress, |tile, index| {
-            raster_tile(shader, tile, index, chunks, opacity, &mut PerPixel)
+            dispatch(TileRaster { shader, tile, index, chunks, opacity })
         });
     }
 
@@ -348,9 +349,38 @@ impl<S: LaneShader> Stages<'_, S> {
     ) {
         let shader = self.shader;
         self.for_tiles(fb, chunks, progress, |tile, index| {
-            let mut sink = Packed::<S::Attributes>::new();
-            raster_tile(shader, tile, index, chunks, opacity, &mut sink)
+            dispatch(PackedRaster(TileRaster { shader, tile, index, chunks, opacity }))
         });
+    }
+}
+
+/// One tile's raster through [`PerPixel`], for [`dispatch`] to run on the CPU's lanes.
+struct TileRaster<'a, S: Shader> {
+    shader: &'a S,
+    tile: &'a mut Tile,
+    index: usize,
+    chunks: &'a [Chunk<S>],
+    opacity: f32,
+}
+
+impl<S: Shader> WithLanes for TileRaster<'_, S> {
+    type Output = ();
+    #[inline(always)]
+    fn run<W: Simd8>(self) {
+        raster_tile::<S, W, _>(self.shader, self.tile, self.index, self.chunks, self.opacity, &mut PerPixel)
+    }
+}
+
+/// One tile's raster of a [`LaneShader`] through [`Packed`], for [`dispatch`].
+struct PackedRaster<'a, S: Shader>(TileRaster<'a, S>);
+
+impl<S: LaneShader> WithLanes for PackedRaster<'_, S> {
+    type Output = ();
+    #[inline(always)]
+    fn run<W: Simd8>(self) {
+        let t = self.0;
+        let mut sink = Packed::<S::Attributes<W>>::new();
+        raster_tile::<S, W, _>(t.shader, t.tile, t.index, t.chunks, t.opacity, &mut sink)
     }
 }
 

@@ -10,11 +10,11 @@ use super::reference::{depth_and_weights, for_each_covered, fragment_alpha, writ
 use super::setup::Setup;
 use crate::framebuffer::{Samples, Tile};
 use crate::shading::{Attributes, LaneShader, Shader};
-use crate::simd::{F32x8, I32x8, LANES};
+use crate::simd::{Int8, Kernel, Lane, Simd8, LANES};
 use illume_lighting::Rgb;
 
 /// Where the fast pixel loop sends the pixels of a triangle that passed the depth test.
-pub(super) trait Sink<S: Shader> {
+pub(super) trait Sink<S: Shader, W: Simd8> {
     /// The pixels of the bits `k` of `bits`, of triangle `s` (lane k's sample: `at + k` for
     /// k < 4, `at_hi + k − 4` for the others), with perspective-correct barycentrics `b` and
     /// alpha `alpha` (1: opaque) per lane.
@@ -26,8 +26,8 @@ pub(super) trait Sink<S: Shader> {
         at: usize,
         at_hi: usize,
         bits: u32,
-        b: [F32x8; 3],
-        alpha: F32x8,
+        b: [W; 3],
+        alpha: W,
         color: &mut [Rgb],
     );
     /// One pixel `at` (the 64-bit fallback loop).
@@ -39,7 +39,7 @@ pub(super) trait Sink<S: Shader> {
 /// Shades each pixel as it comes, with [`Shader::fragment`].
 pub(super) struct PerPixel;
 
-impl<S: Shader> Sink<S> for PerPixel {
+impl<S: Shader, W: Simd8> Sink<S, W> for PerPixel {
     #[inline(always)]
     fn span(
         &mut self,
@@ -48,14 +48,14 @@ impl<S: Shader> Sink<S> for PerPixel {
         at: usize,
         at_hi: usize,
         bits: u32,
-        b: [F32x8; 3],
-        alpha: F32x8,
+        b: [W; 3],
+        alpha: W,
         color: &mut [Rgb],
     ) {
         // The eight fragments at once (per lane what Shader::fragment gives), written one
         // by one.
-        let c = shader.fragment_lanes(&s.face, &s.vary, b).map(|v| v.to_array());
-        let alpha = alpha.to_array();
+        let c = shader.fragment_lanes(&s.face, &s.vary, b).map(|v| v.array());
+        let alpha = alpha.array();
         let mut bits = bits;
         while bits != 0 {
             let k = bits.trailing_zeros() as usize;
@@ -78,7 +78,7 @@ impl<S: Shader> Sink<S> for PerPixel {
 /// [`LANES`] at a time; colours are written (with each pixel's alpha) in the order the
 /// pixels arrived.
 pub(super) struct Packed<A: Attributes> {
-    pub(super) attrs: A::Packed,
+    pub(super) attrs: A,
     pub(super) at: [usize; LANES],
     pub(super) alpha: [f32; LANES],
     pub(super) len: usize,
@@ -92,16 +92,16 @@ impl<A: Attributes> Packed<A> {
 
     #[allow(clippy::too_many_arguments)]
     #[inline(always)]
-    fn push_lane<S: LaneShader<Attributes = A>>(
+    fn push_lane<S: LaneShader<Attributes<A::Lane> = A>>(
         &mut self,
         shader: &S,
-        a: &A::Packed,
+        a: &A,
         k: usize,
         at: usize,
         alpha: f32,
         color: &mut [Rgb],
     ) {
-        A::copy_lane(&mut self.attrs, self.len, a, k);
+        self.attrs.copy_lane(self.len, a, k);
         self.at[self.len] = at;
         self.alpha[self.len] = alpha;
         self.len += 1;
@@ -111,19 +111,37 @@ impl<A: Attributes> Packed<A> {
     }
 
     #[inline(always)]
-    fn shade<S: LaneShader<Attributes = A>>(&mut self, shader: &S, color: &mut [Rgb]) {
-        // Spare lanes repeat the last pixel.
-        let n = self.len;
-        A::repeat_last(&mut self.attrs, n);
-        let c = shader.shade_lanes(A::load(&self.attrs)).map(|v| v.to_array());
-        for (k, &at) in self.at[..n].iter().enumerate() {
-            write(color, at, Rgb::new(c[0][k], c[1][k], c[2][k]), self.alpha[k]);
-        }
-        self.len = 0;
+    fn shade<S: LaneShader<Attributes<A::Lane> = A>>(&mut self, shader: &S, color: &mut [Rgb]) {
+        // The lighting is the largest stage: one copy of it, out of line, serves every
+        // place the loop sends full lanes from.
+        A::Lane::call(Shade { packed: self, shader, color });
     }
 }
 
-impl<S: LaneShader> Sink<S> for Packed<S::Attributes> {
+/// [`Packed`]'s full (or last) lanes shaded and written, as a [`Kernel`].
+struct Shade<'p, 's, 'c, A: Attributes, S> {
+    packed: &'p mut Packed<A>,
+    shader: &'s S,
+    color: &'c mut [Rgb],
+}
+
+impl<A: Attributes, S: LaneShader<Attributes<A::Lane> = A>> Kernel<A::Lane> for Shade<'_, '_, '_, A, S> {
+    type Output = ();
+    #[inline(always)]
+    fn run(self) {
+        let p = self.packed;
+        // Spare lanes repeat the last pixel.
+        let n = p.len;
+        p.attrs.repeat_last(n);
+        let c = self.shader.shade_lanes::<A::Lane>(p.attrs).map(|v| v.array());
+        for (k, &at) in p.at[..n].iter().enumerate() {
+            write(self.color, at, Rgb::new(c[0][k], c[1][k], c[2][k]), p.alpha[k]);
+        }
+        p.len = 0;
+    }
+}
+
+impl<S: LaneShader, W: Simd8> Sink<S, W> for Packed<S::Attributes<W>> {
     #[inline(always)]
     fn span(
         &mut self,
@@ -132,12 +150,12 @@ impl<S: LaneShader> Sink<S> for Packed<S::Attributes> {
         at: usize,
         at_hi: usize,
         bits: u32,
-        b: [F32x8; 3],
-        alpha: F32x8,
+        b: [W; 3],
+        alpha: W,
         color: &mut [Rgb],
     ) {
-        let a = shader.attributes(&s.face, &s.vary, b).store();
-        let alpha = alpha.to_array();
+        let a = shader.attributes(&s.face, &s.vary, b);
+        let alpha = alpha.array();
         let mut bits = bits;
         while bits != 0 {
             let k = bits.trailing_zeros() as usize;
@@ -148,7 +166,7 @@ impl<S: LaneShader> Sink<S> for Packed<S::Attributes> {
 
     #[inline(always)]
     fn one(&mut self, shader: &S, s: &Setup<S>, at: usize, b: [f32; 3], alpha: f32, color: &mut [Rgb]) {
-        let a = shader.attributes(&s.face, &s.vary, b.map(F32x8::splat)).store();
+        let a = shader.attributes(&s.face, &s.vary, b.map(W::splat));
         self.push_lane(shader, &a, 0, at, alpha, color);
     }
 
@@ -163,7 +181,8 @@ impl<S: LaneShader> Sink<S> for Packed<S::Attributes> {
 /// The fast pixel loop: rows of [`LANES`] pixels with 32-bit SIMD edge functions where the
 /// triangle's values fit (nearly always; else the 64-bit scalar loop), a SIMD depth test
 /// before any shading, and the pixels that pass handed to `sink`.
-pub(super) fn raster_tile<S: Shader, K: Sink<S>>(
+#[inline(always)]
+pub(super) fn raster_tile<S: Shader, W: Simd8, K: Sink<S, W>>(
     shader: &S,
     tile: &mut Tile,
     index: usize,
@@ -209,127 +228,153 @@ pub(super) fn raster_tile<S: Shader, K: Sink<S>>(
                 });
                 continue;
             }
-            let inv_area2 = F32x8::splat(e.inv_area2);
-            let bias = e.bias.map(I32x8::splat);
-            let sz = s.z.map(F32x8::splat);
-            let siw = s.inv_w.map(F32x8::splat);
-            // One group of eight pixels: lanes 0–3 at `at + k`, lanes 4–7 at `at_hi + k − 4`
-            // (a row of eight: at_hi = at + 4; two rows of four: the next row's), with the
-            // biased edge values `ev` and the lanes inside the triangle, `inside` (≠ 0).
-            let mut group = |ev: [I32x8; 3], inside: u32, at: usize, at_hi: usize| {
-                // The fill-rule bias added back: weights that sum to one (Edges::weights).
-                let l: [F32x8; 3] = std::array::from_fn(|k| (ev[k] + bias[k]).round_float() * inv_area2);
-                let z = l[0] * sz[0] + l[1] * sz[1] + l[2] * sz[2];
-                // The eight depths, two loads of four; where one would pass the tile's end,
-                // the lanes inside one by one (and zeros).
-                let lo = depth.get(at..at + 4);
-                let hi = depth.get(at_hi..at_hi + 4);
-                let whole = lo.is_some() && hi.is_some();
-                let d = match (lo, hi) {
-                    (Some(lo), Some(hi)) => {
-                        F32x8::new([lo[0], lo[1], lo[2], lo[3], hi[0], hi[1], hi[2], hi[3]])
-                    }
-                    _ => F32x8::new(std::array::from_fn(|k| {
-                        if inside >> k & 1 == 1 {
-                            depth[lane_at(at, at_hi, k)]
-                        } else {
-                            0.0
-                        }
-                    })),
-                };
-                let pass = inside & z.simd_lt(d).to_bitmask();
-                if pass == 0 {
-                    return;
-                }
-                let q = [l[0] * siw[0], l[1] * siw[1], l[2] * siw[2]];
-                let inv_sum = F32x8::splat(1.0) / (q[0] + q[1] + q[2]);
-                let b = q.map(|q| q * inv_sum);
-                // Discarded fragments (alpha masks) leave depth as it was.
-                let pass = if masks { pass & shader.kept_lanes(&s.face, &s.vary, b) } else { pass };
-                if pass == 0 {
-                    return;
-                }
-                let alpha = if per_fragment {
-                    F32x8::splat(opacity) * shader.alpha_lanes(&s.face, &s.vary, b)
-                } else {
-                    F32x8::splat(opacity)
-                };
-                // α = 0 leaves the sample as it was.
-                let pass = if opaque { pass } else { pass & alpha.simd_gt(F32x8::splat(0.0)).to_bitmask() };
-                if pass == 0 {
-                    return;
-                }
-                if opaque && whole {
-                    // Two stores of four: the passing lanes' z, the others' depth as it was
-                    // read (lanes past the row's end are the next row's samples, written back
-                    // unchanged; the tile is this thread's alone).
-                    let new = mask_of(pass).select(z, d).to_array();
-                    depth[at..at + 4].copy_from_slice(&new[..4]);
-                    depth[at_hi..at_hi + 4].copy_from_slice(&new[4..]);
-                } else if opaque {
-                    let z = z.to_array();
-                    let mut bits = pass;
-                    while bits != 0 {
-                        let k = bits.trailing_zeros() as usize;
-                        bits &= bits - 1;
-                        depth[lane_at(at, at_hi, k)] = z[k];
-                    }
-                }
-                sink.span(shader, s, at, at_hi, pass, b, alpha, color);
+            let mut group = Group {
+                shader,
+                s,
+                depth: &mut *depth,
+                color: &mut *color,
+                sink: &mut *sink,
+                inv_area2: W::splat(e.inv_area2),
+                bias: e.bias.map(W::Int::splat),
+                sz: s.z.map(W::splat),
+                siw: s.inv_w.map(W::splat),
+                opacity,
+                opaque,
+                masks,
+                per_fragment,
             };
-            let inside_of = |ev: &[I32x8; 3]| {
-                let all_ge0: F32x8 = wide::bytemuck::cast((ev[0] | ev[1] | ev[2]).simd_gt(I32x8::splat(-1)));
-                all_ge0.to_bitmask()
-            };
-            let mut row = e.at(x0, y0);
-            if x1 - x0 < 4 && y1 > y0 && tw >= 4 {
-                // The small-triangle path: at most four columns, taken two rows at a time, so
-                // that a triangle a few pixels across fills the lanes (a 3×3 box is two groups
-                // where rows of eight take three).
+            let inside_of =
+                |ev: &[W::Int; 3]| (ev[0] | ev[1] | ev[2]).gt(W::Int::splat(-1)).bits_to_float().bitmask();
+            // Rows of eight, or, for a box of at most four columns (and more than one row),
+            // two rows of four taken together, so that a triangle a few pixels across fills
+            // the lanes (a 3×3 box is two groups where rows of eight take three). One loop
+            // for both, so that the group's code is inlined once.
+            let quads = x1 - x0 < 4 && y1 > y0 && tw >= 4;
+            let (offsets, rows, cols): ([W::Int; 3], i32, u32) = if quads {
                 let (sx, sy) = (e.step_x.map(|v| v as i32), e.step_y.map(|v| v as i32));
-                let quad: [I32x8; 3] = std::array::from_fn(|k| quad_offsets(sx[k], sy[k]));
-                let cols = (1u32 << (x1 - x0 + 1)) - 1;
-                let mut y = y0;
-                while y <= y1 {
-                    let lanes = if y < y1 { cols | cols << 4 } else { cols };
-                    let ev: [I32x8; 3] = std::array::from_fn(|k| I32x8::splat(row[k] as i32) + quad[k]);
-                    let inside = inside_of(&ev) & lanes;
-                    if inside != 0 {
-                        let at = ((y - ty0) * tw + (x0 - tx0)) as usize;
-                        group(ev, inside, at, at + tw as usize);
-                    }
-                    row[0] += 2 * e.step_y[0];
-                    row[1] += 2 * e.step_y[1];
-                    row[2] += 2 * e.step_y[2];
-                    y += 2;
-                }
-                continue;
-            }
-            let lane_step: [I32x8; 3] = std::array::from_fn(|k| lane_multiples(e.step_x[k] as i32));
-            for y in y0..=y1 {
+                (
+                    std::array::from_fn(|k| quad_offsets::<W::Int>(sx[k], sy[k])),
+                    2,
+                    (1u32 << (x1 - x0 + 1)) - 1,
+                )
+            } else {
+                (std::array::from_fn(|k| lane_multiples::<W::Int>(e.step_x[k] as i32)), 1, 0)
+            };
+            let next_row = if quads { tw as usize } else { 4 };
+            let mut row = e.at(x0, y0);
+            let mut y = y0;
+            while y <= y1 {
                 let row_at = (y - ty0) * tw - tx0;
+                let pairs = if y < y1 { cols | cols << 4 } else { cols };
                 let mut ex = row;
                 let mut x = x0;
                 while x <= x1 {
-                    let n = ((x1 - x + 1) as usize).min(LANES);
-                    let ev: [I32x8; 3] = std::array::from_fn(|k| I32x8::splat(ex[k] as i32) + lane_step[k]);
-                    let inside = inside_of(&ev) & ((1u32 << n) - 1);
+                    let lanes = if quads { pairs } else { (1u32 << ((x1 - x + 1) as usize).min(LANES)) - 1 };
+                    let ev: [W::Int; 3] = std::array::from_fn(|k| W::Int::splat(ex[k] as i32) + offsets[k]);
+                    let inside = inside_of(&ev) & lanes;
                     ex[0] += e.step_x[0] * LANES as i64;
                     ex[1] += e.step_x[1] * LANES as i64;
                     ex[2] += e.step_x[2] * LANES as i64;
                     let at = (row_at + x) as usize;
                     x += LANES as i32;
                     if inside != 0 {
-                        group(ev, inside, at, at + 4);
+                        group.run(ev, inside, at, at + next_row);
                     }
                 }
-                row[0] += e.step_y[0];
-                row[1] += e.step_y[1];
-                row[2] += e.step_y[2];
+                row[0] += rows as i64 * e.step_y[0];
+                row[1] += rows as i64 * e.step_y[1];
+                row[2] += rows as i64 * e.step_y[2];
+                y += rows;
             }
         }
     }
     sink.flush(shader, color);
+}
+
+/// One triangle's pixel groups in one tile: what the pixel loop needs of the triangle and
+/// the tile (a struct, not a closure, so that it is inlined, with the rest of the loop, into
+/// each instruction set's instance of it).
+struct Group<'t, 'a, S: Shader, W: Simd8, K> {
+    shader: &'a S,
+    s: &'a Setup<S>,
+    depth: &'t mut [f32],
+    color: &'t mut [Rgb],
+    sink: &'t mut K,
+    inv_area2: W,
+    bias: [W::Int; 3],
+    sz: [W; 3],
+    siw: [W; 3],
+    opacity: f32,
+    opaque: bool,
+    masks: bool,
+    per_fragment: bool,
+}
+
+impl<S: Shader, W: Simd8, K: Sink<S, W>> Group<'_, '_, S, W, K> {
+    /// One group of eight pixels: lanes 0–3 at `at + k`, lanes 4–7 at `at_hi + k − 4` (a
+    /// row of eight: at_hi = at + 4; two rows of four: the next row's), with the biased
+    /// edge values `ev` and the lanes inside the triangle, `inside` (≠ 0).
+    #[inline(always)]
+    fn run(&mut self, ev: [W::Int; 3], inside: u32, at: usize, at_hi: usize) {
+        let s = self.s;
+        // The fill-rule bias added back: weights that sum to one (Edges::weights).
+        let l: [W; 3] = std::array::from_fn(|k| (ev[k] + self.bias[k]).to_float() * self.inv_area2);
+        let z = l[0] * self.sz[0] + l[1] * self.sz[1] + l[2] * self.sz[2];
+        // The eight depths, two loads of four; where one would pass the tile's end,
+        // the lanes inside one by one (and zeros).
+        let lo = self.depth.get(at..at + 4);
+        let hi = self.depth.get(at_hi..at_hi + 4);
+        let whole = lo.is_some() && hi.is_some();
+        let d = match (lo, hi) {
+            (Some(lo), Some(hi)) => W::new([lo[0], lo[1], lo[2], lo[3], hi[0], hi[1], hi[2], hi[3]]),
+            _ => W::new(std::array::from_fn(|k| {
+                if inside >> k & 1 == 1 {
+                    self.depth[lane_at(at, at_hi, k)]
+                } else {
+                    0.0
+                }
+            })),
+        };
+        let pass = inside & z.lt(d).bitmask();
+        if pass == 0 {
+            return;
+        }
+        let q = [l[0] * self.siw[0], l[1] * self.siw[1], l[2] * self.siw[2]];
+        let inv_sum = W::splat(1.0) / (q[0] + q[1] + q[2]);
+        let b = q.map(|q| q * inv_sum);
+        // Discarded fragments (alpha masks) leave depth as it was.
+        let pass = if self.masks { pass & self.shader.kept_lanes(&s.face, &s.vary, b) } else { pass };
+        if pass == 0 {
+            return;
+        }
+        let alpha = if self.per_fragment {
+            W::splat(self.opacity) * self.shader.alpha_lanes(&s.face, &s.vary, b)
+        } else {
+            W::splat(self.opacity)
+        };
+        // α = 0 leaves the sample as it was.
+        let pass = if self.opaque { pass } else { pass & alpha.gt(W::splat(0.0)).bitmask() };
+        if pass == 0 {
+            return;
+        }
+        if self.opaque && whole {
+            // Two stores of four: the passing lanes' z, the others' depth as it was
+            // read (lanes past the row's end are the next row's samples, written back
+            // unchanged; the tile is this thread's alone).
+            let new = W::select(mask_of::<W>(pass), z, d).array();
+            self.depth[at..at + 4].copy_from_slice(&new[..4]);
+            self.depth[at_hi..at_hi + 4].copy_from_slice(&new[4..]);
+        } else if self.opaque {
+            let z = z.array();
+            let mut bits = pass;
+            while bits != 0 {
+                let k = bits.trailing_zeros() as usize;
+                bits &= bits - 1;
+                self.depth[lane_at(at, at_hi, k)] = z[k];
+            }
+        }
+        self.sink.span(self.shader, s, at, at_hi, pass, b, alpha, self.color);
+    }
 }
 
 /// The sample of lane `k` in a group whose lanes 0–3 start at `at` and 4–7 at `at_hi`.
@@ -346,25 +391,25 @@ fn lane_at(at: usize, at_hi: usize, k: usize) -> usize {
 /// `(k mod 4)·sx + (k / 4)·sy`, wrapping as i32 arithmetic does; from three masked splats
 /// (SSE2 has no 32-bit lane multiply; the emulated one costs several shuffles).
 #[inline(always)]
-fn quad_offsets(sx: i32, sy: i32) -> I32x8 {
-    let col_bit0 = I32x8::new([0, -1, 0, -1, 0, -1, 0, -1]);
-    let col_bit1 = I32x8::new([0, 0, -1, -1, 0, 0, -1, -1]);
-    let row = I32x8::new([0, 0, 0, 0, -1, -1, -1, -1]);
-    (I32x8::splat(sx) & col_bit0) + (I32x8::splat(sx.wrapping_mul(2)) & col_bit1) + (I32x8::splat(sy) & row)
+fn quad_offsets<I: Int8>(sx: i32, sy: i32) -> I {
+    let col_bit0 = I::new([0, -1, 0, -1, 0, -1, 0, -1]);
+    let col_bit1 = I::new([0, 0, -1, -1, 0, 0, -1, -1]);
+    let row = I::new([0, 0, 0, 0, -1, -1, -1, -1]);
+    (I::splat(sx) & col_bit0) + (I::splat(sx.wrapping_mul(2)) & col_bit1) + (I::splat(sy) & row)
 }
 
 /// `[0, s, 2s, …, 7s]`, wrapping as a 32-bit multiply would: a row of eight is two rows of
 /// four whose second starts 4s further.
 #[inline(always)]
-fn lane_multiples(s: i32) -> I32x8 {
+fn lane_multiples<I: Int8>(s: i32) -> I {
     quad_offsets(s, s.wrapping_mul(4))
 }
 
 /// The lanes whose bit is set in `bits` (bit k: lane k), as a float mask.
 #[inline(always)]
-fn mask_of(bits: u32) -> F32x8 {
-    let lane_bit = I32x8::new([1, 2, 4, 8, 16, 32, 64, 128]);
-    wide::bytemuck::cast((I32x8::splat(bits as i32) & lane_bit).simd_eq(lane_bit))
+fn mask_of<W: Simd8>(bits: u32) -> W {
+    let lane_bit = W::Int::new([1, 2, 4, 8, 16, 32, 64, 128]);
+    (W::Int::splat(bits as i32) & lane_bit).eq(lane_bit).bits_to_float()
 }
 
 /// Whether the edge values over the rectangle `r` (inclusive) fit the 32-bit lanes: an
@@ -386,24 +431,60 @@ pub(super) fn fits_i32(e: &Edges, r: [i32; 4]) -> bool {
 mod tests {
     use super::*;
 
-    #[test]
-    fn lane_multiples_are_the_lane_index_times_the_step() {
-        for s in [0, 1, -1, 7, -256, 123_456, i32::MAX, i32::MIN, 1 << 29] {
-            let want: [i32; 8] = std::array::from_fn(|k| (k as i32).wrapping_mul(s));
-            assert_eq!(lane_multiples(s).to_array(), want, "step {s}");
+    /// `check::<W>()` on the portable lanes and, where the CPU has them, the AVX2 lanes.
+    fn on_every_lane_type(check: impl Fn(&dyn Fn() -> LaneCheck)) {
+        check(&|| LaneCheck::of::<crate::simd::F32x8>());
+        #[cfg(target_arch = "x86_64")]
+        if crate::simd::avx2::Avx2::detect().is_some() {
+            check(&|| LaneCheck::of::<crate::simd::avx2::F32x8Avx2>());
+        }
+    }
+
+    /// The lane functions under test, for one lane type, with integer lanes read back as arrays.
+    struct LaneCheck {
+        lane_multiples: fn(i32) -> [i32; 8],
+        quad_offsets: fn(i32, i32) -> [i32; 8],
+        mask_of: fn(u32) -> (u32, [f32; 8]),
+    }
+
+    impl LaneCheck {
+        fn of<W: Simd8>() -> LaneCheck {
+            fn ints<W: Simd8>(v: W::Int) -> [i32; 8] {
+                v.bits_to_float().array().map(|f| f.to_bits() as i32)
+            }
+            LaneCheck {
+                lane_multiples: |s| ints::<W>(lane_multiples::<W::Int>(s)),
+                quad_offsets: |sx, sy| ints::<W>(quad_offsets::<W::Int>(sx, sy)),
+                mask_of: |bits| {
+                    let m = mask_of::<W>(bits);
+                    (m.bitmask(), W::select(m, W::splat(1.0), W::splat(2.0)).array())
+                },
+            }
         }
     }
 
     #[test]
+    fn lane_multiples_are_the_lane_index_times_the_step() {
+        on_every_lane_type(|lanes| {
+            for s in [0, 1, -1, 7, -256, 123_456, i32::MAX, i32::MIN, 1 << 29] {
+                let want: [i32; 8] = std::array::from_fn(|k| (k as i32).wrapping_mul(s));
+                assert_eq!((lanes().lane_multiples)(s), want, "step {s}");
+            }
+        });
+    }
+
+    #[test]
     fn quad_offsets_are_column_times_step_x_plus_row_times_step_y() {
-        for (sx, sy) in
-            [(0, 0), (1, 256), (-7, 3), (123_456, -98_765), (i32::MAX, i32::MIN), (1 << 29, -(1 << 30))]
-        {
-            let want: [i32; 8] = std::array::from_fn(|k| {
-                ((k % 4) as i32).wrapping_mul(sx).wrapping_add(((k / 4) as i32).wrapping_mul(sy))
-            });
-            assert_eq!(quad_offsets(sx, sy).to_array(), want, "steps {sx}, {sy}");
-        }
+        on_every_lane_type(|lanes| {
+            for (sx, sy) in
+                [(0, 0), (1, 256), (-7, 3), (123_456, -98_765), (i32::MAX, i32::MIN), (1 << 29, -(1 << 30))]
+            {
+                let want: [i32; 8] = std::array::from_fn(|k| {
+                    ((k % 4) as i32).wrapping_mul(sx).wrapping_add(((k / 4) as i32).wrapping_mul(sy))
+                });
+                assert_eq!((lanes().quad_offsets)(sx, sy), want, "steps {sx}, {sy}");
+            }
+        });
     }
 
     /// A small triangle's edge values fit the lanes over its bounding box widened by a row
@@ -447,13 +528,14 @@ mod tests {
 
     #[test]
     fn mask_of_sets_exactly_the_lanes_of_the_bits() {
-        for bits in 0..256u32 {
-            let m = mask_of(bits);
-            assert_eq!(m.to_bitmask(), bits);
-            let picked = m.select(F32x8::splat(1.0), F32x8::splat(2.0)).to_array();
-            for (k, v) in picked.iter().enumerate() {
-                assert_eq!(*v, if bits >> k & 1 == 1 { 1.0 } else { 2.0 });
+        on_every_lane_type(|lanes| {
+            for bits in 0..256u32 {
+                let (bitmask, picked) = (lanes().mask_of)(bits);
+                assert_eq!(bitmask, bits);
+                for (k, v) in picked.iter().enumerate() {
+                    assert_eq!(*v, if bits >> k & 1 == 1 { 1.0 } else { 2.0 });
+                }
             }
-        }
+        });
     }
 }

@@ -13,7 +13,7 @@
 //! whole triangle by the alpha there (per-pixel blending blends it with that alpha).
 
 use super::{face_normal, At, ShadeContext, Shader, VertexInput};
-use crate::simd::{F32x8, Lane, Vec3x8, Vector, LANES};
+use crate::simd::{F32x8, Lane, Simd8, Vec3x8, Vector, LANES};
 use glam::{Vec3, Vec4};
 use illume_lighting::{ReflectionModel, Rgb};
 
@@ -141,8 +141,8 @@ impl<R: ReflectionModel> Shader for Flat<'_, R> {
     }
 
     #[inline(always)]
-    fn fragment_lanes(&self, face: &FlatFace, _c: &[(); 3], _b: [F32x8; 3]) -> [F32x8; 3] {
-        [F32x8::splat(face.color.r), F32x8::splat(face.color.g), F32x8::splat(face.color.b)]
+    fn fragment_lanes<W: Simd8>(&self, face: &FlatFace, _c: &[(); 3], _b: [W; 3]) -> [W; 3] {
+        [W::splat(face.color.r), W::splat(face.color.g), W::splat(face.color.b)]
     }
 
     #[inline(always)]
@@ -156,7 +156,7 @@ impl<R: ReflectionModel> Shader for Flat<'_, R> {
     }
 
     #[inline(always)]
-    fn kept_lanes(&self, face: &FlatFace, _c: &[(); 3], _b: [F32x8; 3]) -> u32 {
+    fn kept_lanes<W: Simd8>(&self, face: &FlatFace, _c: &[(); 3], _b: [W; 3]) -> u32 {
         if face.kept {
             u32::MAX
         } else {
@@ -175,7 +175,7 @@ impl<R: ReflectionModel> Shader for Flat<'_, R> {
     }
 
     #[inline(always)]
-    fn alpha_lanes(&self, face: &FlatFace, _c: &[(); 3], _b: [F32x8; 3]) -> F32x8 {
-        F32x8::splat(face.alpha)
+    fn alpha_lanes<W: Simd8>(&self, face: &FlatFace, _c: &[(); 3], _b: [W; 3]) -> W {
+        W::splat(face.alpha)
     }
 }

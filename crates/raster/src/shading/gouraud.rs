@@ -15,7 +15,7 @@
 //! tested (or blended with) per pixel.
 
 use super::{At, ShadeContext, Shader, VertexInput};
-use crate::simd::{F32x8, Lane, Vec3x8, Vector, LANES};
+use crate::simd::{F32x8, Lane, Simd8, Vec3x8, Vector, LANES};
 use glam::Vec3;
 use illume_lighting::{ReflectionModel, Rgb};
 
@@ -127,8 +127,8 @@ impl<R: ReflectionModel> Shader for Gouraud<'_, R> {
     }
 
     #[inline(always)]
-    fn fragment_lanes(&self, _face: &(), c: &[GouraudColor; 3], b: [F32x8; 3]) -> [F32x8; 3] {
-        let c = blend_rgb(c.map(|v| Rgb::<F32x8>::uniform(v.color)), b);
+    fn fragment_lanes<W: Simd8>(&self, _face: &(), c: &[GouraudColor; 3], b: [W; 3]) -> [W; 3] {
+        let c = blend_rgb(c.map(|v| Rgb::<W>::uniform(v.color)), b);
         [c.r, c.g, c.b]
     }
 

@@ -21,7 +21,7 @@
 use super::{with_object_shader, ShadeContext, Shader, UseShader, VertexInput};
 use crate::framebuffer::Framebuffer;
 use crate::pipeline::{self, DrawParams, Progress};
-use crate::simd::F32x8;
+use crate::simd::Simd8;
 use glam::Vec3;
 use illume_lighting::{Incident, Lane, Material, ReflectionModel, Rgb, Surface};
 use illume_scene::Object;
@@ -74,7 +74,7 @@ impl<P: Shader, M: Shader> Shader for Masked<'_, P, M> {
     }
 
     #[inline(always)]
-    fn fragment_lanes(&self, face: &Self::Face, c: &[Self::Varying; 3], b: [F32x8; 3]) -> [F32x8; 3] {
+    fn fragment_lanes<W: Simd8>(&self, face: &Self::Face, c: &[Self::Varying; 3], b: [W; 3]) -> [W; 3] {
         self.pass.fragment_lanes(&face.0, &c.map(|c| c.0), b)
     }
 
@@ -89,7 +89,7 @@ impl<P: Shader, M: Shader> Shader for Masked<'_, P, M> {
     }
 
     #[inline(always)]
-    fn kept_lanes(&self, face: &Self::Face, c: &[Self::Varying; 3], b: [F32x8; 3]) -> u32 {
+    fn kept_lanes<W: Simd8>(&self, face: &Self::Face, c: &[Self::Varying; 3], b: [W; 3]) -> u32 {
         self.mask.kept_lanes(&face.1, &c.map(|c| c.1), b)
     }
 }

@@ -43,7 +43,7 @@ pub use phong::{
 };
 
 use crate::shadow::ShadowMaps;
-use crate::simd::{F32x8, Lane, Vector, LANES};
+use crate::simd::{Lane, Simd8, Vector, LANES};
 use glam::{Mat4, Vec2, Vec3, Vec4};
 use illume_lighting::texture::{Maps, TexCoords};
 use illume_lighting::{Light, Material, ReflectionModel, Rgb, Surface};
@@ -426,14 +426,14 @@ pub trait Shader: Sync {
     /// lane; a shader whose fragment is a few IEEE operations (Gouraud's blend of colours,
     /// flat's constant) computes all eight at once.
     #[inline(always)]
-    fn fragment_lanes(&self, face: &Self::Face, corners: &[Self::Varying; 3], b: [F32x8; 3]) -> [F32x8; 3] {
-        let b = b.map(|v| v.to_array());
+    fn fragment_lanes<W: Simd8>(&self, face: &Self::Face, corners: &[Self::Varying; 3], b: [W; 3]) -> [W; 3] {
+        let b = b.map(|v| v.array());
         let c: [Rgb; LANES] =
             std::array::from_fn(|k| self.fragment(face, corners, [b[0][k], b[1][k], b[2][k]]));
         [
-            F32x8::new(std::array::from_fn(|k| c[k].r)),
-            F32x8::new(std::array::from_fn(|k| c[k].g)),
-            F32x8::new(std::array::from_fn(|k| c[k].b)),
+            W::new(std::array::from_fn(|k| c[k].r)),
+            W::new(std::array::from_fn(|k| c[k].g)),
+            W::new(std::array::from_fn(|k| c[k].b)),
         ]
     }
 
@@ -454,8 +454,8 @@ pub trait Shader: Sync {
     /// [`Shader::kept`] for eight pixels, as a bit mask (bit k: lane k kept); must give
     /// what `kept` gives for each lane. The default calls it.
     #[inline(always)]
-    fn kept_lanes(&self, face: &Self::Face, corners: &[Self::Varying; 3], b: [F32x8; 3]) -> u32 {
-        let b = b.map(|v| v.to_array());
+    fn kept_lanes<W: Simd8>(&self, face: &Self::Face, corners: &[Self::Varying; 3], b: [W; 3]) -> u32 {
+        let b = b.map(|v| v.array());
         (0..LANES)
             .filter(|&k| self.kept(face, corners, [b[0][k], b[1][k], b[2][k]]))
             .fold(0, |m, k| m | 1 << k)
@@ -479,9 +479,9 @@ pub trait Shader: Sync {
     /// [`Shader::alpha`] for eight pixels; must give what `alpha` gives for each lane. The
     /// default calls it.
     #[inline(always)]
-    fn alpha_lanes(&self, face: &Self::Face, corners: &[Self::Varying; 3], b: [F32x8; 3]) -> F32x8 {
-        let b = b.map(|v| v.to_array());
-        F32x8::new(std::array::from_fn(|k| self.alpha(face, corners, [b[0][k], b[1][k], b[2][k]])))
+    fn alpha_lanes<W: Simd8>(&self, face: &Self::Face, corners: &[Self::Varying; 3], b: [W; 3]) -> W {
+        let b = b.map(|v| v.array());
+        W::new(std::array::from_fn(|k| self.alpha(face, corners, [b[0][k], b[1][k], b[2][k]])))
     }
 }
 
@@ -500,89 +500,68 @@ pub const MAPPED_ATTRIBUTES: usize = 17;
 /// second set's texture coordinates and footprint).
 pub const TWO_SET_ATTRIBUTES: usize = 20;
 
-/// A [`LaneShader`]'s attributes for eight pixels, `[F32x8; N]` for N floats per pixel: how
-/// the rasterizer stores them per lane while it packs pixels into full lanes.
+/// A [`LaneShader`]'s attributes for eight pixels, `[W; N]` for N floats per pixel: how
+/// the rasterizer keeps them per lane while it packs pixels into full lanes.
 pub trait Attributes: Copy + Send + Sync {
-    /// The attributes as the rasterizer keeps them while it packs pixels.
-    type Packed: Copy;
+    /// The lane type.
+    type Lane: Simd8;
     /// All zero.
-    fn empty() -> Self::Packed;
-    /// The lanes as kept.
-    fn store(self) -> Self::Packed;
-    /// The kept lanes.
-    fn load(p: &Self::Packed) -> Self;
-    /// Lane `k` of `src` into lane `slot` of `dst`.
-    fn copy_lane(dst: &mut Self::Packed, slot: usize, src: &Self::Packed, k: usize);
+    fn empty() -> Self;
+    /// Lane `k` of `src` into lane `slot` of `self`.
+    fn copy_lane(&mut self, slot: usize, src: &Self, k: usize);
     /// Lanes `n..` repeat lane `n − 1` (n ≥ 1).
-    fn repeat_last(p: &mut Self::Packed, n: usize);
+    fn repeat_last(&mut self, n: usize);
 }
 
 /// Kept as the lanes themselves, each read and written lane by lane through its view as
 /// eight floats: storing them as arrays of floats instead made copies of the whole set (up
 /// to 640 bytes) per group of pixels, calls to `memmove` in a profile.
-impl<const N: usize> Attributes for [F32x8; N] {
-    type Packed = [F32x8; N];
+impl<W: Simd8, const N: usize> Attributes for [W; N] {
+    type Lane = W;
 
     #[inline(always)]
-    fn empty() -> Self::Packed {
-        [F32x8::splat(0.0); N]
+    fn empty() -> Self {
+        [W::splat(0.0); N]
     }
 
     #[inline(always)]
-    fn store(self) -> Self::Packed {
-        self
-    }
-
-    #[inline(always)]
-    fn load(p: &Self::Packed) -> Self {
-        *p
-    }
-
-    #[inline(always)]
-    fn copy_lane(dst: &mut Self::Packed, slot: usize, src: &Self::Packed, k: usize) {
-        for (d, s) in dst.iter_mut().zip(src) {
-            lanes_mut(d)[slot] = lanes(s)[k];
+    fn copy_lane(&mut self, slot: usize, src: &Self, k: usize) {
+        for (d, s) in self.iter_mut().zip(src) {
+            d.as_array_mut()[slot] = s.as_array()[k];
         }
     }
 
     #[inline(always)]
-    fn repeat_last(p: &mut Self::Packed, n: usize) {
-        for a in p {
-            let a = lanes_mut(a);
+    fn repeat_last(&mut self, n: usize) {
+        for a in self {
+            let a = a.as_array_mut();
             let last = a[n - 1];
             a[n..].fill(last);
         }
     }
 }
 
-/// The eight floats of `v`.
-#[inline(always)]
-fn lanes(v: &F32x8) -> &[f32; LANES] {
-    wide::bytemuck::cast_ref(v)
-}
-
-/// The eight floats of `v`, for writing.
-#[inline(always)]
-fn lanes_mut(v: &mut F32x8) -> &mut [f32; LANES] {
-    wide::bytemuck::cast_mut(v)
-}
-
 /// A shader whose fragment stage works on lanes of interpolated attributes, for
 /// [`pipeline::draw_lanes`](crate::pipeline::draw_lanes): the rasterizer interpolates the
 /// shader's [`Attributes`] (N floats per pixel) eight pixels at a time, packs the pixels
 /// that pass the depth test (from any number of triangles) into full lanes, and shades them
-/// eight at a time.
+/// eight at a time, on whichever lane type ([`Simd8`]) the CPU runs fastest.
 pub trait LaneShader: Shader {
-    /// What is interpolated per pixel: `[F32x8; N]`.
-    type Attributes: Attributes;
+    /// What is interpolated per pixel: `[W; N]`.
+    type Attributes<W: Simd8>: Attributes<Lane = W>;
 
     /// The attributes at eight pixels of one triangle with perspective-correct barycentric
     /// coordinates `b`: per lane, bit for bit, what [`Shader::fragment`] interpolates.
-    fn attributes(&self, face: &Self::Face, corners: &[Self::Varying; 3], b: [F32x8; 3]) -> Self::Attributes;
+    fn attributes<W: Simd8>(
+        &self,
+        face: &Self::Face,
+        corners: &[Self::Varying; 3],
+        b: [W; 3],
+    ) -> Self::Attributes<W>;
 
     /// The colours of eight pixels from their attributes: per lane, bit for bit, what
     /// [`Shader::fragment`] gives.
-    fn shade_lanes(&self, attributes: Self::Attributes) -> [F32x8; 3];
+    fn shade_lanes<W: Simd8>(&self, attributes: Self::Attributes<W>) -> [W; 3];
 }
 
 /// `Σ w_i v_i` for three vectors.

@@ -39,7 +39,7 @@ use super::{
     blend3, At, LaneShader, ShadeContext, Shader, VertexInput, ATTRIBUTES, MAPPED_ATTRIBUTES,
     TEXTURED_ATTRIBUTES, TWO_SET_ATTRIBUTES,
 };
-use crate::simd::{F32x8, Lane, Vec3x8, Vector};
+use crate::simd::{Lane, Simd8, Vec3s, Vector};
 use glam::{Mat3, Mat4, Vec2, Vec3, Vec4};
 use illume_lighting::texture::TexCoords;
 use illume_lighting::{ReflectionModel, Rgb};
@@ -107,20 +107,20 @@ impl<R: ReflectionModel> Shader for PhongShading<'_, R> {
 }
 
 impl<R: ReflectionModel> LaneShader for PhongShading<'_, R> {
-    type Attributes = [F32x8; ATTRIBUTES];
+    type Attributes<W: Simd8> = [W; ATTRIBUTES];
 
     #[inline(always)]
-    fn attributes(&self, _face: &(), c: &[PositionNormal; 3], b: [F32x8; 3]) -> [F32x8; ATTRIBUTES] {
+    fn attributes<W: Simd8>(&self, _face: &(), c: &[PositionNormal; 3], b: [W; 3]) -> [W; ATTRIBUTES] {
         let p = interpolate(c.map(|v| v.position), b);
         let n = interpolate(c.map(|v| v.normal), b);
         [p.x, p.y, p.z, n.x, n.y, n.z]
     }
 
     #[inline(always)]
-    fn shade_lanes(&self, a: [F32x8; ATTRIBUTES]) -> [F32x8; 3] {
-        let p = Vec3x8 { x: a[0], y: a[1], z: a[2] };
-        let n = Vec3x8 { x: a[3], y: a[4], z: a[5] };
-        let c = self.ctx.shade::<F32x8>(p, n);
+    fn shade_lanes<W: Simd8>(&self, a: [W; ATTRIBUTES]) -> [W; 3] {
+        let p = Vec3s { x: a[0], y: a[1], z: a[2] };
+        let n = Vec3s { x: a[3], y: a[4], z: a[5] };
+        let c = self.ctx.shade::<W>(p, n);
         [c.r, c.g, c.b]
     }
 }
@@ -302,9 +302,9 @@ impl<R: ReflectionModel> Shader for PhongTextured<'_, R> {
     }
 
     #[inline(always)]
-    fn kept_lanes(&self, face: &UvGradient, c: &[TexturedVertex; 3], b: [F32x8; 3]) -> u32 {
+    fn kept_lanes<W: Simd8>(&self, face: &UvGradient, c: &[TexturedVertex; 3], b: [W; 3]) -> u32 {
         let [u, v, rho2] = self.texturing(face, c, b);
-        self.ctx.kept::<F32x8>(&At::uv([u, v], rho2), F32x8::splat(1.0)).to_bitmask()
+        self.ctx.kept::<W>(&At::uv([u, v], rho2), W::splat(1.0)).bitmask()
     }
 
     #[inline(always)]
@@ -319,22 +319,22 @@ impl<R: ReflectionModel> Shader for PhongTextured<'_, R> {
     }
 
     #[inline(always)]
-    fn alpha_lanes(&self, face: &UvGradient, c: &[TexturedVertex; 3], b: [F32x8; 3]) -> F32x8 {
+    fn alpha_lanes<W: Simd8>(&self, face: &UvGradient, c: &[TexturedVertex; 3], b: [W; 3]) -> W {
         let [u, v, rho2] = self.texturing(face, c, b);
-        self.ctx.alpha::<F32x8>(&At::uv([u, v], rho2), F32x8::splat(1.0))
+        self.ctx.alpha::<W>(&At::uv([u, v], rho2), W::splat(1.0))
     }
 }
 
 impl<R: ReflectionModel> LaneShader for PhongTextured<'_, R> {
-    type Attributes = [F32x8; TEXTURED_ATTRIBUTES];
+    type Attributes<W: Simd8> = [W; TEXTURED_ATTRIBUTES];
 
     #[inline(always)]
-    fn attributes(
+    fn attributes<W: Simd8>(
         &self,
         face: &UvGradient,
         c: &[TexturedVertex; 3],
-        b: [F32x8; 3],
-    ) -> [F32x8; TEXTURED_ATTRIBUTES] {
+        b: [W; 3],
+    ) -> [W; TEXTURED_ATTRIBUTES] {
         let p = interpolate(c.map(|v| v.position), b);
         let n = interpolate(c.map(|v| v.normal), b);
         let [u, v, rho2] = self.texturing(face, c, b);
@@ -342,10 +342,10 @@ impl<R: ReflectionModel> LaneShader for PhongTextured<'_, R> {
     }
 
     #[inline(always)]
-    fn shade_lanes(&self, a: [F32x8; TEXTURED_ATTRIBUTES]) -> [F32x8; 3] {
-        let p = Vec3x8 { x: a[0], y: a[1], z: a[2] };
-        let n = Vec3x8 { x: a[3], y: a[4], z: a[5] };
-        let c = self.ctx.shade_at::<F32x8>(p, n, &At::uv([a[6], a[7]], a[8]));
+    fn shade_lanes<W: Simd8>(&self, a: [W; TEXTURED_ATTRIBUTES]) -> [W; 3] {
+        let p = Vec3s { x: a[0], y: a[1], z: a[2] };
+        let n = Vec3s { x: a[3], y: a[4], z: a[5] };
+        let c = self.ctx.shade_at::<W>(p, n, &At::uv([a[6], a[7]], a[8]));
         [c.r, c.g, c.b]
     }
 }
@@ -390,12 +390,12 @@ impl<R> PhongMapped<'_, R> {
 
     /// The sampling point from interpolated attributes.
     #[inline(always)]
-    fn at_attributes(&self, a: &[F32x8; MAPPED_ATTRIBUTES]) -> At<F32x8> {
+    fn at_attributes<W: Simd8>(&self, a: &[W; MAPPED_ATTRIBUTES]) -> At<W> {
         let ctx = &self.textured.ctx;
         At {
             coords: TexCoords::one([a[6], a[7]], a[8]),
             color: ctx.vertex_colors.then_some(Rgb { r: a[9], g: a[10], b: a[11] }),
-            tangent: ctx.tangents.then_some((Vec3x8 { x: a[13], y: a[14], z: a[15] }, a[16])),
+            tangent: ctx.tangents.then_some((Vec3s { x: a[13], y: a[14], z: a[15] }, a[16])),
         }
     }
 }
@@ -468,9 +468,9 @@ impl<R: ReflectionModel> Shader for PhongMapped<'_, R> {
     }
 
     #[inline(always)]
-    fn kept_lanes(&self, face: &UvGradient, c: &[MappedVertex; 3], b: [F32x8; 3]) -> u32 {
+    fn kept_lanes<W: Simd8>(&self, face: &UvGradient, c: &[MappedVertex; 3], b: [W; 3]) -> u32 {
         let (at, alpha) = self.at(face, c, b);
-        self.textured.ctx.kept::<F32x8>(&at, alpha).to_bitmask()
+        self.textured.ctx.kept::<W>(&at, alpha).bitmask()
     }
 
     #[inline(always)]
@@ -485,22 +485,22 @@ impl<R: ReflectionModel> Shader for PhongMapped<'_, R> {
     }
 
     #[inline(always)]
-    fn alpha_lanes(&self, face: &UvGradient, c: &[MappedVertex; 3], b: [F32x8; 3]) -> F32x8 {
+    fn alpha_lanes<W: Simd8>(&self, face: &UvGradient, c: &[MappedVertex; 3], b: [W; 3]) -> W {
         let (at, alpha) = self.at(face, c, b);
-        self.textured.ctx.alpha::<F32x8>(&at, alpha)
+        self.textured.ctx.alpha::<W>(&at, alpha)
     }
 }
 
 impl<R: ReflectionModel> LaneShader for PhongMapped<'_, R> {
-    type Attributes = [F32x8; MAPPED_ATTRIBUTES];
+    type Attributes<W: Simd8> = [W; MAPPED_ATTRIBUTES];
 
     #[inline(always)]
-    fn attributes(
+    fn attributes<W: Simd8>(
         &self,
         face: &UvGradient,
         c: &[MappedVertex; 3],
-        b: [F32x8; 3],
-    ) -> [F32x8; MAPPED_ATTRIBUTES] {
+        b: [W; 3],
+    ) -> [W; MAPPED_ATTRIBUTES] {
         let p = interpolate(c.map(|v| v.base.position), b);
         let n = interpolate(c.map(|v| v.base.normal), b);
         let [u, v, rho2] = self.textured.texturing(face, &c.map(|v| v.base), b);
@@ -510,10 +510,10 @@ impl<R: ReflectionModel> LaneShader for PhongMapped<'_, R> {
     }
 
     #[inline(always)]
-    fn shade_lanes(&self, a: [F32x8; MAPPED_ATTRIBUTES]) -> [F32x8; 3] {
-        let p = Vec3x8 { x: a[0], y: a[1], z: a[2] };
-        let n = Vec3x8 { x: a[3], y: a[4], z: a[5] };
-        let c = self.textured.ctx.shade_at::<F32x8>(p, n, &self.at_attributes(&a));
+    fn shade_lanes<W: Simd8>(&self, a: [W; MAPPED_ATTRIBUTES]) -> [W; 3] {
+        let p = Vec3s { x: a[0], y: a[1], z: a[2] };
+        let n = Vec3s { x: a[3], y: a[4], z: a[5] };
+        let c = self.textured.ctx.shade_at::<W>(p, n, &self.at_attributes(&a));
         [c.r, c.g, c.b]
     }
 }
@@ -613,22 +613,22 @@ impl<R: ReflectionModel> Shader for PhongTwoSets<'_, R> {
     }
 
     #[inline(always)]
-    fn kept_lanes(&self, face: &[UvGradient; 2], c: &[TwoSetVertex; 3], b: [F32x8; 3]) -> u32 {
+    fn kept_lanes<W: Simd8>(&self, face: &[UvGradient; 2], c: &[TwoSetVertex; 3], b: [W; 3]) -> u32 {
         let (at, alpha) = self.at(face, c, b);
-        self.mapped.textured.ctx.kept::<F32x8>(&at, alpha).to_bitmask()
+        self.mapped.textured.ctx.kept::<W>(&at, alpha).bitmask()
     }
 }
 
 impl<R: ReflectionModel> LaneShader for PhongTwoSets<'_, R> {
-    type Attributes = [F32x8; TWO_SET_ATTRIBUTES];
+    type Attributes<W: Simd8> = [W; TWO_SET_ATTRIBUTES];
 
     #[inline(always)]
-    fn attributes(
+    fn attributes<W: Simd8>(
         &self,
         face: &[UvGradient; 2],
         c: &[TwoSetVertex; 3],
-        b: [F32x8; 3],
-    ) -> [F32x8; TWO_SET_ATTRIBUTES] {
+        b: [W; 3],
+    ) -> [W; TWO_SET_ATTRIBUTES] {
         let first = self.mapped.attributes(&face[0], &c.map(|v| v.mapped), b);
         let [u1, v1, rho2] = self.second(&face[1], c, b);
         std::array::from_fn(|i| match i {
@@ -640,14 +640,14 @@ impl<R: ReflectionModel> LaneShader for PhongTwoSets<'_, R> {
     }
 
     #[inline(always)]
-    fn shade_lanes(&self, a: [F32x8; TWO_SET_ATTRIBUTES]) -> [F32x8; 3] {
-        let p = Vec3x8 { x: a[0], y: a[1], z: a[2] };
-        let n = Vec3x8 { x: a[3], y: a[4], z: a[5] };
-        let first: [F32x8; MAPPED_ATTRIBUTES] = std::array::from_fn(|i| a[i]);
+    fn shade_lanes<W: Simd8>(&self, a: [W; TWO_SET_ATTRIBUTES]) -> [W; 3] {
+        let p = Vec3s { x: a[0], y: a[1], z: a[2] };
+        let n = Vec3s { x: a[3], y: a[4], z: a[5] };
+        let first: [W; MAPPED_ATTRIBUTES] = std::array::from_fn(|i| a[i]);
         let mut at = self.mapped.at_attributes(&first);
         at.coords.uv[1] = [a[17], a[18]];
         at.coords.rho2[1] = a[19];
-        let c = self.mapped.textured.ctx.shade_at::<F32x8>(p, n, &at);
+        let c = self.mapped.textured.ctx.shade_at::<W>(p, n, &at);
         [c.r, c.g, c.b]
     }
 }
