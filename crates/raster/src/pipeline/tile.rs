@@ -54,7 +54,8 @@ impl<S: Shader, W: Simd8> Sink<S, W> for PerPixel {
     ) {
         // The eight fragments at once (per lane what Shader::fragment gives), written one
         // by one.
-        let c = shader.fragment_lanes(&s.face, &s.vary, b).map(|v| v.array());
+        let c = shader.fragment_lanes(&s.face, &s.vary, b);
+        let c = [c[0].array(), c[1].array(), c[2].array()];
         let alpha = alpha.array();
         let mut bits = bits;
         while bits != 0 {
@@ -133,7 +134,8 @@ impl<A: Attributes, S: LaneShader<Attributes<A::Lane> = A>> Kernel<A::Lane> for 
         // Spare lanes repeat the last pixel.
         let n = p.len;
         p.attrs.repeat_last(n);
-        let c = self.shader.shade_lanes::<A::Lane>(p.attrs).map(|v| v.array());
+        let c = self.shader.shade_lanes::<A::Lane>(p.attrs);
+        let c = [c[0].array(), c[1].array(), c[2].array()];
         for (k, &at) in p.at[..n].iter().enumerate() {
             write(self.color, at, Rgb::new(c[0][k], c[1][k], c[2][k]), p.alpha[k]);
         }
@@ -166,7 +168,7 @@ impl<S: LaneShader, W: Simd8> Sink<S, W> for Packed<S::Attributes<W>> {
 
     #[inline(always)]
     fn one(&mut self, shader: &S, s: &Setup<S>, at: usize, b: [f32; 3], alpha: f32, color: &mut [Rgb]) {
-        let a = shader.attributes(&s.face, &s.vary, b.map(W::splat));
+        let a = shader.attributes(&s.face, &s.vary, [W::splat(b[0]), W::splat(b[1]), W::splat(b[2])]);
         self.push_lane(shader, &a, 0, at, alpha, color);
     }
 
@@ -235,9 +237,9 @@ pub(super) fn raster_tile<S: Shader, W: Simd8, K: Sink<S, W>>(
                 color: &mut *color,
                 sink: &mut *sink,
                 inv_area2: W::splat(e.inv_area2),
-                bias: e.bias.map(W::Int::splat),
-                sz: s.z.map(W::splat),
-                siw: s.inv_w.map(W::splat),
+                bias: [W::Int::splat(e.bias[0]), W::Int::splat(e.bias[1]), W::Int::splat(e.bias[2])],
+                sz: [W::splat(s.z[0]), W::splat(s.z[1]), W::splat(s.z[2])],
+                siw: [W::splat(s.inv_w[0]), W::splat(s.inv_w[1]), W::splat(s.inv_w[2])],
                 opacity,
                 opaque,
                 masks,
@@ -245,46 +247,54 @@ pub(super) fn raster_tile<S: Shader, W: Simd8, K: Sink<S, W>>(
             };
             let inside_of =
                 |ev: &[W::Int; 3]| (ev[0] | ev[1] | ev[2]).gt(W::Int::splat(-1)).bits_to_float().bitmask();
-            // Rows of eight, or, for a box of at most four columns (and more than one row),
-            // two rows of four taken together, so that a triangle a few pixels across fills
-            // the lanes (a 3×3 box is two groups where rows of eight take three). One loop
-            // for both, so that the group's code is inlined once.
-            let quads = x1 - x0 < 4 && y1 > y0 && tw >= 4;
-            let (offsets, rows, cols): ([W::Int; 3], i32, u32) = if quads {
-                let (sx, sy) = (e.step_x.map(|v| v as i32), e.step_y.map(|v| v as i32));
-                (
-                    std::array::from_fn(|k| quad_offsets::<W::Int>(sx[k], sy[k])),
-                    2,
-                    (1u32 << (x1 - x0 + 1)) - 1,
-                )
-            } else {
-                (std::array::from_fn(|k| lane_multiples::<W::Int>(e.step_x[k] as i32)), 1, 0)
-            };
-            let next_row = if quads { tw as usize } else { 4 };
             let mut row = e.at(x0, y0);
-            let mut y = y0;
-            while y <= y1 {
+            if x1 - x0 < 4 && y1 > y0 && tw >= 4 {
+                // The small-triangle path: at most four columns, taken two rows at a time, so
+                // that a triangle a few pixels across fills the lanes (a 3×3 box is two groups
+                // where rows of eight take three).
+                let (sx, sy) = (e.step_x.map(|v| v as i32), e.step_y.map(|v| v as i32));
+                let quad: [W::Int; 3] = std::array::from_fn(|k| quad_offsets::<W::Int>(sx[k], sy[k]));
+                let cols = (1u32 << (x1 - x0 + 1)) - 1;
+                let mut y = y0;
+                while y <= y1 {
+                    let lanes = if y < y1 { cols | cols << 4 } else { cols };
+                    let ev: [W::Int; 3] = std::array::from_fn(|k| W::Int::splat(row[k] as i32) + quad[k]);
+                    let inside = inside_of(&ev) & lanes;
+                    if inside != 0 {
+                        let at = ((y - ty0) * tw + (x0 - tx0)) as usize;
+                        group.run(ev, inside, at, at + tw as usize);
+                    }
+                    row[0] += 2 * e.step_y[0];
+                    row[1] += 2 * e.step_y[1];
+                    row[2] += 2 * e.step_y[2];
+                    y += 2;
+                }
+                continue;
+            }
+            let lane_step: [W::Int; 3] =
+                std::array::from_fn(|k| lane_multiples::<W::Int>(e.step_x[k] as i32));
+            for y in y0..=y1 {
                 let row_at = (y - ty0) * tw - tx0;
-                let pairs = if y < y1 { cols | cols << 4 } else { cols };
                 let mut ex = row;
                 let mut x = x0;
                 while x <= x1 {
-                    let lanes = if quads { pairs } else { (1u32 << ((x1 - x + 1) as usize).min(LANES)) - 1 };
-                    let ev: [W::Int; 3] = std::array::from_fn(|k| W::Int::splat(ex[k] as i32) + offsets[k]);
-                    let inside = inside_of(&ev) & lanes;
+                    let n = ((x1 - x + 1) as usize).min(LANES);
+                    let ev: [W::Int; 3] = std::array::from_fn(|k| W::Int::splat(ex[k] as i32) + lane_step[k]);
+                    let inside = inside_of(&ev) & ((1u32 << n) - 1);
                     ex[0] += e.step_x[0] * LANES as i64;
                     ex[1] += e.step_x[1] * LANES as i64;
                     ex[2] += e.step_x[2] * LANES as i64;
                     let at = (row_at + x) as usize;
                     x += LANES as i32;
                     if inside != 0 {
-                        group.run(ev, inside, at, at + next_row);
+                        // A row of eight: lanes 4–7 follow lanes 0–3, which the group's code,
+                        // inlined here, sees (one load and one store of eight depths).
+                        group.run(ev, inside, at, at + 4);
                     }
                 }
-                row[0] += rows as i64 * e.step_y[0];
-                row[1] += rows as i64 * e.step_y[1];
-                row[2] += rows as i64 * e.step_y[2];
-                y += rows;
+                row[0] += e.step_y[0];
+                row[1] += e.step_y[1];
+                row[2] += e.step_y[2];
             }
         }
     }
@@ -293,7 +303,9 @@ pub(super) fn raster_tile<S: Shader, W: Simd8, K: Sink<S, W>>(
 
 /// One triangle's pixel groups in one tile: what the pixel loop needs of the triangle and
 /// the tile (a struct, not a closure, so that it is inlined, with the rest of the loop, into
-/// each instruction set's instance of it).
+/// each instruction set's instance of it; for the same reason the lane values here are
+/// built element by element, not with `array::map`, whose closures LLVM may leave out of
+/// line, and out of the AVX2 function).
 struct Group<'t, 'a, S: Shader, W: Simd8, K> {
     shader: &'a S,
     s: &'a Setup<S>,
@@ -341,7 +353,7 @@ impl<S: Shader, W: Simd8, K: Sink<S, W>> Group<'_, '_, S, W, K> {
         }
         let q = [l[0] * self.siw[0], l[1] * self.siw[1], l[2] * self.siw[2]];
         let inv_sum = W::splat(1.0) / (q[0] + q[1] + q[2]);
-        let b = q.map(|q| q * inv_sum);
+        let b = [q[0] * inv_sum, q[1] * inv_sum, q[2] * inv_sum];
         // Discarded fragments (alpha masks) leave depth as it was.
         let pass = if self.masks { pass & self.shader.kept_lanes(&s.face, &s.vary, b) } else { pass };
         if pass == 0 {

@@ -128,7 +128,10 @@ impl<R: ReflectionModel> Shader for Gouraud<'_, R> {
 
     #[inline(always)]
     fn fragment_lanes<W: Simd8>(&self, _face: &(), c: &[GouraudColor; 3], b: [W; 3]) -> [W; 3] {
-        let c = blend_rgb(c.map(|v| Rgb::<W>::uniform(v.color)), b);
+        let c = blend_rgb(
+            [Rgb::<W>::uniform(c[0].color), Rgb::<W>::uniform(c[1].color), Rgb::<W>::uniform(c[2].color)],
+            b,
+        );
         [c.r, c.g, c.b]
     }
 
