@@ -253,12 +253,13 @@ pub(super) fn raster_tile<S: Shader, W: Simd8, K: Sink<S, W>>(
                 // that a triangle a few pixels across fills the lanes (a 3×3 box is two groups
                 // where rows of eight take three).
                 let (sx, sy) = (e.step_x.map(|v| v as i32), e.step_y.map(|v| v as i32));
-                let quad: [W::Int; 3] = std::array::from_fn(|k| quad_offsets::<W::Int>(sx[k], sy[k]));
+                let quad: [W::Int; 3] =
+                    [quad_offsets(sx[0], sy[0]), quad_offsets(sx[1], sy[1]), quad_offsets(sx[2], sy[2])];
                 let cols = (1u32 << (x1 - x0 + 1)) - 1;
                 let mut y = y0;
                 while y <= y1 {
                     let lanes = if y < y1 { cols | cols << 4 } else { cols };
-                    let ev: [W::Int; 3] = std::array::from_fn(|k| W::Int::splat(row[k] as i32) + quad[k]);
+                    let ev = offset_by::<W::Int>(row, &quad);
                     let inside = inside_of(&ev) & lanes;
                     if inside != 0 {
                         let at = ((y - ty0) * tw + (x0 - tx0)) as usize;
@@ -271,15 +272,18 @@ pub(super) fn raster_tile<S: Shader, W: Simd8, K: Sink<S, W>>(
                 }
                 continue;
             }
-            let lane_step: [W::Int; 3] =
-                std::array::from_fn(|k| lane_multiples::<W::Int>(e.step_x[k] as i32));
+            let lane_step: [W::Int; 3] = [
+                lane_multiples(e.step_x[0] as i32),
+                lane_multiples(e.step_x[1] as i32),
+                lane_multiples(e.step_x[2] as i32),
+            ];
             for y in y0..=y1 {
                 let row_at = (y - ty0) * tw - tx0;
                 let mut ex = row;
                 let mut x = x0;
                 while x <= x1 {
                     let n = ((x1 - x + 1) as usize).min(LANES);
-                    let ev: [W::Int; 3] = std::array::from_fn(|k| W::Int::splat(ex[k] as i32) + lane_step[k]);
+                    let ev = offset_by::<W::Int>(ex, &lane_step);
                     let inside = inside_of(&ev) & ((1u32 << n) - 1);
                     ex[0] += e.step_x[0] * LANES as i64;
                     ex[1] += e.step_x[1] * LANES as i64;
@@ -330,7 +334,11 @@ impl<S: Shader, W: Simd8, K: Sink<S, W>> Group<'_, '_, S, W, K> {
     fn run(&mut self, ev: [W::Int; 3], inside: u32, at: usize, at_hi: usize) {
         let s = self.s;
         // The fill-rule bias added back: weights that sum to one (Edges::weights).
-        let l: [W; 3] = std::array::from_fn(|k| (ev[k] + self.bias[k]).to_float() * self.inv_area2);
+        let l: [W; 3] = [
+            (ev[0] + self.bias[0]).to_float() * self.inv_area2,
+            (ev[1] + self.bias[1]).to_float() * self.inv_area2,
+            (ev[2] + self.bias[2]).to_float() * self.inv_area2,
+        ];
         let z = l[0] * self.sz[0] + l[1] * self.sz[1] + l[2] * self.sz[2];
         // The eight depths, two loads of four; where one would pass the tile's end,
         // the lanes inside one by one (and zeros).
@@ -387,6 +395,16 @@ impl<S: Shader, W: Simd8, K: Sink<S, W>> Group<'_, '_, S, W, K> {
         }
         self.sink.span(self.shader, s, at, at_hi, pass, b, alpha, self.color);
     }
+}
+
+/// Each edge's value splatted plus its lane offsets (32-bit: the loop checked they fit).
+#[inline(always)]
+fn offset_by<I: Int8>(e: [i64; 3], offsets: &[I; 3]) -> [I; 3] {
+    [
+        I::splat(e[0] as i32) + offsets[0],
+        I::splat(e[1] as i32) + offsets[1],
+        I::splat(e[2] as i32) + offsets[2],
+    ]
 }
 
 /// The sample of lane `k` in a group whose lanes 0–3 start at `at` and 4–7 at `at_hi`.
