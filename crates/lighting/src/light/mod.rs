@@ -61,6 +61,30 @@ pub enum Light {
     Spot(Spot),
 }
 
+/// The lights that reach a point, in order: [`Light::reaching`].
+pub struct Reaching<'a, L: Lane> {
+    lights: &'a [Light],
+    position: L::Vec3,
+    next: usize,
+}
+
+impl<L: Lane> Iterator for Reaching<'_, L> {
+    type Item = (usize, Incident<L>, L::Mask);
+
+    #[inline(always)]
+    fn next(&mut self) -> Option<Self::Item> {
+        while let Some(light) = self.lights.get(self.next) {
+            let index = self.next;
+            self.next += 1;
+            let (incident, reaches) = light.reach::<L>(self.position);
+            if L::any(reaches) {
+                return Some((index, incident, reaches));
+            }
+        }
+        None
+    }
+}
+
 impl Light {
     /// The light arriving at `position` (world space), or `None` where this light does not
     /// reach it (outside a spot's cone, beyond a range window, or at the light's own
@@ -78,6 +102,15 @@ impl Light {
             Light::Point(l) => l.reach(position),
             Light::Spot(l) => l.reach(position),
         }
+    }
+
+    /// What each light delivers at `position`, for the lights that reach at least one lane:
+    /// `(index in lights, incident, lanes reached)`, the one loop over lights of the
+    /// reflection models. An iterator with no closure, so that a `for` loop over it inlines
+    /// whole into each instruction set's instance of the pixel loop.
+    #[inline(always)]
+    pub fn reaching<L: Lane>(lights: &[Light], position: L::Vec3) -> Reaching<'_, L> {
+        Reaching { lights, position, next: 0 }
     }
 
     /// The light's colour before attenuation.

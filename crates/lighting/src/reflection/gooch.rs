@@ -150,11 +150,7 @@ impl ReflectionModel for Gooch {
             highlights *= v;
         }
         // The other lights are numbered from 1 in the scene's list.
-        for (index, light) in others.iter().enumerate() {
-            let (incident, reaches) = light.reach::<L>(surface.position);
-            if !L::any(reaches) {
-                continue;
-            }
+        for (index, incident, reaches) in Light::reaching::<L>(others, surface.position) {
             let highlight = Rgb::select(reaches, self.highlight(material, surface, &incident), Rgb::black());
             highlights += if V::NONE {
                 highlight

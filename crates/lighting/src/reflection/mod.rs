@@ -2,7 +2,7 @@
 //!
 //! A reflection model turns a [`Surface`], its [`Material`], the light set and the ambient
 //! light colour into one colour. The sum over lights lives here, once
-//! ([`ReflectionModel::shade`]'s default, one loop over the lights); a model only says what
+//! ([`ReflectionModel::shade`]'s default, over [`Light::reaching`]); a model only says what
 //! one light contributes ([`ReflectionModel::direct`]) and what the ambient term is
 //! ([`ReflectionModel::ambient`]). Each light's direct term is scaled by its visibility
 //! ([`ReflectionModel::shade_visible`], [`crate::shadow`]); ambient and environment terms
@@ -105,11 +105,7 @@ pub trait ReflectionModel: Send + Sync {
         let mut color = self.ambient(material, s_ambient) + self.environment(material, surface);
         // A loop, not a closure: every call here must inline into the pixel loop's instance
         // for each instruction set (see illume-raster's `simd`).
-        for (index, light) in lights.iter().enumerate() {
-            let (incident, reaches) = light.reach::<L>(surface.position);
-            if !L::any(reaches) {
-                continue;
-            }
+        for (index, incident, reaches) in Light::reaching::<L>(lights, surface.position) {
             let incident = &incident;
             if V::NONE {
                 let direct = self.direct(material, surface, incident);

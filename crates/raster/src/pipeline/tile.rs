@@ -245,8 +245,6 @@ pub(super) fn raster_tile<S: Shader, W: Simd8, K: Sink<S, W>>(
                 masks,
                 per_fragment,
             };
-            let inside_of =
-                |ev: &[W::Int; 3]| (ev[0] | ev[1] | ev[2]).gt(W::Int::splat(-1)).bits_to_float().bitmask();
             let mut row = e.at(x0, y0);
             if x1 - x0 < 4 && y1 > y0 && tw >= 4 {
                 // The small-triangle path: at most four columns, taken two rows at a time, so
@@ -260,7 +258,7 @@ pub(super) fn raster_tile<S: Shader, W: Simd8, K: Sink<S, W>>(
                 while y <= y1 {
                     let lanes = if y < y1 { cols | cols << 4 } else { cols };
                     let ev = offset_by::<W::Int>(row, &quad);
-                    let inside = inside_of(&ev) & lanes;
+                    let inside = inside_of::<W>(&ev) & lanes;
                     if inside != 0 {
                         let at = ((y - ty0) * tw + (x0 - tx0)) as usize;
                         group.run(ev, inside, at, at + tw as usize);
@@ -284,7 +282,7 @@ pub(super) fn raster_tile<S: Shader, W: Simd8, K: Sink<S, W>>(
                 while x <= x1 {
                     let n = ((x1 - x + 1) as usize).min(LANES);
                     let ev = offset_by::<W::Int>(ex, &lane_step);
-                    let inside = inside_of(&ev) & ((1u32 << n) - 1);
+                    let inside = inside_of::<W>(&ev) & ((1u32 << n) - 1);
                     ex[0] += e.step_x[0] * LANES as i64;
                     ex[1] += e.step_x[1] * LANES as i64;
                     ex[2] += e.step_x[2] * LANES as i64;
@@ -292,7 +290,8 @@ pub(super) fn raster_tile<S: Shader, W: Simd8, K: Sink<S, W>>(
                     x += LANES as i32;
                     if inside != 0 {
                         // A row of eight: lanes 4–7 follow lanes 0–3, which the group's code,
-                        // inlined here, sees (one load and one store of eight depths).
+                        // inlined here, can see (its two loads and stores of four depths are
+                        // contiguous).
                         group.run(ev, inside, at, at + 4);
                     }
                 }
@@ -395,6 +394,12 @@ impl<S: Shader, W: Simd8, K: Sink<S, W>> Group<'_, '_, S, W, K> {
         }
         self.sink.span(self.shader, s, at, at_hi, pass, b, alpha, self.color);
     }
+}
+
+/// The lanes where all three edge values are ≥ 0, as bits.
+#[inline(always)]
+fn inside_of<W: Simd8>(ev: &[W::Int; 3]) -> u32 {
+    (ev[0] | ev[1] | ev[2]).gt(W::Int::splat(-1)).bits_to_float().bitmask()
 }
 
 /// Each edge's value splatted plus its lane offsets (32-bit: the loop checked they fit).
