@@ -466,7 +466,8 @@ pub struct BenchArgs {
     #[arg(long, value_enum, default_value_t = BenchSuite::Standard)]
     pub suite: BenchSuite,
     /// Only the cases whose name contains this text (`--case shadowed` times the shadow
-    /// cases alone); an error names the cases when none matches.
+    /// cases alone), or, after `=`, the case of exactly that name (`--case =phong`); an
+    /// error names the cases when none matches.
     #[arg(long, value_name = "TEXT")]
     pub case: Option<String>,
     /// Timed frames per case (the median and minimum are reported).

@@ -118,7 +118,11 @@ pub fn run(a: &BenchArgs) -> Result<(), Failure> {
     for make in cases {
         for mut case in make()? {
             if let Some(only) = &a.case {
-                if !case.name.contains(only.as_str()) {
+                let chosen = match only.strip_prefix('=') {
+                    Some(exact) => case.name == exact,
+                    None => case.name.contains(only.as_str()),
+                };
+                if !chosen {
                     names.push(case.name);
                     continue;
                 }
@@ -139,7 +143,10 @@ pub fn run(a: &BenchArgs) -> Result<(), Failure> {
         let only = a.case.as_deref().unwrap_or_default();
         return Err(InputError::at_key(
             "--case",
-            format!("no case's name contains {only:?}; the cases: {}", names.join("; ")),
+            match only.strip_prefix('=') {
+                Some(exact) => format!("no case is named {exact:?}; the cases: {}", names.join("; ")),
+                None => format!("no case's name contains {only:?}; the cases: {}", names.join("; ")),
+            },
         )
         .into());
     }

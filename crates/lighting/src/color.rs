@@ -122,7 +122,7 @@ impl<L: Lane> Rgb<L> {
     }
 
     /// Rec. 709 relative luminance, `0.2126 R + 0.7152 G + 0.0722 B`.
-    #[inline]
+    #[inline(always)]
     pub fn luminance(self) -> L {
         L::splat(0.2126) * self.r + L::splat(0.7152) * self.g + L::splat(0.0722) * self.b
     }
@@ -131,14 +131,14 @@ impl<L: Lane> Rgb<L> {
 /// The lecture's colour multiplication `S * M`, channel by channel.
 impl<L: Lane> Mul<Rgb<L>> for Rgb<L> {
     type Output = Rgb<L>;
-    #[inline]
+    #[inline(always)]
     fn mul(self, m: Rgb<L>) -> Rgb<L> {
         Rgb { r: self.r * m.r, g: self.g * m.g, b: self.b * m.b }
     }
 }
 
 impl<L: Lane> MulAssign<Rgb<L>> for Rgb<L> {
-    #[inline]
+    #[inline(always)]
     fn mul_assign(&mut self, m: Rgb<L>) {
         *self = *self * m;
     }
@@ -147,7 +147,7 @@ impl<L: Lane> MulAssign<Rgb<L>> for Rgb<L> {
 /// Scaling by a scalar, e.g. `M * S · max(0, n·l)`.
 impl<L: Lane> Mul<L> for Rgb<L> {
     type Output = Rgb<L>;
-    #[inline]
+    #[inline(always)]
     fn mul(self, s: L) -> Rgb<L> {
         Rgb { r: self.r * s, g: self.g * s, b: self.b * s }
     }
@@ -155,14 +155,14 @@ impl<L: Lane> Mul<L> for Rgb<L> {
 
 impl Mul<Rgb> for f32 {
     type Output = Rgb;
-    #[inline]
+    #[inline(always)]
     fn mul(self, c: Rgb) -> Rgb {
         c * self
     }
 }
 
 impl<L: Lane> MulAssign<L> for Rgb<L> {
-    #[inline]
+    #[inline(always)]
     fn mul_assign(&mut self, s: L) {
         *self = *self * s;
     }
@@ -170,14 +170,14 @@ impl<L: Lane> MulAssign<L> for Rgb<L> {
 
 impl<L: Lane> Add for Rgb<L> {
     type Output = Rgb<L>;
-    #[inline]
+    #[inline(always)]
     fn add(self, o: Rgb<L>) -> Rgb<L> {
         Rgb { r: self.r + o.r, g: self.g + o.g, b: self.b + o.b }
     }
 }
 
 impl<L: Lane> AddAssign for Rgb<L> {
-    #[inline]
+    #[inline(always)]
     fn add_assign(&mut self, o: Rgb<L>) {
         *self = *self + o;
     }
@@ -185,7 +185,7 @@ impl<L: Lane> AddAssign for Rgb<L> {
 
 impl<L: Lane> Sub for Rgb<L> {
     type Output = Rgb<L>;
-    #[inline]
+    #[inline(always)]
     fn sub(self, o: Rgb<L>) -> Rgb<L> {
         Rgb { r: self.r - o.r, g: self.g - o.g, b: self.b - o.b }
     }

@@ -6,7 +6,7 @@ use super::vertex::{project, Projected, Vert};
 use crate::clip::{clip_triangle, ClipPlanes, MAX_VERTICES};
 use crate::framebuffer::TILE;
 use crate::shading::Shader;
-use crate::simd::LANES;
+use crate::simd::{dispatch, Simd8, WithLanes, LANES};
 
 /// A set-up triangle, with its face `F` and corner varyings `V` (those of a [`Shader`]:
 /// [`Setup`]).
@@ -155,21 +155,39 @@ pub(super) fn kept_side<V>(ctx: &SetupContext<V>, tri: &[u32; 3]) -> Option<bool
 }
 
 /// The faces of the `kept` triangles of `tris`, through [`Shader::faces`] in groups of
-/// [`LANES`] (a short last group repeats its last triangle).
+/// [`LANES`] (a short last group repeats its last triangle), on the lanes of the instruction
+/// set the pixel loops use ([`dispatch`]).
 pub(super) fn batched_faces<S: Shader>(
     shader: &S,
     ctx: &SetupContext<S::Vertex>,
     tris: &[[u32; 3]],
     kept: &[(u32, bool)],
 ) -> Vec<S::Face> {
-    let mut faces = Vec::with_capacity(kept.len());
-    for group in kept.chunks(LANES) {
-        let at = |j: usize| group[j.min(group.len() - 1)];
-        let corners = std::array::from_fn(|j| tris[at(j).0 as usize].map(|i| &ctx.verts[i as usize].out));
-        let out = shader.faces(corners, std::array::from_fn(|j| at(j).1));
-        faces.extend_from_slice(&out[..group.len()]);
+    dispatch(BatchedFaces { shader, ctx, tris, kept })
+}
+
+/// [`batched_faces`]' work, for [`dispatch`].
+struct BatchedFaces<'a, S: Shader> {
+    shader: &'a S,
+    ctx: &'a SetupContext<'a, S::Vertex>,
+    tris: &'a [[u32; 3]],
+    kept: &'a [(u32, bool)],
+}
+
+impl<S: Shader> WithLanes for BatchedFaces<'_, S> {
+    type Output = Vec<S::Face>;
+    #[inline(always)]
+    fn run<W: Simd8>(self) -> Vec<S::Face> {
+        let BatchedFaces { shader, ctx, tris, kept } = self;
+        let mut faces = Vec::with_capacity(kept.len());
+        for group in kept.chunks(LANES) {
+            let at = |j: usize| group[j.min(group.len() - 1)];
+            let corners = std::array::from_fn(|j| tris[at(j).0 as usize].map(|i| &ctx.verts[i as usize].out));
+            let out = shader.faces::<W>(corners, std::array::from_fn(|j| at(j).1));
+            faces.extend_from_slice(&out[..group.len()]);
+        }
+        faces
     }
-    faces
 }
 
 /// Where [`setup_triangles`] puts set-up triangles and their tile bins.

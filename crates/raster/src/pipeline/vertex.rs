@@ -5,7 +5,7 @@ use super::buffers::Buffers;
 use super::edges::to_fixed;
 use super::setup::Target;
 use crate::shading::{Shader, VertexInput};
-use crate::simd::LANES;
+use crate::simd::{dispatch, Simd8, WithLanes, LANES};
 use glam::{Mat4, Vec4};
 use illume_scene::{Mesh, Transform};
 use rayon::prelude::*;
@@ -101,7 +101,8 @@ pub(super) fn vertex_stage<S: Shader>(
             .map(|g| {
                 let i: [usize; LANES] = std::array::from_fn(|k| (g * LANES + k).min(n - 1));
                 let w = i.map(world);
-                shader.vertices_uv(w.map(|w| w.0), w.map(|w| w.1), i.map(input))
+                let (positions, normals) = (w.map(|w| w.0), w.map(|w| w.1));
+                dispatch(VertexGroup { shader, positions, normals, inputs: i.map(input) })
             })
             .collect_into_vec(&mut groups);
         (0..n)
@@ -119,6 +120,23 @@ pub(super) fn vertex_stage<S: Shader>(
         })
         .collect_into_vec(&mut verts);
     verts
+}
+
+/// One group of [`LANES`] vertices through [`Shader::vertices_uv`], for [`dispatch`]: on the
+/// lanes of the instruction set the pixel loops use.
+struct VertexGroup<'a, S> {
+    shader: &'a S,
+    positions: [glam::Vec3; LANES],
+    normals: [glam::Vec3; LANES],
+    inputs: [VertexInput; LANES],
+}
+
+impl<S: Shader> WithLanes for VertexGroup<'_, S> {
+    type Output = [S::Vertex; LANES];
+    #[inline(always)]
+    fn run<W: Simd8>(self) -> [S::Vertex; LANES] {
+        self.shader.vertices_uv::<W>(self.positions, self.normals, self.inputs)
+    }
 }
 
 /// Screen position (fixed point), depth and 1/w of a clip-space vertex with w > 0.

@@ -13,7 +13,7 @@
 //! whole triangle by the alpha there (per-pixel blending blends it with that alpha).
 
 use super::{face_normal, At, ShadeContext, Shader, VertexInput};
-use crate::simd::{F32x8, Lane, Simd8, Vec3x8, Vector, LANES};
+use crate::simd::{Lane, Simd8, Vec3s, Vector, LANES};
 use glam::{Vec3, Vec4};
 use illume_lighting::{ReflectionModel, Rgb};
 
@@ -103,25 +103,26 @@ impl<R: ReflectionModel> Shader for Flat<'_, R> {
         FlatFace { color, kept, alpha: if self.ctx.blends() { self.ctx.alpha(&at, alpha) } else { 1.0 } }
     }
 
-    #[inline]
-    fn faces(&self, corners: [[&(Vec3, VertexInput); 3]; LANES], front: [bool; LANES]) -> [FlatFace; LANES] {
+    #[inline(always)]
+    fn faces<W: Simd8>(
+        &self,
+        corners: [[&(Vec3, VertexInput); 3]; LANES],
+        front: [bool; LANES],
+    ) -> [FlatFace; LANES] {
         if self.ctx.maps.is_none() {
             // Without maps nothing reads the corners' inputs (ShadeContext::shade_at shades
             // position and normal alone, nothing masks, the alpha is 1): no means to take.
             let pn: [(Vec3, Vec3); LANES] =
                 std::array::from_fn(|k| self.position_and_normal(corners[k], front[k]));
-            let colors = self.ctx.shade::<F32x8>(Vec3x8::from_fn(|k| pn[k].0), Vec3x8::from_fn(|k| pn[k].1));
+            let colors = self.ctx.shade::<W>(Vec3s::from_fn(|k| pn[k].0), Vec3s::from_fn(|k| pn[k].1));
             return std::array::from_fn(|k| FlatFace { color: colors.lane(k), kept: true, alpha: 1.0 });
         }
         let cn: [Centroid; LANES] = std::array::from_fn(|k| self.centroid(corners[k], front[k]));
-        let (at, alpha) = self.at::<F32x8>(|k| cn[k].input);
-        let colors = self.ctx.shade_at::<F32x8>(
-            Vec3x8::from_fn(|k| cn[k].position),
-            Vec3x8::from_fn(|k| cn[k].normal),
-            &at,
-        );
-        let kept = if self.ctx.masks() { self.ctx.kept(&at, alpha).to_bitmask() } else { u32::MAX };
-        let alpha = if self.ctx.blends() { self.ctx.alpha(&at, alpha) } else { F32x8::splat(1.0) };
+        let (at, alpha) = self.at::<W>(|k| cn[k].input);
+        let colors =
+            self.ctx.shade_at::<W>(Vec3s::from_fn(|k| cn[k].position), Vec3s::from_fn(|k| cn[k].normal), &at);
+        let kept = if self.ctx.masks() { self.ctx.kept(&at, alpha).bitmask() } else { u32::MAX };
+        let alpha = if self.ctx.blends() { self.ctx.alpha(&at, alpha) } else { W::splat(1.0) };
         std::array::from_fn(|k| FlatFace {
             color: colors.lane(k),
             kept: kept & (1 << k) != 0,

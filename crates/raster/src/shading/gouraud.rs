@@ -15,7 +15,7 @@
 //! tested (or blended with) per pixel.
 
 use super::{At, ShadeContext, Shader, VertexInput};
-use crate::simd::{F32x8, Lane, Simd8, Vec3x8, Vector, LANES};
+use crate::simd::{Lane, Simd8, Vec3s, Vector, LANES};
 use glam::Vec3;
 use illume_lighting::{ReflectionModel, Rgb};
 
@@ -88,20 +88,19 @@ impl<R: ReflectionModel> Shader for Gouraud<'_, R> {
         VertexColors { front, back, alpha }
     }
 
-    #[inline]
-    fn vertices(&self, p: [Vec3; LANES], n: [Vec3; LANES]) -> [VertexColors; LANES] {
-        self.vertices_uv(p, n, [VertexInput::default(); LANES])
+    #[inline(always)]
+    fn vertices<W: Simd8>(&self, p: [Vec3; LANES], n: [Vec3; LANES]) -> [VertexColors; LANES] {
+        self.vertices_uv::<W>(p, n, [VertexInput::default(); LANES])
     }
 
-    #[inline]
-    fn vertices_uv(
+    #[inline(always)]
+    fn vertices_uv<W: Simd8>(
         &self,
         p: [Vec3; LANES],
         n: [Vec3; LANES],
         input: [VertexInput; LANES],
     ) -> [VertexColors; LANES] {
-        let (f, b, a) =
-            self.colors::<F32x8>(Vec3x8::from_fn(|k| p[k]), Vec3x8::from_fn(|k| n[k]), |k| input[k]);
+        let (f, b, a) = self.colors::<W>(Vec3s::from_fn(|k| p[k]), Vec3s::from_fn(|k| n[k]), |k| input[k]);
         std::array::from_fn(|k| VertexColors { front: f.lane(k), back: b.lane(k), alpha: a.lane(k) })
     }
 

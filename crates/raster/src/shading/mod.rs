@@ -369,11 +369,13 @@ pub trait Shader: Sync {
     /// [`LANES`](crate::simd::LANES) at a time (worth it where `vertex` is expensive).
     const VERTEX_BATCHED: bool = false;
 
-    /// The vertex stage for [`LANES`](crate::simd::LANES) vertices at once (a short last
-    /// group repeats its last vertex). Must give what [`Shader::vertex`] gives for each, bit
-    /// for bit; the default calls it.
-    #[inline]
-    fn vertices(
+    /// The vertex stage for [`LANES`](crate::simd::LANES) vertices at once, on lanes `W`
+    /// (the instruction set the pipeline runs on, [`Simd`](crate::simd::Simd)); a short
+    /// last group repeats its last vertex. Must give what [`Shader::vertex`] gives for each,
+    /// bit for bit; the default calls it. An implementation is `#[inline(always)]`, so that
+    /// it is compiled for `W`'s instruction set where the pipeline calls it.
+    #[inline(always)]
+    fn vertices<W: Simd8>(
         &self,
         world_positions: [Vec3; crate::simd::LANES],
         world_normals: [Vec3; crate::simd::LANES],
@@ -383,14 +385,14 @@ pub trait Shader: Sync {
 
     /// [`Shader::vertices`] with the vertices' [`VertexInput`]s, as [`Shader::vertex_uv`];
     /// the default ignores them.
-    #[inline]
-    fn vertices_uv(
+    #[inline(always)]
+    fn vertices_uv<W: Simd8>(
         &self,
         world_positions: [Vec3; LANES],
         world_normals: [Vec3; LANES],
         _inputs: [VertexInput; LANES],
     ) -> [Self::Vertex; LANES] {
-        self.vertices(world_positions, world_normals)
+        self.vertices::<W>(world_positions, world_normals)
     }
 
     /// The per-triangle stage; `front` tells whether the camera sees the front side.
@@ -400,10 +402,11 @@ pub trait Shader: Sync {
     /// through [`Shader::faces`] (worth it where `face` is expensive).
     const FACE_BATCHED: bool = false;
 
-    /// The per-triangle stage for [`LANES`](crate::simd::LANES) triangles at once. Must give
-    /// what [`Shader::face`] gives for each, bit for bit; the default calls it.
-    #[inline]
-    fn faces(
+    /// The per-triangle stage for [`LANES`](crate::simd::LANES) triangles at once, on lanes
+    /// `W` (as [`Shader::vertices`]). Must give what [`Shader::face`] gives for each, bit
+    /// for bit; the default calls it.
+    #[inline(always)]
+    fn faces<W: Simd8>(
         &self,
         corners: [[&Self::Vertex; 3]; crate::simd::LANES],
         front: [bool; crate::simd::LANES],

@@ -98,7 +98,7 @@ fn flat_faces<R: ReflectionModel>(name: &str, ctx: ShadeContext<R>, rng: &mut Ra
             });
             let front: [bool; LANES] = std::array::from_fn(|_| rng.unit() < 0.7);
             let corners = std::array::from_fn(|k| [&tris[k][0], &tris[k][1], &tris[k][2]]);
-            let eight = shader.faces(corners, front);
+            let eight = shader.faces::<F32x8>(corners, front);
             for k in 0..LANES {
                 let one = shader.face(corners[k], front[k]);
                 assert_eq!(bits(eight[k].color), bits(one.color), "{name}, flat: triangle {k} of eight");
@@ -115,7 +115,7 @@ fn gouraud_vertices<R: ReflectionModel>(name: &str, ctx: ShadeContext<R>, rng: &
         let p: [Vec3; LANES] = std::array::from_fn(|_| rng.vec3(1.5));
         let n: [Vec3; LANES] = std::array::from_fn(|_| rng.normal());
         let input: [VertexInput; LANES] = std::array::from_fn(|_| random_input(rng));
-        let eight = shader.vertices_uv(p, n, input);
+        let eight = shader.vertices_uv::<F32x8>(p, n, input);
         for k in 0..LANES {
             let one = shader.vertex_uv(p[k], n[k], &input[k]);
             for front in [true, false] {
