@@ -7,6 +7,8 @@
 //!     binned into the tiles its bounding box touches
 //! tiles ──par──▶ for each chunk in order, for each of its triangles in order:
 //!     edge test (top-left rule) ─▶ depth test (less) ─▶ alpha mask (Shader::kept) ─▶ Shader::fragment
+//!     (draw_lanes, opaque: the sample's attributes kept, and each covered sample shaded once
+//!     after the tile's last triangle)
 //!     ─▶ write colour and depth, or (opacity < 1, or Shader::blends) blend α·C + (1 − α)·C_dst
 //!        with α = opacity (· Shader::alpha per fragment where the shader blends), no depth
 //!        write, and a fragment of α = 0 leaves the sample as it was
@@ -45,7 +47,7 @@ use illume_scene::{Mesh, Transform};
 use rayon::prelude::*;
 use reference::{for_each_covered, raster_tile_scalar};
 use setup::{setup_triangles, SetupContext, Target};
-use tile::{raster_tile, Packed, PerPixel};
+use tile::{raster_tile, Deferred, DeferredScratch, Packed, PerPixel};
 use vertex::{batch_vertices, vertex_stage, Vert};
 
 /// Triangles per batch: setup, binning and raster run batch after batch ([`batches`]).
@@ -348,8 +350,16 @@ impl<S: LaneShader> Stages<'_, S> {
         progress: &Progress,
     ) {
         let shader = self.shader;
+        // Opaque draws shade each sample once, after the tile's last triangle (Deferred);
+        // blended ones shade every fragment that passes, as it comes.
+        let deferred = opacity >= 1.0 && !shader.blends();
         self.for_tiles(fb, chunks, progress, |tile, index| {
-            dispatch(PackedRaster(TileRaster { shader, tile, index, chunks, opacity }))
+            let t = TileRaster { shader, tile, index, chunks, opacity };
+            if deferred {
+                SCRATCH.with_borrow_mut(|scratch| dispatch(DeferredRaster(t, scratch)))
+            } else {
+                dispatch(PackedRaster(t))
+            }
         });
     }
 }
@@ -382,6 +392,27 @@ impl<S: LaneShader> WithLanes for PackedRaster<'_, S> {
         let mut sink = Packed::<S::Attributes<W>>::new();
         raster_tile::<S, W, _>(t.shader, t.tile, t.index, t.chunks, t.opacity, &mut sink)
     }
+}
+
+/// One tile's raster of a [`LaneShader`] through [`Deferred`] (an opaque draw), for
+/// [`dispatch`], with the thread's buffers.
+struct DeferredRaster<'a, S: Shader>(TileRaster<'a, S>, &'a mut DeferredScratch);
+
+impl<S: LaneShader> WithLanes for DeferredRaster<'_, S> {
+    type Output = ();
+    #[inline(always)]
+    fn run<W: Simd8>(self) {
+        let DeferredRaster(t, scratch) = self;
+        let samples = (t.tile.width * t.tile.height) as usize;
+        let mut sink = Deferred::<S::Attributes<W>>::new(scratch, samples);
+        raster_tile::<S, W, _>(t.shader, t.tile, t.index, t.chunks, t.opacity, &mut sink)
+    }
+}
+
+thread_local! {
+    /// Each thread's buffers for [`Deferred`] (its planes: up to 330 KB, for the shader of
+    /// most attributes), reused from tile to tile and draw to draw.
+    static SCRATCH: std::cell::RefCell<DeferredScratch> = std::cell::RefCell::default();
 }
 
 /// Keeps the set-up triangles' vectors of `chunks` in `buffers`, for the next batch or draw.

@@ -1,8 +1,9 @@
 //! The fast pixel loop over one tile: SIMD edge functions, a SIMD depth test before any
 //! shading (and, for a masked material, [`Shader::kept_lanes`] before the depth write; for a
 //! material that blends per fragment, [`Shader::alpha_lanes`]), and the pixels that pass
-//! shaded one by one ([`PerPixel`]) or packed into full lanes ([`Packed`]), each written
-//! with its alpha.
+//! shaded one by one ([`PerPixel`]), packed into full lanes ([`Packed`]), each written
+//! with its alpha, or, in an opaque draw of a [`LaneShader`], kept for one shading per
+//! sample after the tile's last triangle ([`Deferred`]).
 
 use super::bin::Chunk;
 use super::edges::Edges;
@@ -176,6 +177,140 @@ impl<S: LaneShader, W: Simd8> Sink<S, W> for Packed<S::Attributes<W>> {
     fn flush(&mut self, shader: &S, color: &mut [Rgb]) {
         if self.len > 0 {
             self.shade(shader, color);
+        }
+    }
+}
+
+/// Samples per attribute plane of [`Deferred`]: a whole tile, and the seven more that the
+/// last group's load of eight reads past it.
+pub(super) const PLANE: usize = (crate::framebuffer::TILE * crate::framebuffer::TILE) as usize + LANES - 1;
+
+/// A thread's buffers for [`Deferred`], kept from tile to tile.
+#[derive(Default)]
+pub(super) struct DeferredScratch {
+    planes: Vec<f32>,
+    covered: Vec<u8>,
+}
+
+/// For opaque draws of [`LaneShader`]s: each pixel that passes the depth test leaves its
+/// attributes in tile-sized planes, over those of the fragment it hides; when the tile's
+/// triangles are all drawn ([`Sink::flush`]) each covered sample is shaded once, eight
+/// consecutive samples at a time. The colour is that of the last fragment that passed, as
+/// when every fragment is shaded as it comes ([`Packed`]; the lanes are independent, so
+/// which pixels share them does not change a bit), and a hidden fragment costs no lighting.
+pub(super) struct Deferred<'b, A: Attributes> {
+    /// `A::FLOATS` planes of [`PLANE`] floats: float j of sample i at `j·PLANE + i`.
+    planes: &'b mut [f32],
+    /// Bit k of byte g: sample `8g + k` holds a fragment's attributes.
+    covered: &'b mut [u8],
+    /// Samples in the tile.
+    samples: usize,
+    attributes: std::marker::PhantomData<A>,
+}
+
+impl<'b, A: Attributes> Deferred<'b, A> {
+    /// The sink for a tile of `samples` samples, in `scratch`.
+    #[inline(always)]
+    pub(super) fn new(scratch: &'b mut DeferredScratch, samples: usize) -> Deferred<'b, A> {
+        let floats = A::FLOATS * PLANE;
+        if scratch.planes.len() < floats {
+            scratch.planes.resize(floats, 0.0);
+        }
+        let groups = samples.div_ceil(LANES);
+        if scratch.covered.len() < groups {
+            scratch.covered.resize(groups, 0);
+        }
+        scratch.covered[..groups].fill(0);
+        Deferred {
+            planes: &mut scratch.planes[..floats],
+            covered: &mut scratch.covered[..groups],
+            samples,
+            attributes: std::marker::PhantomData,
+        }
+    }
+
+    #[inline(always)]
+    fn keep(&mut self, a: &A, k: usize, at: usize) {
+        a.store_lane(k, self.planes, PLANE, at);
+        self.covered[at / LANES] |= 1 << (at % LANES);
+    }
+}
+
+impl<S: LaneShader, W: Simd8> Sink<S, W> for Deferred<'_, S::Attributes<W>> {
+    #[inline(always)]
+    fn span(
+        &mut self,
+        shader: &S,
+        s: &Setup<S>,
+        at: usize,
+        at_hi: usize,
+        bits: u32,
+        b: [W; 3],
+        _alpha: W,
+        _color: &mut [Rgb],
+    ) {
+        let a = shader.attributes(&s.face, &s.vary, b);
+        let mut bits = bits;
+        while bits != 0 {
+            let k = bits.trailing_zeros() as usize;
+            bits &= bits - 1;
+            self.keep(&a, k, lane_at(at, at_hi, k));
+        }
+    }
+
+    #[inline(always)]
+    fn one(&mut self, shader: &S, s: &Setup<S>, at: usize, b: [f32; 3], _alpha: f32, _color: &mut [Rgb]) {
+        let a = shader.attributes(&s.face, &s.vary, [W::splat(b[0]), W::splat(b[1]), W::splat(b[2])]);
+        self.keep(&a, 0, at);
+    }
+
+    #[inline(always)]
+    fn flush(&mut self, shader: &S, color: &mut [Rgb]) {
+        W::call(ShadeTile { sink: self, shader, color });
+    }
+}
+
+/// [`Deferred`]'s covered samples shaded and written, as a [`Kernel`] (the lighting, out of
+/// line, once per tile).
+struct ShadeTile<'d, 'b, 's, 'c, A: Attributes, S> {
+    sink: &'d mut Deferred<'b, A>,
+    shader: &'s S,
+    color: &'c mut [Rgb],
+}
+
+impl<A: Attributes, S: LaneShader<Attributes<A::Lane> = A>> Kernel<A::Lane>
+    for ShadeTile<'_, '_, '_, '_, A, S>
+{
+    type Output = ();
+    #[inline(always)]
+    fn run(self) {
+        let d = self.sink;
+        for (g, &m) in d.covered.iter().enumerate() {
+            if m == 0 {
+                continue;
+            }
+            let at = g * LANES;
+            let mut a = A::load(d.planes, PLANE, at);
+            if m != 0xff {
+                // The lanes of no fragment (and those past the tile's end) repeat a covered
+                // one, as Packed's spare lanes repeat a pixel: every lane shades a real
+                // fragment's attributes.
+                let first = m.trailing_zeros() as usize;
+                let src = a;
+                for k in 0..LANES {
+                    if m >> k & 1 == 0 {
+                        a.copy_lane(k, &src, first);
+                    }
+                }
+            }
+            let c = self.shader.shade_lanes::<A::Lane>(a);
+            let c = [c[0].array(), c[1].array(), c[2].array()];
+            let n = (d.samples - at).min(LANES);
+            for k in 0..n {
+                if m >> k & 1 == 1 {
+                    self.color[at + k] = Rgb::new(c[0][k], c[1][k], c[2][k]);
+                }
+            }
         }
     }
 }

@@ -514,6 +514,14 @@ pub trait Attributes: Copy + Send + Sync {
     fn copy_lane(&mut self, slot: usize, src: &Self, k: usize);
     /// Lanes `n..` repeat lane `n − 1` (n ≥ 1).
     fn repeat_last(&mut self, n: usize);
+    /// Floats per pixel: the planes [`Attributes::store_lane`] writes.
+    const FLOATS: usize;
+    /// Lane `k` into sample `at` of `planes`: float `j` of the pixel at
+    /// `planes[j·stride + at]`, for j < [`Attributes::FLOATS`].
+    fn store_lane(&self, k: usize, planes: &mut [f32], stride: usize, at: usize);
+    /// Samples `at..at + 8` of `planes` (as [`Attributes::store_lane`] lays them out) into
+    /// lanes 0–7.
+    fn load(planes: &[f32], stride: usize, at: usize) -> Self;
 }
 
 /// Kept as the lanes themselves, each read and written lane by lane through its view as
@@ -541,6 +549,28 @@ impl<W: Simd8, const N: usize> Attributes for [W; N] {
             let last = a[n - 1];
             a[n..].fill(last);
         }
+    }
+
+    const FLOATS: usize = N;
+
+    #[inline(always)]
+    fn store_lane(&self, k: usize, planes: &mut [f32], stride: usize, at: usize) {
+        for (j, a) in self.iter().enumerate() {
+            planes[j * stride + at] = a.as_array()[k];
+        }
+    }
+
+    #[inline(always)]
+    fn load(planes: &[f32], stride: usize, at: usize) -> Self {
+        // Element by element (no closure of array::from_fn, which could be left out of the
+        // AVX2 function).
+        let mut out = [W::splat(0.0); N];
+        for (j, o) in out.iter_mut().enumerate() {
+            let mut v = [0.0; LANES];
+            v.copy_from_slice(&planes[j * stride + at..j * stride + at + LANES]);
+            *o = W::new(v);
+        }
+        out
     }
 }
 
