@@ -203,8 +203,6 @@ pub(super) struct Deferred<'b, A: Attributes> {
     planes: &'b mut [f32],
     /// Bit k of byte g: sample `8g + k` holds a fragment's attributes.
     covered: &'b mut [u8],
-    /// Samples in the tile.
-    samples: usize,
     attributes: std::marker::PhantomData<A>,
 }
 
@@ -224,7 +222,6 @@ impl<'b, A: Attributes> Deferred<'b, A> {
         Deferred {
             planes: &mut scratch.planes[..floats],
             covered: &mut scratch.covered[..groups],
-            samples,
             attributes: std::marker::PhantomData,
         }
     }
@@ -305,11 +302,12 @@ impl<A: Attributes, S: LaneShader<Attributes<A::Lane> = A>> Kernel<A::Lane>
             }
             let c = self.shader.shade_lanes::<A::Lane>(a);
             let c = [c[0].array(), c[1].array(), c[2].array()];
-            let n = (d.samples - at).min(LANES);
-            for k in 0..n {
-                if m >> k & 1 == 1 {
-                    self.color[at + k] = Rgb::new(c[0][k], c[1][k], c[2][k]);
-                }
+            // Bits past the tile's last sample are never set.
+            let mut bits = u32::from(m);
+            while bits != 0 {
+                let k = bits.trailing_zeros() as usize;
+                bits &= bits - 1;
+                self.color[at + k] = Rgb::new(c[0][k], c[1][k], c[2][k]);
             }
         }
     }
