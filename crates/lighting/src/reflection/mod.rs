@@ -35,7 +35,7 @@ pub use toon::{Toon, ToonSpecular, MAX_BANDS};
 
 use crate::shadow::{Unshadowed, Visibility};
 use crate::{Incident, Light, Material, Rgb, Surface};
-use illume_lane::Lane;
+use illume_lane::{Lane, Vector};
 
 /// A reflection model: the colour of a surface point, written once over [`Lane`]s so that
 /// the renderer evaluates the same code for one point (`f32`) or eight (`F32x8`).
@@ -51,6 +51,12 @@ pub trait ReflectionModel: Send + Sync {
     /// model's colour: true for every model of the image; false for the per-term images
     /// that are not the emission.
     const EMITS: bool = true;
+
+    /// Whether both sides of a surface may share one [`ReflectionModel::direct`] per light
+    /// ([`ReflectionModel::shade_sides`]): true where `direct` is black on every lane with
+    /// `n·l ≤ 0` and each lane's value depends on that lane's point alone (the Phong model
+    /// and the environment-mapped models built on it).
+    const SIDES_SHARE_DIRECT: bool = false;
 
     /// The ambient term for the global ambient light colour `s_ambient`.
     fn ambient<L: Lane>(&self, material: &Material<L>, s_ambient: Rgb) -> Rgb<L>;
@@ -87,6 +93,64 @@ pub trait ReflectionModel: Send + Sync {
         s_ambient: Rgb,
     ) -> Rgb<L> {
         self.shade_visible(material, surface, lights, s_ambient, &Unshadowed)
+    }
+
+    /// [`ReflectionModel::shade`] of both sides of the same points, bit for bit: `front` and
+    /// `back` differ only in their normals (two-sided lighting: the back's is the front's
+    /// flipped). Where [`ReflectionModel::SIDES_SHARE_DIRECT`] allows, each light's direct
+    /// term is evaluated once, for the side each lane's light falls on (n·l and −n·l are
+    /// not both positive), instead of once per side; otherwise `shade` twice.
+    #[inline(always)]
+    fn shade_sides<L: Lane>(
+        &self,
+        material: &Material<L>,
+        front: &Surface<L>,
+        back: &Surface<L>,
+        lights: &[Light],
+        s_ambient: Rgb,
+    ) -> (Rgb<L>, Rgb<L>) {
+        if !Self::SIDES_SHARE_DIRECT {
+            return (
+                self.shade(material, front, lights, s_ambient),
+                self.shade(material, back, lights, s_ambient),
+            );
+        }
+        let ambient = self.ambient(material, s_ambient);
+        let mut f = ambient + self.environment(material, front);
+        let mut b = ambient + self.environment(material, back);
+        let zero = L::splat(0.0);
+        for (_, incident, reaches) in Light::reaching::<L>(lights, front.position) {
+            let incident = &incident;
+            // `direct` of each side is black where its n·l ≤ 0 (and `shade` adds that black):
+            // the lanes lit on the front take the front's surface, the others the back's.
+            let front_lit = front.normal.dot(incident.to_light).gt(zero);
+            let back_lit = back.normal.dot(incident.to_light).gt(zero);
+            let (front_lit, back_lit) = (L::and(reaches, front_lit), L::and(reaches, back_lit));
+            let (df, db) = if !L::any(front_lit) {
+                let d = if L::any(back_lit) { self.direct(material, back, incident) } else { Rgb::black() };
+                (Rgb::black(), d)
+            } else if !L::any(back_lit) {
+                (self.direct(material, front, incident), Rgb::black())
+            } else {
+                let lit = Surface {
+                    position: front.position,
+                    normal: <L::Vec3 as Vector<L>>::select(front_lit, front.normal, back.normal),
+                    to_eye: front.to_eye,
+                };
+                let d = self.direct(material, &lit, incident);
+                // A lane lit from both sides has two normals that are not each other's
+                // flip (a zero normal facing the eye): the back's own term there.
+                let db = if L::any(L::and(front_lit, back_lit)) {
+                    self.direct(material, back, incident)
+                } else {
+                    d
+                };
+                (d, db)
+            };
+            f += Rgb::select(front_lit, df, Rgb::black());
+            b += Rgb::select(back_lit, db, Rgb::black());
+        }
+        (f, b)
     }
 
     /// The colour at `surface` under `lights`, each light's direct term scaled by its
@@ -142,6 +206,8 @@ pub trait WithEnvironment: Send + Sync {
 }
 
 impl<T: WithEnvironment> ReflectionModel for T {
+    const SIDES_SHARE_DIRECT: bool = true;
+
     #[inline(always)]
     fn ambient<L: Lane>(&self, material: &Material<L>, s_ambient: Rgb) -> Rgb<L> {
         self.phong().ambient(material, s_ambient)
@@ -227,4 +293,104 @@ impl Reflection {
             Reflection::Gooch(_) | Reflection::Toon(_) | Reflection::Cel(_) => None,
         }
     }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::{Directional, Point, Spot};
+    use glam::Vec3;
+    use illume_lane::F32x8;
+
+    /// A small deterministic generator (xorshift), for the points below.
+    struct Rng(u32);
+    impl Rng {
+        fn unit(&mut self) -> f32 {
+            self.0 ^= self.0 << 13;
+            self.0 ^= self.0 >> 17;
+            self.0 ^= self.0 << 5;
+            (self.0 >> 8) as f32 / (1u32 << 24) as f32 * 2.0 - 1.0
+        }
+        fn vec(&mut self) -> Vec3 {
+            Vec3::new(self.unit(), self.unit(), self.unit())
+        }
+    }
+
+    fn bits(c: Rgb) -> [u32; 3] {
+        [c.r.to_bits(), c.g.to_bits(), c.b.to_bits()]
+    }
+
+    /// `shade_sides` gives what two `shade`s give, bit for bit, one point and eight at a time,
+    /// for the Phong model's lobes and terms under mixed lights, with the eight lanes' normals
+    /// lit from either side and some zero (the fallback normal faces the eye on both sides)
+    /// or perpendicular to a light.
+    #[test]
+    fn both_sides_at_once_are_each_side_bit_for_bit() {
+        let lights = [
+            Light::from(Directional::new(Vec3::new(-0.3, -1.0, -0.4), Rgb::new(1.0, 0.9, 0.8))),
+            Light::from(Point::new(Vec3::new(0.5, 2.0, 1.0), Rgb::new(0.4, 0.5, 0.6))),
+            Light::from(Spot::new(
+                Vec3::new(-1.0, 1.0, 2.0),
+                Vec3::new(0.4, -0.4, -0.8),
+                0.6,
+                Rgb::splat(0.7),
+            )),
+        ];
+        let eye = Vec3::new(0.2, 0.5, 4.0);
+        let mut rng = Rng(0x9e37_79b9);
+        let mut materials = vec![Material {
+            ambient: Rgb::new(0.1, 0.2, 0.3),
+            diffuse: Rgb::new(0.5, 0.4, 0.3),
+            specular: Rgb::new(0.3, 0.3, 0.3),
+            shininess: 40.0,
+            ..Material::default()
+        }];
+        materials.push(Material { normalized: true, shininess: 8.0, ..materials[0] });
+        let mut compared = [0usize; 2];
+        for specular in [Specular::Phong, Specular::BlinnPhong] {
+            for terms in [Terms::ALL, Terms { ambient: false, diffuse: false, specular: true }] {
+                let model = PhongIllumination { specular, terms };
+                for m in &materials {
+                    for round in 0..64 {
+                        let p: [Vec3; 8] = std::array::from_fn(|_| rng.vec());
+                        let n: [Vec3; 8] = std::array::from_fn(|k| match (round + k) % 11 {
+                            0 => Vec3::ZERO,
+                            // Perpendicular to the directional light: n·l = 0 on both sides.
+                            1 => Vec3::new(-0.3, -1.0, -0.4).cross(Vec3::X),
+                            _ => rng.vec(),
+                        });
+                        let sides = |p: Vec3, n: Vec3| {
+                            let f = Surface::seen_from(p, n, eye);
+                            let b = Surface::seen_from(p, -n, eye);
+                            (f, b)
+                        };
+                        for k in 0..8 {
+                            let (f, b) = sides(p[k], n[k]);
+                            let (cf, cb) = model.shade_sides(m, &f, &b, &lights, Rgb::splat(0.2));
+                            assert_eq!(bits(cf), bits(model.shade(m, &f, &lights, Rgb::splat(0.2))));
+                            assert_eq!(bits(cb), bits(model.shade(m, &b, &lights, Rgb::splat(0.2))));
+                            compared[0] += 1;
+                        }
+                        let p8 = <Vec3s8 as Vector<F32x8>>::from_fn(|k| p[k]);
+                        let n8 = <Vec3s8 as Vector<F32x8>>::from_fn(|k| n[k]);
+                        let (f, b) = (
+                            Surface::<F32x8>::seen_from(p8, n8, eye),
+                            Surface::<F32x8>::seen_from(p8, -n8, eye),
+                        );
+                        let m8: Material<F32x8> = Material::uniform(m);
+                        let (cf, cb) = model.shade_sides(&m8, &f, &b, &lights, Rgb::splat(0.2));
+                        for k in 0..8 {
+                            let (f1, b1) = sides(p[k], n[k]);
+                            assert_eq!(bits(cf.lane(k)), bits(model.shade(m, &f1, &lights, Rgb::splat(0.2))));
+                            assert_eq!(bits(cb.lane(k)), bits(model.shade(m, &b1, &lights, Rgb::splat(0.2))));
+                            compared[1] += 1;
+                        }
+                    }
+                }
+            }
+        }
+        assert_eq!(compared, [4096, 4096]);
+    }
+
+    type Vec3s8 = <F32x8 as Lane>::Vec3;
 }

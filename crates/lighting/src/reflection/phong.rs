@@ -124,6 +124,8 @@ impl Specular {
 }
 
 impl ReflectionModel for PhongIllumination {
+    const SIDES_SHARE_DIRECT: bool = true;
+
     #[inline(always)]
     fn ambient<L: Lane>(&self, material: &Material<L>, s_ambient: Rgb) -> Rgb<L> {
         if self.terms.ambient {

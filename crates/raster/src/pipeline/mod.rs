@@ -208,7 +208,8 @@ fn draw_with<S: Shader>(
 /// ```
 pub struct Stages<'a, S: Shader> {
     shader: &'a S,
-    verts: Vec<Vert<S::Vertex>>,
+    /// The vertex stage's output, in groups ([`vertex_stage`]).
+    verts: Vec<[Vert<S::Vertex>; crate::simd::LANES]>,
     target: Target,
 }
 
@@ -274,7 +275,7 @@ impl<'a, S: Shader> Stages<'a, S> {
     }
 
     fn context(&self) -> SetupContext<'_, S::Vertex> {
-        SetupContext { verts: &self.verts, target: self.target }
+        SetupContext { verts: self.verts.as_flattened(), target: self.target }
     }
 
     /// Triangle setup of one chunk of triangles (at most [`CHUNK`] for the sizes the
@@ -459,7 +460,7 @@ pub fn coverage_counts(
     };
     let verts =
         vertex_stage(&Count, mesh, transform, clip_from_world, &target, None, &mut Buffers::default());
-    let ctx = SetupContext { verts: &verts, target };
+    let ctx = SetupContext { verts: verts.as_flattened(), target };
     let mut counts = vec![0u32; (width * height) as usize];
     for tris in mesh.indices.chunks(CHUNK) {
         let chunk = setup_chunk(&Count, &ctx, tris);

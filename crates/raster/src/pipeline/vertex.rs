@@ -46,7 +46,11 @@ pub(super) type Projected = ([i64; 2], f32, f32);
 
 /// The vertex stage, in parallel: each vertex is transformed, classified and projected
 /// once, however many triangles share it; every vertex of `mesh`, or the ones `only` lists
-/// (a batch's, see [`batch_vertices`]).
+/// (a batch's, see [`batch_vertices`]). In groups of [`LANES`], in order (vertex i is
+/// element `i % LANES` of group `i / LANES`: the groups flattened, `as_flattened`); the
+/// last group is filled up with copies of the last vertex. One pass per group: the
+/// positions transformed once, for the shader and for the clip position, and each group's
+/// output written where it stays.
 pub(super) fn vertex_stage<S: Shader>(
     shader: &S,
     mesh: &Mesh,
@@ -55,7 +59,7 @@ pub(super) fn vertex_stage<S: Shader>(
     target: &Target,
     only: Option<&[u32]>,
     buffers: &mut Buffers,
-) -> Vec<Vert<S::Vertex>> {
+) -> Vec<[Vert<S::Vertex>; LANES]> {
     let (planes, width, height) = (&target.planes, target.width, target.height);
     let normals = mesh.normals.as_deref();
     // Output vertex i is mesh vertex at(i): all of them in order, or those in `only`.
@@ -91,35 +95,25 @@ pub(super) fn vertex_stage<S: Shader>(
         Vert { clip, code, projected, out }
     };
     let n = only.map_or(mesh.positions.len(), |ids| ids.len());
-    let mut verts = buffers.take();
-    if S::VERTEX_BATCHED {
-        // The shader's outputs in groups of LANES vertices (a short last group repeats its
-        // last vertex), then the vertices; both collected in place, in order.
-        let mut groups: Vec<[S::Vertex; LANES]> = buffers.take();
-        (0..n.div_ceil(LANES))
-            .into_par_iter()
-            .map(|g| {
-                let i: [usize; LANES] = std::array::from_fn(|k| (g * LANES + k).min(n - 1));
-                let w = i.map(world);
+    let mut groups: Vec<[Vert<S::Vertex>; LANES]> = buffers.take();
+    // Groups of LANES vertices (a short last group repeats its last vertex), each
+    // transformed once and, where the shader batches, shaded on the dispatched lanes;
+    // collected in place, in order.
+    (0..n.div_ceil(LANES))
+        .into_par_iter()
+        .map(|g| {
+            let i: [usize; LANES] = std::array::from_fn(|k| (g * LANES + k).min(n - 1));
+            let w = i.map(world);
+            let out: [S::Vertex; LANES] = if S::VERTEX_BATCHED {
                 let (positions, normals) = (w.map(|w| w.0), w.map(|w| w.1));
                 dispatch(VertexGroup { shader, positions, normals, inputs: i.map(input) })
-            })
-            .collect_into_vec(&mut groups);
-        (0..n)
-            .into_par_iter()
-            .map(|i| vert(t.point(mesh.positions[at(i)]), groups[i / LANES][i % LANES]))
-            .collect_into_vec(&mut verts);
-        buffers.keep(groups);
-        return verts;
-    }
-    (0..n)
-        .into_par_iter()
-        .map(|i| {
-            let (world, normal) = world(i);
-            vert(world, shader.vertex_uv(world, normal, &input(i)))
+            } else {
+                std::array::from_fn(|k| shader.vertex_uv(w[k].0, w[k].1, &input(i[k])))
+            };
+            std::array::from_fn(|k| vert(w[k].0, out[k]))
         })
-        .collect_into_vec(&mut verts);
-    verts
+        .collect_into_vec(&mut groups);
+    groups
 }
 
 /// One group of [`LANES`] vertices through [`Shader::vertices_uv`], for [`dispatch`]: on the

@@ -54,14 +54,15 @@ impl<R: ReflectionModel> Gouraud<'_, R> {
         n: L::Vec3,
         input: impl Fn(usize) -> VertexInput,
     ) -> (Rgb<L>, Rgb<L>, L) {
-        let (mut at, vertex_alpha) = At::of_inputs(self.ctx.vertex_colors, self.ctx.tangents, input);
-        let front = self.ctx.shade_at::<L>(p, n, &at);
-        let back = if self.two_sided {
+        let (at, vertex_alpha) = At::of_inputs(self.ctx.vertex_colors, self.ctx.tangents, input);
+        let (front, back) = if self.two_sided {
             // The back side's frame is the front's turned over: −t, −n and −sign.
-            at.tangent = at.tangent.map(|(t, sign)| (-t, -sign));
-            self.ctx.shade_at::<L>(p, -n, &at)
+            let mut flipped: At<L> = at;
+            flipped.tangent = flipped.tangent.map(|(t, sign)| (-t, -sign));
+            self.ctx.shade_sides_at::<L>(p, n, &at, &flipped)
         } else {
-            front
+            let front = self.ctx.shade_at::<L>(p, n, &at);
+            (front, front)
         };
         let alpha = match self.ctx.maps {
             Some(m) if m.mask.is_some() || m.blend => m.alpha(&at.coords, vertex_alpha),

@@ -282,6 +282,34 @@ impl<R: ReflectionModel> ShadeContext<'_, R> {
         }
     }
 
+    /// [`ShadeContext::shade_at`] of both sides of the points, bit for bit: with `normal`
+    /// at `front` and with `−normal` at `back` (`at` with the tangent frame turned over).
+    /// Without maps and shadows each light's direct term is evaluated once for both
+    /// ([`ReflectionModel::shade_sides`]); otherwise `shade_at` twice.
+    #[inline(always)]
+    pub fn shade_sides_at<L: Lane>(
+        &self,
+        position: L::Vec3,
+        normal: L::Vec3,
+        front: &At<L>,
+        back: &At<L>,
+    ) -> (Rgb<L>, Rgb<L>) {
+        if self.maps.is_some() || self.shadows.is_some() {
+            return (self.shade_at(position, normal, front), self.shade_at(position, -normal, back));
+        }
+        // What `shade` builds for each side.
+        let f = Surface::seen_from(position, normal, self.eye);
+        let b = Surface::seen_from(position, -normal, self.eye);
+        let material = Material::uniform(self.material);
+        let (cf, cb) = self.model.shade_sides(&material, &f, &b, self.lights, self.ambient);
+        if !R::EMITS || self.material.emission == Rgb::BLACK {
+            (cf, cb)
+        } else {
+            let e = Rgb::uniform(self.material.emission);
+            (cf + e, cb + e)
+        }
+    }
+
     /// Whether the object's material masks by alpha (glTF `alphaMode: MASK`).
     #[inline(always)]
     pub fn masks(&self) -> bool {
