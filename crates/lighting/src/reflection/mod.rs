@@ -53,9 +53,10 @@ pub trait ReflectionModel: Send + Sync {
     const EMITS: bool = true;
 
     /// Whether both sides of a surface may share one [`ReflectionModel::direct`] per light
-    /// ([`ReflectionModel::shade_sides`]): true where `direct` is black on every lane with
-    /// `n·l ≤ 0` and each lane's value depends on that lane's point alone (the Phong model
-    /// and the environment-mapped models built on it).
+    /// ([`ReflectionModel::shade_sides`]): true where `direct` is black outside
+    /// [`ReflectionModel::direct_lanes`], those lanes are `n·l > 0` (so a normal and its flip
+    /// are never both in them), and each lane's value depends on that lane's point alone
+    /// (the Phong model and the environment-mapped models built on it).
     const SIDES_SHARE_DIRECT: bool = false;
 
     /// The ambient term for the global ambient light colour `s_ambient`.
@@ -97,7 +98,7 @@ pub trait ReflectionModel: Send + Sync {
 
     /// [`ReflectionModel::shade`] of both sides of the same points, bit for bit: `front` and
     /// `back` differ only in their normals (two-sided lighting: the back's is the front's
-    /// flipped). Where [`ReflectionModel::SIDES_SHARE_DIRECT`] allows, each light's direct
+    /// flipped; any other normal gives the same bits too, only slower). Where [`ReflectionModel::SIDES_SHARE_DIRECT`] allows, each light's direct
     /// term is evaluated once, for the side each lane's light falls on (n·l and −n·l are
     /// not both positive), instead of once per side; otherwise `shade` twice.
     #[inline(always)]
@@ -118,36 +119,23 @@ pub trait ReflectionModel: Send + Sync {
         let ambient = self.ambient(material, s_ambient);
         let mut f = ambient + self.environment(material, front);
         let mut b = ambient + self.environment(material, back);
-        let zero = L::splat(0.0);
         for (_, incident, reaches) in Light::reaching::<L>(lights, front.position) {
             let incident = &incident;
-            // `direct` of each side is black where its n·l ≤ 0 (and `shade` adds that black):
-            // the lanes lit on the front take the front's surface, the others the back's.
-            let front_lit = front.normal.dot(incident.to_light).gt(zero);
-            let back_lit = back.normal.dot(incident.to_light).gt(zero);
-            let (front_lit, back_lit) = (L::and(reaches, front_lit), L::and(reaches, back_lit));
-            let (df, db) = if !L::any(front_lit) {
-                let d = if L::any(back_lit) { self.direct(material, back, incident) } else { Rgb::black() };
-                (Rgb::black(), d)
-            } else if !L::any(back_lit) {
-                (self.direct(material, front, incident), Rgb::black())
-            } else {
-                let lit = Surface {
-                    position: front.position,
-                    normal: <L::Vec3 as Vector<L>>::select(front_lit, front.normal, back.normal),
-                    to_eye: front.to_eye,
-                };
-                let d = self.direct(material, &lit, incident);
-                // A lane lit from both sides has two normals that are not each other's
-                // flip (a zero normal facing the eye): the back's own term there.
-                let db = if L::any(L::and(front_lit, back_lit)) {
-                    self.direct(material, back, incident)
-                } else {
-                    d
-                };
-                (d, db)
+            // Each side's `direct` is black outside its `direct_lanes` (and `shade` adds that
+            // black): one evaluation serves both, each lane on the side its light falls on.
+            let front_lit = L::and(reaches, self.direct_lanes(front, incident));
+            let back_lit = L::and(reaches, self.direct_lanes(back, incident));
+            let lit = Surface {
+                position: front.position,
+                normal: <L::Vec3 as Vector<L>>::select(front_lit, front.normal, back.normal),
+                to_eye: front.to_eye,
             };
-            f += Rgb::select(front_lit, df, Rgb::black());
+            let d = self.direct(material, &lit, incident);
+            // A lane lit on both sides has a back normal other than the front's flip (equal
+            // normals, a zero one's fallback, are served by `d`): the back's own term there.
+            let db =
+                if L::any(L::and(front_lit, back_lit)) { self.direct(material, back, incident) } else { d };
+            f += Rgb::select(front_lit, d, Rgb::black());
             b += Rgb::select(back_lit, db, Rgb::black());
         }
         (f, b)
@@ -323,7 +311,7 @@ mod tests {
     /// `shade_sides` gives what two `shade`s give, bit for bit, one point and eight at a time,
     /// for the Phong model's lobes and terms under mixed lights, with the eight lanes' normals
     /// lit from either side and some zero (the fallback normal faces the eye on both sides)
-    /// or perpendicular to a light.
+    /// or perpendicular to a light; and with a back that is not the front's flip.
     #[test]
     fn both_sides_at_once_are_each_side_bit_for_bit() {
         let lights = [
@@ -359,13 +347,17 @@ mod tests {
                             1 => Vec3::new(-0.3, -1.0, -0.4).cross(Vec3::X),
                             _ => rng.vec(),
                         });
-                        let sides = |p: Vec3, n: Vec3| {
-                            let f = Surface::seen_from(p, n, eye);
-                            let b = Surface::seen_from(p, -n, eye);
+                        // The back: the front's flip, or (every third round) an unrelated
+                        // normal, lit on the same side as the front on some lanes.
+                        let other: [Vec3; 8] = std::array::from_fn(|_| rng.vec());
+                        let back = |k: usize| if round % 3 == 2 { other[k] } else { -n[k] };
+                        let sides = |p: Vec3, k: usize| {
+                            let f = Surface::seen_from(p, n[k], eye);
+                            let b = Surface::seen_from(p, back(k), eye);
                             (f, b)
                         };
-                        for k in 0..8 {
-                            let (f, b) = sides(p[k], n[k]);
+                        for (k, &pk) in p.iter().enumerate() {
+                            let (f, b) = sides(pk, k);
                             let (cf, cb) = model.shade_sides(m, &f, &b, &lights, Rgb::splat(0.2));
                             assert_eq!(bits(cf), bits(model.shade(m, &f, &lights, Rgb::splat(0.2))));
                             assert_eq!(bits(cb), bits(model.shade(m, &b, &lights, Rgb::splat(0.2))));
@@ -373,14 +365,15 @@ mod tests {
                         }
                         let p8 = <Vec3s8 as Vector<F32x8>>::from_fn(|k| p[k]);
                         let n8 = <Vec3s8 as Vector<F32x8>>::from_fn(|k| n[k]);
+                        let back8 = <Vec3s8 as Vector<F32x8>>::from_fn(back);
                         let (f, b) = (
                             Surface::<F32x8>::seen_from(p8, n8, eye),
-                            Surface::<F32x8>::seen_from(p8, -n8, eye),
+                            Surface::<F32x8>::seen_from(p8, back8, eye),
                         );
                         let m8: Material<F32x8> = Material::uniform(m);
                         let (cf, cb) = model.shade_sides(&m8, &f, &b, &lights, Rgb::splat(0.2));
-                        for k in 0..8 {
-                            let (f1, b1) = sides(p[k], n[k]);
+                        for (k, &pk) in p.iter().enumerate() {
+                            let (f1, b1) = sides(pk, k);
                             assert_eq!(bits(cf.lane(k)), bits(model.shade(m, &f1, &lights, Rgb::splat(0.2))));
                             assert_eq!(bits(cb.lane(k)), bits(model.shade(m, &b1, &lights, Rgb::splat(0.2))));
                             compared[1] += 1;

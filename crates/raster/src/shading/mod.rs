@@ -251,8 +251,13 @@ impl<R: ReflectionModel> ShadeContext<'_, R> {
     #[inline(always)]
     pub fn shade<L: Lane>(&self, position: L::Vec3, normal: L::Vec3) -> Rgb<L> {
         let surface = Surface::seen_from(position, normal, self.eye);
-        let c = self.lit(&Material::uniform(self.material), &surface);
-        // Emission is added after lighting (unshadowed); most materials emit nothing.
+        self.emitted(self.lit(&Material::uniform(self.material), &surface))
+    }
+
+    /// `c` with the material's uniform emission added after lighting (unshadowed); most
+    /// materials emit nothing.
+    #[inline(always)]
+    fn emitted<L: Lane>(&self, c: Rgb<L>) -> Rgb<L> {
         if !R::EMITS || self.material.emission == Rgb::BLACK {
             c
         } else {
@@ -302,12 +307,7 @@ impl<R: ReflectionModel> ShadeContext<'_, R> {
         let b = Surface::seen_from(position, -normal, self.eye);
         let material = Material::uniform(self.material);
         let (cf, cb) = self.model.shade_sides(&material, &f, &b, self.lights, self.ambient);
-        if !R::EMITS || self.material.emission == Rgb::BLACK {
-            (cf, cb)
-        } else {
-            let e = Rgb::uniform(self.material.emission);
-            (cf + e, cb + e)
-        }
+        (self.emitted(cf), self.emitted(cb))
     }
 
     /// Whether the object's material masks by alpha (glTF `alphaMode: MASK`).
