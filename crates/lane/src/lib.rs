@@ -474,6 +474,22 @@ pub trait Simd8: Lane<Mask = Self, Vec3 = Vec3s<Self>> + Default + PartialEq + s
     /// instruction set: where a pixel loop inlines a large stage (the lighting) at several
     /// places, one copy of it serves them all.
     fn call<K: Kernel<Self>>(kernel: K) -> K::Output;
+    /// The colours `(r, g, b)` of the lanes whose bit is set in `bits`, written as
+    /// interleaved triples: lane k's to `lo[k]` for k < 4 and to `hi[k − 4]` for the others
+    /// (two runs of four pixels of an RGB image); the other triples keep their values. This
+    /// default writes lane by lane; an instruction set with shuffles overrides it (the same
+    /// bits are written either way: it only moves them).
+    #[inline(always)]
+    fn store_rgb(r: Self, g: Self, b: Self, bits: u32, lo: &mut [[f32; 3]; 4], hi: &mut [[f32; 3]; 4]) {
+        let (r, g, b) = (r.as_array(), g.as_array(), b.as_array());
+        let mut bits = bits & 0xff;
+        while bits != 0 {
+            let k = bits.trailing_zeros() as usize;
+            bits &= bits - 1;
+            let out = if k < 4 { &mut lo[k] } else { &mut hi[k - 4] };
+            *out = [r[k], g[k], b[k]];
+        }
+    }
 }
 
 /// A stage of the pixel loops on lanes `W`, for [`Simd8::call`]. Its `run` is

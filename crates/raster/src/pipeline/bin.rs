@@ -1,44 +1,98 @@
-//! Binning: each chunk's set-up triangles sorted into per-tile lists, in submission order.
+//! Binning: each chunk's set-up triangles sorted into per-tile lists: per tile the triangles
+//! whose front the camera sees, then those whose back it sees, each in submission order.
 
+use super::order::{Pass, BACK};
 use super::setup::{setup_triangles, setup_triangles_into, Setup, SetupContext, Unbinned};
 use crate::shading::Shader;
 
 /// One chunk's set-up triangles and, per tile, which of them touch it: tile `t`'s bin is
-/// `items[offsets[t]..offsets[t + 1]]`, in submission order.
+/// `items[offsets[t]..offsets[t + 1]]`, its front faces first (up to `backs[t]`), then its
+/// back faces, each in submission order. An entry is the triangle's index, with [`BACK`]
+/// set on a back face.
 pub struct Chunk<S: Shader> {
     pub(super) setups: Vec<Setup<S>>,
     pub(super) offsets: Vec<u32>,
+    pub(super) backs: Vec<u32>,
     pub(super) items: Vec<u32>,
 }
 
 impl<S: Shader> Chunk<S> {
+    /// Whether anything touches tile `tile`.
     #[inline]
-    pub(super) fn bin(&self, tile: usize) -> &[u32] {
-        &self.items[self.offsets[tile] as usize..self.offsets[tile + 1] as usize]
+    pub(super) fn touches(&self, tile: usize) -> bool {
+        self.offsets[tile] != self.offsets[tile + 1]
+    }
+
+    /// Whether a back face touches tile `tile`.
+    #[inline]
+    pub(super) fn has_backs(&self, tile: usize) -> bool {
+        self.backs[tile] != self.offsets[tile + 1]
+    }
+
+    /// The entries of tile `tile` that `pass` draws, in submission order.
+    #[inline(always)]
+    pub(super) fn entries(&self, tile: usize, pass: Pass) -> Entries<'_> {
+        let (start, split, end) =
+            (self.offsets[tile] as usize, self.backs[tile] as usize, self.offsets[tile + 1] as usize);
+        let (fronts, backs) = (&self.items[start..split], &self.items[split..end]);
+        match pass {
+            Pass::All => Entries { fronts, backs, merge: true },
+            Pass::Front => Entries { fronts, backs: &[], merge: false },
+            Pass::Back => Entries { fronts: backs, backs: &[], merge: false },
+        }
     }
 }
 
-/// Binning: a counting sort of the chunk's (tile, triangle) pairs by tile; stable, so each
-/// tile keeps submission order.
+/// A tile's bin entries in submission order: one run of them, or the front and back faces
+/// merged by index.
+pub(super) struct Entries<'a> {
+    fronts: &'a [u32],
+    backs: &'a [u32],
+    merge: bool,
+}
+
+impl Iterator for Entries<'_> {
+    type Item = u32;
+    #[inline(always)]
+    fn next(&mut self) -> Option<u32> {
+        let take_back = match (self.fronts.first(), self.backs.first()) {
+            (Some(&f), Some(&b)) => self.merge && (b & !BACK) < f,
+            (Some(_), None) => false,
+            (None, Some(_)) => true,
+            (None, None) => return None,
+        };
+        let run = if take_back { &mut self.backs } else { &mut self.fronts };
+        let (&first, rest) = run.split_first()?;
+        *run = rest;
+        Some(first)
+    }
+}
+
+/// Binning: a counting sort of the chunk's (tile, triangle) pairs by tile, and within each
+/// tile by side; stable, so each side keeps submission order.
 pub(super) fn bin<S: Shader>(tile_count: usize, u: Unbinned<S>) -> Chunk<S> {
     let Unbinned { setups, pairs } = u;
     let mut offsets = vec![0u32; tile_count + 1];
-    for &(t, _) in &pairs {
+    let mut fronts = vec![0u32; tile_count];
+    for &(t, i) in &pairs {
         offsets[t as usize + 1] += 1;
+        fronts[t as usize] += u32::from(i & BACK == 0);
     }
     for i in 0..tile_count {
         offsets[i + 1] += offsets[i];
     }
+    let backs: Vec<u32> = (0..tile_count).map(|t| offsets[t] + fronts[t]).collect();
     let mut items = vec![0u32; pairs.len()];
-    let mut cursor: Vec<u32> = offsets[..tile_count].to_vec();
+    // Per tile: the next front face's place, and the next back face's.
+    let mut front_at: Vec<u32> = offsets[..tile_count].to_vec();
+    let mut back_at = backs.clone();
     for &(t, i) in &pairs {
-        let c = &mut cursor[t as usize];
+        let c = if i & BACK == 0 { &mut front_at[t as usize] } else { &mut back_at[t as usize] };
         items[*c as usize] = i;
         *c += 1;
     }
-    Chunk { setups, offsets, items }
+    Chunk { setups, offsets, backs, items }
 }
-
 /// Setup and binning of one chunk of triangles.
 pub(super) fn setup_chunk<S: Shader>(
     shader: &S,

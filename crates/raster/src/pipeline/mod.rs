@@ -21,12 +21,13 @@
 //!
 //! One module per stage: [`vertex`] (transform, outcodes, projection, the shader's vertex
 //! stage), [`setup`] (reject, cull, clip, [`edges`], the shader's face stage), [`bin`]
-//! (per-tile lists) and [`tile`] (the fast pixel loop), with [`reference`] beside it (the
-//! scalar loop it must match bit for bit).
+//! (per-tile lists) and [`tile`] (the fast pixel loop, an opaque draw's tile in two passes:
+//! `order`), with [`reference`] beside it (the scalar loop it must match bit for bit).
 
 pub mod bin;
 pub mod buffers;
 pub mod edges;
+mod order;
 pub mod reference;
 pub mod setup;
 pub mod tile;
@@ -44,6 +45,7 @@ use buffers::Buffers;
 use glam::Mat4;
 use illume_lighting::Rgb;
 use illume_scene::{Mesh, Transform};
+use order::OrderScratch;
 use rayon::prelude::*;
 use reference::{for_each_covered, raster_tile_scalar};
 use setup::{setup_triangles, SetupContext, Target};
@@ -313,7 +315,8 @@ impl<'a, S: Shader> Stages<'a, S> {
     fn raster_with(&self, fb: &mut Framebuffer, chunks: &[Chunk<S>], opacity: f32, progress: &Progress) {
         let shader = self.shader;
         self.for_tiles(fb, chunks, progress, |tile, index| {
-            dispatch(TileRaster { shader, tile, index, chunks, opacity })
+            ORDER
+                .with_borrow_mut(|order| dispatch(TileRaster { shader, tile, index, chunks, opacity, order }))
         });
     }
 
@@ -328,7 +331,7 @@ impl<'a, S: Shader> Stages<'a, S> {
         assert_eq!(fb.tiles.len(), self.target.tile_count, "the framebuffer the stages were set up for");
         fb.tiles.par_iter_mut().enumerate().for_each(|(index, tile)| {
             // A tile nothing is binned into is not touched (and stays blank if it is).
-            if chunks.iter().any(|c| !c.bin(index).is_empty()) {
+            if chunks.iter().any(|c| c.touches(index)) {
                 raster(tile, index);
             }
             progress.tick();
@@ -355,12 +358,14 @@ impl<S: LaneShader> Stages<'_, S> {
         // blended ones shade every fragment that passes, as it comes.
         let deferred = opacity >= 1.0 && !shader.blends();
         self.for_tiles(fb, chunks, progress, |tile, index| {
-            let t = TileRaster { shader, tile, index, chunks, opacity };
-            if deferred {
-                SCRATCH.with_borrow_mut(|scratch| dispatch(DeferredRaster(t, scratch)))
-            } else {
-                dispatch(PackedRaster(t))
-            }
+            ORDER.with_borrow_mut(|order| {
+                let t = TileRaster { shader, tile, index, chunks, opacity, order };
+                if deferred {
+                    SCRATCH.with_borrow_mut(|scratch| dispatch(DeferredRaster(t, scratch)))
+                } else {
+                    dispatch(PackedRaster(t))
+                }
+            })
         });
     }
 }
@@ -372,13 +377,16 @@ struct TileRaster<'a, S: Shader> {
     index: usize,
     chunks: &'a [Chunk<S>],
     opacity: f32,
+    /// The thread's buffers for the two passes of an opaque draw.
+    order: &'a mut OrderScratch,
 }
 
 impl<S: Shader> WithLanes for TileRaster<'_, S> {
     type Output = ();
     #[inline(always)]
     fn run<W: Simd8>(self) {
-        raster_tile::<S, W, _>(self.shader, self.tile, self.index, self.chunks, self.opacity, &mut PerPixel)
+        let t = self;
+        raster_tile::<S, W, _>(t.shader, t.tile, t.index, t.chunks, t.opacity, &mut PerPixel, t.order)
     }
 }
 
@@ -391,7 +399,7 @@ impl<S: LaneShader> WithLanes for PackedRaster<'_, S> {
     fn run<W: Simd8>(self) {
         let t = self.0;
         let mut sink = Packed::<S::Attributes<W>>::new();
-        raster_tile::<S, W, _>(t.shader, t.tile, t.index, t.chunks, t.opacity, &mut sink)
+        raster_tile::<S, W, _>(t.shader, t.tile, t.index, t.chunks, t.opacity, &mut sink, t.order)
     }
 }
 
@@ -406,7 +414,7 @@ impl<S: LaneShader> WithLanes for DeferredRaster<'_, S> {
         let DeferredRaster(t, scratch) = self;
         let samples = (t.tile.width * t.tile.height) as usize;
         let mut sink = Deferred::<S::Attributes<W>>::new(scratch, samples);
-        raster_tile::<S, W, _>(t.shader, t.tile, t.index, t.chunks, t.opacity, &mut sink)
+        raster_tile::<S, W, _>(t.shader, t.tile, t.index, t.chunks, t.opacity, &mut sink, t.order)
     }
 }
 
@@ -414,6 +422,8 @@ thread_local! {
     /// Each thread's buffers for [`Deferred`] (its planes: up to 330 KB, for the shader of
     /// most attributes), reused from tile to tile and draw to draw.
     static SCRATCH: std::cell::RefCell<DeferredScratch> = std::cell::RefCell::default();
+    /// Each thread's buffers for the two passes of an opaque draw's tile (20 KB), reused.
+    static ORDER: std::cell::RefCell<OrderScratch> = std::cell::RefCell::default();
 }
 
 /// Keeps the set-up triangles' vectors of `chunks` in `buffers`, for the next batch or draw.

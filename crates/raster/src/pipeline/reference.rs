@@ -3,6 +3,7 @@
 
 use super::bin::Chunk;
 use super::edges::Edges;
+use super::order::{Pass, BACK};
 use super::setup::{Setup, Triangle};
 use crate::framebuffer::{Samples, Tile};
 use crate::shading::Shader;
@@ -62,8 +63,8 @@ pub(super) fn raster_tile_scalar<S: Shader>(
     let per_fragment = shader.blends();
     let opaque = opacity >= 1.0 && !per_fragment;
     for chunk in chunks {
-        for &i in chunk.bin(index) {
-            let s = &chunk.setups[i as usize];
+        for entry in chunk.entries(index, Pass::All) {
+            let s = &chunk.setups[(entry & !BACK) as usize];
             for_each_covered(&s.edges, rect, |x, y, l| {
                 let idx = ((y - ty0) * tw + (x - tx0)) as usize;
                 let (z, b) = depth_and_weights(s, l);

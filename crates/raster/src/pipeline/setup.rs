@@ -2,6 +2,7 @@
 //! shader's per-triangle stage, and the tiles each triangle touches.
 
 use super::edges::Edges;
+use super::order::BACK;
 use super::vertex::{project, Projected, Vert};
 use crate::clip::{clip_triangle, ClipPlanes, MAX_VERTICES};
 use crate::framebuffer::TILE;
@@ -218,7 +219,9 @@ impl<S: Shader> Emit<'_, S> {
             z.swap(1, 2);
             inv_w.swap(1, 2);
         }
-        let index = self.setups.len() as u32;
+        // The bin entry: the index, flagged where the camera sees the triangle's back (an
+        // opaque draw's tile takes those last: `order`).
+        let index = self.setups.len() as u32 | if front { 0 } else { BACK };
         let [x0, y0, x1, y1] = edges.bbox;
         if ctx.target.tile_count == 1 {
             self.pairs.push((0, index));

@@ -7,6 +7,7 @@
 
 use super::bin::Chunk;
 use super::edges::Edges;
+use super::order::{Order, OrderScratch, Pass, BACK};
 use super::reference::{depth_and_weights, for_each_covered, fragment_alpha, write};
 use super::setup::Setup;
 use crate::framebuffer::{Samples, Tile};
@@ -17,8 +18,9 @@ use illume_lighting::Rgb;
 /// Where the fast pixel loop sends the pixels of a triangle that passed the depth test.
 pub(super) trait Sink<S: Shader, W: Simd8> {
     /// The pixels of the bits `k` of `bits`, of triangle `s` (lane k's sample: `at + k` for
-    /// k < 4, `at_hi + k − 4` for the others), with perspective-correct barycentrics `b` and
-    /// alpha `alpha` (1: opaque) per lane.
+    /// k < 4, `at_hi + k − 4` for the others, `at + 4 ≤ at_hi`), with perspective-correct
+    /// barycentrics `b` and alpha `alpha` per lane; `opaque`: the draw is opaque (every
+    /// alpha is 1, and the fragments replace the samples).
     #[allow(clippy::too_many_arguments)]
     fn span(
         &mut self,
@@ -29,6 +31,7 @@ pub(super) trait Sink<S: Shader, W: Simd8> {
         bits: u32,
         b: [W; 3],
         alpha: W,
+        opaque: bool,
         color: &mut [Rgb],
     );
     /// One pixel `at` (the 64-bit fallback loop).
@@ -51,11 +54,16 @@ impl<S: Shader, W: Simd8> Sink<S, W> for PerPixel {
         bits: u32,
         b: [W; 3],
         alpha: W,
+        opaque: bool,
         color: &mut [Rgb],
     ) {
-        // The eight fragments at once (per lane what Shader::fragment gives), written one
-        // by one.
+        // The eight fragments at once (per lane what Shader::fragment gives); an opaque
+        // draw's written in one store of the lanes, a blended one's one by one.
         let c = shader.fragment_lanes(&s.face, &s.vary, b);
+        if opaque {
+            store_lanes(color, at, at_hi, bits, c);
+            return;
+        }
         let c = [c[0].array(), c[1].array(), c[2].array()];
         let alpha = alpha.array();
         let mut bits = bits;
@@ -155,6 +163,7 @@ impl<S: LaneShader, W: Simd8> Sink<S, W> for Packed<S::Attributes<W>> {
         bits: u32,
         b: [W; 3],
         alpha: W,
+        _opaque: bool,
         color: &mut [Rgb],
     ) {
         let a = shader.attributes(&s.face, &s.vary, b);
@@ -201,8 +210,12 @@ pub(super) struct DeferredScratch {
 pub(super) struct Deferred<'b, A: Attributes> {
     /// `A::FLOATS` planes of [`PLANE`] floats: float j of sample i at `j·PLANE + i`.
     planes: &'b mut [f32],
-    /// Bit k of byte g: sample `8g + k` holds a fragment's attributes.
+    /// Bit k of byte g: sample `8g + k` holds a fragment's attributes; the tile's groups
+    /// (`groups` bytes), then zeros that a run of lanes reaching past the tile's last
+    /// sample (by up to a row and a group) can add nothing to.
     covered: &'b mut [u8],
+    /// Groups of eight samples in the tile.
+    groups: usize,
     attributes: std::marker::PhantomData<A>,
 }
 
@@ -215,13 +228,17 @@ impl<'b, A: Attributes> Deferred<'b, A> {
             scratch.planes.resize(floats, 0.0);
         }
         let groups = samples.div_ceil(LANES);
-        if scratch.covered.len() < groups {
-            scratch.covered.resize(groups, 0);
+        // Every sample a run of four that fits the planes starts at (`PLANE − 4` at most),
+        // and the byte after it.
+        let bytes = (PLANE - 4) / LANES + 2;
+        if scratch.covered.len() < bytes {
+            scratch.covered.resize(bytes, 0);
         }
-        scratch.covered[..groups].fill(0);
+        scratch.covered[..bytes].fill(0);
         Deferred {
             planes: &mut scratch.planes[..floats],
-            covered: &mut scratch.covered[..groups],
+            covered: &mut scratch.covered[..bytes],
+            groups,
             attributes: std::marker::PhantomData,
         }
     }
@@ -230,6 +247,15 @@ impl<'b, A: Attributes> Deferred<'b, A> {
     fn keep(&mut self, a: &A, k: usize, at: usize) {
         a.store_lane(k, self.planes, PLANE, at);
         self.covered[at / LANES] |= 1 << (at % LANES);
+    }
+
+    /// Samples `at..at + 4` covered where bits 0–3 of `nibble` are set (`at + 4 ≤ PLANE`).
+    #[inline(always)]
+    fn cover(&mut self, nibble: u32, at: usize) {
+        let g = at / LANES;
+        let bits = (nibble & 0xf) << (at % LANES);
+        self.covered[g] |= bits as u8;
+        self.covered[g + 1] |= (bits >> LANES) as u8;
     }
 }
 
@@ -244,9 +270,18 @@ impl<S: LaneShader, W: Simd8> Sink<S, W> for Deferred<'_, S::Attributes<W>> {
         bits: u32,
         b: [W; 3],
         _alpha: W,
+        _opaque: bool,
         _color: &mut [Rgb],
     ) {
         let a = shader.attributes(&s.face, &s.vary, b);
+        if at_hi + 4 <= PLANE {
+            // Both runs of four lie in the planes: each plane's eight samples in one select
+            // (the other lanes' samples written back as they were).
+            a.store_lanes(mask_of::<W>(bits), self.planes, PLANE, at, at_hi);
+            self.cover(bits, at);
+            self.cover(bits >> 4, at_hi);
+            return;
+        }
         let mut bits = bits;
         while bits != 0 {
             let k = bits.trailing_zeros() as usize;
@@ -282,7 +317,7 @@ impl<A: Attributes, S: LaneShader<Attributes<A::Lane> = A>> Kernel<A::Lane>
     #[inline(always)]
     fn run(self) {
         let d = self.sink;
-        for (g, &m) in d.covered.iter().enumerate() {
+        for (g, &m) in d.covered[..d.groups].iter().enumerate() {
             if m == 0 {
                 continue;
             }
@@ -301,14 +336,8 @@ impl<A: Attributes, S: LaneShader<Attributes<A::Lane> = A>> Kernel<A::Lane>
                 }
             }
             let c = self.shader.shade_lanes::<A::Lane>(a);
-            let c = [c[0].array(), c[1].array(), c[2].array()];
             // Bits past the tile's last sample are never set.
-            let mut bits = u32::from(m);
-            while bits != 0 {
-                let k = bits.trailing_zeros() as usize;
-                bits &= bits - 1;
-                self.color[at + k] = Rgb::new(c[0][k], c[1][k], c[2][k]);
-            }
+            store_lanes(self.color, at, at + 4, u32::from(m), c);
         }
     }
 }
@@ -317,6 +346,7 @@ impl<A: Attributes, S: LaneShader<Attributes<A::Lane> = A>> Kernel<A::Lane>
 /// triangle's values fit (nearly always; else the 64-bit scalar loop), a SIMD depth test
 /// before any shading, and the pixels that pass handed to `sink`.
 #[inline(always)]
+#[allow(clippy::too_many_arguments)]
 pub(super) fn raster_tile<S: Shader, W: Simd8, K: Sink<S, W>>(
     shader: &S,
     tile: &mut Tile,
@@ -324,114 +354,144 @@ pub(super) fn raster_tile<S: Shader, W: Simd8, K: Sink<S, W>>(
     chunks: &[Chunk<S>],
     opacity: f32,
     sink: &mut K,
+    scratch: &mut OrderScratch,
 ) {
     let rect = [tile.x0, tile.y0, tile.x0 + tile.width - 1, tile.y0 + tile.height - 1];
     let (tx0, ty0, tw) = (tile.x0, tile.y0, tile.width);
+    let mut order = Order::new(scratch, tile.width, tile.height);
     let Samples { depth, color } = tile.samples_mut();
     // Blended (transparent) draws test depth but do not write it; those that blend per
     // fragment take each fragment's alpha from the shader.
     let per_fragment = shader.blends();
     let opaque = opacity >= 1.0 && !per_fragment;
     let masks = shader.masks();
-    for chunk in chunks {
-        for &i in chunk.bin(index) {
-            let s = &chunk.setups[i as usize];
-            let e = &s.edges;
-            let x0 = e.bbox[0].max(rect[0]);
-            let x1 = e.bbox[2].min(rect[2]);
-            let y0 = e.bbox[1].max(rect[1]);
-            let y1 = e.bbox[3].min(rect[3]);
-            if x0 > x1 || y0 > y1 {
-                continue;
-            }
-            // The last lane the rows reach: x0 + 8k − 1 ≥ x1.
-            let x_end = x0 + ((x1 - x0) / LANES as i32 + 1) * LANES as i32 - 1;
-            if !e.small && !fits_i32(e, [x0, y0, x_end, y1]) {
-                for_each_covered(e, [x0, y0, x1, y1], |x, y, l| {
-                    let idx = ((y - ty0) * tw + (x - tx0)) as usize;
-                    let (z, b) = depth_and_weights(s, l);
-                    if z < depth[idx] && (!masks || shader.kept(&s.face, &s.vary, b)) {
-                        let alpha = fragment_alpha(shader, s, b, opacity, per_fragment);
-                        if opaque {
-                            depth[idx] = z;
-                        } else if alpha.is_nan() || alpha <= 0.0 {
-                            // α = 0 leaves the sample as it was.
-                            return;
+    // Opaque draws with back faces in the tile take the front faces first, then the back
+    // faces (the same image: see `order`); the others take every triangle in submission
+    // order.
+    let two = opaque && chunks.iter().any(|c| c.has_backs(index));
+    let passes: &[Pass] = if two { &[Pass::Front, Pass::Back] } else { &[Pass::All] };
+    for &pass in passes {
+        if pass == Pass::Back {
+            order.start_second_pass();
+        }
+        // The submission order of the chunk's first triangle.
+        let mut first = 0u32;
+        for chunk in chunks {
+            for entry in chunk.entries(index, pass) {
+                let i = entry & !BACK;
+                let s = &chunk.setups[i as usize];
+                let e = &s.edges;
+                let x0 = e.bbox[0].max(rect[0]);
+                let x1 = e.bbox[2].min(rect[2]);
+                let y0 = e.bbox[1].max(rect[1]);
+                let y1 = e.bbox[3].min(rect[3]);
+                if x0 > x1 || y0 > y1 {
+                    continue;
+                }
+                if pass == Pass::Back && order.hidden(depth, s.z, [x0 - tx0, y0 - ty0, x1 - tx0, y1 - ty0]) {
+                    continue;
+                }
+                let submitted = first + i;
+                // The last lane the rows reach: x0 + 8k − 1 ≥ x1.
+                let x_end = x0 + ((x1 - x0) / LANES as i32 + 1) * LANES as i32 - 1;
+                if !e.small && !fits_i32(e, [x0, y0, x_end, y1]) {
+                    for_each_covered(e, [x0, y0, x1, y1], |x, y, l| {
+                        let idx = ((y - ty0) * tw + (x - tx0)) as usize;
+                        let (z, b) = depth_and_weights(s, l);
+                        let nearer = z < depth[idx]
+                            || (pass == Pass::Back && z == depth[idx] && order.wins_tie(idx, submitted));
+                        if nearer && (!masks || shader.kept(&s.face, &s.vary, b)) {
+                            let alpha = fragment_alpha(shader, s, b, opacity, per_fragment);
+                            if opaque {
+                                depth[idx] = z;
+                                match pass {
+                                    Pass::Front => order.claim_one(idx, submitted),
+                                    Pass::Back => order.release_one(idx),
+                                    Pass::All => {}
+                                }
+                            } else if alpha.is_nan() || alpha <= 0.0 {
+                                // α = 0 leaves the sample as it was.
+                                return;
+                            }
+                            sink.one(shader, s, idx, b, alpha, color);
                         }
-                        sink.one(shader, s, idx, b, alpha, color);
-                    }
-                });
-                continue;
-            }
-            let mut group = Group {
-                shader,
-                s,
-                depth: &mut *depth,
-                color: &mut *color,
-                sink: &mut *sink,
-                inv_area2: W::splat(e.inv_area2),
-                bias: [W::Int::splat(e.bias[0]), W::Int::splat(e.bias[1]), W::Int::splat(e.bias[2])],
-                sz: [W::splat(s.z[0]), W::splat(s.z[1]), W::splat(s.z[2])],
-                siw: [W::splat(s.inv_w[0]), W::splat(s.inv_w[1]), W::splat(s.inv_w[2])],
-                opacity,
-                opaque,
-                masks,
-                per_fragment,
-            };
-            let mut row = e.at(x0, y0);
-            if x1 - x0 < 4 && y1 > y0 && tw >= 4 {
-                // The small-triangle path: at most four columns, taken two rows at a time, so
-                // that a triangle a few pixels across fills the lanes (a 3×3 box is two groups
-                // where rows of eight take three).
-                let (sx, sy) = (e.step_x.map(|v| v as i32), e.step_y.map(|v| v as i32));
-                let quad: [W::Int; 3] =
-                    [quad_offsets(sx[0], sy[0]), quad_offsets(sx[1], sy[1]), quad_offsets(sx[2], sy[2])];
-                let cols = (1u32 << (x1 - x0 + 1)) - 1;
-                let mut y = y0;
-                while y <= y1 {
-                    let lanes = if y < y1 { cols | cols << 4 } else { cols };
-                    let ev = offset_by::<W::Int>(row, &quad);
-                    let inside = inside_of::<W>(&ev) & lanes;
-                    if inside != 0 {
-                        let at = ((y - ty0) * tw + (x0 - tx0)) as usize;
-                        group.run(ev, inside, at, at + tw as usize);
-                    }
-                    row[0] += 2 * e.step_y[0];
-                    row[1] += 2 * e.step_y[1];
-                    row[2] += 2 * e.step_y[2];
-                    y += 2;
+                    });
+                    continue;
                 }
-                continue;
-            }
-            let lane_step: [W::Int; 3] = [
-                lane_multiples(e.step_x[0] as i32),
-                lane_multiples(e.step_x[1] as i32),
-                lane_multiples(e.step_x[2] as i32),
-            ];
-            for y in y0..=y1 {
-                let row_at = (y - ty0) * tw - tx0;
-                let mut ex = row;
-                let mut x = x0;
-                while x <= x1 {
-                    let n = ((x1 - x + 1) as usize).min(LANES);
-                    let ev = offset_by::<W::Int>(ex, &lane_step);
-                    let inside = inside_of::<W>(&ev) & ((1u32 << n) - 1);
-                    ex[0] += e.step_x[0] * LANES as i64;
-                    ex[1] += e.step_x[1] * LANES as i64;
-                    ex[2] += e.step_x[2] * LANES as i64;
-                    let at = (row_at + x) as usize;
-                    x += LANES as i32;
-                    if inside != 0 {
-                        // A row of eight: lanes 4–7 follow lanes 0–3, which the group's code,
-                        // inlined here, can see (its two loads and stores of four depths are
-                        // contiguous).
-                        group.run(ev, inside, at, at + 4);
+                let mut group = Group {
+                    shader,
+                    s,
+                    depth: &mut *depth,
+                    color: &mut *color,
+                    sink: &mut *sink,
+                    order: &mut order,
+                    pass,
+                    submitted,
+                    inv_area2: W::splat(e.inv_area2),
+                    bias: [W::Int::splat(e.bias[0]), W::Int::splat(e.bias[1]), W::Int::splat(e.bias[2])],
+                    sz: [W::splat(s.z[0]), W::splat(s.z[1]), W::splat(s.z[2])],
+                    siw: [W::splat(s.inv_w[0]), W::splat(s.inv_w[1]), W::splat(s.inv_w[2])],
+                    opacity,
+                    opaque,
+                    masks,
+                    per_fragment,
+                };
+                let mut row = e.at(x0, y0);
+                if x1 - x0 < 4 && y1 > y0 && tw >= 4 {
+                    // The small-triangle path: at most four columns, taken two rows at a time, so
+                    // that a triangle a few pixels across fills the lanes (a 3×3 box is two groups
+                    // where rows of eight take three).
+                    let (sx, sy) = (e.step_x.map(|v| v as i32), e.step_y.map(|v| v as i32));
+                    let quad: [W::Int; 3] =
+                        [quad_offsets(sx[0], sy[0]), quad_offsets(sx[1], sy[1]), quad_offsets(sx[2], sy[2])];
+                    let cols = (1u32 << (x1 - x0 + 1)) - 1;
+                    let mut y = y0;
+                    while y <= y1 {
+                        let lanes = if y < y1 { cols | cols << 4 } else { cols };
+                        let ev = offset_by::<W::Int>(row, &quad);
+                        let inside = inside_of::<W>(&ev) & lanes;
+                        if inside != 0 {
+                            let at = ((y - ty0) * tw + (x0 - tx0)) as usize;
+                            group.run(ev, inside, at, at + tw as usize);
+                        }
+                        row[0] += 2 * e.step_y[0];
+                        row[1] += 2 * e.step_y[1];
+                        row[2] += 2 * e.step_y[2];
+                        y += 2;
                     }
+                    continue;
                 }
-                row[0] += e.step_y[0];
-                row[1] += e.step_y[1];
-                row[2] += e.step_y[2];
+                let lane_step: [W::Int; 3] = [
+                    lane_multiples(e.step_x[0] as i32),
+                    lane_multiples(e.step_x[1] as i32),
+                    lane_multiples(e.step_x[2] as i32),
+                ];
+                for y in y0..=y1 {
+                    let row_at = (y - ty0) * tw - tx0;
+                    let mut ex = row;
+                    let mut x = x0;
+                    while x <= x1 {
+                        let n = ((x1 - x + 1) as usize).min(LANES);
+                        let ev = offset_by::<W::Int>(ex, &lane_step);
+                        let inside = inside_of::<W>(&ev) & ((1u32 << n) - 1);
+                        ex[0] += e.step_x[0] * LANES as i64;
+                        ex[1] += e.step_x[1] * LANES as i64;
+                        ex[2] += e.step_x[2] * LANES as i64;
+                        let at = (row_at + x) as usize;
+                        x += LANES as i32;
+                        if inside != 0 {
+                            // A row of eight: lanes 4–7 follow lanes 0–3, which the group's code,
+                            // inlined here, can see (its two loads and stores of four depths are
+                            // contiguous).
+                            group.run(ev, inside, at, at + 4);
+                        }
+                    }
+                    row[0] += e.step_y[0];
+                    row[1] += e.step_y[1];
+                    row[2] += e.step_y[2];
+                }
             }
+            first += chunk.setups.len() as u32;
         }
     }
     sink.flush(shader, color);
@@ -442,12 +502,16 @@ pub(super) fn raster_tile<S: Shader, W: Simd8, K: Sink<S, W>>(
 /// each instruction set's instance of it; for the same reason the lane values here are
 /// built element by element, not with `array::map`, whose closures LLVM may leave out of
 /// line, and out of the AVX2 function).
-struct Group<'t, 'a, S: Shader, W: Simd8, K> {
+struct Group<'t, 'a, 'o, S: Shader, W: Simd8, K> {
     shader: &'a S,
     s: &'a Setup<S>,
     depth: &'t mut [f32],
     color: &'t mut [Rgb],
     sink: &'t mut K,
+    order: &'t mut Order<'o>,
+    /// The pass drawing the triangle, and its submission order.
+    pass: Pass,
+    submitted: u32,
     inv_area2: W,
     bias: [W::Int; 3],
     sz: [W; 3],
@@ -458,7 +522,7 @@ struct Group<'t, 'a, S: Shader, W: Simd8, K> {
     per_fragment: bool,
 }
 
-impl<S: Shader, W: Simd8, K: Sink<S, W>> Group<'_, '_, S, W, K> {
+impl<S: Shader, W: Simd8, K: Sink<S, W>> Group<'_, '_, '_, S, W, K> {
     /// One group of eight pixels: lanes 0–3 at `at + k`, lanes 4–7 at `at_hi + k − 4` (a
     /// row of eight: at_hi = at + 4; two rows of four: the next row's), with the biased
     /// edge values `ev` and the lanes inside the triangle, `inside` (≠ 0).
@@ -487,7 +551,16 @@ impl<S: Shader, W: Simd8, K: Sink<S, W>> Group<'_, '_, S, W, K> {
                 }
             })),
         };
-        let pass = inside & z.lt(d).bitmask();
+        let nearer = z.lt(d).bitmask();
+        let mut pass = inside & nearer;
+        if self.pass == Pass::Back {
+            // A fragment at the sample's own depth replaces it where, in submission order,
+            // it would have come first (rare: an exact tie).
+            let tie = inside & !nearer & W::and(z.ge(d), d.ge(z)).bitmask();
+            if tie != 0 {
+                pass |= self.order.ties_won(tie, at, at_hi, self.submitted);
+            }
+        }
         if pass == 0 {
             return;
         }
@@ -513,20 +586,67 @@ impl<S: Shader, W: Simd8, K: Sink<S, W>> Group<'_, '_, S, W, K> {
             // Two stores of four: the passing lanes' z, the others' depth as it was
             // read (lanes past the row's end are the next row's samples, written back
             // unchanged; the tile is this thread's alone).
-            let new = W::select(mask_of::<W>(pass), z, d).array();
+            let mask = mask_of::<W>(pass);
+            let new = W::select(mask, z, d).array();
             self.depth[at..at + 4].copy_from_slice(&new[..4]);
             self.depth[at_hi..at_hi + 4].copy_from_slice(&new[4..]);
+            match self.pass {
+                Pass::Front => self.order.claim(mask, pass, at, at_hi, self.submitted),
+                Pass::Back => self.order.release(pass, at, at_hi),
+                Pass::All => {}
+            }
         } else if self.opaque {
             let z = z.array();
             let mut bits = pass;
             while bits != 0 {
                 let k = bits.trailing_zeros() as usize;
                 bits &= bits - 1;
-                self.depth[lane_at(at, at_hi, k)] = z[k];
+                let i = lane_at(at, at_hi, k);
+                self.depth[i] = z[k];
+                match self.pass {
+                    Pass::Front => self.order.claim_one(i, self.submitted),
+                    Pass::Back => self.order.release_one(i),
+                    Pass::All => {}
+                }
             }
         }
-        self.sink.span(self.shader, s, at, at_hi, pass, b, alpha, self.color);
+        self.sink.span(self.shader, s, at, at_hi, pass, b, alpha, self.opaque, self.color);
     }
+}
+
+/// The colours `c` of the lanes set in `bits` written over samples `lane_at(at, at_hi, k)`
+/// of `color` (`at + 4 ≤ at_hi`): in one interleaving store of the eight lanes
+/// ([`Simd8::store_rgb`]) where both runs of four samples lie in the tile, which the other
+/// lanes' samples leave as they were; else lane by lane.
+#[inline(always)]
+fn store_lanes<W: Simd8>(color: &mut [Rgb], at: usize, at_hi: usize, bits: u32, c: [W; 3]) {
+    let [r, g, b] = c;
+    let samples = triples(color);
+    if at_hi + 4 <= samples.len() {
+        let (first, second) = samples.split_at_mut(at_hi);
+        if let (Some(lo), Some(hi)) = (first[at..].first_chunk_mut::<4>(), second.first_chunk_mut::<4>()) {
+            W::store_rgb(r, g, b, bits, lo, hi);
+            return;
+        }
+    }
+    let (r, g, b) = (r.array(), g.array(), b.array());
+    let mut bits = bits;
+    while bits != 0 {
+        let k = bits.trailing_zeros() as usize;
+        bits &= bits - 1;
+        samples[lane_at(at, at_hi, k)] = [r[k], g[k], b[k]];
+    }
+}
+
+/// The colours as triples of floats, `[r, g, b]`.
+#[allow(unsafe_code)]
+#[inline(always)]
+fn triples(color: &mut [Rgb]) -> &mut [[f32; 3]] {
+    const _: () = assert!(std::mem::size_of::<Rgb>() == 12 && std::mem::align_of::<Rgb>() == 4);
+    // SAFETY: `Rgb<f32>` is `repr(C)` over three `f32` fields with no padding (its size
+    // is checked above), which is the layout of `[f32; 3]`; the slice keeps the length
+    // and the exclusive borrow of `color`.
+    unsafe { std::slice::from_raw_parts_mut(color.as_mut_ptr().cast::<[f32; 3]>(), color.len()) }
 }
 
 /// The lanes where all three edge values are ≥ 0, as bits.

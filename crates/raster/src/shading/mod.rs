@@ -547,6 +547,10 @@ pub trait Attributes: Copy + Send + Sync {
     /// Lane `k` into sample `at` of `planes`: float `j` of the pixel at
     /// `planes[j·stride + at]`, for j < [`Attributes::FLOATS`].
     fn store_lane(&self, k: usize, planes: &mut [f32], stride: usize, at: usize);
+    /// The lanes set in `mask` into the samples of `planes` (laid out as for
+    /// [`Attributes::store_lane`]): lanes 0–3 to `at..at + 4`, lanes 4–7 to `at_hi..at_hi + 4`
+    /// (`at + 4 ≤ at_hi`, `at_hi + 4 ≤ stride`); the other lanes' samples keep their values.
+    fn store_lanes(&self, mask: Self::Lane, planes: &mut [f32], stride: usize, at: usize, at_hi: usize);
     /// Samples `at..at + 8` of `planes` (as [`Attributes::store_lane`] lays them out) into
     /// lanes 0–7.
     fn load(planes: &[f32], stride: usize, at: usize) -> Self;
@@ -585,6 +589,18 @@ impl<W: Simd8, const N: usize> Attributes for [W; N] {
     fn store_lane(&self, k: usize, planes: &mut [f32], stride: usize, at: usize) {
         for (j, a) in self.iter().enumerate() {
             planes[j * stride + at] = a.as_array()[k];
+        }
+    }
+
+    #[inline(always)]
+    fn store_lanes(&self, mask: W, planes: &mut [f32], stride: usize, at: usize, at_hi: usize) {
+        for (j, a) in self.iter().enumerate() {
+            let (first, second) = planes[j * stride..(j + 1) * stride].split_at_mut(at_hi);
+            let (lo, hi) = (&mut first[at..at + 4], &mut second[..4]);
+            let old = W::new([lo[0], lo[1], lo[2], lo[3], hi[0], hi[1], hi[2], hi[3]]);
+            let new = W::select(mask, *a, old).array();
+            lo.copy_from_slice(&new[..4]);
+            hi.copy_from_slice(&new[4..]);
         }
     }
 

@@ -241,6 +241,51 @@ impl Simd8 for F32x8Avx2 {
         I32x8Avx2(unsafe { _mm256_castps_si256(self.0) })
     }
     #[inline(always)]
+    fn store_rgb(
+        r: F32x8Avx2,
+        g: F32x8Avx2,
+        b: F32x8Avx2,
+        bits: u32,
+        lo: &mut [[f32; 3]; 4],
+        hi: &mut [[f32; 3]; 4],
+    ) {
+        // Bit k of `bits` as an all-ones lane k.
+        let lane_bit = <I32x8Avx2 as Int8>::new([1, 2, 4, 8, 16, 32, 64, 128]);
+        let m = (I32x8Avx2::splat(bits as i32) & lane_bit).eq(lane_bit).bits_to_float().0;
+        let (r, g, b) = (r.0, g.0, b.0);
+        unsafe {
+            // In each 128-bit half (lanes 0–3, lanes 4–7) the four triples interleaved into
+            // three vectors, [r0 g0 b0 r1], [g1 b1 r2 g2], [b2 r3 g3 b3], from shuffles
+            // within the half (`shuffle_ps`: two lanes of its first operand, two of its
+            // second), and the lane masks spread the same way.
+            let v0 = _mm256_shuffle_ps::<0x84>(_mm256_unpacklo_ps(r, g), _mm256_shuffle_ps::<0x50>(b, r));
+            let v1 =
+                _mm256_shuffle_ps::<0x88>(_mm256_shuffle_ps::<0x55>(g, b), _mm256_shuffle_ps::<0xAA>(r, g));
+            let v2 =
+                _mm256_shuffle_ps::<0x88>(_mm256_shuffle_ps::<0xFA>(b, r), _mm256_shuffle_ps::<0xFF>(g, b));
+            let m0 = _mm256_permute_ps::<0x40>(m);
+            let m1 = _mm256_permute_ps::<0xA5>(m);
+            let m2 = _mm256_permute_ps::<0xFE>(m);
+            // The samples as they are (lanes 0–3's in the low halves, 4–7's in the high),
+            // each lane's new triple or old one, written back.
+            let old_lo: [__m128; 3] = wide::bytemuck::cast(*lo);
+            let old_hi: [__m128; 3] = wide::bytemuck::cast(*hi);
+            let n0 = _mm256_blendv_ps(_mm256_set_m128(old_hi[0], old_lo[0]), v0, m0);
+            let n1 = _mm256_blendv_ps(_mm256_set_m128(old_hi[1], old_lo[1]), v1, m1);
+            let n2 = _mm256_blendv_ps(_mm256_set_m128(old_hi[2], old_lo[2]), v2, m2);
+            *lo = wide::bytemuck::cast([
+                _mm256_castps256_ps128(n0),
+                _mm256_castps256_ps128(n1),
+                _mm256_castps256_ps128(n2),
+            ]);
+            *hi = wide::bytemuck::cast([
+                _mm256_extractf128_ps::<1>(n0),
+                _mm256_extractf128_ps::<1>(n1),
+                _mm256_extractf128_ps::<1>(n2),
+            ]);
+        }
+    }
+    #[inline(always)]
     fn call<K: Kernel<F32x8Avx2>>(kernel: K) -> K::Output {
         #[target_feature(enable = "avx2")]
         #[inline(never)]
@@ -328,6 +373,46 @@ mod tests {
 
     fn bits(v: [f32; 8]) -> [u32; 8] {
         v.map(f32::to_bits)
+    }
+
+    /// The interleaving store against the portable lanes' (lane by lane): every lane mask,
+    /// NaN payloads and signed zeros among the values, and what it leaves unwritten.
+    #[test]
+    fn interleaved_colour_stores_write_what_the_portable_lanes_write() {
+        if Avx2::detect().is_none() {
+            eprintln!("this CPU has no AVX2: nothing to compare");
+            return;
+        }
+        let nan = f32::from_bits(0x7fc0_1234);
+        let value = |i: usize| if i % 11 == 5 { nan } else { VALUES[i % VALUES.len()] };
+        for bits in 0..256u32 {
+            let [r, g, b]: [[f32; 8]; 3] =
+                std::array::from_fn(|c| std::array::from_fn(|k| value(bits as usize * 3 + c * 8 + k)));
+            let before: [[[f32; 3]; 4]; 2] =
+                std::array::from_fn(|h| std::array::from_fn(|k| [-(h as f32) - 0.0, k as f32, -0.0]));
+            let (mut plo, mut phi) = (before[0], before[1]);
+            <F32x8 as Simd8>::store_rgb(
+                F32x8::new(r),
+                F32x8::new(g),
+                F32x8::new(b),
+                bits,
+                &mut plo,
+                &mut phi,
+            );
+            let (mut vlo, mut vhi) = (before[0], before[1]);
+            let v = |a: [f32; 8]| <F32x8Avx2 as Simd8>::new(a);
+            <F32x8Avx2 as Simd8>::store_rgb(v(r), v(g), v(b), bits, &mut vlo, &mut vhi);
+            let flat = |lo: [[f32; 3]; 4], hi: [[f32; 3]; 4]| -> Vec<u32> {
+                lo.iter().chain(&hi).flatten().map(|x| x.to_bits()).collect()
+            };
+            assert_eq!(flat(plo, phi), flat(vlo, vhi), "lanes {bits:#010b}");
+            // And what the portable lanes wrote is each lane's triple or the old one.
+            for k in 0..8 {
+                let got = if k < 4 { plo[k] } else { phi[k - 4] };
+                let want = if bits >> k & 1 == 1 { [r[k], g[k], b[k]] } else { before[k / 4][k % 4] };
+                assert_eq!(got.map(f32::to_bits), want.map(f32::to_bits), "lane {k} of {bits:#010b}");
+            }
+        }
     }
 
     /// Each operation against the portable lanes', bit for bit (masks as their bit masks).

@@ -641,3 +641,96 @@ fn small_triangles_give_the_reference_loops_bits() {
     // Most of the draws are of triangles under three pixels wide: the small-triangle path.
     assert!(small_boxes > 20_000, "{small_boxes} triangles under 3 pixels wide");
 }
+
+/// An opaque draw's tile takes the triangles whose front the camera sees first, then those
+/// whose back it sees. The image must still be one pass in submission order's, ties
+/// included: here every triangle has a twin of the opposite winding at exactly the same
+/// depths (the same corners), submitted before it or after it at random, in a grid of
+/// quads across tiles and chunks (over 2,048 triangles). At every sample the first of the
+/// two submitted must win, as in the reference loop: the front's colour where the front
+/// came first, the back's (unlit by the key light) where it did.
+#[test]
+fn two_passes_keep_submission_order_at_exact_ties() {
+    let mut rng = Random(0x005e_ed0f_0d3e);
+    let n = 36u32;
+    let (mut positions, mut normals) = (vec![], vec![]);
+    for j in 0..=n {
+        for i in 0..=n {
+            let (x, y) = (i as f32 / n as f32 * 2.0 - 1.0, j as f32 / n as f32 * 2.0 - 1.0);
+            // A gentle tilt and bumps, so that depths differ across the grid.
+            positions.push(Vec3::new(x, y, 0.2 * x + 0.1 * (3.0 * y).sin()));
+            normals.push(Vec3::new(-0.2, -0.3 * (3.0 * y).cos(), 1.0).normalize());
+        }
+    }
+    let at = |i: u32, j: u32| j * (n + 1) + i;
+    let mut indices = vec![];
+    let mut back_first = 0;
+    for j in 0..n {
+        for i in 0..n {
+            for tri in
+                [[at(i, j), at(i + 1, j), at(i + 1, j + 1)], [at(i, j), at(i + 1, j + 1), at(i, j + 1)]]
+            {
+                let twin = [tri[0], tri[2], tri[1]];
+                if rng.unit() < 0.5 {
+                    indices.extend([twin, tri]);
+                    back_first += 1;
+                } else {
+                    indices.extend([tri, twin]);
+                }
+            }
+        }
+    }
+    assert!(indices.len() > 2 * 2048 && back_first > 500);
+    let mesh = Mesh { positions, normals: Some(normals), indices, ..Mesh::default() };
+    let lights = lights();
+    let material = Material { shininess: 30.0, ..Material::default() };
+    let model = PhongIllumination::default();
+    let ctx = || ShadeContext {
+        model: &model,
+        material: &material,
+        lights: &lights,
+        ambient: Rgb::splat(0.1),
+        eye: Vec3::new(0.0, 0.0, 3.0),
+        mirroring: false,
+        shadows: None,
+        maps: None,
+        vertex_colors: false,
+        tangents: false,
+        second_set: false,
+    };
+    let (w, h) = (150, 131);
+    let cam = Camera { eye: Vec3::new(0.0, 0.0, 3.0), target: Vec3::ZERO, ..Camera::default() };
+    let clip_from_world = cam.clip_from_world(w as f32 / h as f32);
+    let transform = Transform::IDENTITY;
+    let params = DrawParams {
+        mesh: &mesh,
+        transform: &transform,
+        clip_from_world,
+        cull_back_faces: false,
+        opacity: 1.0,
+    };
+    let progress = Progress::new(0, None);
+    let run = |draw: &dyn Fn(&mut Framebuffer)| {
+        let mut fb = Framebuffer::new(w, h, Rgb::splat(0.25));
+        draw(&mut fb);
+        sample_bits(&fb)
+    };
+    let flat = Flat { ctx: ctx() };
+    let fast = run(&|fb| pipeline::draw(fb, &flat, &params, &progress));
+    assert!(fast == run(&|fb| pipeline::draw_scalar(fb, &flat, &params, &progress)), "flat");
+    let gouraud = Gouraud { ctx: ctx(), two_sided: true };
+    let fast = run(&|fb| pipeline::draw(fb, &gouraud, &params, &progress));
+    assert!(fast == run(&|fb| pipeline::draw_scalar(fb, &gouraud, &params, &progress)), "Gouraud");
+    // Lit two-sided, a back face takes the vertex normals reversed, away from the lights in
+    // front: the front faces alone (the twins culled) give other colours at the samples
+    // where the back came first, so the test sees the tie rule. (Flat shading lights
+    // either side with the face normal towards the camera: the same colour.)
+    let culled = DrawParams { cull_back_faces: true, ..params };
+    let fronts = run(&|fb| pipeline::draw(fb, &gouraud, &culled, &progress));
+    let differ = fast.chunks(4).zip(fronts.chunks(4)).filter(|(a, b)| a[..3] != b[..3]).count();
+    let drawn = fronts.chunks(4).filter(|p| p[3] != f32::INFINITY.to_bits()).count();
+    assert!(differ > drawn / 4 && differ < drawn * 3 / 4, "{differ} of {drawn} samples show the back face");
+    let phong = PhongShading { ctx: ctx() };
+    let fast = run(&|fb| pipeline::draw_lanes(fb, &phong, &params, &progress));
+    assert!(fast == run(&|fb| pipeline::draw_scalar(fb, &phong, &params, &progress)), "Phong");
+}
