@@ -39,6 +39,12 @@ impl ClipPlanes {
         }
     }
 
+    /// The planes, in the order of the outcode's bits.
+    #[inline]
+    pub fn planes(&self) -> &[Vec4; PLANES] {
+        &self.planes
+    }
+
     /// A bit per plane that `v` is outside of.
     #[inline]
     pub fn outcode(&self, v: Vec4) -> u8 {
