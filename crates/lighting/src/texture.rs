@@ -219,7 +219,10 @@ impl TexCoord {
     /// `A·uv + o` per lane.
     #[inline(always)]
     fn lanes<L: Lane>(&self, [u, v]: [L; 2]) -> [L; 2] {
-        let [a, b, c, d] = self.matrix.map(L::splat);
+        // Element by element: the closure of `array::map` can be left out of line, and out
+        // of the AVX2 function (docs/performance.md).
+        let m = &self.matrix;
+        let [a, b, c, d] = [L::splat(m[0]), L::splat(m[1]), L::splat(m[2]), L::splat(m[3])];
         [a * u + b * v + L::splat(self.offset[0]), c * u + d * v + L::splat(self.offset[1])]
     }
 }

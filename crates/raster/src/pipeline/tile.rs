@@ -8,7 +8,7 @@
 use super::bin::Chunk;
 use super::edges::Edges;
 use super::order::{Order, OrderScratch, Pass, BACK};
-use super::reference::{depth_and_weights, for_each_covered, fragment_alpha, write};
+use super::reference::{depth_and_weights, fragment_alpha, write};
 use super::setup::Setup;
 use crate::framebuffer::{Samples, Tile};
 use crate::shading::{Attributes, LaneShader, Shader};
@@ -395,27 +395,43 @@ pub(super) fn raster_tile<S: Shader, W: Simd8, K: Sink<S, W>>(
                 // The last lane the rows reach: x0 + 8k − 1 ≥ x1.
                 let x_end = x0 + ((x1 - x0) / LANES as i32 + 1) * LANES as i32 - 1;
                 if !e.small && !fits_i32(e, [x0, y0, x_end, y1]) {
-                    for_each_covered(e, [x0, y0, x1, y1], |x, y, l| {
-                        let idx = ((y - ty0) * tw + (x - tx0)) as usize;
-                        let (z, b) = depth_and_weights(s, l);
-                        let nearer = z < depth[idx]
-                            || (pass == Pass::Back && z == depth[idx] && order.wins_tie(idx, submitted));
-                        if nearer && (!masks || shader.kept(&s.face, &s.vary, b)) {
-                            let alpha = fragment_alpha(shader, s, b, opacity, per_fragment);
-                            if opaque {
-                                depth[idx] = z;
-                                match pass {
-                                    Pass::Front => order.claim_one(idx, submitted),
-                                    Pass::Back => order.release_one(idx),
-                                    Pass::All => {}
+                    // The exact 64-bit loop (`for_each_covered`'s walk, written out here: as a
+                    // closure it was left out of line, and out of the AVX2 function).
+                    let mut row = e.at(x0, y0);
+                    for y in y0..=y1 {
+                        let mut ev = row;
+                        for x in x0..=x1 {
+                            if (ev[0] | ev[1] | ev[2]) >= 0 {
+                                let idx = ((y - ty0) * tw + (x - tx0)) as usize;
+                                let (z, b) = depth_and_weights(s, e.weights(ev));
+                                let nearer = z < depth[idx]
+                                    || (pass == Pass::Back
+                                        && z == depth[idx]
+                                        && order.wins_tie(idx, submitted));
+                                if nearer && (!masks || shader.kept(&s.face, &s.vary, b)) {
+                                    let alpha = fragment_alpha(shader, s, b, opacity, per_fragment);
+                                    if opaque {
+                                        depth[idx] = z;
+                                        match pass {
+                                            Pass::Front => order.claim_one(idx, submitted),
+                                            Pass::Back => order.release_one(idx),
+                                            Pass::All => {}
+                                        }
+                                        sink.one(shader, s, idx, b, alpha, color);
+                                    } else if alpha > 0.0 {
+                                        // α = 0 (or NaN) leaves the sample as it was.
+                                        sink.one(shader, s, idx, b, alpha, color);
+                                    }
                                 }
-                            } else if alpha.is_nan() || alpha <= 0.0 {
-                                // α = 0 leaves the sample as it was.
-                                return;
                             }
-                            sink.one(shader, s, idx, b, alpha, color);
+                            ev[0] += e.step_x[0];
+                            ev[1] += e.step_x[1];
+                            ev[2] += e.step_x[2];
                         }
-                    });
+                        row[0] += e.step_y[0];
+                        row[1] += e.step_y[1];
+                        row[2] += e.step_y[2];
+                    }
                     continue;
                 }
                 let mut group = Group {
