@@ -1,22 +1,38 @@
 //! Binning: each chunk's set-up triangles sorted into per-tile lists: per tile the triangles
 //! whose front the camera sees, then those whose back it sees, each in submission order.
 
-use super::order::{Pass, BACK};
-use super::setup::{setup_triangles, setup_triangles_into, Setup, SetupContext, Unbinned};
+use super::order::{Pass, BACK, INDEX, PENDING};
+use super::setup::{setup_triangles, setup_triangles_into, Pending, Setup, SetupContext, Unbinned};
 use crate::shading::Shader;
 
 /// One chunk's set-up triangles and, per tile, which of them touch it: tile `t`'s bin is
 /// `items[offsets[t]..offsets[t + 1]]`, its front faces first (up to `backs[t]`), then its
-/// back faces, each in submission order. An entry is the triangle's index, with [`BACK`]
-/// set on a back face.
+/// back faces, each in submission order. An entry is the triangle's index in `setups`, or
+/// with [`PENDING`] set in `pending`, with [`BACK`] set on a back face.
 pub struct Chunk<S: Shader> {
     pub(super) setups: Vec<Setup<S>>,
+    /// The submission order in the chunk of each of `setups`.
+    pub(super) orders: Vec<u32>,
+    /// The back faces whose setup waits for the tiles.
+    pub(super) pending: Vec<Pending<S::Face>>,
+    /// The submission orders the chunk spans (its triangles).
+    pub(super) triangles: u32,
     pub(super) offsets: Vec<u32>,
     pub(super) backs: Vec<u32>,
     pub(super) items: Vec<u32>,
 }
 
 impl<S: Shader> Chunk<S> {
+    /// How many triangles (and pieces of clipped ones) were set up before the tiles.
+    pub fn set_up_len(&self) -> usize {
+        self.setups.len()
+    }
+
+    /// How many back faces wait for their tiles to be set up (an opaque draw's).
+    pub fn pending_len(&self) -> usize {
+        self.pending.len()
+    }
+
     /// Whether anything touches tile `tile`.
     #[inline]
     pub(super) fn touches(&self, tile: usize) -> bool {
@@ -31,32 +47,52 @@ impl<S: Shader> Chunk<S> {
 
     /// The entries of tile `tile` that `pass` draws, in submission order.
     #[inline(always)]
-    pub(super) fn entries(&self, tile: usize, pass: Pass) -> Entries<'_> {
+    pub(super) fn entries(&self, tile: usize, pass: Pass) -> Entries<'_, S::Face> {
         let (start, split, end) =
             (self.offsets[tile] as usize, self.backs[tile] as usize, self.offsets[tile + 1] as usize);
         let (fronts, backs) = (&self.items[start..split], &self.items[split..end]);
         match pass {
-            Pass::All => Entries { fronts, backs, merge: true },
-            Pass::Front => Entries { fronts, backs: &[], merge: false },
-            Pass::Back => Entries { fronts: backs, backs: &[], merge: false },
+            Pass::All => Entries { fronts, backs, merge: Some((&self.orders, &self.pending)) },
+            Pass::Front => Entries { fronts, backs: &[], merge: None },
+            Pass::Back => Entries { fronts: backs, backs: &[], merge: None },
         }
+    }
+
+    /// The submission order in the chunk of the triangle of bin entry `entry`.
+    #[inline(always)]
+    pub(super) fn order(&self, entry: u32) -> u32 {
+        order_of(&self.orders, &self.pending, entry)
+    }
+}
+
+#[inline(always)]
+fn order_of<F>(orders: &[u32], pending: &[Pending<F>], entry: u32) -> u32 {
+    let i = (entry & INDEX) as usize;
+    if entry & PENDING != 0 {
+        pending[i].order
+    } else {
+        orders[i]
     }
 }
 
 /// A tile's bin entries in submission order: one run of them, or the front and back faces
-/// merged by index.
-pub(super) struct Entries<'a> {
+/// merged by submission order (read from the chunk's orders and pending back faces).
+pub(super) struct Entries<'a, F> {
     fronts: &'a [u32],
     backs: &'a [u32],
-    merge: bool,
+    merge: Option<(&'a [u32], &'a [Pending<F>])>,
 }
 
-impl Iterator for Entries<'_> {
+impl<F> Iterator for Entries<'_, F> {
     type Item = u32;
     #[inline(always)]
     fn next(&mut self) -> Option<u32> {
         let take_back = match (self.fronts.first(), self.backs.first()) {
-            (Some(&f), Some(&b)) => self.merge && (b & !BACK) < f,
+            (Some(&f), Some(&b)) => match self.merge {
+                // A triangle is one side or the other, so the two orders differ.
+                Some((orders, pending)) => order_of(orders, pending, b) < order_of(orders, pending, f),
+                None => false,
+            },
             (Some(_), None) => false,
             (None, Some(_)) => true,
             (None, None) => return None,
@@ -71,7 +107,7 @@ impl Iterator for Entries<'_> {
 /// Binning: a counting sort of the chunk's (tile, triangle) pairs by tile, and within each
 /// tile by side; stable, so each side keeps submission order.
 pub(super) fn bin<S: Shader>(tile_count: usize, u: Unbinned<S>) -> Chunk<S> {
-    let Unbinned { setups, pairs } = u;
+    let Unbinned { setups, orders, pending, pairs, triangles } = u;
     let mut offsets = vec![0u32; tile_count + 1];
     let mut fronts = vec![0u32; tile_count];
     for &(t, i) in &pairs {
@@ -91,7 +127,7 @@ pub(super) fn bin<S: Shader>(tile_count: usize, u: Unbinned<S>) -> Chunk<S> {
         items[*c as usize] = i;
         *c += 1;
     }
-    Chunk { setups, offsets, backs, items }
+    Chunk { setups, orders, pending, triangles, offsets, backs, items }
 }
 /// Setup and binning of one chunk of triangles.
 pub(super) fn setup_chunk<S: Shader>(

@@ -72,6 +72,38 @@ pub fn to_fixed(v: f32) -> i64 {
     t.saturating_add((d >= 0.5) as i64 - (d <= -0.5) as i64)
 }
 
+/// Twice the signed area of the fixed-point triangle `p` (positive: clockwise on screen,
+/// y down).
+#[inline(always)]
+fn signed_area2(p: [[i64; 2]; 3]) -> i64 {
+    (p[1][0] - p[0][0]) * (p[2][1] - p[0][1]) - (p[2][0] - p[0][0]) * (p[1][1] - p[0][1])
+}
+
+/// The fixed-point extent of the corners `p`: (min x, min y, max x, max y).
+#[inline(always)]
+fn extent(p: [[i64; 2]; 3]) -> [i64; 4] {
+    [
+        p[0][0].min(p[1][0]).min(p[2][0]),
+        p[0][1].min(p[1][1]).min(p[2][1]),
+        p[0][0].max(p[1][0]).max(p[2][0]),
+        p[0][1].max(p[1][1]).max(p[2][1]),
+    ]
+}
+
+/// The first and last pixel (each way) whose centre lies in the fixed-point extent `e`,
+/// clamped to a `width × height` viewport; `None` if there is none.
+#[inline(always)]
+fn pixel_box(e: [i64; 4], width: i32, height: i32) -> Option<[i32; 4]> {
+    let x0 = ((e[0] - HALF + ONE - 1) >> SUBPIXEL_BITS).max(0);
+    let x1 = ((e[2] - HALF) >> SUBPIXEL_BITS).min(width as i64 - 1);
+    let y0 = ((e[1] - HALF + ONE - 1) >> SUBPIXEL_BITS).max(0);
+    let y1 = ((e[3] - HALF) >> SUBPIXEL_BITS).min(height as i64 - 1);
+    if x0 > x1 || y0 > y1 {
+        return None;
+    }
+    Some([x0 as i32, y0 as i32, x1 as i32, y1 as i32])
+}
+
 impl Edges {
     /// Sets up the triangle with fixed-point screen corners `p` (x right, y down) in a
     /// viewport of `width × height` pixels. `None` if it has zero area or covers no pixel
@@ -79,26 +111,16 @@ impl Edges {
     /// setup loop on reading it back (a store-forwarding miss) more than its computation cost.
     #[inline(always)]
     pub fn new(p: [[i64; 2]; 3], width: i32, height: i32) -> Option<Edges> {
-        let area2 = (p[1][0] - p[0][0]) * (p[2][1] - p[0][1]) - (p[2][0] - p[0][0]) * (p[1][1] - p[0][1]);
+        let area2 = signed_area2(p);
         if area2 == 0 {
             return None;
         }
         let swapped = area2 < 0;
-        let p = if swapped { [p[0], p[2], p[1]] } else { p };
         let area2 = area2.abs();
-
-        let min_x = p[0][0].min(p[1][0]).min(p[2][0]);
-        let max_x = p[0][0].max(p[1][0]).max(p[2][0]);
-        let min_y = p[0][1].min(p[1][1]).min(p[2][1]);
-        let max_y = p[0][1].max(p[1][1]).max(p[2][1]);
-        // First and last pixel whose centre lies in [min, max].
-        let x0 = ((min_x - HALF + ONE - 1) >> SUBPIXEL_BITS).max(0);
-        let x1 = ((max_x - HALF) >> SUBPIXEL_BITS).min(width as i64 - 1);
-        let y0 = ((min_y - HALF + ONE - 1) >> SUBPIXEL_BITS).max(0);
-        let y1 = ((max_y - HALF) >> SUBPIXEL_BITS).min(height as i64 - 1);
-        if x0 > x1 || y0 > y1 {
-            return None;
-        }
+        // (The corners' extent and the box do not depend on their order.)
+        let [min_x, min_y, max_x, max_y] = extent(p);
+        let [x0, y0, x1, y1] = pixel_box([min_x, min_y, max_x, max_y], width, height)?;
+        let p = if swapped { [p[0], p[2], p[1]] } else { p };
 
         let mut step_x = [0; 3];
         let mut step_y = [0; 3];
@@ -124,10 +146,21 @@ impl Edges {
             origin,
             bias,
             inv_area2: 1.0 / area2 as f32,
-            bbox: [x0 as i32, y0 as i32, x1 as i32, y1 as i32],
+            bbox: [x0, y0, x1, y1],
             swapped,
             small: max_x - min_x <= SMALL_SPAN && max_y - min_y <= SMALL_SPAN,
         })
+    }
+
+    /// The bounding box [`Edges::new`] gives the triangle `p` (its `bbox`), or `None` where
+    /// it gives `None`, without the edge functions: what binning needs of a triangle whose
+    /// setup waits for its tile (`setup::Pending`).
+    #[inline(always)]
+    pub fn bounds(p: [[i64; 2]; 3], width: i32, height: i32) -> Option<[i32; 4]> {
+        if signed_area2(p) == 0 {
+            return None;
+        }
+        pixel_box(extent(p), width, height)
     }
 
     /// Screen-space barycentric coordinates from the biased edge values `ev` of a pixel

@@ -4,7 +4,9 @@
 //! vertices ──par──▶ clip position + Shader::Vertex (Gouraud lights here)
 //! triangles, in batches of BATCH (the last up to BATCH + TAIL), cut into chunks of CHUNK ──par──▶
 //!     outcodes ─▶ cull (homogeneous orientation) ─▶ clip (rare) ─▶ Edges ─▶ Setup,
-//!     binned into the tiles its bounding box touches
+//!     binned into the tiles its bounding box touches (an opaque draw's back faces inside
+//!     every clip plane: only their box and depths, setup::Pending, set up in the tile
+//!     where a coarse depth test cannot reject them)
 //! tiles ──par──▶ for each chunk in order, for each of its triangles in order:
 //!     edge test (top-left rule) ─▶ depth test (less) ─▶ alpha mask (Shader::kept) ─▶ Shader::fragment
 //!     (draw_lanes, opaque: the sample's attributes kept, and each covered sample shaded once
@@ -137,7 +139,7 @@ pub fn work_units(mesh: &Mesh, fb: &Framebuffer) -> u64 {
 
 /// Draws one object with `shader` into `fb`.
 pub fn draw<S: Shader>(fb: &mut Framebuffer, shader: &S, p: &DrawParams, progress: &Progress) {
-    draw_with(fb, shader, p, progress, |stages, fb, chunks| {
+    draw_with(fb, shader, p, progress, defers_backs(shader, p), |stages, fb, chunks| {
         stages.raster_with(fb, chunks, p.opacity, progress)
     })
 }
@@ -146,20 +148,28 @@ pub fn draw<S: Shader>(fb: &mut Framebuffer, shader: &S, p: &DrawParams, progres
 /// that pass the depth test packed into full lanes and shaded eight at a time. The same
 /// image as [`draw`] and [`draw_scalar`], bit for bit (the tests check).
 pub fn draw_lanes<S: LaneShader>(fb: &mut Framebuffer, shader: &S, p: &DrawParams, progress: &Progress) {
-    draw_with(fb, shader, p, progress, |stages, fb, chunks| {
+    draw_with(fb, shader, p, progress, defers_backs(shader, p), |stages, fb, chunks| {
         stages.raster_packed_with(fb, chunks, p.opacity, progress)
     })
 }
 
 /// [`draw`] with the reference pixel loop: scalar 64-bit edge functions and one
-/// [`Shader::fragment`] call per pixel, no SIMD and no batching. It gives the same image as
+/// [`Shader::fragment`] call per pixel, no SIMD and no batching, and every triangle set up
+/// before any tile (no [`Pending`](setup::Pending) back faces). It gives the same image as
 /// [`draw`], bit for bit (the tests check), and is slower.
 pub fn draw_scalar<S: Shader>(fb: &mut Framebuffer, shader: &S, p: &DrawParams, progress: &Progress) {
-    draw_with(fb, shader, p, progress, |stages, fb, chunks| {
+    draw_with(fb, shader, p, progress, false, |stages, fb, chunks| {
+        let ctx = stages.context();
         stages.for_tiles(fb, chunks, progress, |tile, index| {
-            raster_tile_scalar(shader, tile, index, chunks, p.opacity)
+            raster_tile_scalar(shader, &ctx, tile, index, chunks, p.opacity)
         })
     })
+}
+
+/// Whether a draw of `shader` with `p` leaves its back faces' setup to the tiles: an opaque
+/// one (whose tiles take the back faces after the front faces that hide them).
+fn defers_backs<S: Shader>(shader: &S, p: &DrawParams) -> bool {
+    p.opacity >= 1.0 && !shader.blends()
 }
 
 fn draw_with<S: Shader>(
@@ -167,13 +177,14 @@ fn draw_with<S: Shader>(
     shader: &S,
     p: &DrawParams,
     progress: &Progress,
+    defer_backs: bool,
     raster: impl Fn(&Stages<S>, &mut Framebuffer, &[Chunk<S>]),
 ) {
     // The buffers of the last draw into `fb`, and back when done (see `buffers`).
     let mut buffers = std::mem::take(&mut fb.buffers);
     if !Stages::<S>::per_batch(p.mesh) {
         // Every vertex, as numbered, once.
-        let stages = Stages::of(fb, shader, p, None, &mut buffers);
+        let stages = Stages::of(fb, shader, p, None, defer_backs, &mut buffers);
         for batch in batches(&p.mesh.indices) {
             let chunks = stages.setup_batch_in(batch, &mut buffers);
             raster(&stages, fb, &chunks);
@@ -186,7 +197,7 @@ fn draw_with<S: Shader>(
         // hold 64 B per vertex for the whole draw). Vertices shared between batches are
         // shaded again, with the same bits, so the image is the same.
         for batch in batches(&p.mesh.indices) {
-            let (stages, tris) = Stages::batch_in(fb, shader, p, batch, &mut buffers);
+            let (stages, tris) = Stages::batch_in(fb, shader, p, batch, defer_backs, &mut buffers);
             let chunks = stages.setup_batch_in(&tris, &mut buffers);
             raster(&stages, fb, &chunks);
             keep_chunks(chunks, &mut buffers);
@@ -217,9 +228,10 @@ pub struct Stages<'a, S: Shader> {
 
 impl<'a, S: Shader> Stages<'a, S> {
     /// The vertex stage of `p.mesh` for a draw into `fb` (its size and tiling): every vertex
-    /// transformed, classified against the clip planes, projected and shaded once.
+    /// transformed, classified against the clip planes, projected and shaded once. Where
+    /// `p` draws opaquely, setup leaves back faces to the tiles, as [`draw`] does.
     pub fn vertex(fb: &Framebuffer, shader: &'a S, p: &DrawParams) -> Stages<'a, S> {
-        Stages::of(fb, shader, p, None, &mut Buffers::default())
+        Stages::of(fb, shader, p, None, defers_backs(shader, p), &mut Buffers::default())
     }
 
     /// Whether [`draw`] runs the vertex stage of `mesh` per batch ([`Stages::batch`]) rather
@@ -239,7 +251,7 @@ impl<'a, S: Shader> Stages<'a, S> {
         p: &DrawParams,
         tris: &[[u32; 3]],
     ) -> (Stages<'a, S>, Vec<[u32; 3]>) {
-        Stages::batch_in(fb, shader, p, tris, &mut Buffers::default())
+        Stages::batch_in(fb, shader, p, tris, defers_backs(shader, p), &mut Buffers::default())
     }
 
     /// [`Stages::batch`] with its output in a vector from `buffers`.
@@ -248,10 +260,11 @@ impl<'a, S: Shader> Stages<'a, S> {
         shader: &'a S,
         p: &DrawParams,
         tris: &[[u32; 3]],
+        defer_backs: bool,
         buffers: &mut Buffers,
     ) -> (Stages<'a, S>, Vec<[u32; 3]>) {
         let (ids, local) = batch_vertices(tris);
-        (Stages::of(fb, shader, p, Some(&ids), buffers), local)
+        (Stages::of(fb, shader, p, Some(&ids), defer_backs, buffers), local)
     }
 
     fn of(
@@ -259,6 +272,7 @@ impl<'a, S: Shader> Stages<'a, S> {
         shader: &'a S,
         p: &DrawParams,
         only: Option<&[u32]>,
+        defer_backs: bool,
         buffers: &mut Buffers,
     ) -> Stages<'a, S> {
         let (w, h) = (fb.width, fb.height);
@@ -271,6 +285,7 @@ impl<'a, S: Shader> Stages<'a, S> {
             tile_count: fb.tiles.len(),
             cull: p.cull_back_faces,
             mirroring: p.transform.is_mirroring(),
+            defer_backs,
         };
         let verts = vertex_stage(shader, p.mesh, p.transform, p.clip_from_world, &target, only, buffers);
         Stages { shader, verts, target }
@@ -313,10 +328,11 @@ impl<'a, S: Shader> Stages<'a, S> {
     }
 
     fn raster_with(&self, fb: &mut Framebuffer, chunks: &[Chunk<S>], opacity: f32, progress: &Progress) {
-        let shader = self.shader;
+        let (shader, ctx) = (self.shader, &self.context());
         self.for_tiles(fb, chunks, progress, |tile, index| {
-            ORDER
-                .with_borrow_mut(|order| dispatch(TileRaster { shader, tile, index, chunks, opacity, order }))
+            ORDER.with_borrow_mut(|order| {
+                dispatch(TileRaster { shader, ctx, tile, index, chunks, opacity, order })
+            })
         });
     }
 
@@ -353,13 +369,13 @@ impl<S: LaneShader> Stages<'_, S> {
         opacity: f32,
         progress: &Progress,
     ) {
-        let shader = self.shader;
+        let (shader, ctx) = (self.shader, &self.context());
         // Opaque draws shade each sample once, after the tile's last triangle (Deferred);
         // blended ones shade every fragment that passes, as it comes.
         let deferred = opacity >= 1.0 && !shader.blends();
         self.for_tiles(fb, chunks, progress, |tile, index| {
             ORDER.with_borrow_mut(|order| {
-                let t = TileRaster { shader, tile, index, chunks, opacity, order };
+                let t = TileRaster { shader, ctx, tile, index, chunks, opacity, order };
                 if deferred {
                     SCRATCH.with_borrow_mut(|scratch| dispatch(DeferredRaster(t, scratch)))
                 } else {
@@ -373,6 +389,8 @@ impl<S: LaneShader> Stages<'_, S> {
 /// One tile's raster through [`PerPixel`], for [`dispatch`] to run on the CPU's lanes.
 struct TileRaster<'a, S: Shader> {
     shader: &'a S,
+    /// The vertex stage's output and the target, for the back faces set up in the tile.
+    ctx: &'a SetupContext<'a, S::Vertex>,
     tile: &'a mut Tile,
     index: usize,
     chunks: &'a [Chunk<S>],
@@ -386,7 +404,7 @@ impl<S: Shader> WithLanes for TileRaster<'_, S> {
     #[inline(always)]
     fn run<W: Simd8>(self) {
         let t = self;
-        raster_tile::<S, W, _>(t.shader, t.tile, t.index, t.chunks, t.opacity, &mut PerPixel, t.order)
+        raster_tile::<S, W, _>(t.shader, t.ctx, t.tile, t.index, t.chunks, t.opacity, &mut PerPixel, t.order)
     }
 }
 
@@ -399,7 +417,7 @@ impl<S: LaneShader> WithLanes for PackedRaster<'_, S> {
     fn run<W: Simd8>(self) {
         let t = self.0;
         let mut sink = Packed::<S::Attributes<W>>::new();
-        raster_tile::<S, W, _>(t.shader, t.tile, t.index, t.chunks, t.opacity, &mut sink, t.order)
+        raster_tile::<S, W, _>(t.shader, t.ctx, t.tile, t.index, t.chunks, t.opacity, &mut sink, t.order)
     }
 }
 
@@ -414,7 +432,7 @@ impl<S: LaneShader> WithLanes for DeferredRaster<'_, S> {
         let DeferredRaster(t, scratch) = self;
         let samples = (t.tile.width * t.tile.height) as usize;
         let mut sink = Deferred::<S::Attributes<W>>::new(scratch, samples);
-        raster_tile::<S, W, _>(t.shader, t.tile, t.index, t.chunks, t.opacity, &mut sink, t.order)
+        raster_tile::<S, W, _>(t.shader, t.ctx, t.tile, t.index, t.chunks, t.opacity, &mut sink, t.order)
     }
 }
 
@@ -467,6 +485,7 @@ pub fn coverage_counts(
         tile_count: 1,
         cull: false,
         mirroring: transform.is_mirroring(),
+        defer_backs: false,
     };
     let verts =
         vertex_stage(&Count, mesh, transform, clip_from_world, &target, None, &mut Buffers::default());

@@ -23,6 +23,11 @@ use std::cmp::Ordering;
 
 /// The flag of a bin entry (a set-up triangle's index) whose triangle shows the camera its back.
 pub(super) const BACK: u32 = 1 << 31;
+/// The flag of a bin entry that is the index of a [`Pending`](super::setup::Pending) back
+/// face (set up in the tile, where it is not hidden), not of a set-up triangle.
+pub(super) const PENDING: u32 = 1 << 30;
+/// The index in a bin entry: the entry without its flags.
+pub(super) const INDEX: u32 = PENDING - 1;
 
 /// Which triangles of a tile's bins a pass draws.
 #[derive(Clone, Copy, PartialEq, Eq, Debug)]
@@ -178,6 +183,9 @@ impl<'a> Order<'a> {
     /// `z_i ≥ 0` the pixel's depth is then at least `min z_i · (1 − 2^-21)`. The bound used,
     /// `min z_i − max z_i · 2^-18 − 10^-30`, is below that (the last term covers underflow),
     /// so where it is at least every sample's depth in the rectangle's blocks no pixel passes.
+    /// Where a block's bound is not low enough (it reaches past the surface, over samples
+    /// the triangle's box does not touch: at a silhouette, the background), a small
+    /// rectangle's own samples are compared instead.
     #[inline(always)]
     pub(super) fn hidden(&mut self, depth: &[f32], z: [f32; 3], r: [i32; 4]) -> bool {
         let zmin = z[0].min(z[1]).min(z[2]);
@@ -192,7 +200,8 @@ impl<'a> Order<'a> {
             for bx in bx0..=bx1 {
                 let at_most = self.block(depth, bx, by).partial_cmp(&bound);
                 if !matches!(at_most, Some(Ordering::Less | Ordering::Equal)) {
-                    return false;
+                    let area = (r[2] - r[0] + 1) * (r[3] - r[1] + 1);
+                    return area <= RECT_SAMPLES && rect_at_most(depth, self.width, r, bound);
                 }
             }
         }
@@ -211,6 +220,23 @@ impl<'a> Order<'a> {
         self.block_max[b] = m;
         m
     }
+}
+
+/// The most samples [`Order::hidden`] compares one by one, where the blocks do not settle it.
+const RECT_SAMPLES: i32 = 96;
+
+/// Whether every depth in the tile-local rectangle `r` (x0, y0, x1, y1, inclusive) of a tile
+/// `width` samples wide is at most `bound` (never where `bound` is NaN).
+#[inline(never)]
+fn rect_at_most(depth: &[f32], width: usize, r: [i32; 4], bound: f32) -> bool {
+    let (x0, x1) = (r[0] as usize, r[2] as usize);
+    let mut m = f32::NEG_INFINITY;
+    for y in r[1] as usize..=r[3] as usize {
+        for &d in &depth[y * width + x0..=y * width + x1] {
+            m = if d > m { d } else { m };
+        }
+    }
+    m <= bound
 }
 
 /// The greatest of the depths of block (bx, by) of a `width × height` tile (`+∞` where
@@ -247,6 +273,23 @@ mod tests {
                 }
                 assert_eq!(block_max(&depth, w, h, bx, by), want, "block ({bx}, {by})");
             }
+        }
+    }
+
+    #[test]
+    fn a_rectangle_is_at_most_a_bound_where_each_of_its_depths_is() {
+        let (w, h) = (20usize, 11usize);
+        let depth: Vec<f32> = (0..w * h).map(|i| ((i * 37) % 101) as f32 / 101.0).collect();
+        for r in [[0, 0, 0, 0], [3, 2, 9, 4], [17, 5, 19, 10], [0, 0, 19, 10], [5, 7, 5, 9]] {
+            let mut most = f32::NEG_INFINITY;
+            for y in r[1] as usize..=r[3] as usize {
+                for x in r[0] as usize..=r[2] as usize {
+                    most = most.max(depth[y * w + x]);
+                }
+            }
+            assert!(rect_at_most(&depth, w, r, most), "{r:?} at its greatest depth");
+            assert!(!rect_at_most(&depth, w, r, most - 1e-6), "{r:?} just below it");
+            assert!(!rect_at_most(&depth, w, r, f32::NAN), "{r:?} against NaN");
         }
     }
 

@@ -3,8 +3,8 @@
 
 use super::bin::Chunk;
 use super::edges::Edges;
-use super::order::{Pass, BACK};
-use super::setup::{Setup, Triangle};
+use super::order::{Pass, INDEX, PENDING};
+use super::setup::{Setup, SetupContext, Triangle};
 use crate::framebuffer::{Samples, Tile};
 use crate::shading::Shader;
 use illume_lighting::Rgb;
@@ -51,6 +51,7 @@ pub(super) fn depth_and_weights<F, V>(s: &Triangle<F, V>, l: [f32; 3]) -> (f32, 
 /// order, one pixel and one `fragment` at a time.
 pub(super) fn raster_tile_scalar<S: Shader>(
     shader: &S,
+    ctx: &SetupContext<S::Vertex>,
     tile: &mut Tile,
     index: usize,
     chunks: &[Chunk<S>],
@@ -64,7 +65,17 @@ pub(super) fn raster_tile_scalar<S: Shader>(
     let opaque = opacity >= 1.0 && !per_fragment;
     for chunk in chunks {
         for entry in chunk.entries(index, Pass::All) {
-            let s = &chunk.setups[(entry & !BACK) as usize];
+            let i = (entry & INDEX) as usize;
+            let set_up;
+            let s = if entry & PENDING != 0 {
+                let Some(t) = chunk.pending[i].set_up::<S, crate::simd::F32x8>(shader, ctx) else {
+                    continue;
+                };
+                set_up = t;
+                &set_up
+            } else {
+                &chunk.setups[i]
+            };
             for_each_covered(&s.edges, rect, |x, y, l| {
                 let idx = ((y - ty0) * tw + (x - tx0)) as usize;
                 let (z, b) = depth_and_weights(s, l);

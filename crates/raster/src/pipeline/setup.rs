@@ -2,12 +2,12 @@
 //! shader's per-triangle stage, and the tiles each triangle touches.
 
 use super::edges::Edges;
-use super::order::BACK;
+use super::order::{BACK, PENDING};
 use super::vertex::{project, Projected, Vert};
 use crate::clip::{clip_triangle, ClipPlanes, MAX_VERTICES};
 use crate::framebuffer::TILE;
 use crate::shading::Shader;
-use crate::simd::{dispatch, Simd8, WithLanes, LANES};
+use crate::simd::{dispatch, Kernel, Simd8, WithLanes, LANES};
 
 /// A set-up triangle, with its face `F` and corner varyings `V` (those of a [`Shader`]:
 /// [`Setup`]).
@@ -32,6 +32,9 @@ pub(super) struct Target {
     pub(super) tile_count: usize,
     pub(super) cull: bool,
     pub(super) mirroring: bool,
+    /// Leave the setup of back faces inside every clip plane to the tiles ([`Pending`]):
+    /// for opaque draws, whose tiles take back faces last and skip most of them unseen.
+    pub(super) defer_backs: bool,
 }
 
 /// What triangle setup reads: the vertex stage's output and the [`Target`].
@@ -44,8 +47,82 @@ pub(super) struct SetupContext<'a, V> {
 /// submission order: what [`bin`] sorts into a [`Chunk`].
 pub struct Unbinned<S: Shader> {
     pub(super) setups: Vec<Setup<S>>,
-    /// (tile, setup index) pairs.
+    /// Per set-up triangle: its submission order in the chunk (the index of the triangle it
+    /// came from; the pieces of a clipped triangle share it).
+    pub(super) orders: Vec<u32>,
+    /// Back faces whose setup waits for the tiles.
+    pub(super) pending: Vec<Pending<S::Face>>,
+    /// (tile, entry) pairs: a setup's index, or with [`PENDING`] a pending one's, flagged
+    /// [`BACK`] for a back face.
     pub(super) pairs: Vec<(u32, u32)>,
+    /// Triangles in the chunk (set up or not): the submission orders it spans.
+    pub(super) triangles: u32,
+}
+
+/// A back face of an opaque draw whose setup waits for the tile: the tile takes back faces
+/// last, after the front faces that hide nearly all of them, and sets up only those that a
+/// coarse depth test cannot reject ([`Pending::set_up`]). What binning and that test need
+/// of it is kept here, in a quarter of a set-up triangle's bytes, and a face that is never
+/// seen costs no edge functions, no varyings and no face stage (a flat-shaded face's
+/// lighting). A triangle that needs clipping is set up at once, as before.
+#[derive(Clone, Copy, Debug)]
+pub struct Pending<F> {
+    /// Its face where the shader batches the per-triangle stage ([`Shader::FACE_BATCHED`]),
+    /// computed with the others' (made one at a time in the tile, a flat-shaded face's
+    /// lighting cost more than the faces set up early); else `None`, and the face is made
+    /// where the triangle is set up.
+    pub(super) face: Option<F>,
+    /// Its corners' indices in the vertex stage's output.
+    pub(super) corners: [u32; 3],
+    /// Its pixel bounding box, as [`Edges::bounds`] gives it.
+    pub(super) bbox: [i32; 4],
+    /// Its corners' window depths (in the corners' order; only their least and greatest
+    /// matter to the coarse test).
+    pub(super) z: [f32; 3],
+    /// Its submission order in the chunk.
+    pub(super) order: u32,
+}
+
+impl<F: Copy> Pending<F> {
+    /// The set-up triangle, as setup would have made it (bit for bit: the same edge
+    /// functions, varyings and face, through the same code; a batched face on lanes `W`, all
+    /// eight of them this triangle's); `None` where setup would have dropped it (which its
+    /// bounds already rule out). Out of line, in a function compiled for `W`'s instruction
+    /// set ([`Simd8::call`]): the tile loop stays as small as it was, and a face stage on
+    /// lanes is not left calling its lane operations.
+    #[inline(always)]
+    pub(super) fn set_up<S: Shader<Face = F>, W: Simd8>(
+        &self,
+        shader: &S,
+        ctx: &SetupContext<S::Vertex>,
+    ) -> Option<Setup<S>> {
+        W::call(SetUp { pending: self, shader, ctx })
+    }
+}
+
+/// [`Pending::set_up`]'s work, as a [`Kernel`].
+struct SetUp<'a, S: Shader> {
+    pending: &'a Pending<S::Face>,
+    shader: &'a S,
+    ctx: &'a SetupContext<'a, S::Vertex>,
+}
+
+impl<S: Shader, W: Simd8> Kernel<W> for SetUp<'_, S> {
+    type Output = Option<Setup<S>>;
+    #[inline(always)]
+    fn run(self) -> Option<Setup<S>> {
+        let SetUp { pending, shader, ctx } = self;
+        let [a, b, c] = pending.corners.map(|i| &ctx.verts[i as usize]);
+        let pr = [a.projected.get(), b.projected.get(), c.projected.get()];
+        let edges = Edges::new([pr[0].0, pr[1].0, pr[2].0], ctx.target.width, ctx.target.height)?;
+        let corners = [&a.out, &b.out, &c.out];
+        let vary = corners.map(|v| shader.varying(v, false));
+        let face = match pending.face {
+            Some(face) => face,
+            None => shader.face(corners, false),
+        };
+        Some(triangle(face, edges, pr, vary))
+    }
 }
 
 impl<S: Shader> Unbinned<S> {
@@ -82,6 +159,8 @@ pub(super) fn setup_triangles_into<S: Shader>(
     setups.reserve(tris.len());
     // (tile, setup index) pairs, sorted by tile below.
     let mut pairs: Vec<(u32, u32)> = Vec::with_capacity(tris.len() * 2);
+    let mut orders: Vec<u32> = Vec::with_capacity(tris.len());
+    let mut pending: Vec<Pending<S::Face>> = Vec::new();
     // Trivial reject and culling first; a shader with batched faces then gets the faces of
     // the triangles that are left, LANES at a time.
     let mut kept: Vec<(u32, bool)> = Vec::with_capacity(tris.len());
@@ -92,12 +171,25 @@ pub(super) fn setup_triangles_into<S: Shader>(
     }
     let faces = if S::FACE_BATCHED { batched_faces(shader, ctx, tris, &kept) } else { Vec::new() };
     for (n, &(k, front)) in kept.iter().enumerate() {
-        let [a, b, c] = tris[k as usize].map(|i| &ctx.verts[i as usize]);
+        let tri = &tris[k as usize];
+        let [a, b, c] = tri.map(|i| &ctx.verts[i as usize]);
         let codes = [a.code, b.code, c.code];
+        if ctx.target.defer_backs && !front && codes[0] | codes[1] | codes[2] == 0 {
+            // A back face inside every clip plane waits for its tiles (`Pending`).
+            let pr = [a.projected.get(), b.projected.get(), c.projected.get()];
+            let Some(bbox) = Edges::bounds([pr[0].0, pr[1].0, pr[2].0], ctx.target.width, ctx.target.height)
+            else {
+                continue;
+            };
+            let face = if S::FACE_BATCHED { Some(faces[n]) } else { None };
+            bin_box(ctx, &mut pairs, bbox, pending.len() as u32 | PENDING | BACK);
+            pending.push(Pending { face, corners: *tri, bbox, z: [pr[0].1, pr[1].1, pr[2].1], order: k });
+            continue;
+        }
         let clip = [a.clip, b.clip, c.clip];
         let corners = [&a.out, &b.out, &c.out];
         let mut face: Option<S::Face> = if S::FACE_BATCHED { Some(faces[n]) } else { None };
-        let mut out = Emit { setups: &mut setups, pairs: &mut pairs };
+        let mut out = Emit { setups: &mut setups, pairs: &mut pairs, orders: &mut orders, order: k };
 
         if codes[0] | codes[1] | codes[2] == 0 {
             let pr = [a.projected.get(), b.projected.get(), c.projected.get()];
@@ -130,7 +222,36 @@ pub(super) fn setup_triangles_into<S: Shader>(
             }
         }
     }
-    Unbinned { setups, pairs }
+    Unbinned { setups, orders, pending, pairs, triangles: tris.len() as u32 }
+}
+
+/// Bins `entry` into every tile the pixel box `bbox` touches.
+#[inline(always)]
+fn bin_box<V>(ctx: &SetupContext<V>, pairs: &mut Vec<(u32, u32)>, bbox: [i32; 4], entry: u32) {
+    let [x0, y0, x1, y1] = bbox;
+    if ctx.target.tile_count == 1 {
+        pairs.push((0, entry));
+    } else {
+        for ty in y0 / TILE..=y1 / TILE {
+            for tx in x0 / TILE..=x1 / TILE {
+                pairs.push(((ty * ctx.target.tiles_x + tx) as u32, entry));
+            }
+        }
+    }
+}
+
+/// A set-up triangle from its edge functions, projected corners and varyings (in the
+/// corners' order; reordered here as the edges were).
+#[inline(always)]
+fn triangle<F, V>(face: F, edges: Edges, pr: [Projected; 3], mut vary: [V; 3]) -> Triangle<F, V> {
+    let mut z = [pr[0].1, pr[1].1, pr[2].1];
+    let mut inv_w = [pr[0].2, pr[1].2, pr[2].2];
+    if edges.swapped {
+        vary.swap(1, 2);
+        z.swap(1, 2);
+        inv_w.swap(1, 2);
+    }
+    Triangle { edges, z, inv_w, face, vary }
 }
 
 /// Whether triangle `tri` is drawn at all (not entirely outside one clip plane, not
@@ -195,6 +316,9 @@ impl<S: Shader> WithLanes for BatchedFaces<'_, S> {
 pub(super) struct Emit<'a, S: Shader> {
     pub(super) setups: &'a mut Vec<Setup<S>>,
     pub(super) pairs: &'a mut Vec<(u32, u32)>,
+    pub(super) orders: &'a mut Vec<u32>,
+    /// The submission order of the triangle being set up.
+    pub(super) order: u32,
 }
 
 impl<S: Shader> Emit<'_, S> {
@@ -209,29 +333,14 @@ impl<S: Shader> Emit<'_, S> {
         front: bool,
         edges: Edges,
         pr: [Projected; 3],
-        mut vary: [S::Varying; 3],
+        vary: [S::Varying; 3],
     ) {
         let face = *face.get_or_insert_with(|| shader.face(corners, front));
-        let mut z = [pr[0].1, pr[1].1, pr[2].1];
-        let mut inv_w = [pr[0].2, pr[1].2, pr[2].2];
-        if edges.swapped {
-            vary.swap(1, 2);
-            z.swap(1, 2);
-            inv_w.swap(1, 2);
-        }
         // The bin entry: the index, flagged where the camera sees the triangle's back (an
         // opaque draw's tile takes those last: `order`).
         let index = self.setups.len() as u32 | if front { 0 } else { BACK };
-        let [x0, y0, x1, y1] = edges.bbox;
-        if ctx.target.tile_count == 1 {
-            self.pairs.push((0, index));
-        } else {
-            for ty in y0 / TILE..=y1 / TILE {
-                for tx in x0 / TILE..=x1 / TILE {
-                    self.pairs.push(((ty * ctx.target.tiles_x + tx) as u32, index));
-                }
-            }
-        }
-        self.setups.push(Triangle { edges, z, inv_w, face, vary });
+        bin_box(ctx, self.pairs, edges.bbox, index);
+        self.setups.push(triangle(face, edges, pr, vary));
+        self.orders.push(self.order);
     }
 }

@@ -7,9 +7,9 @@
 
 use super::bin::Chunk;
 use super::edges::Edges;
-use super::order::{Order, OrderScratch, Pass, BACK};
+use super::order::{Order, OrderScratch, Pass, INDEX, PENDING};
 use super::reference::{depth_and_weights, fragment_alpha, write};
-use super::setup::Setup;
+use super::setup::{Setup, SetupContext};
 use crate::framebuffer::{Samples, Tile};
 use crate::shading::{Attributes, LaneShader, Shader};
 use crate::simd::{Int8, Kernel, Lane, Simd8, LANES};
@@ -349,6 +349,7 @@ impl<A: Attributes, S: LaneShader<Attributes<A::Lane> = A>> Kernel<A::Lane>
 #[allow(clippy::too_many_arguments)]
 pub(super) fn raster_tile<S: Shader, W: Simd8, K: Sink<S, W>>(
     shader: &S,
+    ctx: &SetupContext<S::Vertex>,
     tile: &mut Tile,
     index: usize,
     chunks: &[Chunk<S>],
@@ -378,20 +379,36 @@ pub(super) fn raster_tile<S: Shader, W: Simd8, K: Sink<S, W>>(
         let mut first = 0u32;
         for chunk in chunks {
             for entry in chunk.entries(index, pass) {
-                let i = entry & !BACK;
-                let s = &chunk.setups[i as usize];
-                let e = &s.edges;
-                let x0 = e.bbox[0].max(rect[0]);
-                let x1 = e.bbox[2].min(rect[2]);
-                let y0 = e.bbox[1].max(rect[1]);
-                let y1 = e.bbox[3].min(rect[3]);
+                let i = (entry & INDEX) as usize;
+                let pending = entry & PENDING != 0;
+                let (bbox, z) = if pending {
+                    (chunk.pending[i].bbox, chunk.pending[i].z)
+                } else {
+                    (chunk.setups[i].edges.bbox, chunk.setups[i].z)
+                };
+                let x0 = bbox[0].max(rect[0]);
+                let x1 = bbox[2].min(rect[2]);
+                let y0 = bbox[1].max(rect[1]);
+                let y1 = bbox[3].min(rect[3]);
                 if x0 > x1 || y0 > y1 {
                     continue;
                 }
-                if pass == Pass::Back && order.hidden(depth, s.z, [x0 - tx0, y0 - ty0, x1 - tx0, y1 - ty0]) {
+                if pass == Pass::Back && order.hidden(depth, z, [x0 - tx0, y0 - ty0, x1 - tx0, y1 - ty0]) {
                     continue;
                 }
-                let submitted = first + i;
+                // A back face that waited for its tile, and is not hidden here: set up now.
+                let set_up;
+                let s = if pending {
+                    let Some(t) = chunk.pending[i].set_up::<S, W>(shader, ctx) else {
+                        continue;
+                    };
+                    set_up = t;
+                    &set_up
+                } else {
+                    &chunk.setups[i]
+                };
+                let e = &s.edges;
+                let submitted = first + chunk.order(entry);
                 // The last lane the rows reach: x0 + 8k − 1 ≥ x1.
                 let x_end = x0 + ((x1 - x0) / LANES as i32 + 1) * LANES as i32 - 1;
                 if !e.small && !fits_i32(e, [x0, y0, x_end, y1]) {
@@ -507,7 +524,7 @@ pub(super) fn raster_tile<S: Shader, W: Simd8, K: Sink<S, W>>(
                     row[2] += e.step_y[2];
                 }
             }
-            first += chunk.setups.len() as u32;
+            first += chunk.triangles;
         }
     }
     sink.flush(shader, color);

@@ -734,3 +734,98 @@ fn two_passes_keep_submission_order_at_exact_ties() {
     let fast = run(&|fb| pipeline::draw_lanes(fb, &phong, &params, &progress));
     assert!(fast == run(&|fb| pipeline::draw_scalar(fb, &phong, &params, &progress)), "Phong");
 }
+
+/// An opaque draw leaves the setup of back faces inside every clip plane to the tiles,
+/// which set up only those the front faces do not hide. Seen from inside, every face of a
+/// sphere is a back face: here the eye is inside one, near enough to its wall for the near
+/// plane to cut the faces on one side (those are set up at once, clipped), with a small
+/// sphere inside seen from outside (front faces), its triangles submitted in turn with the
+/// big one's. Flat, Gouraud and Phong shading, opaque and blended, give the reference
+/// loop's bits, whose setup sets up every triangle before any tile; so do the stages run one
+/// by one with the opaque draw's setup and then drawn blended, whose tiles merge the waiting
+/// back faces and the set-up triangles back into submission order.
+#[test]
+fn back_faces_set_up_in_their_tiles_give_the_bits_of_setup_before_the_tiles() {
+    let big = builtin::uv_sphere(48, 24);
+    let small = builtin::uv_sphere(24, 12);
+    let offset = big.positions.len() as u32;
+    let mut positions = big.positions.clone();
+    positions.extend(small.positions.iter().map(|&p| p * 0.12 + Vec3::new(0.75, 0.0, 0.05)));
+    let mut normals = big.normals.clone().expect("the sphere has normals");
+    normals.extend(small.normals.clone().expect("the sphere has normals"));
+    let mut indices = vec![];
+    let mut smalls = small.indices.iter().map(|t| t.map(|i| i + offset));
+    for (k, &t) in big.indices.iter().enumerate() {
+        indices.push(t);
+        if k % 3 == 0 {
+            indices.extend(smalls.next());
+        }
+    }
+    indices.extend(smalls);
+    let mesh = Mesh { positions, normals: Some(normals), indices, ..Mesh::default() };
+    let lights = lights();
+    let material = Material { shininess: 30.0, ..Material::default() };
+    let model = PhongIllumination::default();
+    let eye = Vec3::new(0.0, 0.0, 0.3);
+    let ctx = || ShadeContext {
+        model: &model,
+        material: &material,
+        lights: &lights,
+        ambient: Rgb::splat(0.1),
+        eye,
+        mirroring: false,
+        shadows: None,
+        maps: None,
+        vertex_colors: false,
+        tangents: false,
+        second_set: false,
+    };
+    let (w, h) = (130, 97);
+    let cam =
+        Camera { eye, target: Vec3::new(1.0, 0.0, 0.3), fov_y_deg: 60.0, near: 0.7, ..Camera::default() };
+    let clip_from_world = cam.clip_from_world(w as f32 / h as f32);
+    let transform = Transform::IDENTITY;
+    let params = |opacity| DrawParams {
+        mesh: &mesh,
+        transform: &transform,
+        clip_from_world,
+        cull_back_faces: false,
+        opacity,
+    };
+    let progress = Progress::new(0, None);
+    let background = bits(Rgb::splat(0.25));
+    let run = |draw: &dyn Fn(&mut Framebuffer)| {
+        let mut fb = Framebuffer::new(w, h, Rgb::splat(0.25));
+        draw(&mut fb);
+        sample_bits(&fb)
+    };
+    let (flat, gouraud, phong) =
+        (Flat { ctx: ctx() }, Gouraud { ctx: ctx(), two_sided: true }, PhongShading { ctx: ctx() });
+
+    // What the opaque draw's setup leaves to the tiles, and sets up at once.
+    let fb = Framebuffer::new(w, h, Rgb::splat(0.25));
+    let opaque = params(1.0);
+    let stages = pipeline::Stages::vertex(&fb, &phong, &opaque);
+    let chunks = stages.setup_batch(&mesh.indices);
+    let pending: usize = chunks.iter().map(|c| c.pending_len()).sum();
+    let set_up: usize = chunks.iter().map(|c| c.set_up_len()).sum();
+    assert!(pending > 300, "{pending} back faces wait for their tiles");
+    assert!(set_up > 100, "{set_up} triangles set up at once (fronts, and clipped backs)");
+    let blended = run(&|fb| stages.raster_packed(fb, &chunks, 0.4));
+    assert!(
+        blended == run(&|fb| pipeline::draw_scalar(fb, &phong, &params(0.4), &progress)),
+        "Phong, the opaque draw's setup drawn blended"
+    );
+
+    for opacity in [1.0, 0.4] {
+        let p = params(opacity);
+        let fast = run(&|fb| pipeline::draw(fb, &flat, &p, &progress));
+        assert!(fast == run(&|fb| pipeline::draw_scalar(fb, &flat, &p, &progress)), "flat, {opacity}");
+        let fast = run(&|fb| pipeline::draw(fb, &gouraud, &p, &progress));
+        assert!(fast == run(&|fb| pipeline::draw_scalar(fb, &gouraud, &p, &progress)), "Gouraud, {opacity}");
+        let fast = run(&|fb| pipeline::draw_lanes(fb, &phong, &p, &progress));
+        let drawn = fast.chunks(4).filter(|s| s[..3] != background).count();
+        assert!(drawn > (w * h) as usize * 9 / 10, "{drawn} samples drawn, opacity {opacity}");
+        assert!(fast == run(&|fb| pipeline::draw_scalar(fb, &phong, &p, &progress)), "Phong, {opacity}");
+    }
+}
