@@ -62,7 +62,15 @@ proptest! {
         // The same polygon drawn with its fan centred elsewhere covers the same pixels.
         let mut ring2 = ring.clone();
         ring2.rotate_left(n / 2);
-        let mesh2 = fan(ring2[0] * 0.02 + Vec3::new(cx, cy, 0.0) * 0.98, &ring2);
+        let centre2 = ring2[0] * 0.02 + Vec3::new(cx, cy, 0.0) * 0.98;
+        // Only where the polygon is star-shaped from there too: every triangle of the new
+        // fan turns the same way (near a spike, the shifted centre can see two corners in
+        // the other order, and that fan folds over itself).
+        prop_assume!((0..n).all(|i| {
+            let (a, b) = (ring2[i] - centre2, ring2[(i + 1) % n] - centre2);
+            a.x * b.y - a.y * b.x > 0.0
+        }));
+        let mesh2 = fan(centre2, &ring2);
         let counts2 = coverage_counts(&mesh2, &Transform::IDENTITY, cam.clip_from_world(1.0), 80, 80);
         prop_assert!(counts2.iter().all(|&c| c <= 1));
         prop_assert_eq!(counts.iter().sum::<u32>(), counts2.iter().sum::<u32>());

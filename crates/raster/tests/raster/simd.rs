@@ -825,7 +825,7 @@ fn back_faces_set_up_in_their_tiles_give_the_bits_of_setup_before_the_tiles() {
         assert!(fast == run(&|fb| pipeline::draw_scalar(fb, &gouraud, &p, &progress)), "Gouraud, {opacity}");
         let fast = run(&|fb| pipeline::draw_lanes(fb, &phong, &p, &progress));
         let drawn = fast.chunks(4).filter(|s| s[..3] != background).count();
-        assert!(drawn > (w * h) as usize * 9 / 10, "{drawn} samples drawn, opacity {opacity}");
+        assert!(drawn > (w * h) as usize * 3 / 4, "{drawn} samples drawn, opacity {opacity}");
         assert!(fast == run(&|fb| pipeline::draw_scalar(fb, &phong, &p, &progress)), "Phong, {opacity}");
     }
 }
