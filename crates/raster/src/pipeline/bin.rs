@@ -58,6 +58,35 @@ impl<S: Shader> Chunk<S> {
         }
     }
 
+    /// The pixel box and corner depths of bin entry `entry`'s triangle (what the coarse
+    /// depth test needs), set up or not.
+    #[inline(always)]
+    pub(super) fn bounds(&self, entry: u32) -> ([i32; 4], [f32; 3]) {
+        let i = (entry & INDEX) as usize;
+        if entry & PENDING != 0 {
+            (self.pending[i].bbox, self.pending[i].z)
+        } else {
+            (self.setups[i].edges.bbox, self.setups[i].z)
+        }
+    }
+
+    /// The set-up triangle of bin entry `entry`: the chunk's record, or a waiting back face
+    /// set up now, into `slot`; `None` where setup drops it.
+    #[inline(always)]
+    pub(super) fn triangle<'a>(
+        &'a self,
+        entry: u32,
+        shader: &S,
+        ctx: &SetupContext<S::Vertex>,
+        slot: &'a mut Option<Setup<S>>,
+    ) -> Option<&'a Setup<S>> {
+        let i = (entry & INDEX) as usize;
+        if entry & PENDING == 0 {
+            return Some(&self.setups[i]);
+        }
+        Some(slot.insert(self.pending[i].set_up(shader, ctx)?))
+    }
+
     /// The submission order in the chunk of the triangle of bin entry `entry`.
     #[inline(always)]
     pub(super) fn order(&self, entry: u32) -> u32 {

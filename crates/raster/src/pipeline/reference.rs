@@ -3,7 +3,7 @@
 
 use super::bin::Chunk;
 use super::edges::Edges;
-use super::order::{Pass, INDEX, PENDING};
+use super::order::Pass;
 use super::setup::{Setup, SetupContext, Triangle};
 use crate::framebuffer::{Samples, Tile};
 use crate::shading::Shader;
@@ -65,16 +65,9 @@ pub(super) fn raster_tile_scalar<S: Shader>(
     let opaque = opacity >= 1.0 && !per_fragment;
     for chunk in chunks {
         for entry in chunk.entries(index, Pass::All) {
-            let i = (entry & INDEX) as usize;
-            let set_up;
-            let s = if entry & PENDING != 0 {
-                let Some(t) = chunk.pending[i].set_up::<S, crate::simd::F32x8>(shader, ctx) else {
-                    continue;
-                };
-                set_up = t;
-                &set_up
-            } else {
-                &chunk.setups[i]
+            let mut set_up = None;
+            let Some(s) = chunk.triangle(entry, shader, ctx, &mut set_up) else {
+                continue;
             };
             for_each_covered(&s.edges, rect, |x, y, l| {
                 let idx = ((y - ty0) * tw + (x - tx0)) as usize;

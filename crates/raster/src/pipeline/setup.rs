@@ -7,7 +7,7 @@ use super::vertex::{project, Projected, Vert};
 use crate::clip::{clip_triangle, ClipPlanes, MAX_VERTICES};
 use crate::framebuffer::TILE;
 use crate::shading::Shader;
-use crate::simd::{dispatch, Kernel, Simd8, WithLanes, LANES};
+use crate::simd::{dispatch, Simd8, WithLanes, LANES};
 
 /// A set-up triangle, with its face `F` and corner varyings `V` (those of a [`Shader`]:
 /// [`Setup`]).
@@ -85,39 +85,21 @@ pub struct Pending<F> {
 
 impl<F: Copy> Pending<F> {
     /// The set-up triangle, as setup would have made it (bit for bit: the same edge
-    /// functions, varyings and face, through the same code; a batched face on lanes `W`, all
-    /// eight of them this triangle's); `None` where setup would have dropped it (which its
-    /// bounds already rule out). Out of line, in a function compiled for `W`'s instruction
-    /// set ([`Simd8::call`]): the tile loop stays as small as it was, and a face stage on
-    /// lanes is not left calling its lane operations.
-    #[inline(always)]
-    pub(super) fn set_up<S: Shader<Face = F>, W: Simd8>(
+    /// functions, varyings and face, through the same code); `None` where setup would have
+    /// dropped it (which its bounds already rule out). Out of line, so that the tile loop
+    /// stays as small as it was (all of it is scalar code: a batched face was made in setup).
+    #[inline(never)]
+    pub(super) fn set_up<S: Shader<Face = F>>(
         &self,
         shader: &S,
         ctx: &SetupContext<S::Vertex>,
     ) -> Option<Setup<S>> {
-        W::call(SetUp { pending: self, shader, ctx })
-    }
-}
-
-/// [`Pending::set_up`]'s work, as a [`Kernel`].
-struct SetUp<'a, S: Shader> {
-    pending: &'a Pending<S::Face>,
-    shader: &'a S,
-    ctx: &'a SetupContext<'a, S::Vertex>,
-}
-
-impl<S: Shader, W: Simd8> Kernel<W> for SetUp<'_, S> {
-    type Output = Option<Setup<S>>;
-    #[inline(always)]
-    fn run(self) -> Option<Setup<S>> {
-        let SetUp { pending, shader, ctx } = self;
-        let [a, b, c] = pending.corners.map(|i| &ctx.verts[i as usize]);
+        let [a, b, c] = self.corners.map(|i| &ctx.verts[i as usize]);
         let pr = [a.projected.get(), b.projected.get(), c.projected.get()];
         let edges = Edges::new([pr[0].0, pr[1].0, pr[2].0], ctx.target.width, ctx.target.height)?;
         let corners = [&a.out, &b.out, &c.out];
         let vary = corners.map(|v| shader.varying(v, false));
-        let face = match pending.face {
+        let face = match self.face {
             Some(face) => face,
             None => shader.face(corners, false),
         };

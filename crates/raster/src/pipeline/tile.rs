@@ -7,7 +7,7 @@
 
 use super::bin::Chunk;
 use super::edges::Edges;
-use super::order::{Order, OrderScratch, Pass, INDEX, PENDING};
+use super::order::{Order, OrderScratch, Pass};
 use super::reference::{depth_and_weights, fragment_alpha, write};
 use super::setup::{Setup, SetupContext};
 use crate::framebuffer::{Samples, Tile};
@@ -379,13 +379,7 @@ pub(super) fn raster_tile<S: Shader, W: Simd8, K: Sink<S, W>>(
         let mut first = 0u32;
         for chunk in chunks {
             for entry in chunk.entries(index, pass) {
-                let i = (entry & INDEX) as usize;
-                let pending = entry & PENDING != 0;
-                let (bbox, z) = if pending {
-                    (chunk.pending[i].bbox, chunk.pending[i].z)
-                } else {
-                    (chunk.setups[i].edges.bbox, chunk.setups[i].z)
-                };
+                let (bbox, z) = chunk.bounds(entry);
                 let x0 = bbox[0].max(rect[0]);
                 let x1 = bbox[2].min(rect[2]);
                 let y0 = bbox[1].max(rect[1]);
@@ -396,16 +390,10 @@ pub(super) fn raster_tile<S: Shader, W: Simd8, K: Sink<S, W>>(
                 if pass == Pass::Back && order.hidden(depth, z, [x0 - tx0, y0 - ty0, x1 - tx0, y1 - ty0]) {
                     continue;
                 }
-                // A back face that waited for its tile, and is not hidden here: set up now.
-                let set_up;
-                let s = if pending {
-                    let Some(t) = chunk.pending[i].set_up::<S, W>(shader, ctx) else {
-                        continue;
-                    };
-                    set_up = t;
-                    &set_up
-                } else {
-                    &chunk.setups[i]
+                // (A back face that waited for its tile, and is not hidden here: set up now.)
+                let mut set_up = None;
+                let Some(s) = chunk.triangle(entry, shader, ctx, &mut set_up) else {
+                    continue;
                 };
                 let e = &s.edges;
                 let submitted = first + chunk.order(entry);
