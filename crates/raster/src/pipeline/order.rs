@@ -226,29 +226,45 @@ impl<'a> Order<'a> {
 const RECT_SAMPLES: i32 = 96;
 
 /// Whether every depth in the tile-local rectangle `r` (x0, y0, x1, y1, inclusive) of a tile
-/// `width` samples wide is at most `bound` (never where `bound` is NaN).
+/// `width` samples wide is at most `bound` (never where `bound` is NaN). Each sample is
+/// compared on its own (no chain of maxima through one register), row by row, and the first
+/// row with a deeper sample ends it.
 #[inline(never)]
 fn rect_at_most(depth: &[f32], width: usize, r: [i32; 4], bound: f32) -> bool {
     let (x0, x1) = (r[0] as usize, r[2] as usize);
-    let mut m = f32::NEG_INFINITY;
     for y in r[1] as usize..=r[3] as usize {
-        for &d in &depth[y * width + x0..=y * width + x1] {
-            m = if d > m { d } else { m };
+        let row = &depth[y * width + x0..=y * width + x1];
+        if !row.iter().fold(true, |all, &d| all & (d <= bound)) {
+            return false;
         }
     }
-    m <= bound
+    true
 }
 
 /// The greatest of the depths of block (bx, by) of a `width × height` tile (`+∞` where
-/// nothing was drawn; depths are never NaN).
+/// nothing was drawn; depths are never NaN). A whole block's rows of eight go through eight
+/// running maxima, one per column (which the compiler keeps in vector registers), and
+/// those are reduced at the end: a single running maximum made each sample wait for the
+/// last.
 #[inline(never)]
 fn block_max(depth: &[f32], width: usize, height: usize, bx: usize, by: usize) -> f32 {
     let (x0, y0) = (bx * 8, by * 8);
     let (x1, y1) = ((x0 + 8).min(width), (y0 + 8).min(height));
+    let max = |a: f32, b: f32| if b > a { b } else { a };
+    if x1 - x0 == 8 {
+        let mut m = [f32::NEG_INFINITY; 8];
+        for y in y0..y1 {
+            let row: &[f32; 8] = depth[y * width + x0..][..8].try_into().expect("eight samples");
+            for k in 0..8 {
+                m[k] = max(m[k], row[k]);
+            }
+        }
+        return max(max(max(m[0], m[1]), max(m[2], m[3])), max(max(m[4], m[5]), max(m[6], m[7])));
+    }
     let mut m = f32::NEG_INFINITY;
     for y in y0..y1 {
         for &d in &depth[y * width + x0..y * width + x1] {
-            m = if d > m { d } else { m };
+            m = max(m, d);
         }
     }
     m

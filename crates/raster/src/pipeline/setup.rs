@@ -142,15 +142,20 @@ pub(super) fn setup_triangles_into<S: Shader>(
     // (tile, setup index) pairs, sorted by tile below.
     let mut pairs: Vec<(u32, u32)> = Vec::with_capacity(tris.len() * 2);
     let mut orders: Vec<u32> = Vec::with_capacity(tris.len());
-    let mut pending: Vec<Pending<S::Face>> = Vec::new();
     // Trivial reject and culling first; a shader with batched faces then gets the faces of
     // the triangles that are left, LANES at a time.
     let mut kept: Vec<(u32, bool)> = Vec::with_capacity(tris.len());
+    let mut backs = 0;
     for (k, tri) in tris.iter().enumerate() {
         if let Some(front) = kept_side(ctx, tri) {
             kept.push((k as u32, front));
+            backs += usize::from(!front);
         }
     }
+    // (Room for every back face at once: grown as it went, the vector's copies cost a
+    // tenth of the setup of an opaque draw's back faces.)
+    let mut pending: Vec<Pending<S::Face>> =
+        Vec::with_capacity(if ctx.target.defer_backs { backs } else { 0 });
     let faces = if S::FACE_BATCHED { batched_faces(shader, ctx, tris, &kept) } else { Vec::new() };
     for (n, &(k, front)) in kept.iter().enumerate() {
         let tri = &tris[k as usize];
