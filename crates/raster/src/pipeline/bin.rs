@@ -2,19 +2,22 @@
 //! whose front the camera sees, then those whose back it sees, each in submission order.
 
 use super::order::{Pass, BACK, INDEX, PENDING};
-use super::setup::{setup_triangles, setup_triangles_into, Pending, Setup, SetupContext, Unbinned};
+use super::setup::{setup_triangles, setup_triangles_into, Pending, Run, Setup, SetupContext, Unbinned};
 use crate::shading::Shader;
 
 /// One chunk's set-up triangles and, per tile, which of them touch it: tile `t`'s bin is
 /// `items[offsets[t]..offsets[t + 1]]`, its front faces first (up to `backs[t]`), then its
 /// back faces, each in submission order. An entry is the triangle's index in `setups`, or
-/// with [`PENDING`] set in `pending`, with [`BACK`] set on a back face.
+/// with [`PENDING`] set a [`Run`]'s in `runs` (of faces in `pending`), with [`BACK`] set on
+/// a back face.
 pub struct Chunk<S: Shader> {
     pub(super) setups: Vec<Setup<S>>,
     /// The submission order in the chunk of each of `setups`.
     pub(super) orders: Vec<u32>,
     /// The back faces whose setup waits for the tiles.
     pub(super) pending: Vec<Pending<S::Face>>,
+    /// Runs of consecutive `pending` faces, each binned as one.
+    pub(super) runs: Vec<Run>,
     /// The submission orders the chunk spans (its triangles).
     pub(super) triangles: u32,
     pub(super) offsets: Vec<u32>,
@@ -45,71 +48,127 @@ impl<S: Shader> Chunk<S> {
         self.backs[tile] != self.offsets[tile + 1]
     }
 
-    /// The entries of tile `tile` that `pass` draws, in submission order.
+    /// The triangles of tile `tile` that `pass` draws, in submission order.
     #[inline(always)]
-    pub(super) fn entries(&self, tile: usize, pass: Pass) -> Entries<'_, S::Face> {
+    pub(super) fn triangles(&self, tile: usize, pass: Pass) -> Triangles<'_, S> {
         let (start, split, end) =
             (self.offsets[tile] as usize, self.backs[tile] as usize, self.offsets[tile + 1] as usize);
         let (fronts, backs) = (&self.items[start..split], &self.items[split..end]);
-        match pass {
-            Pass::All => Entries { fronts, backs, merge: Some((&self.orders, &self.pending)) },
+        let entries = match pass {
+            Pass::All => Entries {
+                fronts,
+                backs,
+                merge: Some(Orders { orders: &self.orders, chunk_runs: (&self.runs, &self.pending) }),
+            },
             Pass::Front => Entries { fronts, backs: &[], merge: None },
             Pass::Back => Entries { fronts: backs, backs: &[], merge: None },
-        }
+        };
+        Triangles { chunk: self, entries, members: 0..0 }
     }
 
-    /// The pixel box and corner depths of bin entry `entry`'s triangle (what the coarse
-    /// depth test needs), set up or not.
-    #[inline(always)]
-    pub(super) fn bounds(&self, entry: u32) -> ([i32; 4], [f32; 3]) {
-        let i = (entry & INDEX) as usize;
-        if entry & PENDING != 0 {
-            (self.pending[i].bbox, self.pending[i].z)
-        } else {
-            (self.setups[i].edges.bbox, self.setups[i].z)
-        }
-    }
-
-    /// The set-up triangle of bin entry `entry`: the chunk's record, or a waiting back face
-    /// set up now, into `slot`; `None` where setup drops it.
+    /// The set-up triangle `t`: the chunk's record, or a waiting back face set up now, into
+    /// `slot`; `None` where setup drops it.
     #[inline(always)]
     pub(super) fn triangle<'a>(
         &'a self,
-        entry: u32,
+        t: Item,
         shader: &S,
         ctx: &SetupContext<S::Vertex>,
         slot: &'a mut Option<Setup<S>>,
     ) -> Option<&'a Setup<S>> {
-        let i = (entry & INDEX) as usize;
-        if entry & PENDING == 0 {
-            return Some(&self.setups[i]);
+        match t {
+            Item::SetUp(i) => Some(&self.setups[i as usize]),
+            Item::Waiting(i) => Some(slot.insert(self.pending[i as usize].set_up(shader, ctx)?)),
         }
-        Some(slot.insert(self.pending[i].set_up(shader, ctx)?))
     }
 
-    /// The submission order in the chunk of the triangle of bin entry `entry`.
+    /// The submission order in the chunk of triangle `t`.
     #[inline(always)]
-    pub(super) fn order(&self, entry: u32) -> u32 {
-        order_of(&self.orders, &self.pending, entry)
+    pub(super) fn order(&self, t: Item) -> u32 {
+        match t {
+            Item::SetUp(i) => self.orders[i as usize],
+            Item::Waiting(i) => self.pending[i as usize].order,
+        }
     }
 }
 
-#[inline(always)]
-fn order_of<F>(orders: &[u32], pending: &[Pending<F>], entry: u32) -> u32 {
-    let i = (entry & INDEX) as usize;
-    if entry & PENDING != 0 {
-        pending[i].order
-    } else {
-        orders[i]
+/// A triangle of a chunk's bins: a set-up one (its index in the chunk's setups), or a back
+/// face waiting for its tile (its index in the chunk's pending faces).
+#[derive(Clone, Copy, Debug)]
+pub(super) enum Item {
+    SetUp(u32),
+    Waiting(u32),
+}
+
+/// A tile's triangles in submission order, from its bin entries: runs of waiting back faces
+/// taken face by face, unless the caller's test skips the run whole.
+pub(super) struct Triangles<'a, S: Shader> {
+    chunk: &'a Chunk<S>,
+    entries: Entries<'a, S::Face>,
+    /// The faces of the run being taken that are still to come.
+    members: std::ops::Range<u32>,
+}
+
+impl<S: Shader> Triangles<'_, S> {
+    /// The next triangle, with its pixel box and corner depths (what the coarse depth test
+    /// needs); a run is skipped whole where `skip_run(its box, [least, greatest, greatest]
+    /// depth)` says so, and a waiting face with no pixel centre is left out (setup would have
+    /// dropped it).
+    #[inline(always)]
+    pub(super) fn next(
+        &mut self,
+        ctx: &SetupContext<S::Vertex>,
+        mut skip_run: impl FnMut([i32; 4], [f32; 3]) -> bool,
+    ) -> Option<(Item, [i32; 4], [f32; 3])> {
+        let chunk = self.chunk;
+        loop {
+            if let Some(m) = self.members.next() {
+                let Some((bbox, z)) = chunk.pending[m as usize].bounds(ctx) else {
+                    continue;
+                };
+                return Some((Item::Waiting(m), bbox, z));
+            }
+            let entry = self.entries.next()?;
+            let i = entry & INDEX;
+            if entry & PENDING == 0 {
+                let s = &chunk.setups[i as usize];
+                return Some((Item::SetUp(i), s.edges.bbox, s.z));
+            }
+            let run = &chunk.runs[i as usize];
+            if !skip_run(run.bbox, [run.z[0], run.z[1], run.z[1]]) {
+                self.members = run.first..run.first + run.len;
+            }
+        }
+    }
+}
+
+/// What a blended pass's merge reads to order a tile's entries: the set-up triangles'
+/// submission orders, and the runs and their faces.
+struct Orders<'a, F> {
+    orders: &'a [u32],
+    chunk_runs: (&'a [Run], &'a [Pending<F>]),
+}
+
+impl<F> Orders<'_, F> {
+    /// The submission order of entry `entry`'s triangle (a run's: its first face's).
+    #[inline(always)]
+    fn of(&self, entry: u32) -> u32 {
+        let i = (entry & INDEX) as usize;
+        if entry & PENDING != 0 {
+            let (runs, pending) = self.chunk_runs;
+            pending[runs[i].first as usize].order
+        } else {
+            self.orders[i]
+        }
     }
 }
 
 /// A tile's bin entries in submission order: one run of them, or the front and back faces
-/// merged by submission order (read from the chunk's orders and pending back faces).
-pub(super) struct Entries<'a, F> {
+/// merged by submission order (a run of waiting faces, consecutive in it, by its first's).
+struct Entries<'a, F> {
     fronts: &'a [u32],
     backs: &'a [u32],
-    merge: Option<(&'a [u32], &'a [Pending<F>])>,
+    merge: Option<Orders<'a, F>>,
 }
 
 impl<F> Iterator for Entries<'_, F> {
@@ -117,9 +176,9 @@ impl<F> Iterator for Entries<'_, F> {
     #[inline(always)]
     fn next(&mut self) -> Option<u32> {
         let take_back = match (self.fronts.first(), self.backs.first()) {
-            (Some(&f), Some(&b)) => match self.merge {
+            (Some(&f), Some(&b)) => match &self.merge {
                 // A triangle is one side or the other, so the two orders differ.
-                Some((orders, pending)) => order_of(orders, pending, b) < order_of(orders, pending, f),
+                Some(orders) => orders.of(b) < orders.of(f),
                 None => false,
             },
             (Some(_), None) => false,
@@ -136,7 +195,7 @@ impl<F> Iterator for Entries<'_, F> {
 /// Binning: a counting sort of the chunk's (tile, triangle) pairs by tile, and within each
 /// tile by side; stable, so each side keeps submission order.
 pub(super) fn bin<S: Shader>(tile_count: usize, u: Unbinned<S>) -> Chunk<S> {
-    let Unbinned { setups, orders, pending, pairs, triangles } = u;
+    let Unbinned { setups, orders, pending, runs, pairs, triangles } = u;
     let mut offsets = vec![0u32; tile_count + 1];
     let mut fronts = vec![0u32; tile_count];
     for &(t, i) in &pairs {
@@ -156,7 +215,7 @@ pub(super) fn bin<S: Shader>(tile_count: usize, u: Unbinned<S>) -> Chunk<S> {
         items[*c as usize] = i;
         *c += 1;
     }
-    Chunk { setups, orders, pending, triangles, offsets, backs, items }
+    Chunk { setups, orders, pending, runs, triangles, offsets, backs, items }
 }
 /// Setup and binning of one chunk of triangles.
 pub(super) fn setup_chunk<S: Shader>(

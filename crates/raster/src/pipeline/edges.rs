@@ -81,7 +81,7 @@ fn signed_area2(p: [[i64; 2]; 3]) -> i64 {
 
 /// The fixed-point extent of the corners `p`: (min x, min y, max x, max y).
 #[inline(always)]
-fn extent(p: [[i64; 2]; 3]) -> [i64; 4] {
+pub(super) fn extent(p: [[i64; 2]; 3]) -> [i64; 4] {
     [
         p[0][0].min(p[1][0]).min(p[2][0]),
         p[0][1].min(p[1][1]).min(p[2][1]),
@@ -93,7 +93,7 @@ fn extent(p: [[i64; 2]; 3]) -> [i64; 4] {
 /// The first and last pixel (each way) whose centre lies in the fixed-point extent `e`,
 /// clamped to a `width × height` viewport; `None` if there is none.
 #[inline(always)]
-fn pixel_box(e: [i64; 4], width: i32, height: i32) -> Option<[i32; 4]> {
+pub(super) fn pixel_box(e: [i64; 4], width: i32, height: i32) -> Option<[i32; 4]> {
     let x0 = ((e[0] - HALF + ONE - 1) >> SUBPIXEL_BITS).max(0);
     let x1 = ((e[2] - HALF) >> SUBPIXEL_BITS).min(width as i64 - 1);
     let y0 = ((e[1] - HALF + ONE - 1) >> SUBPIXEL_BITS).max(0);

@@ -64,9 +64,10 @@ pub(super) fn raster_tile_scalar<S: Shader>(
     let per_fragment = shader.blends();
     let opaque = opacity >= 1.0 && !per_fragment;
     for chunk in chunks {
-        for entry in chunk.entries(index, Pass::All) {
+        let mut triangles = chunk.triangles(index, Pass::All);
+        while let Some((t, _, _)) = triangles.next(ctx, |_, _| false) {
             let mut set_up = None;
-            let Some(s) = chunk.triangle(entry, shader, ctx, &mut set_up) else {
+            let Some(s) = chunk.triangle(t, shader, ctx, &mut set_up) else {
                 continue;
             };
             for_each_covered(&s.edges, rect, |x, y, l| {

@@ -1,7 +1,7 @@
 //! Triangle setup: trivial reject, culling, clipping, the fixed-point [`Edges`], the
 //! shader's per-triangle stage, and the tiles each triangle touches.
 
-use super::edges::Edges;
+use super::edges::{extent, pixel_box, Edges, ONE};
 use super::order::{BACK, PENDING};
 use super::vertex::{project, Projected, Vert};
 use crate::clip::{clip_triangle, ClipPlanes, MAX_VERTICES};
@@ -50,10 +50,12 @@ pub struct Unbinned<S: Shader> {
     /// Per set-up triangle: its submission order in the chunk (the index of the triangle it
     /// came from; the pieces of a clipped triangle share it).
     pub(super) orders: Vec<u32>,
-    /// Back faces whose setup waits for the tiles.
+    /// Back faces whose setup waits for the tiles, in submission order.
     pub(super) pending: Vec<Pending<S::Face>>,
-    /// (tile, entry) pairs: a setup's index, or with [`PENDING`] a pending one's, flagged
-    /// [`BACK`] for a back face.
+    /// Runs of consecutive `pending` back faces, each binned as one.
+    pub(super) runs: Vec<Run>,
+    /// (tile, entry) pairs: a setup's index, or with [`PENDING`] a run's, flagged [`BACK`]
+    /// for a back face.
     pub(super) pairs: Vec<(u32, u32)>,
     /// Triangles in the chunk (set up or not): the submission orders it spans.
     pub(super) triangles: u32,
@@ -61,10 +63,10 @@ pub struct Unbinned<S: Shader> {
 
 /// A back face of an opaque draw whose setup waits for the tile: the tile takes back faces
 /// last, after the front faces that hide nearly all of them, and sets up only those that a
-/// coarse depth test cannot reject ([`Pending::set_up`]). What binning and that test need
-/// of it is kept here, in a quarter of a set-up triangle's bytes, and a face that is never
-/// seen costs no edge functions, no varyings and no face stage (a flat-shaded face's
-/// lighting). A triangle that needs clipping is set up at once, as before.
+/// coarse depth test cannot reject ([`Pending::set_up`]). A face that is never seen costs no
+/// edge functions, no varyings and no face stage (a flat-shaded face's lighting), and in
+/// setup not even its own bounding box: consecutive waiting back faces are gathered into a
+/// [`Run`], binned and tested as one. A triangle that needs clipping is set up at once.
 #[derive(Clone, Copy, Debug)]
 pub struct Pending<F> {
     /// Its face where the shader batches the per-triangle stage ([`Shader::FACE_BATCHED`]),
@@ -74,16 +76,57 @@ pub struct Pending<F> {
     pub(super) face: Option<F>,
     /// Its corners' indices in the vertex stage's output.
     pub(super) corners: [u32; 3],
-    /// Its pixel bounding box, as [`Edges::bounds`] gives it.
-    pub(super) bbox: [i32; 4],
-    /// Its corners' window depths (in the corners' order; only their least and greatest
-    /// matter to the coarse test).
-    pub(super) z: [f32; 3],
     /// Its submission order in the chunk.
     pub(super) order: u32,
 }
 
+/// Consecutive waiting back faces (`len` of them from `first` in the chunk's [`Pending`]
+/// list; consecutive in submission order too, with nothing set up between them), with a
+/// bounding box and depth range that hold each of theirs: binned once, and skipped whole
+/// where the tile's coarse test says the box is hidden at the range's least depth.
+#[derive(Clone, Copy, Debug)]
+pub struct Run {
+    /// The pixel box of the corners' common extent (each face's own box lies in it).
+    pub(super) bbox: [i32; 4],
+    /// The least and the greatest of the corners' window depths.
+    pub(super) z: [f32; 2],
+    /// The first face's index in the pending list, and the faces' number.
+    pub(super) first: u32,
+    pub(super) len: u32,
+}
+
+/// The most back faces one [`Run`] gathers.
+pub(super) const RUN_LEN: u32 = 8;
+/// The widest and tallest a [`Run`]'s extent may grow, in fixed point: past that its box
+/// covers so much that the coarse test would reject it less often than its faces.
+const RUN_SPAN: i64 = 16 * ONE;
+
+/// A [`Run`] being gathered: the corners' fixed-point extent and depth range so far.
+struct OpenRun {
+    extent: [i64; 4],
+    z: [f32; 2],
+    first: u32,
+    len: u32,
+}
+
 impl<F: Copy> Pending<F> {
+    /// Its pixel box and corner depths, as setup would have given them: `None` where it
+    /// covers no pixel centre (or has no area), which setup would have dropped.
+    #[inline(always)]
+    pub(super) fn bounds<V>(&self, ctx: &SetupContext<V>) -> Option<([i32; 4], [f32; 3])> {
+        let [a, b, c] = self.corners.map(|i| ctx.verts[i as usize].projected);
+        let bbox = Edges::bounds(
+            [
+                [a.xy[0] as i64, a.xy[1] as i64],
+                [b.xy[0] as i64, b.xy[1] as i64],
+                [c.xy[0] as i64, c.xy[1] as i64],
+            ],
+            ctx.target.width,
+            ctx.target.height,
+        )?;
+        Some((bbox, [a.z, b.z, c.z]))
+    }
+
     /// The set-up triangle, as setup would have made it (bit for bit: the same edge
     /// functions, varyings and face, through the same code); `None` where setup would have
     /// dropped it (which its bounds already rule out). Out of line, so that the tile loop
@@ -142,37 +185,70 @@ pub(super) fn setup_triangles_into<S: Shader>(
     // (tile, setup index) pairs, sorted by tile below.
     let mut pairs: Vec<(u32, u32)> = Vec::with_capacity(tris.len() * 2);
     let mut orders: Vec<u32> = Vec::with_capacity(tris.len());
-    // Trivial reject and culling first; a shader with batched faces then gets the faces of
-    // the triangles that are left, LANES at a time.
-    let mut kept: Vec<(u32, bool)> = Vec::with_capacity(tris.len());
-    let mut backs = 0;
-    for (k, tri) in tris.iter().enumerate() {
-        if let Some(front) = kept_side(ctx, tri) {
-            kept.push((k as u32, front));
-            backs += usize::from(!front);
+    // Trivial reject and culling: for a shader with batched faces first, which then gets
+    // the faces of the triangles that are left, LANES at a time; for the others as each
+    // triangle comes (its corners, just read, are then still in the first-level cache for
+    // the rest of its setup).
+    let mut kept: Vec<(u32, bool)> = Vec::new();
+    let mut backs = tris.len();
+    if S::FACE_BATCHED {
+        kept.reserve(tris.len());
+        backs = 0;
+        for (k, tri) in tris.iter().enumerate() {
+            if let Some(front) = kept_side(ctx, tri) {
+                kept.push((k as u32, front));
+                backs += usize::from(!front);
+            }
         }
     }
     // (Room for every back face at once: grown as it went, the vector's copies cost a
     // tenth of the setup of an opaque draw's back faces.)
     let mut pending: Vec<Pending<S::Face>> =
         Vec::with_capacity(if ctx.target.defer_backs { backs } else { 0 });
+    let mut runs: Vec<Run> = Vec::new();
+    let mut open: Option<OpenRun> = None;
     let faces = if S::FACE_BATCHED { batched_faces(shader, ctx, tris, &kept) } else { Vec::new() };
-    for (n, &(k, front)) in kept.iter().enumerate() {
+    for n in 0..if S::FACE_BATCHED { kept.len() } else { tris.len() } {
+        let (k, front) = if S::FACE_BATCHED {
+            kept[n]
+        } else {
+            match kept_side(ctx, &tris[n]) {
+                Some(front) => (n as u32, front),
+                None => continue,
+            }
+        };
         let tri = &tris[k as usize];
         let [a, b, c] = tri.map(|i| &ctx.verts[i as usize]);
         let codes = [a.code, b.code, c.code];
         if ctx.target.defer_backs && !front && codes[0] | codes[1] | codes[2] == 0 {
-            // A back face inside every clip plane waits for its tiles (`Pending`).
-            let pr = [a.projected.get(), b.projected.get(), c.projected.get()];
-            let Some(bbox) = Edges::bounds([pr[0].0, pr[1].0, pr[2].0], ctx.target.width, ctx.target.height)
-            else {
-                continue;
-            };
+            // A back face inside every clip plane waits for its tiles (`Pending`), in a run.
+            let pr = [a.projected, b.projected, c.projected];
+            let xy = pr.map(|p| [p.xy[0] as i64, p.xy[1] as i64]);
+            let e = extent(xy);
+            let z = [pr[0].z.min(pr[1].z).min(pr[2].z), pr[0].z.max(pr[1].z).max(pr[2].z)];
             let face = if S::FACE_BATCHED { Some(faces[n]) } else { None };
-            bin_box(ctx, &mut pairs, bbox, pending.len() as u32 | PENDING | BACK);
-            pending.push(Pending { face, corners: *tri, bbox, z: [pr[0].1, pr[1].1, pr[2].1], order: k });
+            match &mut open {
+                Some(o) if o.len < RUN_LEN && grows_within(o.extent, e) => {
+                    o.extent = [
+                        o.extent[0].min(e[0]),
+                        o.extent[1].min(e[1]),
+                        o.extent[2].max(e[2]),
+                        o.extent[3].max(e[3]),
+                    ];
+                    o.z = [o.z[0].min(z[0]), o.z[1].max(z[1])];
+                    o.len += 1;
+                }
+                _ => {
+                    close_run(ctx, &mut pairs, &mut runs, &mut pending, open.take());
+                    open = Some(OpenRun { extent: e, z, first: pending.len() as u32, len: 1 });
+                }
+            }
+            pending.push(Pending { face, corners: *tri, order: k });
             continue;
         }
+        // (A run holds consecutive faces only: a blended pass merges its entries with the
+        // others' by the first one's submission order.)
+        close_run(ctx, &mut pairs, &mut runs, &mut pending, open.take());
         let clip = [a.clip, b.clip, c.clip];
         let corners = [&a.out, &b.out, &c.out];
         let mut face: Option<S::Face> = if S::FACE_BATCHED { Some(faces[n]) } else { None };
@@ -209,7 +285,35 @@ pub(super) fn setup_triangles_into<S: Shader>(
             }
         }
     }
-    Unbinned { setups, orders, pending, pairs, triangles: tris.len() as u32 }
+    close_run(ctx, &mut pairs, &mut runs, &mut pending, open.take());
+    Unbinned { setups, orders, pending, runs, pairs, triangles: tris.len() as u32 }
+}
+
+/// Whether a run's extent `run`, joined with a face's `e`, stays within [`RUN_SPAN`] each way.
+#[inline(always)]
+fn grows_within(run: [i64; 4], e: [i64; 4]) -> bool {
+    run[2].max(e[2]) - run[0].min(e[0]) <= RUN_SPAN && run[3].max(e[3]) - run[1].min(e[1]) <= RUN_SPAN
+}
+
+/// Bins the gathered run `open` (if any) as one entry; a run whose extent holds no pixel
+/// centre is dropped, with its faces.
+#[inline(always)]
+fn close_run<V, F>(
+    ctx: &SetupContext<V>,
+    pairs: &mut Vec<(u32, u32)>,
+    runs: &mut Vec<Run>,
+    pending: &mut Vec<Pending<F>>,
+    open: Option<OpenRun>,
+) {
+    let Some(o) = open else {
+        return;
+    };
+    let Some(bbox) = pixel_box(o.extent, ctx.target.width, ctx.target.height) else {
+        pending.truncate(o.first as usize);
+        return;
+    };
+    bin_box(ctx, pairs, bbox, runs.len() as u32 | PENDING | BACK);
+    runs.push(Run { bbox, z: o.z, first: o.first, len: o.len });
 }
 
 /// Bins `entry` into every tile the pixel box `bbox` touches.

@@ -378,25 +378,25 @@ pub(super) fn raster_tile<S: Shader, W: Simd8, K: Sink<S, W>>(
         // The submission order of the chunk's first triangle.
         let mut first = 0u32;
         for chunk in chunks {
-            for entry in chunk.entries(index, pass) {
-                let (bbox, z) = chunk.bounds(entry);
+            let mut triangles = chunk.triangles(index, pass);
+            let at = [tx0, ty0];
+            while let Some((t, bbox, z)) =
+                triangles.next(ctx, |b, z| skipped(&mut order, depth, pass, rect, at, b, z))
+            {
+                if skipped(&mut order, depth, pass, rect, at, bbox, z) {
+                    continue;
+                }
                 let x0 = bbox[0].max(rect[0]);
                 let x1 = bbox[2].min(rect[2]);
                 let y0 = bbox[1].max(rect[1]);
                 let y1 = bbox[3].min(rect[3]);
-                if x0 > x1 || y0 > y1 {
-                    continue;
-                }
-                if pass == Pass::Back && order.hidden(depth, z, [x0 - tx0, y0 - ty0, x1 - tx0, y1 - ty0]) {
-                    continue;
-                }
                 // (A back face that waited for its tile, and is not hidden here: set up now.)
                 let mut set_up = None;
-                let Some(s) = chunk.triangle(entry, shader, ctx, &mut set_up) else {
+                let Some(s) = chunk.triangle(t, shader, ctx, &mut set_up) else {
                     continue;
                 };
                 let e = &s.edges;
-                let submitted = first + chunk.order(entry);
+                let submitted = first + chunk.order(t);
                 // The last lane the rows reach: x0 + 8k − 1 ≥ x1.
                 let x_end = x0 + ((x1 - x0) / LANES as i32 + 1) * LANES as i32 - 1;
                 if !e.small && !fits_i32(e, [x0, y0, x_end, y1]) {
@@ -516,6 +516,26 @@ pub(super) fn raster_tile<S: Shader, W: Simd8, K: Sink<S, W>>(
         }
     }
     sink.flush(shader, color);
+}
+
+/// Whether a triangle's pixel box `bbox` misses the tile's `rect` (whose first sample is at
+/// `at`), or in the second pass the coarse depth test rejects every pixel of it for corner
+/// depths `z`.
+#[inline(always)]
+fn skipped(
+    order: &mut Order,
+    depth: &[f32],
+    pass: Pass,
+    rect: [i32; 4],
+    at: [i32; 2],
+    bbox: [i32; 4],
+    z: [f32; 3],
+) -> bool {
+    let (x0, x1) = (bbox[0].max(rect[0]), bbox[2].min(rect[2]));
+    let (y0, y1) = (bbox[1].max(rect[1]), bbox[3].min(rect[3]));
+    x0 > x1
+        || y0 > y1
+        || (pass == Pass::Back && order.hidden(depth, z, [x0 - at[0], y0 - at[1], x1 - at[0], y1 - at[1]]))
 }
 
 /// One triangle's pixel groups in one tile: what the pixel loop needs of the triangle and

@@ -13,7 +13,10 @@ use illume_scene::{Mesh, Transform};
 use rayon::prelude::*;
 
 /// A vertex after the vertex stage: clip position, outcode and, when it is inside every
-/// clip plane, its projection; plus the shader's output.
+/// clip plane, its projection; plus the shader's output. Aligned to a cache line: at the
+/// allocator's 16-byte alignment a 64-byte vertex (Gouraud's, Phong's) spans two lines,
+/// and setup, which reads each corner's outcode, clip position and projection, took both.
+#[repr(align(64))]
 pub(super) struct Vert<V> {
     pub(super) clip: Vec4,
     pub(super) code: u8,
