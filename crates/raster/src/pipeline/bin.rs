@@ -36,6 +36,11 @@ impl<S: Shader> Chunk<S> {
         self.pending.len()
     }
 
+    /// How many runs the waiting back faces were gathered into (each binned as one).
+    pub fn runs_len(&self) -> usize {
+        self.runs.len()
+    }
+
     /// Whether anything touches tile `tile`.
     #[inline]
     pub(super) fn touches(&self, tile: usize) -> bool {

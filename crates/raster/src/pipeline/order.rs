@@ -12,13 +12,14 @@
 //! order). Any order of drawing leaves the same fragment if a fragment that ties the one
 //! in place also wins where it was submitted first. Within a pass triangles are drawn in
 //! submission order, so only a second-pass fragment that ties a first-pass one needs the
-//! rule: each sample remembers the submission order of the first-pass triangle that wrote
-//! it (until a second-pass one does), and a tie goes to the earlier ([`Order::ties_won`]).
+//! rule: each sample remembers whether a first-pass triangle wrote it (until a second-pass
+//! one does), and a tie with one goes to the earlier ([`Order::ties_won`]). Which triangle
+//! that was is looked up only then (a tie is rare): the first front face in submission
+//! order that covers the sample at its depth, which is the one the strict test let write it.
 //! Which triangles go first does not matter to the image, only to the speed.
 
 use super::tile::PLANE;
 use crate::framebuffer::TILE;
-use crate::simd::Simd8;
 use std::cmp::Ordering;
 
 /// The flag of a bin entry (a set-up triangle's index) whose triangle shows the camera its back.
@@ -48,26 +49,18 @@ const WORDS: usize = (PLANE + TILE as usize) / 64 + 2;
 
 /// A thread's buffers for [`Order`], kept from tile to tile.
 pub(super) struct OrderScratch {
-    owner: Vec<f32>,
     marked: Vec<u64>,
     block_max: [f32; BLOCKS * BLOCKS],
 }
 
 impl Default for OrderScratch {
     fn default() -> OrderScratch {
-        OrderScratch {
-            owner: vec![0.0; PLANE],
-            marked: vec![0; WORDS],
-            block_max: [f32::NAN; BLOCKS * BLOCKS],
-        }
+        OrderScratch { marked: vec![0; WORDS], block_max: [f32::NAN; BLOCKS * BLOCKS] }
     }
 }
 
 /// What the two passes keep of one tile.
 pub(super) struct Order<'a> {
-    /// The submission order of the first-pass triangle that wrote each sample (its bits as
-    /// an `f32`'s, so that the lanes' selects move it); valid where `marked`.
-    owner: &'a mut [f32],
     /// Bit `i % 64` of word `i / 64`: sample i was written in the first pass, and not since.
     marked: &'a mut [u64],
     /// Per block: an upper bound of its depths, or NaN until computed (in the second pass,
@@ -83,7 +76,6 @@ impl<'a> Order<'a> {
     pub(super) fn new(scratch: &'a mut OrderScratch, width: i32, height: i32) -> Order<'a> {
         scratch.marked.fill(0);
         Order {
-            owner: &mut scratch.owner,
             marked: &mut scratch.marked,
             block_max: &mut scratch.block_max,
             width: width as usize,
@@ -98,23 +90,16 @@ impl<'a> Order<'a> {
     }
 
     /// The first pass wrote lanes `bits` (lanes 0–3 at samples `at..`, 4–7 at `at_hi..`,
-    /// both runs inside the tile) with triangle `order`: one select per run of lanes.
+    /// both runs inside the tile).
     #[inline(always)]
-    pub(super) fn claim<W: Simd8>(&mut self, mask: W, bits: u32, at: usize, at_hi: usize, order: u32) {
-        let (first, second) = self.owner.split_at_mut(at_hi);
-        let (lo, hi) = (&mut first[at..at + 4], &mut second[..4]);
-        let old = W::new([lo[0], lo[1], lo[2], lo[3], hi[0], hi[1], hi[2], hi[3]]);
-        let new = W::select(mask, W::splat(f32::from_bits(order)), old).array();
-        lo.copy_from_slice(&new[..4]);
-        hi.copy_from_slice(&new[4..]);
+    pub(super) fn claim(&mut self, bits: u32, at: usize, at_hi: usize) {
         self.mark(bits, at, true);
         self.mark(bits >> 4, at_hi, true);
     }
 
-    /// The first pass wrote sample `at` with triangle `order`.
+    /// The first pass wrote sample `at`.
     #[inline(always)]
-    pub(super) fn claim_one(&mut self, at: usize, order: u32) {
-        self.owner[at] = f32::from_bits(order);
+    pub(super) fn claim_one(&mut self, at: usize) {
         self.mark(1, at, true);
     }
 
@@ -148,30 +133,45 @@ impl<'a> Order<'a> {
     }
 
     /// Of the lanes `tie` (lane k's sample as in [`Order::claim`]), whose fragment of the
-    /// second pass's triangle `order` has the depth of the sample's: those where the sample
-    /// holds a first-pass fragment submitted after `order`, which in submission order it
-    /// would not have replaced.
+    /// second pass's triangle `order` has the depth `d[k]` of the sample's: those where the
+    /// sample holds a first-pass fragment submitted after `order`, which in submission order
+    /// it would not have replaced. `owner(i, d)`: the submission order of the first-pass
+    /// triangle whose fragment at sample i has depth d (asked only where one wrote it).
     #[inline(never)]
     #[cold]
-    pub(super) fn ties_won(&self, tie: u32, at: usize, at_hi: usize, order: u32) -> u32 {
+    pub(super) fn ties_won(
+        &self,
+        tie: u32,
+        at: usize,
+        at_hi: usize,
+        d: [f32; 8],
+        order: u32,
+        mut owner: impl FnMut(usize, f32) -> u32,
+    ) -> u32 {
         let mut won = 0;
         let mut bits = tie;
         while bits != 0 {
             let k = bits.trailing_zeros();
             bits &= bits - 1;
             let i = if k < 4 { at + k as usize } else { at_hi + k as usize - 4 };
-            if self.wins_tie(i, order) {
+            if self.wins_tie(i, d[k as usize], order, &mut owner) {
                 won |= 1 << k;
             }
         }
         won
     }
 
-    /// Whether a second-pass fragment of triangle `order` with the depth of sample `at`'s
-    /// replaces it.
+    /// Whether a second-pass fragment of triangle `order` with depth `d`, that of sample
+    /// `at`, replaces it (`owner` as for [`Order::ties_won`]).
     #[inline(always)]
-    pub(super) fn wins_tie(&self, at: usize, order: u32) -> bool {
-        self.marked[at / 64] >> (at % 64) & 1 == 1 && self.owner[at].to_bits() > order
+    pub(super) fn wins_tie(
+        &self,
+        at: usize,
+        d: f32,
+        order: u32,
+        owner: impl FnOnce(usize, f32) -> u32,
+    ) -> bool {
+        self.marked[at / 64] >> (at % 64) & 1 == 1 && owner(at, d) > order
     }
 
     /// Whether every pixel of a triangle with corner depths `z`, within the tile-local
@@ -315,18 +315,24 @@ mod tests {
         let mut order = Order::new(&mut scratch, 64, 64);
         // A row of eight across a word boundary, then a quad (two rows of four).
         let bits = 0b1011_0110u32;
-        let mask = std::array::from_fn(|k| if bits >> k & 1 == 1 { f32::from_bits(u32::MAX) } else { 0.0 });
-        order.claim::<crate::simd::F32x8>(crate::simd::F32x8::new(mask), bits, 60, 64, 7);
+        order.claim(bits, 60, 64);
         let claimed = [61, 62, 64, 65, 67];
+        // Each sample's first-pass writer: triangle 7.
+        let owner = |_: usize, _: f32| 7;
         for i in 0..200 {
-            assert_eq!(order.wins_tie(i, 6), claimed.contains(&i), "sample {i}");
-            assert!(!order.wins_tie(i, 7), "a tie with the same triangle is not won");
+            assert_eq!(order.wins_tie(i, 0.5, 6, owner), claimed.contains(&i), "sample {i}");
+            assert!(!order.wins_tie(i, 0.5, 7, owner), "a tie with the same triangle is not won");
         }
         order.release(0b0010_0010, 60, 64);
         for i in 0..200 {
             let kept = claimed.contains(&i) && i != 61 && i != 65;
-            assert_eq!(order.wins_tie(i, 6), kept, "sample {i} after the release");
+            assert_eq!(order.wins_tie(i, 0.5, 6, owner), kept, "sample {i} after the release");
         }
-        assert_eq!(order.ties_won(0b1111_1111, 60, 64, 6), 0b1001_0100);
+        assert_eq!(order.ties_won(0b1111_1111, 60, 64, [0.5; 8], 6, owner), 0b1001_0100);
+        // The owner is asked with the lane's sample and depth.
+        let depth_of = |i: usize| i as f32 / 100.0;
+        let asked = |i: usize, d: f32| if d == depth_of(i) { 7 } else { 0 };
+        let d = std::array::from_fn(|k| depth_of(if k < 4 { 60 + k } else { 64 + k - 4 }));
+        assert_eq!(order.ties_won(0b1111_1111, 60, 64, d, 6, asked), 0b1001_0100);
     }
 }

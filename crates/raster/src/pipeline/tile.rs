@@ -412,13 +412,15 @@ pub(super) fn raster_tile<S: Shader, W: Simd8, K: Sink<S, W>>(
                                 let nearer = z < depth[idx]
                                     || (pass == Pass::Back
                                         && z == depth[idx]
-                                        && order.wins_tie(idx, submitted));
+                                        && order.wins_tie(idx, z, submitted, |i, d| {
+                                            first_owner(shader, ctx, chunks, index, [tx0, ty0, tw], i, d)
+                                        }));
                                 if nearer && (!masks || shader.kept(&s.face, &s.vary, b)) {
                                     let alpha = fragment_alpha(shader, s, b, opacity, per_fragment);
                                     if opaque {
                                         depth[idx] = z;
                                         match pass {
-                                            Pass::Front => order.claim_one(idx, submitted),
+                                            Pass::Front => order.claim_one(idx),
                                             Pass::Back => order.release_one(idx),
                                             Pass::All => {}
                                         }
@@ -441,6 +443,10 @@ pub(super) fn raster_tile<S: Shader, W: Simd8, K: Sink<S, W>>(
                 }
                 let mut group = Group {
                     shader,
+                    ctx,
+                    chunks,
+                    index,
+                    tile: [tx0, ty0, tw],
                     s,
                     depth: &mut *depth,
                     color: &mut *color,
@@ -545,6 +551,12 @@ fn skipped(
 /// line, and out of the AVX2 function).
 struct Group<'t, 'a, 'o, S: Shader, W: Simd8, K> {
     shader: &'a S,
+    /// What a tie's lookup of the first pass's writer reads ([`first_owner`]): the setup
+    /// context, the tile's chunks, its index and (x0, y0, width).
+    ctx: &'a SetupContext<'a, S::Vertex>,
+    chunks: &'a [Chunk<S>],
+    index: usize,
+    tile: [i32; 3],
     s: &'a Setup<S>,
     depth: &'t mut [f32],
     color: &'t mut [Rgb],
@@ -599,7 +611,11 @@ impl<S: Shader, W: Simd8, K: Sink<S, W>> Group<'_, '_, '_, S, W, K> {
             // it would have come first (rare: an exact tie).
             let tie = inside & !nearer & W::and(z.ge(d), d.ge(z)).bitmask();
             if tie != 0 {
-                pass |= self.order.ties_won(tie, at, at_hi, self.submitted);
+                let (shader, ctx, chunks, index, tile) =
+                    (self.shader, self.ctx, self.chunks, self.index, self.tile);
+                pass |= self.order.ties_won(tie, at, at_hi, d.array(), self.submitted, |i, d| {
+                    first_owner(shader, ctx, chunks, index, tile, i, d)
+                });
             }
         }
         if pass == 0 {
@@ -632,7 +648,7 @@ impl<S: Shader, W: Simd8, K: Sink<S, W>> Group<'_, '_, '_, S, W, K> {
             self.depth[at..at + 4].copy_from_slice(&new[..4]);
             self.depth[at_hi..at_hi + 4].copy_from_slice(&new[4..]);
             match self.pass {
-                Pass::Front => self.order.claim(mask, pass, at, at_hi, self.submitted),
+                Pass::Front => self.order.claim(pass, at, at_hi),
                 Pass::Back => self.order.release(pass, at, at_hi),
                 Pass::All => {}
             }
@@ -645,7 +661,7 @@ impl<S: Shader, W: Simd8, K: Sink<S, W>> Group<'_, '_, '_, S, W, K> {
                 let i = lane_at(at, at_hi, k);
                 self.depth[i] = z[k];
                 match self.pass {
-                    Pass::Front => self.order.claim_one(i, self.submitted),
+                    Pass::Front => self.order.claim_one(i),
                     Pass::Back => self.order.release_one(i),
                     Pass::All => {}
                 }
@@ -653,6 +669,51 @@ impl<S: Shader, W: Simd8, K: Sink<S, W>> Group<'_, '_, '_, S, W, K> {
         }
         self.sink.span(self.shader, s, at, at_hi, pass, b, alpha, self.opaque, self.color);
     }
+}
+
+/// The submission order of the first-pass triangle whose fragment at sample `at` of tile
+/// `index` (at `tile` = x0, y0, width) has depth `d`: the first front face in submission
+/// order that covers the sample at that depth (and keeps it, for a masked material), which
+/// is the one the strict depth test let write it. Looked up only where a second-pass
+/// fragment ties a first-pass one; the same edge values and the same arithmetic as the
+/// pixel loops (which the reference loop's comparisons hold to it), so the same depth.
+#[cold]
+#[inline(never)]
+fn first_owner<S: Shader>(
+    shader: &S,
+    ctx: &SetupContext<S::Vertex>,
+    chunks: &[Chunk<S>],
+    index: usize,
+    tile: [i32; 3],
+    at: usize,
+    d: f32,
+) -> u32 {
+    let (x, y) = (tile[0] + at as i32 % tile[2], tile[1] + at as i32 / tile[2]);
+    let masks = shader.masks();
+    let mut first = 0u32;
+    for chunk in chunks {
+        let mut triangles = chunk.triangles(index, Pass::Front);
+        while let Some((t, bbox, _)) = triangles.next(ctx, |_, _| false) {
+            if x < bbox[0] || x > bbox[2] || y < bbox[1] || y > bbox[3] {
+                continue;
+            }
+            let mut set_up = None;
+            let Some(s) = chunk.triangle(t, shader, ctx, &mut set_up) else {
+                continue;
+            };
+            let ev = s.edges.at(x, y);
+            if (ev[0] | ev[1] | ev[2]) < 0 {
+                continue;
+            }
+            let (z, b) = depth_and_weights(s, s.edges.weights(ev));
+            if z == d && (!masks || shader.kept(&s.face, &s.vary, b)) {
+                return first + chunk.order(t);
+            }
+        }
+        first += chunk.triangles;
+    }
+    // (Not reached where the first pass wrote the sample; the tie is then not won.)
+    0
 }
 
 /// The colours `c` of the lanes set in `bits` written over samples `lane_at(at, at_hi, k)`

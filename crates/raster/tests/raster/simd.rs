@@ -789,7 +789,9 @@ fn back_faces_set_up_in_their_tiles_give_the_bits_of_setup_before_the_tiles() {
     let (flat, gouraud, phong) =
         (Flat { ctx: ctx() }, Gouraud { ctx: ctx(), two_sided: true }, PhongShading { ctx: ctx() });
 
-    // What the opaque draw's setup leaves to the tiles, and sets up at once.
+    // What the opaque draw's setup leaves to the tiles (gathered into runs: the big
+    // sphere's consecutive back faces, broken by the small one's front faces), and sets up
+    // at once.
     let fb = Framebuffer::new(w, h, Rgb::splat(0.25));
     let opaque = params(1.0);
     let stages = pipeline::Stages::vertex(&fb, &phong, &opaque);
@@ -797,6 +799,8 @@ fn back_faces_set_up_in_their_tiles_give_the_bits_of_setup_before_the_tiles() {
     let pending: usize = chunks.iter().map(|c| c.pending_len()).sum();
     let set_up: usize = chunks.iter().map(|c| c.set_up_len()).sum();
     assert!(pending > 300, "{pending} back faces wait for their tiles");
+    let runs: usize = chunks.iter().map(|c| c.runs_len()).sum();
+    assert!(runs > 0 && runs * 2 < pending, "{pending} waiting back faces in {runs} runs");
     assert!(set_up > 100, "{set_up} triangles set up at once (fronts, and clipped backs)");
     let blended = run(&|fb| stages.raster_packed(fb, &chunks, 0.4));
     assert!(
