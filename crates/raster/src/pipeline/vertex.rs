@@ -13,14 +13,17 @@ use illume_scene::{Mesh, Transform};
 use rayon::prelude::*;
 
 /// A vertex after the vertex stage: clip position, outcode and, when it is inside every
-/// clip plane, its projection; plus the shader's output. Aligned to a cache line: at the
-/// allocator's 16-byte alignment a 64-byte vertex (Gouraud's, Phong's) spans two lines,
-/// and setup, which reads each corner's outcode, clip position and projection, took both.
-#[repr(align(64))]
+/// clip plane, its projection; plus the shader's output. In this order (`repr(C)`): what
+/// setup reads of every corner (outcode, clip position, projection) in the first 33 bytes,
+/// the shader's output after them. (Aligned to a cache line, a 64-byte vertex, Gouraud's or
+/// Phong's, would never straddle two lines, but flat shading's would grow from 112 to 128
+/// bytes; side by side the two layouts timed the same on the teapot's Gouraud and Phong
+/// draws, within the noise.)
+#[repr(C)]
 pub(super) struct Vert<V> {
     pub(super) clip: Vec4,
-    pub(super) code: u8,
     pub(super) projected: Stored,
+    pub(super) code: u8,
     pub(super) out: V,
 }
 
