@@ -201,8 +201,8 @@ pub(super) fn setup_triangles_into<S: Shader>(
             }
         }
     }
-    // (Room for every back face at once: grown as it went, the vector's copies cost a
-    // tenth of the setup of an opaque draw's back faces.)
+    // Room for every waiting back face at once (counted where the culling came first, else
+    // one per triangle): grown as it went, the list was copied over and over.
     let mut pending: Vec<Pending<S::Face>> =
         Vec::with_capacity(if ctx.target.defer_backs { backs } else { 0 });
     let mut runs: Vec<Run> = Vec::new();
