@@ -93,19 +93,7 @@ impl Fixture {
 
     fn ctx(&self) -> ShadeContext<'_, PhongIllumination> {
         let o = &self.scene.objects[0];
-        ShadeContext {
-            model: &self.model,
-            material: &o.material,
-            lights: &self.scene.lights,
-            ambient: self.scene.ambient,
-            eye: self.eye,
-            mirroring: false,
-            shadows: None,
-            maps: None,
-            vertex_colors: false,
-            tangents: false,
-            second_set: false,
-        }
+        ShadeContext::plain(&self.model, &o.material, &self.scene.lights, self.scene.ambient, self.eye)
     }
 
     fn params(&self) -> DrawParams<'_> {

@@ -63,7 +63,7 @@ impl<S: Shader> Chunk<S> {
             Pass::All => Entries {
                 fronts,
                 backs,
-                merge: Some(Orders { orders: &self.orders, chunk_runs: (&self.runs, &self.pending) }),
+                merge: Some(Orders { orders: &self.orders, runs: &self.runs, pending: &self.pending }),
             },
             Pass::Front => Entries { fronts, backs: &[], merge: None },
             Pass::Back => Entries { fronts: backs, backs: &[], merge: None },
@@ -151,7 +151,8 @@ impl<S: Shader> Triangles<'_, S> {
 /// submission orders, and the runs and their faces.
 struct Orders<'a, F> {
     orders: &'a [u32],
-    chunk_runs: (&'a [Run], &'a [Pending<F>]),
+    runs: &'a [Run],
+    pending: &'a [Pending<F>],
 }
 
 impl<F> Orders<'_, F> {
@@ -160,8 +161,7 @@ impl<F> Orders<'_, F> {
     fn of(&self, entry: u32) -> u32 {
         let i = (entry & INDEX) as usize;
         if entry & PENDING != 0 {
-            let (runs, pending) = self.chunk_runs;
-            pending[runs[i].first as usize].order
+            self.pending[self.runs[i].first as usize].order
         } else {
             self.orders[i]
         }

@@ -114,17 +114,9 @@ impl<F: Copy> Pending<F> {
     /// covers no pixel centre (or has no area), which setup would have dropped.
     #[inline(always)]
     pub(super) fn bounds<V>(&self, ctx: &SetupContext<V>) -> Option<([i32; 4], [f32; 3])> {
-        let [a, b, c] = self.corners.map(|i| ctx.verts[i as usize].projected);
-        let bbox = Edges::bounds(
-            [
-                [a.xy[0] as i64, a.xy[1] as i64],
-                [b.xy[0] as i64, b.xy[1] as i64],
-                [c.xy[0] as i64, c.xy[1] as i64],
-            ],
-            ctx.target.width,
-            ctx.target.height,
-        )?;
-        Some((bbox, [a.z, b.z, c.z]))
+        let [a, b, c] = self.corners.map(|i| ctx.verts[i as usize].projected.get());
+        let bbox = Edges::bounds([a.0, b.0, c.0], ctx.target.width, ctx.target.height)?;
+        Some((bbox, [a.1, b.1, c.1]))
     }
 
     /// The set-up triangle, as setup would have made it (bit for bit: the same edge
@@ -222,10 +214,9 @@ pub(super) fn setup_triangles_into<S: Shader>(
         let codes = [a.code, b.code, c.code];
         if ctx.target.defer_backs && !front && codes[0] | codes[1] | codes[2] == 0 {
             // A back face inside every clip plane waits for its tiles (`Pending`), in a run.
-            let pr = [a.projected, b.projected, c.projected];
-            let xy = pr.map(|p| [p.xy[0] as i64, p.xy[1] as i64]);
-            let e = extent(xy);
-            let z = [pr[0].z.min(pr[1].z).min(pr[2].z), pr[0].z.max(pr[1].z).max(pr[2].z)];
+            let pr = [a.projected.get(), b.projected.get(), c.projected.get()];
+            let e = extent([pr[0].0, pr[1].0, pr[2].0]);
+            let z = [pr[0].1.min(pr[1].1).min(pr[2].1), pr[0].1.max(pr[1].1).max(pr[2].1)];
             let face = if S::FACE_BATCHED { Some(faces[n]) } else { None };
             match &mut open {
                 Some(o) if o.len < RUN_LEN && grows_within(o.extent, e) => {

@@ -156,6 +156,24 @@ impl VertexInput {
 }
 
 impl<'a, R> ShadeContext<'a, R> {
+    /// The context of an untextured, unmirrored object of `material` under `model`,
+    /// `lights` and `ambient`, seen from `eye`: no shadows, maps, vertex colours or tangents.
+    pub fn plain(model: &'a R, material: &'a Material, lights: &'a [Light], ambient: Rgb, eye: Vec3) -> Self {
+        ShadeContext {
+            model,
+            material,
+            lights,
+            ambient,
+            eye,
+            mirroring: false,
+            shadows: None,
+            maps: None,
+            vertex_colors: false,
+            tangents: false,
+            second_set: false,
+        }
+    }
+
     /// The context of `object` drawn with `mesh` (its own, or its triangles sorted) under
     /// `model`, `lights` and `ambient`, seen from `eye`: its maps where it has textures, a
     /// mask, blending or vertex colours (else the untextured shaders draw it, unchanged),
@@ -171,17 +189,13 @@ impl<'a, R> ShadeContext<'a, R> {
     ) -> ShadeContext<'a, R> {
         let vertex_colors = mesh.colors.is_some();
         ShadeContext {
-            model,
-            material: &object.material,
-            lights,
-            ambient,
-            eye,
             mirroring: object.transform.is_mirroring(),
             shadows,
             maps: (!object.maps.is_empty() || vertex_colors).then_some(&object.maps),
             vertex_colors,
             tangents: object.maps.normal.is_some() && mesh.tangents.is_some(),
             second_set: object.maps.coords.uses_second_set() && mesh.uvs1.is_some(),
+            ..ShadeContext::plain(model, &object.material, lights, ambient, eye)
         }
     }
 }

@@ -148,7 +148,7 @@ proptest! {
         let mesh = triangle(corners, Vec3::Z);
         let model = PhongIllumination { specular: Specular::BlinnPhong, terms: Terms::ALL };
         let m = Material::default();
-        let ctx = ShadeContext { model: &model, material: &m, lights: &[], ambient: Rgb::splat(0.5), eye: cam.eye, mirroring: false, shadows: None, maps: None, vertex_colors: false, tangents: false, second_set: false };
+        let ctx = ShadeContext::plain(&model, &m, &[], Rgb::splat(0.5), cam.eye);
         let params = DrawParams {
             mesh: &mesh,
             transform: &Transform::IDENTITY,

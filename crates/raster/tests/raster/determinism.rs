@@ -114,19 +114,7 @@ fn the_vertex_stage_per_batch_gives_the_image_of_the_vertex_stage_of_the_whole_m
     let material = Material::default();
     let lights =
         [Light::from(illume_lighting::Directional::new(glam::Vec3::new(-1.0, -1.0, -1.0), Rgb::WHITE))];
-    let ctx = ShadeContext {
-        model: &model,
-        material: &material,
-        lights: &lights,
-        ambient: Rgb::splat(0.1),
-        eye: cam.eye,
-        mirroring: false,
-        shadows: None,
-        maps: None,
-        vertex_colors: false,
-        tangents: false,
-        second_set: false,
-    };
+    let ctx = ShadeContext::plain(&model, &material, &lights, Rgb::splat(0.1), cam.eye);
     let progress = Progress::new(0, None);
     let batched = |f: &dyn Fn(&mut Framebuffer)| {
         let mut fb = Framebuffer::new(w, h, Rgb::BLACK);

@@ -229,18 +229,10 @@ fn check_model<R: ReflectionModel>(name: &str, model: &R, rng: &mut Random) {
     };
     let (shadowed, shadow_maps) = shadowed_lights();
     for shadows in [None, Some(shadow_maps)] {
+        let lit = if shadows.is_some() { shadowed } else { &lights };
         let ctx = || ShadeContext {
-            model,
-            material: &material,
-            lights: if shadows.is_some() { shadowed } else { &lights },
-            ambient: Rgb::splat(0.1),
-            eye: cam.eye,
-            mirroring: false,
             shadows,
-            maps: None,
-            vertex_colors: false,
-            tangents: false,
-            second_set: false,
+            ..ShadeContext::plain(model, &material, lit, Rgb::splat(0.1), cam.eye)
         };
         let name = &format!("{name}{}", if shadows.is_some() { ", shadowed" } else { "" });
         flat_faces(name, ctx(), rng);
@@ -550,29 +542,6 @@ fn sample_bits(fb: &Framebuffer) -> Vec<u32> {
     out
 }
 
-/// The untextured, unshadowed context of the draw comparisons below (ambient 0.1), seen
-/// from `eye`.
-fn plain_context<'a>(
-    model: &'a PhongIllumination,
-    material: &'a Material,
-    lights: &'a [Light],
-    eye: Vec3,
-) -> ShadeContext<'a, PhongIllumination> {
-    ShadeContext {
-        model,
-        material,
-        lights,
-        ambient: Rgb::splat(0.1),
-        eye,
-        mirroring: false,
-        shadows: None,
-        maps: None,
-        vertex_colors: false,
-        tangents: false,
-        second_set: false,
-    }
-}
-
 /// Triangles of a few pixels take the small-triangle path (two rows of four lanes); larger
 /// ones rows of eight. Both give what the reference loop gives, bit for bit, through the
 /// per-pixel sink (flat, Gouraud) and the packed lanes (Phong), opaque and blended: a teapot
@@ -583,7 +552,7 @@ fn small_triangles_give_the_reference_loops_bits() {
     let lights = lights();
     let material = Material { shininess: 30.0, ..Material::default() };
     let model = PhongIllumination::default();
-    let ctx = || plain_context(&model, &material, &lights, Vec3::new(0.0, 1.0, 3.0));
+    let ctx = || ShadeContext::plain(&model, &material, &lights, Rgb::splat(0.1), Vec3::new(0.0, 1.0, 3.0));
     let background = bits(Rgb::splat(0.25));
     let meshes = [builtin::teapot(8), builtin::uv_sphere(48, 24)];
     let mut small_boxes = 0;
@@ -696,7 +665,7 @@ fn two_passes_keep_submission_order_at_exact_ties() {
     let lights = lights();
     let material = Material { shininess: 30.0, ..Material::default() };
     let model = PhongIllumination::default();
-    let ctx = || plain_context(&model, &material, &lights, Vec3::new(0.0, 0.0, 3.0));
+    let ctx = || ShadeContext::plain(&model, &material, &lights, Rgb::splat(0.1), Vec3::new(0.0, 0.0, 3.0));
     let (w, h) = (150, 131);
     let cam = Camera { eye: Vec3::new(0.0, 0.0, 3.0), target: Vec3::ZERO, ..Camera::default() };
     let clip_from_world = cam.clip_from_world(w as f32 / h as f32);
@@ -766,7 +735,7 @@ fn back_faces_set_up_in_their_tiles_give_the_bits_of_setup_before_the_tiles() {
     let material = Material { shininess: 30.0, ..Material::default() };
     let model = PhongIllumination::default();
     let eye = Vec3::new(0.0, 0.0, 0.3);
-    let ctx = || plain_context(&model, &material, &lights, eye);
+    let ctx = || ShadeContext::plain(&model, &material, &lights, Rgb::splat(0.1), eye);
     let (w, h) = (130, 97);
     let cam =
         Camera { eye, target: Vec3::new(1.0, 0.0, 0.3), fov_y_deg: 60.0, near: 0.7, ..Camera::default() };
