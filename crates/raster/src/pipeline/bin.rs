@@ -136,6 +136,16 @@ impl<S: Shader> Triangles<'_, S> {
             let entry = self.entries.next()?;
             let i = entry & INDEX;
             if entry & PENDING == 0 {
+                // The record a few entries on is loaded while this one is drawn: a tile
+                // reads its triangles' records in order, but sparsely, from chunks of
+                // hundreds of kilobytes, so each would otherwise be a wait on memory.
+                if let Some(&ahead) = self.entries.fronts.get(AHEAD - 1) {
+                    if ahead & PENDING == 0 {
+                        if let Some(s) = chunk.setups.get((ahead & INDEX) as usize) {
+                            prefetch(s);
+                        }
+                    }
+                }
                 let s = &chunk.setups[i as usize];
                 return Some((Item::SetUp(i), s.edges.bbox, s.z));
             }
@@ -145,6 +155,32 @@ impl<S: Shader> Triangles<'_, S> {
             }
         }
     }
+}
+
+/// How many entries ahead [`Triangles::next`] asks for a set-up triangle's record.
+const AHEAD: usize = 2;
+
+/// Asks the CPU to start loading `*r` into its caches: a hint, with no other effect.
+#[inline(always)]
+fn prefetch<T>(r: &T) {
+    #[cfg(target_arch = "x86_64")]
+    #[allow(unsafe_code)]
+    // SAFETY: a prefetch neither reads into the program nor faults; each address is inside
+    // `*r`, from a reference.
+    unsafe {
+        use std::arch::x86_64::{_mm_prefetch, _MM_HINT_T0};
+        let p = (r as *const T).cast::<i8>();
+        // Every 64-byte line the record touches: one address in each, and its last byte.
+        let size = std::mem::size_of::<T>();
+        for line in (0..size).step_by(64) {
+            _mm_prefetch::<_MM_HINT_T0>(p.add(line));
+        }
+        if size > 1 {
+            _mm_prefetch::<_MM_HINT_T0>(p.add(size - 1));
+        }
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    let _ = r;
 }
 
 /// What a blended pass's merge reads to order a tile's entries: the set-up triangles'

@@ -324,6 +324,15 @@ mod tests {
     use super::*;
     use crate::simd::F32x8;
 
+    #[test]
+    fn a_vertex_is_as_large_as_its_shader_output_needs() {
+        // What setup reads of every corner comes first, in 33 bytes.
+        assert_eq!(std::mem::offset_of!(Vert<Vec3>, out), 36);
+        // Flat shading without maps keeps the position alone; with maps, the inputs too.
+        assert_eq!(std::mem::size_of::<Vert<Vec3>>(), 48);
+        assert_eq!(std::mem::size_of::<Vert<(Vec3, VertexInput)>>(), 112);
+    }
+
     /// A small deterministic generator in [0, 1).
     struct Random(u64);
 

@@ -42,13 +42,19 @@ struct Centroid {
     input: VertexInput,
 }
 
+/// The centroid of the triangle with corners `p` and the (unnormalized) normal of the side
+/// the camera sees (`front` or not), for a transform that mirrors or not.
+#[inline(always)]
+fn centroid_and_normal(p: [Vec3; 3], mirroring: bool, front: bool) -> (Vec3, Vec3) {
+    let out_of_front = face_normal(p, mirroring);
+    ((p[0] + p[1] + p[2]) / 3.0, if front { out_of_front } else { -out_of_front })
+}
+
 impl<R> Flat<'_, R> {
     /// The centroid and the (unnormalized) normal of the side the camera sees.
     #[inline(always)]
     fn position_and_normal(&self, c: [&(Vec3, VertexInput); 3], front: bool) -> (Vec3, Vec3) {
-        let p = c.map(|c| c.0);
-        let out_of_front = face_normal(p, self.ctx.mirroring);
-        ((p[0] + p[1] + p[2]) / 3.0, if front { out_of_front } else { -out_of_front })
+        centroid_and_normal(c.map(|c| c.0), self.ctx.mirroring, front)
     }
 
     #[inline(always)]
@@ -178,5 +184,59 @@ impl<R: ReflectionModel> Shader for Flat<'_, R> {
     #[inline(always)]
     fn alpha_lanes<W: Simd8>(&self, face: &FlatFace, _c: &[(); 3], _b: [W; 3]) -> W {
         W::splat(face.alpha)
+    }
+}
+
+/// Flat shading of an object without maps (no textures, vertex colours, tangents or alpha):
+/// [`Flat`] with vertices that carry their world position alone, not the [`VertexInput`]
+/// nothing reads (48 bytes a vertex after the vertex stage, against 112: less for the
+/// vertex stage to write and for setup to read back). The same colours, bit for bit: a
+/// context without maps shades position and normal alone in [`Flat`] too.
+pub struct FlatPlain<'a, R> {
+    /// The scene and object as the reflection model sees them (its `maps` are not read).
+    pub ctx: ShadeContext<'a, R>,
+}
+
+impl<R: ReflectionModel> Shader for FlatPlain<'_, R> {
+    /// World position.
+    type Vertex = Vec3;
+    type Face = FlatFace;
+    type Varying = ();
+    const FACE_BATCHED: bool = R::BATCHED;
+
+    #[inline]
+    fn vertex(&self, world_position: Vec3, _world_normal: Vec3) -> Vec3 {
+        world_position
+    }
+
+    #[inline]
+    fn face(&self, c: [&Vec3; 3], front: bool) -> FlatFace {
+        let (position, normal) = centroid_and_normal(c.map(|p| *p), self.ctx.mirroring, front);
+        FlatFace { color: self.ctx.shade::<f32>(position, normal), kept: true, alpha: 1.0 }
+    }
+
+    #[inline(always)]
+    fn faces<W: Simd8>(&self, corners: [[&Vec3; 3]; LANES], front: [bool; LANES]) -> [FlatFace; LANES] {
+        let pn: [(Vec3, Vec3); LANES] = std::array::from_fn(|k| {
+            centroid_and_normal(corners[k].map(|p| *p), self.ctx.mirroring, front[k])
+        });
+        let colors = self.ctx.shade::<W>(Vec3s::from_fn(|k| pn[k].0), Vec3s::from_fn(|k| pn[k].1));
+        std::array::from_fn(|k| FlatFace { color: colors.lane(k), kept: true, alpha: 1.0 })
+    }
+
+    #[inline]
+    fn varying(&self, _v: &Vec3, _front: bool) {}
+
+    #[inline]
+    fn blend(_v: &[(); 3], _w: [f32; 3]) {}
+
+    #[inline]
+    fn fragment(&self, face: &FlatFace, _c: &[(); 3], _b: [f32; 3]) -> Rgb {
+        face.color
+    }
+
+    #[inline(always)]
+    fn fragment_lanes<W: Simd8>(&self, face: &FlatFace, _c: &[(); 3], _b: [W; 3]) -> [W; 3] {
+        [W::splat(face.color.r), W::splat(face.color.g), W::splat(face.color.b)]
     }
 }

@@ -32,8 +32,8 @@ mod gouraud;
 mod masked;
 mod phong;
 
-pub use flat::Flat;
 pub use flat::FlatFace;
+pub use flat::{Flat, FlatPlain};
 pub use gouraud::GouraudColor;
 pub use gouraud::{Gouraud, VertexColors};
 pub use masked::{draw_masked, Masked};
@@ -252,6 +252,7 @@ pub fn with_object_shader<R: ReflectionModel>(
         return;
     }
     match shading {
+        ShadingModel::Flat if ctx.maps.is_none() => use_shader.with(&FlatPlain { ctx }),
         ShadingModel::Flat => use_shader.with(&Flat { ctx }),
         ShadingModel::Gouraud => use_shader.with(&Gouraud { ctx, two_sided }),
         ShadingModel::Phong if R::BATCHED => use_shader.with_lanes(&PhongShading { ctx }),

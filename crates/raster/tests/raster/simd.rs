@@ -18,8 +18,8 @@ use illume_lighting::{
 };
 use illume_raster::pipeline::{self, DrawParams, Progress};
 use illume_raster::shading::{
-    Flat, Gouraud, LaneShader, PhongMapped, PhongShading, PhongTextured, PhongTwoSets, PositionNormal,
-    ShadeContext, Shader, TexturedVertex, VertexInput,
+    Flat, FlatPlain, Gouraud, LaneShader, PhongMapped, PhongShading, PhongTextured, PhongTwoSets,
+    PositionNormal, ShadeContext, Shader, TexturedVertex, VertexInput,
 };
 use illume_raster::shadow::ShadowMaps;
 use illume_raster::simd::{F32x8, LANES};
@@ -781,6 +781,13 @@ fn back_faces_set_up_in_their_tiles_give_the_bits_of_setup_before_the_tiles() {
         let p = params(opacity);
         let fast = run(&|fb| pipeline::draw(fb, &flat, &p, &progress));
         assert!(fast == run(&|fb| pipeline::draw_scalar(fb, &flat, &p, &progress)), "flat, {opacity}");
+        // Without maps the draw takes the position-only vertices: the same samples.
+        let plain = FlatPlain { ctx: ctx() };
+        assert!(fast == run(&|fb| pipeline::draw(fb, &plain, &p, &progress)), "flat, plain, {opacity}");
+        assert!(
+            fast == run(&|fb| pipeline::draw_scalar(fb, &plain, &p, &progress)),
+            "flat, plain, scalar, {opacity}"
+        );
         let fast = run(&|fb| pipeline::draw(fb, &gouraud, &p, &progress));
         assert!(fast == run(&|fb| pipeline::draw_scalar(fb, &gouraud, &p, &progress)), "Gouraud, {opacity}");
         let fast = run(&|fb| pipeline::draw_lanes(fb, &phong, &p, &progress));
