@@ -136,7 +136,9 @@ pub trait Vector<L: Lane>:
     #[inline(always)]
     fn normalized(self) -> (Self, L::Mask) {
         let rcp = L::splat(1.0) / self.dot(self).sqrt();
-        (self * rcp, L::and(rcp.finite(), rcp.gt(L::splat(0.0))))
+        // Finite and positive: above zero and below infinity (a NaN is neither), in two
+        // comparisons rather than `finite`'s three operations and a third comparison.
+        (self * rcp, L::and(rcp.gt(L::splat(0.0)), L::splat(f32::INFINITY).gt(rcp)))
     }
     /// `a/|a|`, or `fallback` where that is not finite or zero (glam's
     /// `try_normalize().unwrap_or(fallback)`).

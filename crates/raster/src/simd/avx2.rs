@@ -145,11 +145,15 @@ impl Lane for F32x8Avx2 {
     }
     #[inline(always)]
     fn max(self, o: F32x8Avx2) -> F32x8Avx2 {
-        Lane::select(self.gt(o), self, o)
+        // `vmaxps` is `self > o ? self : o` per lane (the second operand where either is
+        // NaN, or both are zeros): the select the trait asks for, in one instruction where
+        // LLVM left the compare and the blend.
+        F32x8Avx2(unsafe { _mm256_max_ps(self.0, o.0) })
     }
     #[inline(always)]
     fn min(self, o: F32x8Avx2) -> F32x8Avx2 {
-        Lane::select(self.lt(o), self, o)
+        // `vminps` is `self < o ? self : o` per lane, as `vmaxps` above.
+        F32x8Avx2(unsafe { _mm256_min_ps(self.0, o.0) })
     }
     #[inline(always)]
     fn floor(self) -> F32x8Avx2 {
