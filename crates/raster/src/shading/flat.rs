@@ -42,6 +42,27 @@ struct Centroid {
     input: VertexInput,
 }
 
+impl FlatFace {
+    /// Its colour in every lane (what each of its fragments gets).
+    #[inline(always)]
+    fn color_lanes<W: Simd8>(&self) -> [W; 3] {
+        [W::splat(self.color.r), W::splat(self.color.g), W::splat(self.color.b)]
+    }
+}
+
+/// The faces of eight triangles of an object without maps, from each one's centroid and
+/// the normal of its seen side (`pn(k)` for lane k): the model at the centroids, nothing
+/// masked, alpha 1. What both [`Flat`] (given such a context) and [`FlatPlain`] batch.
+#[inline(always)]
+fn plain_faces<W: Simd8, R: ReflectionModel>(
+    ctx: &ShadeContext<'_, R>,
+    pn: impl Fn(usize) -> (Vec3, Vec3),
+) -> [FlatFace; LANES] {
+    let pn: [(Vec3, Vec3); LANES] = std::array::from_fn(pn);
+    let colors = ctx.shade::<W>(Vec3s::from_fn(|k| pn[k].0), Vec3s::from_fn(|k| pn[k].1));
+    std::array::from_fn(|k| FlatFace { color: colors.lane(k), kept: true, alpha: 1.0 })
+}
+
 /// The centroid of the triangle with corners `p` and the (unnormalized) normal of the side
 /// the camera sees (`front` or not), for a transform that mirrors or not.
 #[inline(always)]
@@ -118,10 +139,7 @@ impl<R: ReflectionModel> Shader for Flat<'_, R> {
         if self.ctx.maps.is_none() {
             // Without maps nothing reads the corners' inputs (ShadeContext::shade_at shades
             // position and normal alone, nothing masks, the alpha is 1): no means to take.
-            let pn: [(Vec3, Vec3); LANES] =
-                std::array::from_fn(|k| self.position_and_normal(corners[k], front[k]));
-            let colors = self.ctx.shade::<W>(Vec3s::from_fn(|k| pn[k].0), Vec3s::from_fn(|k| pn[k].1));
-            return std::array::from_fn(|k| FlatFace { color: colors.lane(k), kept: true, alpha: 1.0 });
+            return plain_faces::<W, R>(&self.ctx, |k| self.position_and_normal(corners[k], front[k]));
         }
         let cn: [Centroid; LANES] = std::array::from_fn(|k| self.centroid(corners[k], front[k]));
         let (at, alpha) = self.at::<W>(|k| cn[k].input);
@@ -149,7 +167,7 @@ impl<R: ReflectionModel> Shader for Flat<'_, R> {
 
     #[inline(always)]
     fn fragment_lanes<W: Simd8>(&self, face: &FlatFace, _c: &[(); 3], _b: [W; 3]) -> [W; 3] {
-        [W::splat(face.color.r), W::splat(face.color.g), W::splat(face.color.b)]
+        face.color_lanes()
     }
 
     #[inline(always)]
@@ -217,11 +235,9 @@ impl<R: ReflectionModel> Shader for FlatPlain<'_, R> {
 
     #[inline(always)]
     fn faces<W: Simd8>(&self, corners: [[&Vec3; 3]; LANES], front: [bool; LANES]) -> [FlatFace; LANES] {
-        let pn: [(Vec3, Vec3); LANES] = std::array::from_fn(|k| {
+        plain_faces::<W, R>(&self.ctx, |k| {
             centroid_and_normal(corners[k].map(|p| *p), self.ctx.mirroring, front[k])
-        });
-        let colors = self.ctx.shade::<W>(Vec3s::from_fn(|k| pn[k].0), Vec3s::from_fn(|k| pn[k].1));
-        std::array::from_fn(|k| FlatFace { color: colors.lane(k), kept: true, alpha: 1.0 })
+        })
     }
 
     #[inline]
@@ -237,6 +253,6 @@ impl<R: ReflectionModel> Shader for FlatPlain<'_, R> {
 
     #[inline(always)]
     fn fragment_lanes<W: Simd8>(&self, face: &FlatFace, _c: &[(); 3], _b: [W; 3]) -> [W; 3] {
-        [W::splat(face.color.r), W::splat(face.color.g), W::splat(face.color.b)]
+        face.color_lanes()
     }
 }
