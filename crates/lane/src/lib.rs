@@ -589,15 +589,19 @@ impl Int8 for I32x8 {
 }
 
 /// The largest difference between [`pow`] and `powf` for `x` in [0, 1] and any exponent
-/// `p ≥ 0`, as measured by this crate's test (exponents 0.5 to 2000, 20 001 values of `x`
-/// each): far below an 8-bit step (1/255 ≈ 0.0039).
-pub const POW_MAX_ERROR: f32 = 2e-7;
+/// `p ≥ 0`, as measured by this crate's test (every whole exponent from 1 to 64, and
+/// fractional and larger ones from 0.5 to 2000, 20 001 values of `x` each): far below an
+/// 8-bit step (1/255 ≈ 0.0039). The squaring of a whole exponent sets it (1.1·10⁻⁶, from
+/// `n − 1` roundings at x near 1); the series are within 2.4·10⁻⁷.
+pub const POW_MAX_ERROR: f32 = 1.2e-6;
 
 /// `x^p` for `x ≥ 0` and a uniform exponent `p ≥ 0`, with `0^p = 0` for `p > 0` and
 /// `x^0 = 1` (as `powf`); negative `x` gives 0. Within [`POW_MAX_ERROR`] of `powf` for `x`
 /// in [0, 1], the range of the specular lobes.
 ///
-/// `x^p = 2^(p·log₂x)`: `log₂x = e + ln(m)/ln 2` with `x = m·2^e`, `m` in [√½, √2), and
+/// A whole `p` up to [`SQUARING_MAX`] is taken by repeated squaring (at most eleven
+/// multiplications, where the series below cost some thirty operations and a division);
+/// any other by `x^p = 2^(p·log₂x)`: `log₂x = e + ln(m)/ln 2` with `x = m·2^e`, `m` in [√½, √2), and
 /// `ln m = 2·atanh(s)`, `s = (m−1)/(m+1)`, by its odd series to `s⁷`; then `2^t = 2^n·2^f`
 /// with `n` the integer nearest `t`, `f` in [−½, ½], and `2^f = e^(f·ln 2)` by its Taylor
 /// series to degree 6. Both polynomials are summed in Estrin's order (powers of the
@@ -625,9 +629,90 @@ pub fn pow_lanes<L: Lane>(x: L, p: L) -> L {
     L::select(positive_p, pow_positive(x, p), L::splat(1.0))
 }
 
-/// `x^p` for `p > 0` in every lane (the code of [`pow`]).
+/// The largest exponent that [`pow`] takes by repeated squaring where it is a whole number.
+pub const SQUARING_MAX: f32 = 64.0;
+
+/// `x^p` for `p > 0` in every lane (the code of [`pow`]): by repeated squaring where `p` is
+/// a whole number up to [`SQUARING_MAX`] (a specular exponent usually is: 32, 40, 64), in
+/// a loop over its bits that is one branch per bit where every lane has the same exponent
+/// ([`pow_whole`]); by the logarithm and the exponential otherwise ([`pow_fractional`]).
+/// A lane's result depends on its own `x` and `p` alone, whichever way its neighbours go.
 #[inline(always)]
 fn pow_positive<L: Lane>(x: L, p: L) -> L {
+    let p0 = p.lane(0);
+    let max = L::splat(SQUARING_MAX);
+    if (1.0..=SQUARING_MAX).contains(&p0)
+        && p0 as u32 as f32 == p0
+        && L::all(L::and(p.ge(L::splat(p0)), L::splat(p0).ge(p)))
+    {
+        return pow_whole(x, p0 as u32);
+    }
+    // (p ≤ 64 first: `floor` holds for |p| < 2³¹ only.)
+    let p_small = p.min(max);
+    let whole = L::and(max.ge(p), L::and(p.ge(p_small.floor()), p_small.floor().ge(p)));
+    if !L::any(whole) {
+        return pow_fractional(x, p);
+    }
+    let w = pow_whole_lanes(x, p_small);
+    if L::all(whole) {
+        return w;
+    }
+    L::select(whole, w, pow_fractional(x, p))
+}
+
+/// `x^n` for a whole `n` in [1, [`SQUARING_MAX`]] in every lane, by squaring: the powers
+/// `x^(2^i)` multiplied together where bit i of `n` is set, lowest first. `x` is held at or
+/// above `2^−⌊100/n⌋`, so that the result and every power on the way stay at or above
+/// `2^−100` (never a subnormal number, as in [`pow_fractional`]); below that the lobe is
+/// far under any colour's resolution. Zero (and NaN) give 0.
+#[inline(always)]
+fn pow_whole<L: Lane>(x: L, n: u32) -> L {
+    let floor = (100 / n).min(100);
+    let mut base = x.max(L::splat(f32::from_bits((127 - floor) << 23)));
+    let mut bits = n;
+    let mut acc: Option<L> = None;
+    loop {
+        if bits & 1 == 1 {
+            acc = Some(match acc {
+                Some(a) => a * base,
+                None => base,
+            });
+        }
+        bits >>= 1;
+        if bits == 0 {
+            break;
+        }
+        base = base * base;
+    }
+    let acc = acc.unwrap_or(L::splat(1.0));
+    L::select(x.gt(L::splat(0.0)), acc, L::splat(0.0))
+}
+
+/// [`pow_whole`] with a whole exponent per lane (in [0, [`SQUARING_MAX`]]): the same
+/// products in the same order (a lane whose bit is clear keeps its product; `1·y = y`
+/// exactly stands for the first factor), so each lane gets the bits `pow_whole` gives it.
+#[inline(always)]
+fn pow_whole_lanes<L: Lane>(x: L, p: L) -> L {
+    let hundred = L::splat(100.0);
+    // ⌊100/p⌋, capped at 100 (p = 0 in a lane that `pow_lanes` then sets to 1).
+    let floor = (hundred / p).min(hundred).floor();
+    let mut base = x.max(L::exp2_int(-floor));
+    let mut acc = L::splat(1.0);
+    let mut e = p;
+    // 64 = 2⁶: seven bits.
+    for _ in 0..7 {
+        let half = (e * L::splat(0.5)).floor();
+        let bit = e - (half + half);
+        acc = L::select(bit.gt(L::splat(0.0)), acc * base, acc);
+        base = base * base;
+        e = half;
+    }
+    L::select(x.gt(L::splat(0.0)), acc, L::splat(0.0))
+}
+
+/// `x^p` for `p > 0` in every lane by `2^(p·log₂x)` ([`pow`]'s series).
+#[inline(always)]
+fn pow_fractional<L: Lane>(x: L, p: L) -> L {
     let positive = x.gt(L::splat(0.0));
     let (m, e) = x.max(L::splat(f32::MIN_POSITIVE)).split_exponent();
     let big = m.gt(L::splat(std::f32::consts::SQRT_2));
@@ -659,13 +744,17 @@ mod tests {
 
     #[test]
     fn pow_error_against_powf_is_the_documented_bound() {
-        let mut worst = 0.0f32;
-        for p in [0.5f32, 1.0, 2.0, 5.0, 20.0, 40.0, 60.0, 128.0, 500.0, 2000.0] {
-            for i in 0..=20_000 {
-                let x = i as f32 / 20_000.0;
-                worst = worst.max((pow(x, p) - x.powf(p)).abs());
+        // Whole exponents up to SQUARING_MAX (by squaring), fractional and larger ones.
+        let whole = (1..=SQUARING_MAX as u32).map(|n| n as f32);
+        let others = [0.5f32, 2.5, 7.5, 20.3, 65.0, 128.0, 500.0, 2000.0];
+        let mut worst = [0.0f32; 2];
+        for (i, p) in whole.map(|p| (0, p)).chain(others.map(|p| (1, p))) {
+            for k in 0..=20_000 {
+                let x = k as f32 / 20_000.0;
+                worst[i] = worst[i].max((pow(x, p) - x.powf(p)).abs());
             }
         }
+        let worst = worst[0].max(worst[1]);
         assert!(worst <= POW_MAX_ERROR, "measured {worst}");
         // The bound is not loose by orders of magnitude: it is the measured error, rounded up.
         assert!(worst > POW_MAX_ERROR / 10.0, "measured {worst}");
@@ -689,6 +778,29 @@ mod tests {
             let a = pow_lanes(xs, F32x8::splat(p)).to_array();
             let b = pow(xs, p).to_array();
             assert_eq!(a.map(f32::to_bits), b.map(f32::to_bits));
+        }
+        // Every whole exponent that is squared: per lane, beside fractional and larger
+        // ones, as all lanes at once, and on one lane, the same bits.
+        let xs = F32x8::new([0.05, 0.2, 0.5, 0.7, 0.9, 0.99, 0.999_9, 1.0]);
+        for n in 1..=SQUARING_MAX as u32 {
+            let p = n as f32;
+            let mixed = F32x8::new([p, 2.5, p, 65.0, p, 0.5, p, p]);
+            let got = pow_lanes(xs, mixed).to_array();
+            let whole = pow_lanes(xs, F32x8::new([p, p, p, p, p, p, p, p + 1.0])).to_array();
+            let uniform = pow(xs, p).to_array();
+            for k in 0..8 {
+                let x = xs.to_array()[k];
+                assert_eq!(
+                    got[k].to_bits(),
+                    pow(x, mixed.to_array()[k]).to_bits(),
+                    "{x}^{}",
+                    mixed.to_array()[k]
+                );
+                assert_eq!(uniform[k].to_bits(), pow(x, p).to_bits(), "{x}^{p}");
+                if k < 7 {
+                    assert_eq!(whole[k].to_bits(), pow(x, p).to_bits(), "{x}^{p}");
+                }
+            }
         }
         assert_eq!(pow_lanes(0.3f32, 2.0), pow(0.3f32, 2.0));
         assert!((pow_lanes(0.5f32, 2.0) - 0.25).abs() < 1e-6);
