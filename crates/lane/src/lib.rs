@@ -649,7 +649,8 @@ fn pow_positive<L: Lane>(x: L, p: L) -> L {
     }
     // (p ≤ 64 first: `floor` holds for |p| < 2³¹ only.)
     let p_small = p.min(max);
-    let whole = L::and(max.ge(p), L::and(p.ge(p_small.floor()), p_small.floor().ge(p)));
+    let floor = p_small.floor();
+    let whole = L::and(max.ge(p), L::and(p.ge(floor), floor.ge(p)));
     if !L::any(whole) {
         return pow_fractional(x, p);
     }
@@ -667,16 +668,14 @@ fn pow_positive<L: Lane>(x: L, p: L) -> L {
 /// far under any colour's resolution. Zero (and NaN) give 0.
 #[inline(always)]
 fn pow_whole<L: Lane>(x: L, n: u32) -> L {
-    let floor = (100 / n).min(100);
-    let mut base = x.max(L::splat(f32::from_bits((127 - floor) << 23)));
+    // 2^−⌊100/n⌋ (n ≥ 1, so the exponent is at most 100).
+    let mut base = x.max(L::splat(f32::from_bits((127 - 100 / n) << 23)));
+    // (`1·y = y` exactly: starting from 1 gives the bits of starting from the first factor.)
+    let mut acc = L::splat(1.0);
     let mut bits = n;
-    let mut acc: Option<L> = None;
     loop {
         if bits & 1 == 1 {
-            acc = Some(match acc {
-                Some(a) => a * base,
-                None => base,
-            });
+            acc = acc * base;
         }
         bits >>= 1;
         if bits == 0 {
@@ -684,13 +683,12 @@ fn pow_whole<L: Lane>(x: L, n: u32) -> L {
         }
         base = base * base;
     }
-    let acc = acc.unwrap_or(L::splat(1.0));
     L::select(x.gt(L::splat(0.0)), acc, L::splat(0.0))
 }
 
 /// [`pow_whole`] with a whole exponent per lane (in [0, [`SQUARING_MAX`]]): the same
-/// products in the same order (a lane whose bit is clear keeps its product; `1·y = y`
-/// exactly stands for the first factor), so each lane gets the bits `pow_whole` gives it.
+/// products in the same order (a lane whose bit is clear keeps its product), so each lane
+/// gets the bits `pow_whole` gives it.
 #[inline(always)]
 fn pow_whole_lanes<L: Lane>(x: L, p: L) -> L {
     let hundred = L::splat(100.0);
