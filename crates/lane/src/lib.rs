@@ -599,8 +599,9 @@ pub const POW_MAX_ERROR: f32 = 1.2e-6;
 /// `x^0 = 1` (as `powf`); negative `x` gives 0. Within [`POW_MAX_ERROR`] of `powf` for `x`
 /// in [0, 1], the range of the specular lobes.
 ///
-/// A whole `p` up to [`SQUARING_MAX`] is taken by repeated squaring (at most ten
-/// multiplications, where the series below cost some thirty operations and a division);
+/// A whole `p` up to [`SQUARING_MAX`] is taken by repeated squaring (at most eleven
+/// multiplications, the first of them by 1, where the series below cost some thirty
+/// operations and a division);
 /// any other by `x^p = 2^(p·log₂x)`: `log₂x = e + ln(m)/ln 2` with `x = m·2^e`, `m` in [√½, √2), and
 /// `ln m = 2·atanh(s)`, `s = (m−1)/(m+1)`, by its odd series to `s⁷`; then `2^t = 2^n·2^f`
 /// with `n` the integer nearest `t`, `f` in [−½, ½], and `2^f = e^(f·ln 2)` by its Taylor
