@@ -170,6 +170,37 @@ pub(super) fn setup_triangles_into<S: Shader>(
     shader: &S,
     ctx: &SetupContext<S::Vertex>,
     tris: &[[u32; 3]],
+    setups: Vec<Setup<S>>,
+) -> Unbinned<S> {
+    dispatch(SetupWork { shader, ctx, tris, setups })
+}
+
+/// [`setup_triangles_into`]'s work, for [`dispatch`]: scalar code (its lanes unused but for
+/// the face batch's), compiled for the instruction set the pixel loops use, so that on AVX2
+/// its arithmetic gets three-operand VEX forms and BMI's shifts: 5–9% off a flat draw of
+/// small triangles (docs/performance.md, 24 December, 18:20). The same operations, so the
+/// same bits.
+struct SetupWork<'a, S: Shader> {
+    shader: &'a S,
+    ctx: &'a SetupContext<'a, S::Vertex>,
+    tris: &'a [[u32; 3]],
+    setups: Vec<Setup<S>>,
+}
+
+impl<S: Shader> WithLanes for SetupWork<'_, S> {
+    type Output = Unbinned<S>;
+    #[inline(always)]
+    fn run<W: Simd8>(self) -> Unbinned<S> {
+        setup_body(self.shader, self.ctx, self.tris, self.setups)
+    }
+}
+
+/// The body of [`setup_triangles_into`], inlined into each instruction set's function.
+#[inline(always)]
+fn setup_body<S: Shader>(
+    shader: &S,
+    ctx: &SetupContext<S::Vertex>,
+    tris: &[[u32; 3]],
     mut setups: Vec<Setup<S>>,
 ) -> Unbinned<S> {
     setups.clear();

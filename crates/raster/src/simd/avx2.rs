@@ -4,7 +4,8 @@
 //! **Soundness.** An AVX2 instruction on a CPU without AVX2 is undefined behaviour, so the
 //! types of this module are private to the crate and only ever exist inside
 //! [`with_avx2`]'s function, which the pixel loops enter with an [`Avx2`] token, and a token
-//! is only made where the CPU has AVX2 ([`Avx2::detect`]). That is the whole of the module's
+//! is only made where the CPU has AVX2 and the scalar extensions its functions are also
+//! compiled for, BMI1, BMI2, LZCNT and POPCNT ([`Avx2::detect`]). That is the whole of the module's
 //! invariant; the constructors check it in debug builds. Every operation is the IEEE
 //! operation of [`F32x8`](super::F32x8)'s (no fused multiply-add, the same conversions and
 //! the same masks), so the bits of each lane are those of the portable path.
@@ -19,22 +20,30 @@ use std::ops::{Add, BitAnd, BitOr, Div, Mul, Neg, Sub};
 pub(crate) struct Avx2(());
 
 impl Avx2 {
-    /// The token, where the CPU has AVX2.
+    /// The token, where the CPU has AVX2 and the scalar extensions the AVX2 functions are
+    /// also compiled for: BMI1, BMI2, LZCNT and POPCNT (every AVX2 CPU has them; they give
+    /// setup's scalar code, which runs in the same functions, its shorter encodings).
     #[inline]
     pub(crate) fn detect() -> Option<Avx2> {
-        is_x86_feature_detected!("avx2").then_some(Avx2(()))
+        let has = is_x86_feature_detected!("avx2")
+            && is_x86_feature_detected!("bmi1")
+            && is_x86_feature_detected!("bmi2")
+            && is_x86_feature_detected!("lzcnt")
+            && is_x86_feature_detected!("popcnt");
+        has.then_some(Avx2(()))
     }
 }
 
-/// `work.run()` on the AVX2 lanes, compiled for AVX2: `run` and all it inlines (the pixel
-/// loops are `#[inline(always)]` down to each lane operation) use 256-bit registers.
+/// `work.run()` on the AVX2 lanes, compiled for AVX2 (and BMI1, BMI2, LZCNT, POPCNT): `run`
+/// and all it inlines (the pixel loops are `#[inline(always)]` down to each lane operation)
+/// use 256-bit registers.
 #[inline(always)]
 pub(crate) fn with_avx2<T: WithLanes>(_proof: Avx2, work: T) -> T::Output {
-    #[target_feature(enable = "avx2")]
+    #[target_feature(enable = "avx2,bmi1,bmi2,lzcnt,popcnt")]
     fn run<T: WithLanes>(work: T) -> T::Output {
         work.run::<F32x8Avx2>()
     }
-    // SAFETY: the token exists, so the CPU has AVX2.
+    // SAFETY: the token exists, so the CPU has AVX2, BMI1, BMI2, LZCNT and POPCNT.
     unsafe { run(work) }
 }
 
@@ -291,13 +300,13 @@ impl Simd8 for F32x8Avx2 {
     }
     #[inline(always)]
     fn call<K: Kernel<F32x8Avx2>>(kernel: K) -> K::Output {
-        #[target_feature(enable = "avx2")]
+        #[target_feature(enable = "avx2,bmi1,bmi2,lzcnt,popcnt")]
         #[inline(never)]
         fn call_avx2<K: Kernel<F32x8Avx2>>(kernel: K) -> K::Output {
             kernel.run()
         }
         checked();
-        // SAFETY: the lanes are AVX2's, so the CPU has AVX2 (module docs).
+        // SAFETY: the lanes are AVX2's, so the CPU has AVX2 and the extensions (module docs).
         unsafe { call_avx2(kernel) }
     }
 }
