@@ -177,9 +177,9 @@ pub(super) fn setup_triangles_into<S: Shader>(
 
 /// [`setup_triangles_into`]'s work, for [`dispatch`]: scalar code (its lanes unused but for
 /// the face batch's), compiled for the instruction set the pixel loops use, so that on AVX2
-/// its arithmetic gets three-operand VEX forms and BMI's shifts: 5–9% off a flat draw of
-/// small triangles (docs/performance.md, 24 December, 18:20). The same operations, so the
-/// same bits.
+/// its arithmetic gets three-operand VEX forms and BMI's shifts (a flat draw of small
+/// triangles 7–9% faster on one thread in the quietest runs: docs/performance.md, 24
+/// December, 18:20). The same operations, so the same bits.
 struct SetupWork<'a, S: Shader> {
     shader: &'a S,
     ctx: &'a SetupContext<'a, S::Vertex>,
