@@ -5,7 +5,8 @@
 //! types of this module are private to the crate and only ever exist inside
 //! [`with_avx2`]'s function, which the pixel loops enter with an [`Avx2`] token, and a token
 //! is only made where the CPU has AVX2 and the scalar extensions its functions are also
-//! compiled for, BMI1, BMI2, LZCNT and POPCNT ([`Avx2::detect`]). That is the whole of the module's
+//! compiled for, BMI1, BMI2, LZCNT and POPCNT ([`Avx2::detect`]; the two
+//! `#[target_feature]` lists below name the same set). That is the whole of the module's
 //! invariant; the constructors check it in debug builds. Every operation is the IEEE
 //! operation of [`F32x8`](super::F32x8)'s (no fused multiply-add, the same conversions and
 //! the same masks), so the bits of each lane are those of the portable path.
@@ -49,7 +50,7 @@ pub(crate) fn with_avx2<T: WithLanes>(_proof: Avx2, work: T) -> T::Output {
 
 #[inline(always)]
 fn checked() {
-    debug_assert!(is_x86_feature_detected!("avx2"), "an AVX2 lane outside with_avx2");
+    debug_assert!(Avx2::detect().is_some(), "an AVX2 lane outside with_avx2");
 }
 
 /// Eight `f32` lanes in one AVX register.
