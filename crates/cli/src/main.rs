@@ -92,6 +92,9 @@ fn choose_simd(arg: args::SimdArg) -> Result<(), Failure> {
 }
 
 fn main() -> ExitCode {
+    // Before anything runs on it: the global pool's workers get stacks a debug build's pixel
+    // loops fit in (see illume_raster::THREAD_STACK).
+    pool::init_global_pool();
     // Ctrl-C, SIGTERM or SIGHUP: remove the outputs' temporary files, then end as an
     // interrupted program does (exit code 130).
     let _ = ctrlc::set_handler(|| {

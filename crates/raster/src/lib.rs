@@ -57,6 +57,14 @@ pub use settings::RenderSettings;
 
 pub use frame::Canvas;
 
+/// The stack a thread that draws should have: 16 MiB of address space (pages are committed only
+/// as they are used). Optimized builds need far less; in the debug profile this crate is built
+/// unoptimized (the workspace's Cargo.toml), and there a pixel loop, inlined whole, keeps every
+/// temporary on the stack and its frame can pass the 2 MiB threads get by default. The
+/// command-line tool's and the viewer's threads are given it; rayon's global pool in another
+/// program takes `RUST_MIN_STACK` (which `.cargo/config.toml` sets for what cargo runs).
+pub const THREAD_STACK: usize = 16 << 20;
+
 use frame::{DrawWith, Frame};
 use illume_scene::{InputError, Object, Scene};
 use pipeline::Progress;

@@ -79,6 +79,7 @@ impl Worker {
             Some(n) => Some(
                 rayon::ThreadPoolBuilder::new()
                     .num_threads(n)
+                    .stack_size(illume_raster::THREAD_STACK)
                     .build()
                     .map_err(|e| format!("cannot start {n} threads: {e}"))?,
             ),
@@ -88,6 +89,7 @@ impl Worker {
         let shared = Arc::clone(&slot);
         std::thread::Builder::new()
             .name("illume-render".into())
+            .stack_size(illume_raster::THREAD_STACK)
             .spawn(move || worker_loop(&shared, &tx, pool.as_ref(), &wake))
             .map_err(|e| format!("cannot start the render thread: {e}"))?;
         Ok(Worker { slot, results })
