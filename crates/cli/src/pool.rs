@@ -16,7 +16,7 @@ pub fn with_threads<T: Send>(threads: Option<usize>, f: impl FnOnce() -> T + Sen
         Some(n) => {
             let pool = rayon::ThreadPoolBuilder::new()
                 .num_threads(n)
-                .stack_size(stack())
+                .stack_size(illume_raster::THREAD_STACK)
                 .build()
                 .map_err(|e| Failure::Other(format!("cannot start {n} threads: {e}")))?;
             Ok(pool.install(f))
@@ -30,16 +30,10 @@ pub fn max_threads() -> usize {
     4 * std::thread::available_parallelism().map_or(1, |n| n.get())
 }
 
-/// Gives rayon's global pool (the default `--threads`) workers the stack of [`stack`]; called
-/// first thing in `main`, before anything starts the pool.
+/// Gives rayon's global pool (the default `--threads`) workers stacks of
+/// [`illume_raster::THREAD_STACK`]; called first thing in `main`, before anything starts the
+/// pool.
 pub fn init_global_pool() {
     // Fails only if the pool is already running, which then keeps its stacks.
-    let _ = rayon::ThreadPoolBuilder::new().stack_size(stack()).build_global();
-}
-
-/// A worker's stack: [`illume_raster::THREAD_STACK`], or more where `RUST_MIN_STACK` asks for
-/// more.
-fn stack() -> usize {
-    let asked = std::env::var("RUST_MIN_STACK").ok().and_then(|v| v.trim().parse::<usize>().ok());
-    illume_raster::THREAD_STACK.max(asked.unwrap_or(0))
+    let _ = rayon::ThreadPoolBuilder::new().stack_size(illume_raster::THREAD_STACK).build_global();
 }

@@ -120,3 +120,25 @@ fn bench_case_times_only_the_cases_it_names() {
     );
     assert!(o.stdout.is_empty(), "no table header without a row");
 }
+
+/// The binary gives its drawing threads their stacks itself: without `RUST_MIN_STACK` (which
+/// `.cargo/config.toml` sets for what cargo runs), a debug build, whose raster crate is
+/// unoptimized, overflowed the 2 MiB default in this case, on the global pool and on a
+/// `--threads` pool.
+#[test]
+fn the_workers_stacks_do_not_depend_on_rust_min_stack() {
+    let base =
+        ["bench", "--mesh", "sphere", "--detail", "12", "--width", "160", "--height", "90", "--frames", "1"];
+    for threads in [None, Some("2")] {
+        let mut args = base.to_vec();
+        if let Some(n) = threads {
+            args.extend(["--threads", n]);
+        }
+        let o = Command::new(env!("CARGO_BIN_EXE_illume"))
+            .args(&args)
+            .env_remove("RUST_MIN_STACK")
+            .output()
+            .expect("runs");
+        assert!(o.status.success(), "{threads:?}: {}", String::from_utf8_lossy(&o.stderr));
+    }
+}
