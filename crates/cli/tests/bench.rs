@@ -142,3 +142,135 @@ fn the_workers_stacks_do_not_depend_on_rust_min_stack() {
         assert!(o.status.success(), "{threads:?}: {}", String::from_utf8_lossy(&o.stderr));
     }
 }
+
+/// A stand-in for glref (`shared/peers/glref`) that answers as it does: with `--out`, a
+/// binary PPM of `--width × --height` black pixels (`wide` adds one column, as a renderer
+/// that wrote another size would); with `--frames`, glref's timing line, 40 ms; with
+/// `fail`, glref's way of failing (a message on stderr, exit 1).
+#[cfg(unix)]
+fn stand_in_glref(dir: &std::path::Path, mode: &str) -> std::path::PathBuf {
+    use std::os::unix::fs::PermissionsExt;
+    let script = format!(
+        r#"#!/bin/sh
+w=640; h=480; out=; frames=
+while [ $# -gt 0 ]; do
+  case "$1" in
+    --width) w=$2; shift;;
+    --height) h=$2; shift;;
+    --out) out=$2; shift;;
+    --frames) frames=$2; shift;;
+  esac
+  shift
+done
+if [ "{mode}" = fail ]; then echo "glref: cannot create the OSMesa context" >&2; exit 1; fi
+if [ "{mode}" = wide ]; then w=$((w + 1)); fi
+if [ -n "$out" ]; then {{ printf 'P6\n%d %d\n255\n' "$w" "$h"; head -c $((w * h * 3)) /dev/zero; }} > "$out"; fi
+if [ -n "$frames" ]; then echo "median_ms: 40.000  min_ms: 39.000  Mpix_per_s(median): 1.0  Mtri_per_s(median): 1.00"; fi
+"#
+    );
+    let path = dir.join(format!("glref-{mode}"));
+    std::fs::write(&path, script).unwrap();
+    std::fs::set_permissions(&path, std::fs::Permissions::from_mode(0o755)).unwrap();
+    // A file just written may not run at once: a process that another test forked meanwhile
+    // holds the writing descriptor until it execs (ETXTBSY). Once it has run, none does.
+    for _ in 0..200 {
+        match Command::new(&path).output() {
+            Err(e) if e.raw_os_error() == Some(26) => {
+                std::thread::sleep(std::time::Duration::from_millis(10))
+            }
+            r => {
+                r.unwrap();
+                break;
+            }
+        }
+    }
+    path
+}
+
+/// `--vs-llvmpipe` end to end, against the stand-in: both scenes in each shading model,
+/// compared (with the background, every pixel differs from the stand-in's black image)
+/// and timed (illume / llvmpipe is illume's median over the stand-in's 40 ms); a failing
+/// reference and one that writes another size end with exit 1 and a message that names it.
+#[cfg(unix)]
+#[test]
+fn vs_llvmpipe_compares_and_times_both_renderers() {
+    let dir = std::env::temp_dir().join(format!("illume-bench-glref-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    let run = |glref: &std::path::Path| {
+        let glref = glref.to_str().unwrap();
+        illume(&[
+            "bench",
+            "--vs-llvmpipe",
+            glref,
+            "--width",
+            "64",
+            "--height",
+            "36",
+            "--rounds",
+            "2",
+            "--frames",
+            "1",
+            "--warmup",
+            "0",
+        ])
+    };
+    let o = run(&stand_in_glref(&dir, "ok"));
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let out = String::from_utf8_lossy(&o.stdout);
+    let rows = |cells: usize| -> Vec<Vec<String>> {
+        out.lines()
+            .filter(|l| l.starts_with("| teapot |") || l.starts_with("| relief |"))
+            .map(|l| l.trim_matches('|').split('|').map(|c| c.trim().to_string()).collect::<Vec<_>>())
+            .filter(|c| c.len() == cells)
+            .collect()
+    };
+    // The comparison: mesh, triangles, shading, PSNR, differing pixels.
+    let compared = rows(5);
+    assert_eq!(compared.len(), 6, "{out}");
+    for (row, (mesh, shading)) in compared
+        .iter()
+        .zip(["teapot", "relief"].iter().flat_map(|m| ["flat", "gouraud", "phong"].map(|s| (*m, s))))
+    {
+        assert_eq!((row[0].as_str(), row[2].as_str()), (mesh, shading), "{out}");
+        let triangles: u32 = row[1].parse().unwrap();
+        assert!((60_000..80_000).contains(&triangles), "{out}");
+        // The bench's background is not black, so every one of the 64 × 36 pixels differs
+        // from the stand-in's image, and by much.
+        assert_eq!(row[4], "2304 (100.000%)", "{out}");
+        let psnr: f64 = row[3].parse().unwrap();
+        assert!(psnr > 0.0 && psnr < 30.0, "{out}");
+    }
+    // The timing: mesh, shading, illume ms, llvmpipe ms, the ratio, its range, the speed-up,
+    // illume ms with the resolve, that ratio.
+    let timed = rows(9);
+    assert_eq!(timed.len(), 6, "{out}");
+    for row in &timed {
+        let num = |i: usize| row[i].trim_end_matches('×').parse::<f64>().unwrap();
+        let (ours, theirs) = (num(2), num(3));
+        assert_eq!(theirs, 40.0, "{out}");
+        assert!(ours > 0.0 && num(7) >= ours, "{out}");
+        assert!((num(4) - ours / theirs).abs() <= 0.006, "{out}");
+        assert!((num(8) - num(7) / theirs).abs() <= 0.006, "{out}");
+        let (lo, hi) = row[5].split_once('–').unwrap();
+        let (lo, hi) = (lo.parse::<f64>().unwrap(), hi.parse::<f64>().unwrap());
+        assert!(lo <= num(4) + 0.005 && num(4) <= hi + 0.005, "{out}");
+    }
+    // A reference that fails is named with what it said; one that writes another size, by
+    // the image it wrote.
+    let glref = stand_in_glref(&dir, "fail");
+    let o = run(&glref);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(1), "{err}");
+    assert!(err.contains(&format!("{} failed", glref.display())), "{err}");
+    assert!(err.contains("cannot create the OSMesa context"), "{err}");
+    let o = run(&stand_in_glref(&dir, "wide"));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(1), "{err}");
+    assert!(
+        err.contains("teapot-flat.ppm: glref wrote another size") && err.contains("64×36 and 65×36"),
+        "{err}"
+    );
+    assert!(!err.contains("panicked"), "{err}");
+    std::fs::remove_dir_all(&dir).unwrap();
+}
