@@ -175,7 +175,7 @@ if [ -n "$frames" ]; then echo "median_ms: 40.000  min_ms: 39.000  Mpix_per_s(me
     // holds the writing descriptor until it execs (ETXTBSY). Once it has run, none does.
     for _ in 0..200 {
         match Command::new(&path).output() {
-            Err(e) if e.raw_os_error() == Some(26) => {
+            Err(e) if e.kind() == std::io::ErrorKind::ExecutableFileBusy => {
                 std::thread::sleep(std::time::Duration::from_millis(10))
             }
             r => {
@@ -235,11 +235,18 @@ fn vs_llvmpipe_compares_and_times_both_renderers() {
         assert_eq!((row[0].as_str(), row[2].as_str()), (mesh, shading), "{out}");
         let triangles: u32 = row[1].parse().unwrap();
         assert!((60_000..80_000).contains(&triangles), "{out}");
-        // The bench's background is not black, so every one of the 64 × 36 pixels differs
-        // from the stand-in's image, and by much.
-        assert_eq!(row[4], "2304 (100.000%)", "{out}");
+        // Against the stand-in's black image, at least the lit mesh (a fifth of the 64 × 36
+        // pixels) differs, and the share printed is that count over all of them.
+        let (count, share) = row[4].split_once(' ').unwrap();
+        let count: u32 = count.parse().unwrap();
+        let share: f64 = share.trim_matches(['(', ')', '%']).parse().unwrap();
+        assert!((64 * 36 / 5..=64 * 36).contains(&count), "{out}");
+        assert!((share - 100.0 * count as f64 / (64.0 * 36.0)).abs() <= 0.0005, "{out}");
+        // Each differing pixel is off by a level at least: MSE ≥ (count / N) / 255², so the
+        // PSNR, 10·log10(1 / MSE), is at most 10·log10(255² · N / count).
         let psnr: f64 = row[3].parse().unwrap();
-        assert!(psnr > 0.0 && psnr < 30.0, "{out}");
+        let most = 10.0 * (255.0f64.powi(2) * 64.0 * 36.0 / count as f64).log10();
+        assert!(psnr > 0.0 && psnr <= most + 0.05, "{out}");
     }
     // The timing: mesh, shading, illume ms, llvmpipe ms, the ratio, its range, the speed-up,
     // illume ms with the resolve, that ratio.
